@@ -1,0 +1,115 @@
+cmake_minimum_required(VERSION 3.16)
+project(qavatar_msgs VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(QAVATAR_WARNINGS "-Wall;-Wextra;-Wpedantic" CACHE STRING "warning flags for our own code")
+
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+# --- message types: generated from msg/*.idl at build time, never committed --------------
+set(QAVATAR_MSG_TYPES Time RobotState Observation Action Transition EpisodeSummary
+    PolicyWeights TrainingStatus)
+set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/qavatar_msgs/msg)
+set(idl_files)
+set(gen_sources)
+set(gen_headers)
+set(includes "")
+set(traits "")
+foreach(type ${QAVATAR_MSG_TYPES})
+  list(APPEND idl_files ${CMAKE_CURRENT_SOURCE_DIR}/msg/${type}.idl)
+  list(APPEND gen_sources ${gen_dir}/${type}.cxx ${gen_dir}/${type}PubSubTypes.cxx)
+  list(APPEND gen_headers ${gen_dir}/${type}.h ${gen_dir}/${type}PubSubTypes.h)
+  string(APPEND includes "#include \"qavatar_msgs/msg/${type}PubSubTypes.h\"\n")
+  string(APPEND traits "template <>\nstruct TypeSupportOf<msg::${type}> {\n"
+         "  using PubSubType = msg::${type}PubSubType;\n"
+         "  static constexpr const char* kName = \"qavatar_msgs::msg::dds_::${type}_\";\n};\n")
+endforeach()
+add_custom_command(
+  OUTPUT ${gen_sources} ${gen_headers}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
+  COMMAND ${FASTDDSGEN} -typeros2 -replace -I ${CMAKE_CURRENT_SOURCE_DIR}/msg -d ${gen_dir} ${idl_files}
+  DEPENDS ${idl_files}
+  COMMENT "fastddsgen: generating type support for ${QAVATAR_MSG_TYPES}"
+  VERBATIM)
+set(QAVATAR_MSGS_INCLUDES "${includes}")
+set(QAVATAR_MSGS_TRAITS "${traits}")
+configure_file(cmake/type_support.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/qavatar_msgs/type_support.hpp @ONLY)
+
+# Generated code is not ours: compile it without our warning flags.
+add_library(qavatar_msgs_types ${gen_sources})
+target_include_directories(qavatar_msgs_types SYSTEM PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+  $<BUILD_INTERFACE:${gen_dir}>
+  $<INSTALL_INTERFACE:include/qavatar_msgs/generated>
+  $<INSTALL_INTERFACE:include/qavatar_msgs/generated/qavatar_msgs/msg>)
+target_link_libraries(qavatar_msgs_types PUBLIC fastcdr fastrtps)
+set_target_properties(qavatar_msgs_types PROPERTIES EXPORT_NAME types)
+
+# --- node runtime -------------------------------------------------------------------------
+add_library(qavatar_msgs_runtime
+  src/errors.cpp
+  src/logging.cpp
+  src/node.cpp
+  src/parameters.cpp
+  src/qos.cpp
+  src/shutdown.cpp)
+target_include_directories(qavatar_msgs_runtime PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(qavatar_msgs_runtime PUBLIC qavatar_msgs_types yaml-cpp Threads::Threads)
+target_compile_options(qavatar_msgs_runtime PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_msgs_runtime PROPERTIES EXPORT_NAME runtime)
+add_library(qavatar_msgs::types ALIAS qavatar_msgs_types)
+add_library(qavatar_msgs::runtime ALIAS qavatar_msgs_runtime)
+
+# --- benchmark ------------------------------------------------------------------------------
+add_executable(bench_dds_roundtrip bench/dds_roundtrip.cpp)
+target_link_libraries(bench_dds_roundtrip PRIVATE qavatar_msgs_runtime)
+target_compile_options(bench_dds_roundtrip PRIVATE ${QAVATAR_WARNINGS})
+
+# --- install and export -------------------------------------------------------------------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/ DESTINATION include)
+install(FILES ${gen_headers} DESTINATION include/qavatar_msgs/generated/qavatar_msgs/msg)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/qavatar_msgs/type_support.hpp
+        DESTINATION include/qavatar_msgs/generated/qavatar_msgs)
+install(DIRECTORY msg/ DESTINATION share/qavatar_msgs/msg)
+install(TARGETS qavatar_msgs_types qavatar_msgs_runtime EXPORT qavatar_msgsTargets
+        LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
+install(TARGETS bench_dds_roundtrip DESTINATION lib/qavatar/bench)
+install(EXPORT qavatar_msgsTargets NAMESPACE qavatar_msgs:: DESTINATION share/qavatar_msgs/cmake)
+configure_package_config_file(cmake/qavatar_msgsConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/qavatar_msgsConfig.cmake INSTALL_DESTINATION share/qavatar_msgs/cmake)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/qavatar_msgsConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/qavatar_msgsConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/qavatar_msgsConfigVersion.cmake
+        DESTINATION share/qavatar_msgs/cmake)
+install(FILES package.xml DESTINATION share/qavatar_msgs)
+
+# --- tests --------------------------------------------------------------------------------
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  add_executable(msgs_test_peer test/peer.cpp)
+  target_link_libraries(msgs_test_peer PRIVATE qavatar_msgs_runtime)
+  target_compile_options(msgs_test_peer PRIVATE ${QAVATAR_WARNINGS})
+  foreach(t test_serialization test_parameters test_pubsub test_multiprocess test_qos)
+    add_executable(${t} test/${t}.cpp)
+    target_link_libraries(${t} PRIVATE qavatar_msgs_runtime GTest::gtest_main)
+    target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})
+    target_compile_definitions(${t} PRIVATE
+      QAVATAR_TEST_PEER="$<TARGET_FILE:msgs_test_peer>"
+      QAVATAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+    add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
+    set_tests_properties(${t} PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()

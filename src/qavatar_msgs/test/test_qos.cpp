@@ -1,0 +1,87 @@
+// QoS presets, XML profiles, topic-name mapping and the errors for each.
+#include <gtest/gtest.h>
+
+#include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/messages.hpp"
+#include "qavatar_msgs/node.hpp"
+#include "test_support.hpp"
+
+namespace qm = qavatar_msgs;
+using qavatar_msgs::msg::Observation;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kData = QAVATAR_TEST_DATA;
+
+TEST(Qos, PresetsMatchTheirRos2Namesakes) {
+  const auto sensor = qm::Qos::from_name("sensor_data");
+  EXPECT_EQ(sensor.reliability, qm::Qos::Reliability::kBestEffort);
+  EXPECT_EQ(sensor.depth, 5);
+  const auto latched = qm::Qos::from_name("latched");
+  EXPECT_EQ(latched.durability, qm::Qos::Durability::kTransientLocal);
+  EXPECT_EQ(latched.reliability, qm::Qos::Reliability::kReliable);
+  EXPECT_EQ(latched.depth, 1);
+  EXPECT_EQ(qm::Qos::from_name("reliable_keep_all").history, qm::Qos::History::kKeepAll);
+  EXPECT_EQ(qm::Qos::from_name("profile:my_writer").xml_profile, "my_writer");
+}
+
+TEST(Qos, UnknownPresetNameIsAConfigErrorListingTheKnownOnes) {
+  try {
+    qm::Qos::from_name("best_effort_please");
+    FAIL() << "no error";
+  } catch (const qm::ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("'best_effort_please'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("sensor_data"), std::string::npos) << msg;
+  }
+}
+
+TEST(TopicNames, RosNamesGetTheRtPrefix) {
+  EXPECT_EQ(qm::dds_topic_name("/ur5e/observation"), "rt/ur5e/observation");
+  EXPECT_EQ(qm::dds_topic_name("/qavatar/policy"), "rt/qavatar/policy");
+}
+
+TEST(TopicNames, InvalidNamesAreRejected) {
+  for (const char* bad : {"", "ur5e/obs", "/ur5e//obs", "/ur5e/", "/ur5e/obs-1", "/1robot"}) {
+    EXPECT_THROW(qm::dds_topic_name(bad), qm::ConfigError) << bad;
+  }
+}
+
+TEST(XmlProfiles, MissingProfilesFileIsAConfigError) {
+  EXPECT_THROW(qm::Node("n", {qavatar_test::private_domain(), "/nonexistent/profiles.xml"}),
+               qm::ConfigError);
+}
+
+TEST(XmlProfiles, UnknownProfileNameIsAConfigError) {
+  qm::Node node("n", {qavatar_test::private_domain(), kData + "/profiles.xml"});
+  try {
+    node.create_publisher<Observation>("/test/obs", qm::Qos::from_name("profile:no_such"));
+    FAIL() << "no error";
+  } catch (const qm::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'no_such'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(XmlProfiles, NamedProfilesCarryMessages) {
+  qm::Node node("n", {qavatar_test::private_domain(), kData + "/profiles.xml"});
+  std::atomic<int> got{0};
+  auto sub = node.create_subscription<Observation>(
+      "/test/profiled", qm::Qos::from_name("profile:test_keep_all_reader"),
+      [&](const Observation&) { ++got; });
+  auto pub = node.create_publisher<Observation>("/test/profiled",
+                                                qm::Qos::from_name("profile:test_keep_all_writer"));
+  ASSERT_TRUE(pub->wait_for_matched(1, 10s));
+  ASSERT_TRUE(sub->wait_for_matched(1, 10s));
+  for (int i = 0; i < 100; ++i) ASSERT_TRUE(pub->publish(Observation()));
+  EXPECT_TRUE(qm::detail::wait_until_count([&] { return static_cast<size_t>(got.load()); }, 100, 10s));
+}
+
+TEST(Topics, OneTopicNameCannotCarryTwoTypes) {
+  qm::Node node("n", {qavatar_test::private_domain(), ""});
+  auto pub = node.create_publisher<Observation>("/test/typed", qm::Qos::reliable());
+  EXPECT_THROW(node.create_publisher<qm::msg::Action>("/test/typed", qm::Qos::reliable()),
+               qm::ConfigError);
+}
+
+}  // namespace
