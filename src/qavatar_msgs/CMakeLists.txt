@@ -52,20 +52,28 @@ target_include_directories(qavatar_msgs_types SYSTEM PUBLIC
 target_link_libraries(qavatar_msgs_types PUBLIC fastcdr fastrtps)
 set_target_properties(qavatar_msgs_types PROPERTIES EXPORT_NAME types)
 
-# --- node runtime -------------------------------------------------------------------------
-add_library(qavatar_msgs_runtime
+# --- base: what every executable shares, without DDS (errors and exit codes, logging,
+# parameters, signals). Libraries that must not know DDS (qavatar_core, qavatar_sim) use it.
+add_library(qavatar_msgs_base
   src/errors.cpp
   src/logging.cpp
-  src/node.cpp
   src/parameters.cpp
-  src/qos.cpp
   src/shutdown.cpp)
-target_include_directories(qavatar_msgs_runtime PUBLIC
+target_include_directories(qavatar_msgs_base PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(qavatar_msgs_runtime PUBLIC qavatar_msgs_types yaml-cpp Threads::Threads)
+target_link_libraries(qavatar_msgs_base PUBLIC yaml-cpp Threads::Threads)
+target_compile_options(qavatar_msgs_base PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_msgs_base PROPERTIES EXPORT_NAME base)
+
+# --- node runtime: participant, typed pub/sub, QoS, topic names ----------------------------
+add_library(qavatar_msgs_runtime
+  src/node.cpp
+  src/qos.cpp)
+target_link_libraries(qavatar_msgs_runtime PUBLIC qavatar_msgs_base qavatar_msgs_types)
 target_compile_options(qavatar_msgs_runtime PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_msgs_runtime PROPERTIES EXPORT_NAME runtime)
+add_library(qavatar_msgs::base ALIAS qavatar_msgs_base)
 add_library(qavatar_msgs::types ALIAS qavatar_msgs_types)
 add_library(qavatar_msgs::runtime ALIAS qavatar_msgs_runtime)
 
@@ -82,7 +90,7 @@ install(FILES ${gen_headers} DESTINATION include/qavatar_msgs/generated/qavatar_
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/qavatar_msgs/type_support.hpp
         DESTINATION include/qavatar_msgs/generated/qavatar_msgs)
 install(DIRECTORY msg/ DESTINATION share/qavatar_msgs/msg)
-install(TARGETS qavatar_msgs_types qavatar_msgs_runtime EXPORT qavatar_msgsTargets
+install(TARGETS qavatar_msgs_base qavatar_msgs_types qavatar_msgs_runtime EXPORT qavatar_msgsTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
 install(TARGETS bench_dds_roundtrip DESTINATION lib/qavatar/bench)
 install(EXPORT qavatar_msgsTargets NAMESPACE qavatar_msgs:: DESTINATION share/qavatar_msgs/cmake)
