@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
     params.declare_choice("mode", "transitions", {"transitions", "latched"}, "what to publish");
     params.declare_range("count", int64_t{10000}, 1, 1e7, "messages to publish");
     params.declare("qos_profiles_file", std::string(), "Fast DDS XML profiles file");
+    params.declare("qos", std::string("reliable_keep_all"),
+                   "QoS of the transitions topic: a preset or profile:<name>");
     if (params.parse_command_line(argc, argv)) {
       std::cout << params.help();
       return 0;
@@ -28,8 +30,8 @@ int main(int argc, char** argv) {
     qm::Node node("msgs_test_peer", {-1, params.get<std::string>("qos_profiles_file")});
     const auto count = static_cast<uint32_t>(params.get<int64_t>("count"));
     if (params.get<std::string>("mode") == "transitions") {
-      auto pub = node.create_publisher<qm::msg::Transition>("/test/transition",
-                                                            qm::Qos::reliable_keep_all());
+      auto pub = node.create_publisher<qm::msg::Transition>(
+          "/test/transition", qm::Qos::from_name(params.get<std::string>("qos")));
       if (!pub->wait_for_matched(1, 30s)) throw std::runtime_error("no subscriber matched");
       qm::msg::Transition t;
       t.obs(std::vector<float>(51, 0.1f));

@@ -95,7 +95,22 @@ TEST(MultiProcess, BadConfigurationExitsWithCode2) {
   EXPECT_EQ(exit_code_of({"-p", "mode:=sideways"}), 2);
   EXPECT_EQ(exit_code_of({"--bogus"}), 2);
   EXPECT_EQ(exit_code_of({"-p", "qos_profiles_file:=/nonexistent.xml"}), 2);
+  EXPECT_EQ(exit_code_of({"-p", "qos:=no_such_preset"}), 2);
+  EXPECT_EQ(exit_code_of({"-p", "qos_profiles_file:=" + kData + "/profiles.xml", "-p",
+                          "qos:=profile:no_such_profile"}),
+            2);
   EXPECT_EQ(exit_code_of({"--help"}), 0);
+}
+
+TEST(MultiProcess, DdsEntityThatCannotBeCreatedExitsWithCode1) {
+  EXPECT_EQ(exit_code_of({"-p", "qos_profiles_file:=" + kData + "/profiles.xml", "-p",
+                          "qos:=profile:test_inconsistent_writer"}),
+            1);
+}
+
+TEST(MultiProcess, BadDomainIdExitsWithCode2) {
+  qavatar_test::Child peer(kPeer, {}, 233);  // ROS_DOMAIN_ID=233: out of range
+  EXPECT_EQ(peer.wait(20s), 2);
 }
 
 }  // namespace

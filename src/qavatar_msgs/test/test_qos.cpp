@@ -77,6 +77,20 @@ TEST(XmlProfiles, NamedProfilesCarryMessages) {
   EXPECT_TRUE(qm::detail::wait_until_count([&] { return static_cast<size_t>(got.load()); }, 100, 10s));
 }
 
+TEST(XmlProfiles, WriterDdsRefusesIsARuntimeErrorNotAConfigError) {
+  qm::Node node("n", {qavatar_test::private_domain(), kData + "/profiles.xml"});
+  try {
+    node.create_publisher<Observation>("/test/bad_qos",
+                                       qm::Qos::from_name("profile:test_inconsistent_writer"));
+    FAIL() << "no error";
+  } catch (const qm::ConfigError& e) {
+    FAIL() << "expected a runtime failure, got a ConfigError: " << e.what();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot create a DataWriter on /test/bad_qos"),
+              std::string::npos) << e.what();
+  }
+}
+
 TEST(Topics, OneTopicNameCannotCarryTwoTypes) {
   qm::Node node("n", {qavatar_test::private_domain(), ""});
   auto pub = node.create_publisher<Observation>("/test/typed", qm::Qos::reliable());

@@ -14,5 +14,16 @@
       </qos>
       <topic><historyQos><kind>KEEP_ALL</kind></historyQos></topic>
     </data_reader>
+    <!-- Deliberately inconsistent: the liveliness announcement period exceeds the lease
+         duration. Fast DDS refuses to create a writer with it. -->
+    <data_writer profile_name="test_inconsistent_writer">
+      <qos>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><sec>2</sec></announcement_period>
+        </liveliness>
+      </qos>
+    </data_writer>
   </profiles>
 </dds>
