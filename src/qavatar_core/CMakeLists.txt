@@ -15,10 +15,48 @@ target_compile_features(qavatar_core_env INTERFACE cxx_std_17)
 set_target_properties(qavatar_core_env PROPERTIES EXPORT_NAME env)
 add_library(qavatar_core::env ALIAS qavatar_core_env)
 
+# --- core: the learning library (LibTorch, Eigen, qavatar_msgs::base; no DDS, no MuJoCo) ---
+find_package(Torch REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(qavatar_msgs REQUIRED)
+add_library(qavatar_core_core
+  src/blas_backend.cpp
+  src/io/checkpoint.cpp
+  src/nn/actor_critic.cpp
+  src/nn/flat_parameters.cpp
+  src/nn/mlp.cpp
+  src/rl/replay_buffer.cpp
+  src/rl/sac.cpp
+  src/rl/sac_config.cpp)
+target_include_directories(qavatar_core_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(qavatar_core_core PUBLIC qavatar_core_env torch Eigen3::Eigen qavatar_msgs::base
+  PRIVATE ${CMAKE_DL_LIBS})
+target_compile_options(qavatar_core_core PRIVATE ${QAVATAR_WARNINGS})
+# LibTorch's headers dominate compile time; parse them once per target.
+target_precompile_headers(qavatar_core_core PRIVATE <torch/torch.h>)
+set_target_properties(qavatar_core_core PROPERTIES EXPORT_NAME core)
+add_library(qavatar_core::core ALIAS qavatar_core_core)
+
+# --- benchmark: `qavatar bench sac_update` ---------------------------------------------------
+add_executable(bench_sac_update bench/sac_update.cpp)
+target_link_libraries(bench_sac_update PRIVATE qavatar_core_core)
+target_compile_options(bench_sac_update PRIVATE ${QAVATAR_WARNINGS})
+# Reusing the library's PCH needs the library's code model (-fPIC, not -fPIE).
+function(qavatar_core_reuse_pch target)
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+  target_compile_options(${target} PRIVATE -fPIC)
+  target_precompile_headers(${target} REUSE_FROM qavatar_core_core)
+endfunction()
+qavatar_core_reuse_pch(bench_sac_update)
+
 # --- install and export -------------------------------------------------------------------
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ DESTINATION include)
-install(TARGETS qavatar_core_env EXPORT qavatar_coreTargets)
+install(TARGETS qavatar_core_env qavatar_core_core EXPORT qavatar_coreTargets
+        LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
+install(TARGETS bench_sac_update DESTINATION lib/qavatar/bench)
 install(EXPORT qavatar_coreTargets NAMESPACE qavatar_core:: DESTINATION share/qavatar_core/cmake)
 configure_package_config_file(cmake/qavatar_coreConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/qavatar_coreConfig.cmake INSTALL_DESTINATION share/qavatar_core/cmake)
@@ -32,4 +70,12 @@ if(BUILD_TESTING)
   target_link_libraries(test_env PRIVATE qavatar_core_env GTest::gtest_main)
   target_compile_options(test_env PRIVATE ${QAVATAR_WARNINGS})
   add_test(NAME test_env COMMAND test_env --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_env.gtest.xml)
+  foreach(t test_nn test_replay_buffer test_sac test_checkpoint)
+    add_executable(${t} test/${t}.cpp)
+    target_link_libraries(${t} PRIVATE qavatar_core_core GTest::gtest_main)
+    target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})
+    qavatar_core_reuse_pch(${t})
+    add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
+    set_tests_properties(${t} PROPERTIES TIMEOUT 300)
+  endforeach()
 endif()

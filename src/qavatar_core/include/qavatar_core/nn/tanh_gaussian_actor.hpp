@@ -1,0 +1,55 @@
+#pragma once
+
+// SAC's actor: an MLP gives the mean and log-std of a diagonal Gaussian over pre-squash
+// actions u; the action is a = tanh(u) in (-1, 1)^act_dim.
+#include <cstdint>
+#include <vector>
+
+#include <torch/torch.h>
+
+#include "qavatar_core/nn/mlp.hpp"
+
+namespace qavatar_core {
+
+constexpr double kLogStdMin = -20.0;
+constexpr double kLogStdMax = 2.0;
+
+// log pi(a|s) for a = tanh(u), u ~ N(mean, exp(log_std)^2), summed over action dims:
+//   sum_i [ log N(u_i; mean_i, std_i) - log(1 - tanh(u_i)^2) ]
+// with the stable identity log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)).
+// u, mean, log_std [batch, act_dim] float32 -> [batch] float32.
+torch::Tensor tanh_gaussian_log_prob(const torch::Tensor& u, const torch::Tensor& mean,
+                                     const torch::Tensor& log_std);
+
+struct ActorSample {
+  torch::Tensor action;    // [batch, act_dim] float32, tanh(u), reparameterised (has grad)
+  torch::Tensor log_prob;  // [batch] float32
+};
+
+class TanhGaussianActor {
+ public:
+  // Network: obs_dim -> hidden... -> 2 * act_dim (mean, then log-std), torch.nn.Linear init.
+  TanhGaussianActor(int64_t obs_dim, int64_t act_dim, const std::vector<int64_t>& hidden,
+                    torch::Generator& init_generator);
+
+  // obs [batch, obs_dim] -> mean [batch, act_dim], log_std [batch, act_dim] clamped to
+  // [kLogStdMin, kLogStdMax].
+  std::pair<torch::Tensor, torch::Tensor> distribution(const torch::Tensor& obs) const;
+  // Reparameterised sample a = tanh(mean + std * eps), eps ~ N(0, I) from `generator`.
+  ActorSample sample(const torch::Tensor& obs, torch::Generator& generator) const;
+  // tanh(mean): the deterministic (evaluation) action. [batch, act_dim] float32.
+  torch::Tensor deterministic(const torch::Tensor& obs) const;
+
+  int64_t obs_dim() const { return obs_dim_; }
+  int64_t act_dim() const { return act_dim_; }
+  const Mlp& network() const { return net_; }
+  FlatParameters& parameters() { return net_.parameters(); }
+  const FlatParameters& parameters() const { return net_.parameters(); }
+
+ private:
+  int64_t obs_dim_;
+  int64_t act_dim_;
+  Mlp net_;
+};
+
+}  // namespace qavatar_core

@@ -1,0 +1,37 @@
+#pragma once
+
+// Torch-level pieces of SAC for algorithms built on it (QAvatar's hybrid critic).
+#include <torch/torch.h>
+
+#include "qavatar_core/nn/tanh_gaussian_actor.hpp"
+#include "qavatar_core/nn/twin_critic.hpp"
+#include "qavatar_core/rl/sac.hpp"
+
+namespace qavatar_core {
+
+// Views of one sampled batch (rows laid out as BatchLayout); valid during one gradient step.
+struct SacBatch {
+  torch::Tensor obs;       // [batch, obs_dim] float32
+  torch::Tensor action;    // [batch, act_dim] float32
+  torch::Tensor obs_act;   // [batch, obs_dim + act_dim] float32 (obs then action)
+  torch::Tensor reward;    // [batch] float32
+  torch::Tensor mask;      // [batch] float32, 1 - done
+  torch::Tensor next_obs;  // [batch, obs_dim] float32
+};
+
+class ActorQHook {
+ public:
+  virtual ~ActorQHook() = default;
+  // After the critic step, before the actor loss (e.g. QAvatar's mapping update, α).
+  // May add entries to `metrics`.
+  virtual void after_critic_step(const SacBatch& batch, Metrics& metrics) {
+    (void)batch;
+    (void)metrics;
+  }
+  // The Q term the actor maximises, [batch] float32, keeping the graph through `actions`
+  // [batch, act_dim]; `q_min` [batch] is min_j Q_j(s, a) of SAC's own critic (its parameters
+  // receive no gradient). Plain SAC returns q_min.
+  virtual torch::Tensor actor_q(const SacBatch& batch, const torch::Tensor& actions, const torch::Tensor& q_min) = 0;
+};
+
+}  // namespace qavatar_core

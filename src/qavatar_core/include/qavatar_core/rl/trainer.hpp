@@ -1,0 +1,118 @@
+#pragma once
+
+// The in-process training loop: an Env and an off-policy agent (SAC), evaluation every
+// eval_interval steps with deterministic actions, the best model kept, progress.csv, periodic
+// atomic checkpoints and exact resume. No LibTorch in this header.
+//
+// Run directory:
+//   progress.csv                     one row per log interval (SB3-like keys)
+//   checkpoints/latest               name of the newest complete checkpoint ("ckpt_00012000")
+//   checkpoints/ckpt_<steps>.sac     agent (networks, optimisers, RNG, counters, replay buffer)
+//   checkpoints/ckpt_<steps>.state   loop state (episode counter, best eval, rollout window)
+//   best/sac.ckpt, best/eval.yaml    agent with the best evaluation so far (no replay buffer)
+//   final/sac.ckpt                   agent at the end of training (no replay buffer)
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "qavatar_core/env.hpp"
+#include "qavatar_core/rl/evaluation.hpp"
+
+namespace qavatar_msgs {
+class Parameters;
+}
+
+namespace qavatar_core {
+
+class Sac;
+class ProgressLog;
+
+struct TrainerConfig {
+  int64_t total_steps = 500000;        // environment steps
+  int64_t eval_interval = 2000;        // steps between evaluations (0: never)
+  int64_t eval_episodes = 5;           // deterministic episodes per evaluation
+  int64_t log_interval = 2000;         // steps between progress.csv rows
+  int64_t checkpoint_interval = 20000; // steps between checkpoints (0: only at the end)
+  bool checkpoint_replay_buffer = true;  // exact resume needs it; costs disk
+  int64_t keep_checkpoints = 2;        // older ones are deleted
+  uint64_t seed = 0;                   // env episode seeds; the agent has its own
+};
+
+void declare_trainer_parameters(qavatar_msgs::Parameters& params, const std::string& prefix = "train.");
+TrainerConfig trainer_config_from_parameters(const qavatar_msgs::Parameters& params,
+                                             const std::string& prefix = "train.");
+
+struct TrainingProgress {
+  int64_t steps = 0;
+  int64_t total_steps = 0;
+  double steps_per_s = 0.0;        // over the recent window
+  double eta_s = 0.0;
+  int64_t episodes = 0;
+  bool has_eval = false;
+  int64_t last_eval_step = 0;
+  double last_eval_mean = 0.0;
+  double last_eval_std = 0.0;
+  double best_eval_mean = 0.0;
+};
+
+class Trainer {
+ public:
+  // `train_env` and `eval_env` are two instances of the same task (evaluation never disturbs
+  // the training episode). The agent, envs and directory must outlive the trainer.
+  Trainer(const TrainerConfig& config, Sac& agent, Env& train_env, Env& eval_env,
+          std::string run_dir);
+  ~Trainer();
+
+  // Loads the newest complete checkpoint of the run directory. False when there is none.
+  // The interrupted episode is not resumed (a simulator state is not checkpointed): its
+  // transitions are kept and a new episode starts. CheckpointError/ConfigError on a bad file.
+  bool resume();
+
+  // Trains until total_steps or until `stop()` returns true (checked every step); writes a
+  // checkpoint when it stops either way. `progress` is called about every `progress_period_s`.
+  void run(const std::function<bool()>& stop,
+           const std::function<void(const TrainingProgress&)>& progress,
+           double progress_period_s = 2.0);
+
+  int64_t steps() const;
+  const TrainingProgress& last_progress() const { return progress_; }
+
+ private:
+  struct EpisodeRecord {
+    double ret;
+    int64_t length;
+    bool success;
+  };
+  void evaluate_now();
+  void write_log_row();
+  void save_checkpoint();
+  std::string checkpoint_dir() const;
+
+  TrainerConfig config_;
+  Sac& agent_;
+  Env& train_env_;
+  Env& eval_env_;
+  std::string run_dir_;
+  std::unique_ptr<ProgressLog> log_;
+
+  // loop state (checkpointed)
+  int64_t episodes_ = 0;             // episodes started
+  int64_t evaluations_ = 0;
+  double best_eval_mean_ = -std::numeric_limits<double>::infinity();
+  double elapsed_s_ = 0.0;           // training wall time before this process
+  std::deque<EpisodeRecord> recent_;  // last 100 finished training episodes
+  int64_t resumed_at_ = -1;
+
+  // interval accumulators (not checkpointed: one log interval's averages)
+  std::map<std::string, double> metric_sums_;
+  int64_t metric_count_ = 0;
+  bool eval_in_row_ = false;
+  EvaluationResult last_eval_;
+  TrainingProgress progress_;
+};
+
+}  // namespace qavatar_core

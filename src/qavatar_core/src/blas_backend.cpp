@@ -1,0 +1,50 @@
+#include "qavatar_core/blas_backend.hpp"
+
+#include <dlfcn.h>
+#include <limits.h>
+#include <stdlib.h>
+
+#include <algorithm>
+#include <cctype>
+
+#include <ATen/Parallel.h>
+
+namespace qavatar_core {
+
+std::string blas_library_path() {
+  void* symbol = ::dlsym(RTLD_DEFAULT, "sgemm_");
+  if (symbol == nullptr) return "";
+  Dl_info info;
+  if (::dladdr(symbol, &info) == 0 || info.dli_fname == nullptr) return "";
+  char resolved[PATH_MAX];
+  if (::realpath(info.dli_fname, resolved) == nullptr) return info.dli_fname;
+  return resolved;
+}
+
+std::string blas_backend() {
+  const std::string path = blas_library_path();
+  if (path.empty()) return "none";
+  std::string lower = path;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  for (const char* name : {"openblas", "mkl", "blis", "atlas"}) {
+    if (lower.find(name) != std::string::npos) return name;
+  }
+  // Debian's Netlib reference BLAS: /usr/lib/<triplet>/blas/libblas.so.3
+  if (lower.find("/blas/libblas") != std::string::npos || lower.find("refblas") != std::string::npos) {
+    return "reference";
+  }
+  return path.substr(path.find_last_of('/') + 1);
+}
+
+int set_compute_threads(int threads) {
+  at::set_num_threads(threads);
+  using SetThreads = void (*)(int);
+  using GetThreads = int (*)();
+  auto set = reinterpret_cast<SetThreads>(::dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  auto get = reinterpret_cast<GetThreads>(::dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  if (set == nullptr || get == nullptr) return -1;
+  set(threads);
+  return get();
+}
+
+}  // namespace qavatar_core

@@ -1,0 +1,189 @@
+// Checkpoints: exact resume, corruption and truncation, interrupted writes, manifest checks.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "qavatar_core/blas_backend.hpp"
+#include "qavatar_core/io/checkpoint.hpp"
+#include "qavatar_core/rl/sac.hpp"
+#include "qavatar_core/rl/sac_internals.hpp"
+#include "qavatar_msgs/errors.hpp"
+
+namespace qc = qavatar_core;
+namespace fs = std::filesystem;
+
+namespace {
+
+qc::SacConfig small_config(uint64_t seed) {
+  qc::SacConfig c;
+  c.hidden_sizes = {32, 32};
+  c.batch_size = 32;
+  c.learning_starts = 10;
+  c.buffer_size = 500;
+  c.seed = seed;
+  return c;
+}
+
+qc::Transition transition(std::mt19937_64& rng, const std::vector<double>& action) {
+  std::normal_distribution<double> n;
+  qc::Transition t;
+  for (int i = 0; i < 3; ++i) t.observation.push_back(n(rng));
+  t.action = action;
+  for (int i = 0; i < 3; ++i) t.next_observation.push_back(n(rng));
+  t.reward = n(rng);
+  t.terminated = n(rng) > 1.5;
+  return t;
+}
+
+// One env step of a fake loop: act (stochastic), store, update.
+qc::Metrics step(qc::Sac& sac, std::mt19937_64& data) {
+  std::normal_distribution<double> n;
+  const auto action = sac.act({n(data), n(data), n(data)});
+  sac.observe(transition(data, action));
+  return sac.update();
+}
+
+class CheckpointTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    qc::set_compute_threads(1);
+    dir_ = fs::temp_directory_path() / ("qavatar_ckpt_test." + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST(Crc32, KnownValue) { EXPECT_EQ(qc::crc32("123456789", 9), 0xCBF43926u); }
+
+TEST_F(CheckpointTest, ResumedRunMatchesUninterruptedRun) {
+  const qc::SacDims dims{3, 2, 0.9};
+  qc::Sac a(small_config(7), dims);
+  std::mt19937_64 data_a(99);
+  for (int i = 0; i < 60; ++i) step(a, data_a);
+  a.save_checkpoint(path("sac.ckpt"), true);
+  std::mt19937_64 data_b = data_a;  // the environment side resumes at the same point
+
+  std::vector<qc::Metrics> ma;
+  for (int i = 0; i < 3; ++i) ma.push_back(step(a, data_a));
+
+  qc::Sac b(small_config(12345), dims);  // other seed: everything must come from the file
+  b.load_checkpoint(path("sac.ckpt"));
+  EXPECT_EQ(b.env_steps(), 60);
+  EXPECT_EQ(b.n_updates(), 50);
+  for (int i = 0; i < 3; ++i) {
+    const qc::Metrics mb = step(b, data_b);
+    ASSERT_EQ(mb.size(), ma[i].size());
+    for (const auto& [key, value] : ma[i]) EXPECT_NEAR(mb.at(key), value, 1e-6) << key << " at step " << i;
+  }
+  EXPECT_LE((a.actor().parameters().flat() - b.actor().parameters().flat()).abs().max().item<double>(), 1e-6);
+  EXPECT_LE((a.critic().parameters().flat() - b.critic().parameters().flat()).abs().max().item<double>(), 1e-6);
+  EXPECT_LE((a.critic().target_parameters().flat() - b.critic().target_parameters().flat()).abs().max().item<double>(),
+            1e-6);
+  EXPECT_DOUBLE_EQ(a.entropy_coef(), b.entropy_coef());
+  EXPECT_EQ(a.act({0.1, 0.2, 0.3}), b.act({0.1, 0.2, 0.3}));  // policy noise generator restored
+}
+
+TEST_F(CheckpointTest, WithoutReplayBufferKeepsTheNetworksOnly) {
+  qc::Sac a(small_config(1), {3, 2, 0.9});
+  std::mt19937_64 data(5);
+  for (int i = 0; i < 20; ++i) step(a, data);
+  a.save_checkpoint(path("small.ckpt"), false);
+  qc::Sac b(small_config(2), {3, 2, 0.9});
+  b.load_checkpoint(path("small.ckpt"));
+  EXPECT_EQ(b.replay_buffer().size(), 0);
+  EXPECT_TRUE(torch::equal(a.actor().parameters().flat(), b.actor().parameters().flat()));
+  EXPECT_EQ(a.act({0.5, 0.5, 0.5}, true), b.act({0.5, 0.5, 0.5}, true));
+  const auto loaded = qc::load_sac(path("small.ckpt"));
+  EXPECT_EQ(loaded->dims().obs_dim, 3);
+  EXPECT_EQ(loaded->config().hidden_sizes, (std::vector<int64_t>{32, 32}));
+  EXPECT_EQ(loaded->act({0.5, 0.5, 0.5}, true), a.act({0.5, 0.5, 0.5}, true));
+}
+
+TEST_F(CheckpointTest, ManifestRecordsDimsHiddenSizesGammaAndSteps) {
+  qc::Sac a(small_config(1), {3, 2, 0.9});
+  a.save_checkpoint(path("m.ckpt"), false);
+  const qc::Manifest m = qc::read_checkpoint_manifest(path("m.ckpt"));
+  EXPECT_EQ(m.at("format_version"), "1");
+  EXPECT_EQ(m.at("obs_dim"), "3");
+  EXPECT_EQ(m.at("act_dim"), "2");
+  EXPECT_EQ(m.at("hidden_sizes"), "[32, 32]");
+  EXPECT_EQ(std::stod(m.at("gamma")), 0.9);
+  EXPECT_EQ(m.at("env_steps"), "0");
+  EXPECT_EQ(m.at("replay_buffer"), "omitted");
+}
+
+TEST_F(CheckpointTest, DimsMismatchNamesBothSides) {
+  qc::Sac a(small_config(1), {3, 2, 0.9});
+  a.save_checkpoint(path("dims.ckpt"), false);
+  qc::SacConfig other = small_config(1);
+  other.hidden_sizes = {16};
+  qc::Sac b(other, {4, 2, 0.99});
+  try {
+    b.load_checkpoint(path("dims.ckpt"));
+    FAIL() << "mismatched checkpoint accepted";
+  } catch (const qavatar_msgs::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("obs_dim: checkpoint 3, expected 4"), std::string::npos) << what;
+    EXPECT_NE(what.find("hidden_sizes: checkpoint [32, 32], expected [16]"), std::string::npos) << what;
+    EXPECT_NE(what.find("gamma: checkpoint 0.9"), std::string::npos) << what;
+    EXPECT_EQ(what.find("act_dim"), std::string::npos) << what;  // only what differs
+  }
+}
+
+TEST_F(CheckpointTest, CorruptOrTruncatedFileIsRejectedAndStateKept) {
+  qc::Sac a(small_config(1), {3, 2, 0.9});
+  std::mt19937_64 data(5);
+  for (int i = 0; i < 20; ++i) step(a, data);
+  a.save_checkpoint(path("good.ckpt"), true);
+  std::string bytes;
+  {
+    std::ifstream in(path("good.ckpt"), std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  auto write = [&](const std::string& name, const std::string& content) {
+    std::ofstream(path(name), std::ios::binary) << content;
+    return path(name);
+  };
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x5A;
+  qc::Sac b(small_config(2), {3, 2, 0.9});
+  const torch::Tensor before = b.actor().parameters().flat().clone();
+  auto expect_rejected = [&](const std::string& file, const std::string& phrase) {
+    try {
+      b.load_checkpoint(file);
+      FAIL() << "accepted " << file;
+    } catch (const qc::CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find(phrase), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    }
+  };
+  expect_rejected(write("flipped.ckpt", flipped), "CRC-32 mismatch");
+  expect_rejected(write("truncated.ckpt", bytes.substr(0, bytes.size() - 100)), "truncated or corrupt");
+  expect_rejected(write("short.ckpt", bytes.substr(0, 10)), "truncated or corrupt");
+  expect_rejected(write("garbage.ckpt", "not a checkpoint at all"), "bad magic");
+  expect_rejected(path("missing.ckpt"), "cannot open");
+  EXPECT_TRUE(torch::equal(before, b.actor().parameters().flat()));
+  EXPECT_EQ(b.env_steps(), 0);
+}
+
+TEST_F(CheckpointTest, InterruptedWriteLeavesThePreviousCheckpoint) {
+  qc::Sac a(small_config(1), {3, 2, 0.9});
+  a.save_checkpoint(path("latest.ckpt"), false);
+  {
+    qc::CheckpointWriter writer(path("latest.ckpt"));
+    writer.add("manifest", std::string("half-written"));
+    // destroyed without commit(), as when the process dies or an exception unwinds
+  }
+  EXPECT_NO_THROW(qc::Sac(small_config(3), {3, 2, 0.9}).load_checkpoint(path("latest.ckpt")));
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    (void)entry;
+    ++files;
+  }
+  EXPECT_EQ(files, 1) << "temp file left behind";
+}
+
+}  // namespace
