@@ -3,8 +3,81 @@ project(qavatar_sim VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(QAVATAR_WARNINGS "-Wall;-Wextra;-Wpedantic" CACHE STRING "warning flags for our own code")
 
 find_package(qavatar_core REQUIRED)
+find_package(qavatar_msgs REQUIRED)
+find_package(mujoco REQUIRED)
+# Debian's libmujoco-dev 2.2.2 lists /usr/include/libqhull_r/ in the target's include dirs
+# without shipping it; CMake refuses non-existent paths, so keep only the existing ones.
+get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+set(_mujoco_existing)
+foreach(_dir ${_mujoco_includes})
+  if(EXISTS "${_dir}")
+    list(APPEND _mujoco_existing "${_dir}")
+  endif()
+endforeach()
+set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing}")
+find_package(Threads REQUIRED)
+include(GNUInstallDirs)
 
+set(QAVATAR_SIM_INSTALLED_MODELS ${CMAKE_INSTALL_PREFIX}/share/qavatar_sim/models)
+
+# --- library: models, arm layer, controllers, tasks, registry (no DDS, no LibTorch) ----------
+add_library(qavatar_sim
+  src/scene.cpp
+  src/robots.cpp
+  src/arm.cpp
+  src/controllers/joint_velocity_controller.cpp
+  src/controllers/gripper_controller.cpp
+  src/tasks/sim_env.cpp
+  src/tasks/door.cpp
+  src/tasks/wipe.cpp
+  src/registry.cpp)
+target_include_directories(qavatar_sim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(qavatar_sim PUBLIC qavatar_core::env qavatar_msgs::base mujoco::mujoco)
+target_compile_options(qavatar_sim PRIVATE ${QAVATAR_WARNINGS})
+# Where the models are found at run time (overridable with $QAVATAR_SIM_MODELS).
+target_compile_definitions(qavatar_sim PRIVATE QAVATAR_SIM_MODELS_DIR="${QAVATAR_SIM_INSTALLED_MODELS}")
+add_library(qavatar_sim::sim ALIAS qavatar_sim)
+set_target_properties(qavatar_sim PROPERTIES EXPORT_NAME sim)
+
+# --- tools ----------------------------------------------------------------------------------
+add_executable(qavatar_sim_envs tools/envs.cpp)
+target_link_libraries(qavatar_sim_envs PRIVATE qavatar_sim)
+target_compile_options(qavatar_sim_envs PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_sim_envs PROPERTIES OUTPUT_NAME envs)
+
+add_executable(qavatar_sim_probe tools/probe.cpp)
+target_link_libraries(qavatar_sim_probe PRIVATE qavatar_sim)
+
+# --- install and export ---------------------------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/ DESTINATION include)
+install(DIRECTORY models/ DESTINATION share/qavatar_sim/models)
+install(TARGETS qavatar_sim EXPORT qavatar_simTargets
+        LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
+install(TARGETS qavatar_sim_envs DESTINATION lib/qavatar/verbs)
+install(EXPORT qavatar_simTargets NAMESPACE qavatar_sim:: DESTINATION share/qavatar_sim/cmake)
+configure_package_config_file(cmake/qavatar_simConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/qavatar_simConfig.cmake INSTALL_DESTINATION share/qavatar_sim/cmake)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/qavatar_simConfig.cmake DESTINATION share/qavatar_sim/cmake)
 install(FILES package.xml DESTINATION share/qavatar_sim)
+
+# --- tests ----------------------------------------------------------------------------------
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  find_package(Eigen3 REQUIRED NO_MODULE)
+  foreach(t test_models test_envs test_tasks)
+    add_executable(${t} test/${t}.cpp)
+    target_link_libraries(${t} PRIVATE qavatar_sim Eigen3::Eigen GTest::gtest_main)
+    target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})
+    target_compile_definitions(${t} PRIVATE QAVATAR_SIM_SOURCE_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/models")
+    add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
+    set_tests_properties(${t} PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()

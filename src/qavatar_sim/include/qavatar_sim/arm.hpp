@@ -1,0 +1,115 @@
+#pragma once
+
+// The arm face of the simulator, shaped like ros2_control's hardware::SystemInterface: a
+// lifecycle (configure, activate, deactivate) and a read/write pair called once per control
+// period. A real-arm driver implements the same interface; MujocoArm implements it on a
+// MuJoCo model. Hooks return a status and keep an "expected X, found Y" message instead of
+// throwing.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "qavatar_sim/controllers/gripper_controller.hpp"
+#include "qavatar_sim/controllers/joint_velocity_controller.hpp"
+#include "qavatar_sim/mujoco_handles.hpp"
+#include "qavatar_sim/robots.hpp"
+
+namespace qavatar_sim {
+
+enum class ReturnType { kOk, kError };
+
+struct ArmState {
+  std::vector<double> position;          // [n] rad
+  std::vector<double> velocity;          // [n] rad/s
+  std::vector<double> effort;            // [n] N m, last commanded torque
+  std::vector<double> gripper_position;  // [g] rad or m (empty without a gripper)
+  std::vector<double> gripper_velocity;  // [g]
+  std::array<double, 3> eef_position{};     // world, m (grip site or wiping pad centre)
+  std::array<double, 4> eef_orientation{};  // world quaternion (w, x, y, z) of the hand/flange
+};
+
+struct ArmCommand {
+  std::vector<double> joint_velocity;  // [n] rad/s, clipped to +-max_joint_velocity
+  double gripper = -1.0;               // [-1 open, +1 closed]; ignored without a gripper
+};
+
+class ArmInterface {
+ public:
+  virtual ~ArmInterface() = default;
+  virtual ReturnType on_configure() = 0;   // resolve the hardware description
+  virtual ReturnType on_activate() = 0;    // reset controllers; start in hold
+  virtual ReturnType on_deactivate() = 0;  // hold and stop accepting commands
+  virtual ReturnType read(ArmState* state) = 0;
+  virtual ReturnType write(const ArmCommand& command) = 0;
+  // Watchdog hold: zero joint velocity, gripper target kept.
+  virtual void hold() = 0;
+  virtual const std::vector<std::string>& joint_names() const = 0;
+  virtual const std::string& last_error() const = 0;
+};
+
+// MuJoCo implementation. Borrows the model and data (the task owns them). Per control period
+// the caller does write() (or hold()), then for each physics step:
+//   mj_step1(m, d); arm.apply_control(); mj_step2(m, d);
+class MujocoArm : public ArmInterface {
+ public:
+  static constexpr double kMaxJointVelocity = 0.5;  // rad/s, the scale of a normalised action
+  static constexpr double kGripperStep = 0.2;       // normalised gripper travel per period
+
+  // eef_site: the site reported as eef_position ("grip_site" or "wipe_site").
+  MujocoArm(const mjModel* model, mjData* data, RobotSpec spec, bool with_gripper, std::string eef_site);
+
+  ReturnType on_configure() override;
+  ReturnType on_activate() override;
+  ReturnType on_deactivate() override;
+  ReturnType read(ArmState* state) override;
+  ReturnType write(const ArmCommand& command) override;
+  void hold() override;
+  const std::vector<std::string>& joint_names() const override { return spec_.joints; }
+  const std::string& last_error() const override { return error_; }
+
+  // Physics-step hook (between mj_step1 and mj_step2): controllers -> d->ctrl. Real-time path.
+  void apply_control();
+
+  size_t dof() const { return spec_.joints.size(); }
+  size_t gripper_dof() const { return with_gripper_ ? spec_.gripper.joints.size() : 0; }
+  bool has_gripper() const { return with_gripper_; }
+  bool active() const { return active_; }
+  const RobotSpec& spec() const { return spec_; }
+  const JointVelocityController& velocity_controller() const { return *velocity_; }
+  const GripperController* gripper_controller() const { return gripper_.get(); }
+  // Model indices, valid after on_configure.
+  const std::vector<int>& qpos_address() const { return qpos_adr_; }  // [n]
+  const std::vector<int>& dof_address() const { return dof_adr_; }    // [n]
+  const std::vector<int>& gripper_qpos_address() const { return gripper_qpos_adr_; }  // [g]
+  const std::vector<int>& gripper_dof_address() const { return gripper_dof_adr_; }    // [g]
+  const std::vector<int>& joint_ids() const { return joint_id_; }     // [n]
+  int hand_body() const { return hand_body_; }
+  int eef_site() const { return eef_site_id_; }
+  // Bodies of the arm proper (base to hand/flange), not the gripper or tool.
+  const std::vector<int>& arm_bodies() const { return arm_bodies_; }
+
+ private:
+  ReturnType fail(const std::string& message);
+
+  const mjModel* m_;
+  mjData* d_;
+  RobotSpec spec_;
+  bool with_gripper_;
+  std::string eef_site_name_;
+  std::string error_;
+  bool configured_ = false;
+  bool active_ = false;
+
+  std::vector<int> joint_id_, qpos_adr_, dof_adr_, actuator_id_;  // [n]
+  std::vector<int> gripper_qpos_adr_, gripper_dof_adr_;           // [g]
+  std::vector<int> gripper_actuator_id_;
+  std::vector<int> arm_bodies_;
+  int hand_body_ = -1;
+  int eef_site_id_ = -1;
+  std::unique_ptr<JointVelocityController> velocity_;
+  std::unique_ptr<GripperController> gripper_;
+  std::vector<double> qvel_, bias_, torque_, target_;  // [n] scratch, preallocated
+};
+
+}  // namespace qavatar_sim

@@ -1,0 +1,43 @@
+#pragma once
+
+// Joint-velocity controller with robosuite's JOINT_VELOCITY semantics, run at every physics
+// step on torque-motor actuators:
+//   e = v_des - qdot;  tau = kp e + ki sum(e) + kd mean(last 5 de) + qfrc_bias;  tau clipped
+// with kp_i = 3 (tau_max_i - tau_min_i), ki = 0.005 kp, kd = 0.001 kp, and anti-windup: the
+// error is integrated only while the previous output was not clipped.
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace qavatar_sim {
+
+class JointVelocityController {
+ public:
+  static constexpr size_t kDerivativeWindow = 5;
+
+  // torque_min/max: [n] N m, the actuator control ranges.
+  JointVelocityController(std::vector<double> torque_min, std::vector<double> torque_max);
+
+  size_t size() const { return kp_.size(); }
+  const std::vector<double>& kp() const { return kp_; }
+  // Clears the integral and derivative history and sets the target to zero.
+  void reset();
+  // Desired joint velocities, [n] rad/s (held until the next call).
+  void set_target(const double* velocity);
+  const std::vector<double>& target() const { return target_; }
+  // One physics step. qvel, bias (MuJoCo qfrc_bias of the arm dofs), torque: [n].
+  // Real-time path: no allocation.
+  void update(const double* qvel, const double* bias, double* torque);
+
+ private:
+  std::vector<double> kp_, ki_, kd_;           // [n]
+  std::vector<double> torque_min_, torque_max_;  // [n] N m
+  std::vector<double> target_;                 // [n] rad/s
+  std::vector<double> summed_error_;           // [n] rad/s * steps
+  std::vector<double> last_error_;             // [n] rad/s
+  std::vector<std::array<double, kDerivativeWindow>> error_deltas_;  // [n][5] ring buffer
+  size_t delta_head_ = 0;
+  bool saturated_ = false;
+};
+
+}  // namespace qavatar_sim

@@ -1,0 +1,118 @@
+#pragma once
+
+// Common part of the MuJoCo arm tasks: model loading, the arm, the 20 Hz control loop over
+// 25 physics steps of 0.002 s, the proprio observation block, reset noise, horizon.
+// Door and Wipe add their objects, object-state block, reward and success.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "qavatar_core/env.hpp"
+#include "qavatar_sim/arm.hpp"
+#include "qavatar_sim/mujoco_handles.hpp"
+#include "qavatar_sim/robots.hpp"
+
+namespace qavatar_sim {
+
+// Settings shared by the arm tasks (registry keys in brackets; see registry.hpp).
+struct TaskConfig {
+  int horizon = 1000;                // [horizon] control steps per episode, then truncation
+  bool horizon_is_terminal = false;  // [horizon_is_terminal] also mark the last step terminated
+                                     // (what the paper's code did); truncated stays set
+  double initial_noise_rad = 0.02;   // [initial_noise] sigma of the rest-pose noise
+  bool reward_shaping = true;        // [reward_shaping] false: sparse task reward only
+  double reward_scale = 1.0;         // [reward_scale]
+  std::string models_dir;            // empty: default_models_dir()
+};
+
+// What a task's evaluation of the current state yields.
+struct Evaluation {
+  double reward = 0.0;
+  bool terminated = false;
+  bool success = false;
+  std::map<std::string, double> metrics;
+};
+
+class SimEnv : public qavatar_core::Env {
+ public:
+  static constexpr int kSubsteps = 25;            // physics steps per control period
+  static constexpr double kTimestep_s = 0.002;    // physics step
+  static constexpr double kControlPeriod_s = 0.05;  // 20 Hz
+
+  ~SimEnv() override;
+
+  const qavatar_core::EnvSpec& spec() const override { return spec_; }
+  std::vector<double> reset(uint64_t seed) override;
+  // A finite action of the right size is clipped to [-1, 1] and applied. A wrong-size or
+  // non-finite action never throws: it is rejected, counted, and the step runs as hold()
+  // (info.metrics["action_rejected"] = 1).
+  qavatar_core::StepResult step(const std::vector<double>& action) override;
+  // Watchdog step: zero joint velocity, gripper target kept.
+  qavatar_core::StepResult hold();
+
+  bool valid_action(const std::vector<double>& action) const;
+  uint64_t rejected_actions() const { return rejected_actions_; }
+  // The action as applied in the last step ([act_dim], after clipping; zeros for the arm on hold).
+  const std::vector<double>& applied_action() const { return applied_action_; }
+  int elapsed_steps() const { return elapsed_steps_; }
+  bool success_seen() const { return success_seen_; }
+
+  // Inspection and test hooks. After editing qpos or the model call forward().
+  mjModel* model() { return model_.get(); }
+  mjData* data() { return data_.get(); }
+  const mjModel* model() const { return model_.get(); }
+  const mjData* data() const { return data_.get(); }
+  MujocoArm& arm() { return *arm_; }
+  const RobotSpec& robot() const { return robot_; }
+  const TaskConfig& config() const { return config_; }
+  void forward();
+  std::vector<double> observation() const;
+  // Evaluates the current state: reward, termination, success (may update task state, e.g.
+  // mark wiped markers). step() calls it once after the physics.
+  virtual Evaluation evaluate() = 0;
+  // Physics only: `kSubsteps` x (mj_step1, control, mj_step2) with the current command.
+  void physics_step();
+
+ protected:
+  // scene: "door_scene.xml" or "wipe_scene.xml"; eef_site: the site reported as eef_pos.
+  SimEnv(const std::string& task, const RobotSpec& robot, const TaskConfig& config,
+         const std::string& scene, bool with_gripper, const std::string& eef_site,
+         double mount_height_m, double base_x_m,
+         std::vector<std::string> object_names);
+
+  // Task objects at reset (after the arm state is set, before mj_forward).
+  virtual void randomize(std::mt19937_64& rng) = 0;
+  // After the reset state is computed (mj_forward done).
+  virtual void after_reset() {}
+  // Object-state block, [object_dim].
+  virtual void object_observation(double* out) const = 0;
+  // Proprio tail after eef_quat: Door writes gripper qpos/qvel, Wipe the contact flag.
+  virtual void proprio_tail(double* out) const = 0;
+  virtual std::vector<std::string> proprio_tail_names() const = 0;
+  // Called by derived constructors once the model exists.
+  void finish_spec();
+  int id(int type, const std::string& name) const;  // mj_name2id or ConfigError
+
+  RobotSpec robot_;
+  TaskConfig config_;
+  qavatar_core::EnvSpec spec_;
+  ModelPtr model_;
+  DataPtr data_;
+  std::unique_ptr<MujocoArm> arm_;
+  std::vector<std::string> object_names_;  // [object_dim]
+
+ private:
+  qavatar_core::StepResult finish_step(bool rejected);
+  qavatar_core::StepResult hold_impl_rejected();
+
+  std::vector<double> applied_action_;  // [act_dim]
+  std::vector<double> velocity_cmd_;    // [n] rad/s scratch
+  uint64_t rejected_actions_ = 0;
+  int elapsed_steps_ = 0;
+  bool success_seen_ = false;
+};
+
+}  // namespace qavatar_sim

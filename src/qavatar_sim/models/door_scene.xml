@@ -1,0 +1,9 @@
+<!-- Door scene: shared settings, the arm on its pedestal with its end effector, and the door
+     objects. The scene builder (src/scene.cpp) fills ${robot}, ${arm_file}, ${eef_bodies},
+     ${eef_extras} and the mount variables, then expands the includes. -->
+<mujoco model="door_${robot}">
+  <include file="common.xml"/>
+  <include file="${arm_file}"/>
+  <include file="${eef_extras}"/>
+  <include file="door.xml"/>
+</mujoco>

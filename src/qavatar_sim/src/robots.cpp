@@ -1,0 +1,69 @@
+#include "qavatar_sim/robots.hpp"
+
+#include <cmath>
+
+#include "qavatar_msgs/errors.hpp"
+
+namespace qavatar_sim {
+namespace {
+
+RobotSpec make_panda() {
+  RobotSpec r;
+  r.name = "panda";
+  r.arm_file = "panda.xml";
+  r.base_body = "panda_link0";
+  r.hand_body = "panda_hand";
+  for (int i = 1; i <= 7; ++i) {
+    r.joints.push_back("panda_joint" + std::to_string(i));
+    r.actuators.push_back("panda_joint" + std::to_string(i) + "_motor");
+  }
+  r.rest_pose = {0.0, M_PI / 16.0, 0.0, -5.0 * M_PI / 6.0, 0.0, M_PI - 0.2, M_PI / 4.0};
+  r.door_mount_height_m = 0.86;
+  r.wipe_mount_height_m = 0.83;
+  r.gripper.bodies_file = "panda_gripper.xml";
+  r.gripper.extras_file = "panda_gripper_actuators.xml";
+  r.gripper.joints = {"panda_finger_joint1", "panda_finger_joint2"};
+  r.gripper.actuators = {"panda_finger1_servo", "panda_finger2_servo"};
+  r.gripper.open_ctrl = 0.04;
+  r.gripper.closed_ctrl = 0.0;
+  r.gripper.open_qpos = {0.04, 0.04};
+  return r;
+}
+
+RobotSpec make_ur5e() {
+  RobotSpec r;
+  r.name = "ur5e";
+  r.arm_file = "ur5e.xml";
+  r.base_body = "ur5e_base";
+  r.hand_body = "ur5e_flange";
+  r.joints = {"ur5e_shoulder_pan", "ur5e_shoulder_lift", "ur5e_elbow",
+              "ur5e_wrist_1", "ur5e_wrist_2", "ur5e_wrist_3"};
+  for (const auto& j : r.joints) r.actuators.push_back(j + "_motor");
+  r.rest_pose = {-0.470, -1.735, 2.480, -2.275, -1.590, -1.991};
+  r.door_mount_height_m = 0.88;
+  r.wipe_mount_height_m = 0.81;
+  r.gripper.bodies_file = "robotiq85.xml";
+  r.gripper.extras_file = "robotiq85_actuators.xml";
+  r.gripper.joints = {"robotiq_left_outer_knuckle", "robotiq_left_inner_knuckle",
+                      "robotiq_left_inner_finger", "robotiq_right_outer_knuckle",
+                      "robotiq_right_inner_knuckle", "robotiq_right_inner_finger"};
+  r.gripper.actuators = {"robotiq_servo"};
+  r.gripper.open_ctrl = 0.0;
+  r.gripper.closed_ctrl = 0.8;
+  r.gripper.open_qpos = {0, 0, 0, 0, 0, 0};
+  return r;
+}
+
+}  // namespace
+
+std::vector<std::string> robot_names() { return {"panda", "ur5e"}; }
+
+const RobotSpec& robot_spec(const std::string& name) {
+  static const RobotSpec kPanda = make_panda();
+  static const RobotSpec kUr5e = make_ur5e();
+  if (name == "panda") return kPanda;
+  if (name == "ur5e") return kUr5e;
+  throw qavatar_msgs::ConfigError("unknown robot '" + name + "' (known: panda, ur5e)");
+}
+
+}  // namespace qavatar_sim

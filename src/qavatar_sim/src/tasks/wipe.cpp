@@ -1,0 +1,235 @@
+#include "qavatar_sim/tasks/wipe.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "qavatar_msgs/errors.hpp"
+
+namespace qavatar_sim {
+namespace {
+
+std::vector<std::string> wipe_object_names() {
+  return {"proportion_wiped", "wipe_radius", "wipe_centroid_x", "wipe_centroid_y", "wipe_centroid_z",
+          "gripper_to_wipe_centroid_x", "gripper_to_wipe_centroid_y", "gripper_to_wipe_centroid_z"};
+}
+
+double norm3(const double* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+}  // namespace
+
+WipeEnv::WipeEnv(const RobotSpec& robot, const TaskConfig& config)
+    : SimEnv("wipe", robot, config, "wipe_scene.xml", false, "wipe_site", robot.wipe_mount_height_m,
+             kBaseX_m, wipe_object_names()) {
+  table_body_ = id(mjOBJ_BODY, "wipe_table");
+  table_geom_ = id(mjOBJ_GEOM, "table_top");
+  pad_geom_ = id(mjOBJ_GEOM, "wipe_pad_geom");
+  dirt_body_ = id(mjOBJ_BODY, "dirt");
+  const int sensor = id(mjOBJ_SENSOR, "tool_force");
+  force_sensor_adr_ = model_->sensor_adr[sensor];
+  first_marker_geom_ = id(mjOBJ_GEOM, "dirt_00");
+  for (int i = 0; i < kMarkers; ++i) {
+    char name[16];
+    std::snprintf(name, sizeof name, "dirt_%02d", i);
+    if (id(mjOBJ_GEOM, name) != first_marker_geom_ + i) {
+      throw qavatar_msgs::ConfigError("wipe scene: expected the dirt_NN geoms in order");
+    }
+  }
+  // Geom roles: arm links vs the tool subtree vs everything else.
+  const mjModel* m = model_.get();
+  const int tool_body = id(mjOBJ_BODY, "wipe_tool");
+  geom_role_.assign(m->ngeom, kOther);
+  const auto& arm_bodies = arm_->arm_bodies();
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int b = m->geom_bodyid[g];
+    if (std::find(arm_bodies.begin(), arm_bodies.end(), b) != arm_bodies.end()) geom_role_[g] = kArm;
+    for (int a = b; a > 0; a = m->body_parentid[a]) {
+      if (a == tool_body) geom_role_[g] = kTool;
+    }
+  }
+  finish_spec();
+}
+
+double WipeEnv::reward_factor() const {
+  const double h = spec_.horizon;
+  return config_.reward_scale * h / (kMarkers * kUnitWipedReward + h * (0.01 + kTaskCompleteReward));
+}
+
+int WipeEnv::wiped_count() const { return static_cast<int>(std::count(wiped_.begin(), wiped_.end(), true)); }
+
+void WipeEnv::show_marker(int i, bool visible) { model_->geom_rgba[4 * (first_marker_geom_ + i) + 3] = visible ? 1.0f : 0.0f; }
+
+void WipeEnv::set_marker(int i, const std::array<double, 3>& world) {
+  markers_[i] = world;
+  wiped_[i] = false;
+  // The dirt body sits at the table top centre with identity orientation.
+  const double* origin = model_->body_pos + 3 * table_body_;
+  double* p = model_->geom_pos + 3 * (first_marker_geom_ + i);
+  for (int k = 0; k < 3; ++k) p[k] = world[k] - origin[k];
+  show_marker(i, true);
+}
+
+void WipeEnv::randomize(std::mt19937_64& rng) {
+  const double hx = kTableHalfX_m * 0.6 - 0.02;  // sampling area half-sizes (m)
+  const double hy = kTableHalfY_m * 0.6 - 0.02;
+  std::uniform_real_distribution<double> ux(-hx, hx), uy(-hy, hy), heading_u(-M_PI, M_PI), unit(0.0, 1.0);
+  std::normal_distribution<double> turn(0.0, 0.5);
+  double x = ux(rng), y = uy(rng), heading = heading_u(rng);
+  const double z = kTableTop_m + kMarkerHalfHeight_m;
+  for (int i = 0; i < kMarkers; ++i) {
+    if (i > 0) {
+      if (unit(rng) < 0.3) heading += turn(rng);
+      double nx = x + kMarkerStep_m * std::cos(heading), ny = y + kMarkerStep_m * std::sin(heading);
+      while (std::abs(nx) > hx || std::abs(ny) > hy) {
+        heading = heading_u(rng);
+        nx = x + kMarkerStep_m * std::cos(heading);
+        ny = y + kMarkerStep_m * std::sin(heading);
+      }
+      x = nx;
+      y = ny;
+    }
+    set_marker(i, {kTableX_m + x, y, z});
+  }
+}
+
+void WipeEnv::after_reset() {
+  for (int k = 0; k < 3; ++k) force_bias_[k] = data_->sensordata[force_sensor_adr_ + k];
+}
+
+WipeEnv::ContactSummary WipeEnv::contacts() const {
+  ContactSummary s;
+  const mjData* d = data_.get();
+  for (int c = 0; c < d->ncon; ++c) {
+    const auto r1 = geom_role_[d->contact[c].geom1];
+    const auto r2 = geom_role_[d->contact[c].geom2];
+    if (r1 == kArm || r2 == kArm) s.arm = true;
+    if (r1 == kTool || r2 == kTool) ++s.tool;
+  }
+  return s;
+}
+
+bool WipeEnv::tool_in_contact() const { return contacts().tool > 0; }
+
+void WipeEnv::pad_face(double centre[3], double normal[3]) const {
+  const mjData* d = data_.get();
+  const double* c = d->geom_xpos + 3 * pad_geom_;
+  const double* r = d->geom_xmat + 9 * pad_geom_;  // row-major; column 2 = local z in world
+  const double half_thickness = model_->geom_size[3 * pad_geom_ + 2];
+  for (int k = 0; k < 3; ++k) {
+    normal[k] = r[3 * k + 2];
+    centre[k] = c[k] + half_thickness * normal[k];
+  }
+}
+
+bool WipeEnv::unwiped_stats(double centroid[3], double* radius) const {
+  int count = 0;
+  centroid[0] = centroid[1] = centroid[2] = 0.0;
+  for (int i = 0; i < kMarkers; ++i) {
+    if (wiped_[i]) continue;
+    for (int k = 0; k < 3; ++k) centroid[k] += markers_[i][k];
+    ++count;
+  }
+  *radius = 0.0;
+  if (count == 0) return false;
+  for (int k = 0; k < 3; ++k) centroid[k] /= count;
+  for (int i = 0; i < kMarkers; ++i) {
+    if (wiped_[i]) continue;
+    const double v[3] = {markers_[i][0] - centroid[0], markers_[i][1] - centroid[1], markers_[i][2] - centroid[2]};
+    *radius = std::max(*radius, norm3(v));
+  }
+  return true;
+}
+
+Evaluation WipeEnv::evaluate() {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  Evaluation e;
+  const ContactSummary con = contacts();
+  bool near_limit = false;
+  for (int j : arm_->joint_ids()) {
+    const double q = d->qpos[m->jnt_qposadr[j]];
+    if (q - m->jnt_range[2 * j] < kJointLimitMargin_rad || m->jnt_range[2 * j + 1] - q < kJointLimitMargin_rad) {
+      near_limit = true;
+    }
+  }
+  const double* f = d->sensordata + force_sensor_adr_;
+  const double force = norm3(f);
+  const double df[3] = {f[0] - force_bias_[0], f[1] - force_bias_[1], f[2] - force_bias_[2]};
+  int new_wiped = 0;
+  double r = 0.0;
+  if (con.arm || near_limit) {
+    r = kArmPenalty;
+    e.terminated = true;
+  } else {
+    if (con.tool > 0) {
+      double face[3], n[3];
+      pad_face(face, n);
+      const double* xm = d->geom_xmat + 9 * pad_geom_;
+      const double ax[3] = {xm[0], xm[3], xm[6]}, ay[3] = {xm[1], xm[4], xm[7]};
+      const double hx = m->geom_size[3 * pad_geom_], hy = m->geom_size[3 * pad_geom_ + 1];
+      for (int i = 0; i < kMarkers; ++i) {
+        if (wiped_[i]) continue;
+        const double v[3] = {markers_[i][0] - face[0], markers_[i][1] - face[1], markers_[i][2] - face[2]};
+        const double height = -(v[0] * n[0] + v[1] * n[1] + v[2] * n[2]);  // into the pad
+        const double u = v[0] * ax[0] + v[1] * ax[1] + v[2] * ax[2];
+        const double w = v[0] * ay[0] + v[1] * ay[1] + v[2] * ay[2];
+        if (height >= 0.0 && height <= kWipeDepth_m && std::abs(u) <= hx && std::abs(w) <= hy) {
+          wiped_[i] = true;
+          show_marker(i, false);
+          ++new_wiped;
+        }
+      }
+    }
+    r += kUnitWipedReward * new_wiped;
+    double centroid[3], radius;
+    const bool remaining = unwiped_stats(centroid, &radius);
+    if (remaining && config_.reward_shaping) {
+      const double* eef = d->site_xpos + 3 * arm_->eef_site();
+      const double v[3] = {centroid[0] - eef[0], centroid[1] - eef[1], centroid[2] - eef[2]};
+      r += 5.0 * (1.0 - std::tanh(5.0 * norm3(v)));
+    }
+    double force_reward = 0.0;
+    if (config_.reward_shaping) {
+      if (con.tool > 0 && norm3(df) > 1.0) force_reward += 0.01;
+      if (force > 60.0) {
+        force_reward -= 0.05 * force;
+      } else if (force > 0.5 && con.tool > 1) {
+        force_reward += 0.01 + 0.01 * force;
+        if (con.tool > 50) force_reward += 0.1;
+      }
+    }
+    r += force_reward;
+    e.metrics["force_reward"] = force_reward;
+    if (!remaining) {
+      r += kTaskCompleteReward;
+      e.terminated = true;
+      e.success = true;
+    }
+  }
+  e.metrics["reward_unscaled"] = r;
+  e.reward = r * reward_factor();
+  e.metrics["new_wiped"] = new_wiped;
+  e.metrics["wiped"] = wiped_count();
+  e.metrics["arm_contact"] = con.arm ? 1.0 : 0.0;
+  e.metrics["joint_limit"] = near_limit ? 1.0 : 0.0;
+  e.metrics["tool_contacts"] = con.tool;
+  e.metrics["force_n"] = force;
+  return e;
+}
+
+void WipeEnv::object_observation(double* out) const {
+  double centroid[3], radius;
+  unwiped_stats(centroid, &radius);
+  out[0] = static_cast<double>(wiped_count()) / kMarkers;
+  out[1] = radius;
+  const double* eef = data_->site_xpos + 3 * arm_->eef_site();
+  for (int k = 0; k < 3; ++k) {
+    out[2 + k] = centroid[k];
+    out[5 + k] = centroid[k] - eef[k];
+  }
+}
+
+void WipeEnv::proprio_tail(double* out) const { out[0] = tool_in_contact() ? 1.0 : 0.0; }
+
+std::vector<std::string> WipeEnv::proprio_tail_names() const { return {"contact"}; }
+
+}  // namespace qavatar_sim

@@ -1,0 +1,293 @@
+// The four task/robot pairs: sizes and element names, the registry's errors, action handling,
+// the joint-velocity controller, and determinism under a seed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <set>
+
+#include "qavatar_msgs/errors.hpp"
+#include "qavatar_sim/registry.hpp"
+#include "qavatar_sim/tasks/door.hpp"
+#include "qavatar_sim/tasks/wipe.hpp"
+
+namespace qs = qavatar_sim;
+
+namespace {
+
+std::unique_ptr<qs::SimEnv> make(const std::string& task, const std::string& robot, qs::EnvConfig c = {}) {
+  return qs::make_env(task, robot, c, QAVATAR_SIM_SOURCE_MODELS);
+}
+
+std::string config_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const qavatar_msgs::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Envs, SizesMatchThePaper) {
+  const std::map<std::pair<std::string, std::string>, std::pair<size_t, size_t>> expected = {
+      {{"door", "panda"}, {46, 8}}, {{"door", "ur5e"}, {51, 7}},
+      {{"wipe", "panda"}, {37, 7}}, {{"wipe", "ur5e"}, {34, 6}}};
+  ASSERT_EQ(qs::env_table().size(), 4u);
+  for (const auto& e : qs::env_table()) {
+    auto env = make(e.task, e.robot);
+    const auto& s = env->spec();
+    const auto want = expected.at({e.task, e.robot});
+    EXPECT_EQ(s.observation_space.dim(), want.first) << e.task << "/" << e.robot;
+    EXPECT_EQ(s.action_space.dim(), want.second) << e.task << "/" << e.robot;
+    EXPECT_EQ(e.observation_dim, want.first);
+    EXPECT_EQ(e.action_dim, want.second);
+    EXPECT_EQ(s.observation_space.low.size(), want.first);
+    EXPECT_EQ(s.observation_space.high.size(), want.first);
+    EXPECT_EQ(s.horizon, 1000);
+    EXPECT_DOUBLE_EQ(s.control_period_s, 0.05);
+    EXPECT_DOUBLE_EQ(env->model()->opt.timestep, 0.002);
+    const std::set<std::string> unique(s.observation_space.names.begin(), s.observation_space.names.end());
+    EXPECT_EQ(unique.size(), want.first) << "observation names must be unique";
+    EXPECT_EQ(env->reset(0).size(), want.first);
+  }
+}
+
+TEST(Envs, ElementNamesFollowTheReferenceLayout) {
+  auto door = make("door", "ur5e");
+  const auto& n = door->spec().observation_space.names;
+  const std::vector<std::string> head = {"door_pos_x", "door_pos_y", "door_pos_z", "handle_pos_x", "handle_pos_y",
+                                         "handle_pos_z", "door_to_eef_pos_x", "door_to_eef_pos_y", "door_to_eef_pos_z",
+                                         "handle_to_eef_pos_x", "handle_to_eef_pos_y", "handle_to_eef_pos_z",
+                                         "hinge_qpos", "handle_qpos", "joint_pos_cos_0"};
+  for (size_t i = 0; i < head.size(); ++i) EXPECT_EQ(n[i], head[i]) << i;
+  EXPECT_EQ(n[14 + 6], "joint_pos_sin_0");
+  EXPECT_EQ(n[14 + 12], "joint_vel_0");
+  EXPECT_EQ(n[14 + 18], "eef_pos_x");
+  EXPECT_EQ(n[14 + 21], "eef_quat_x");
+  EXPECT_EQ(n[14 + 24], "eef_quat_w");
+  EXPECT_EQ(n[14 + 25], "gripper_qpos_0");
+  EXPECT_EQ(n[14 + 31], "gripper_qvel_0");
+  EXPECT_EQ(n.back(), "gripper_qvel_5");
+  EXPECT_EQ(door->spec().action_space.names.back(), "gripper");
+
+  auto wipe = make("wipe", "panda");
+  const auto& w = wipe->spec().observation_space.names;
+  const std::vector<std::string> whead = {"proportion_wiped", "wipe_radius", "wipe_centroid_x", "wipe_centroid_y",
+                                          "wipe_centroid_z", "gripper_to_wipe_centroid_x",
+                                          "gripper_to_wipe_centroid_y", "gripper_to_wipe_centroid_z"};
+  for (size_t i = 0; i < whead.size(); ++i) EXPECT_EQ(w[i], whead[i]) << i;
+  EXPECT_EQ(w[8], "joint_pos_cos_0");
+  EXPECT_EQ(w[8 + 28], "contact");
+  EXPECT_EQ(w.size(), 37u);
+  EXPECT_EQ(wipe->spec().action_space.names.back(), "joint_vel_6");
+}
+
+TEST(Envs, ObservationValuesAreConsistent) {
+  auto env = make("door", "panda");
+  const auto obs = env->reset(3);
+  const mjData* d = env->data();
+  const auto& qa = env->arm().qpos_address();
+  for (size_t i = 0; i < 7; ++i) {
+    EXPECT_DOUBLE_EQ(obs[14 + i], std::cos(d->qpos[qa[i]]));
+    EXPECT_DOUBLE_EQ(obs[14 + 7 + i], std::sin(d->qpos[qa[i]]));
+  }
+  // eef quat (x, y, z, w) is the hand body orientation, unit length.
+  const double* q = d->xquat + 4 * env->arm().hand_body();
+  EXPECT_DOUBLE_EQ(obs[14 + 24], q[1]);
+  EXPECT_DOUBLE_EQ(obs[14 + 27], q[0]);
+  // handle_to_eef = handle - eef.
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(obs[9 + k], obs[3 + k] - obs[14 + 21 + k], 1e-12);
+  // Rest pose plus 0.02 rad noise.
+  for (size_t i = 0; i < 7; ++i) EXPECT_NEAR(d->qpos[qa[i]], env->robot().rest_pose[i], 0.1);
+}
+
+TEST(Registry, UnknownNamesAndBadConfigAreConfigErrors) {
+  std::string e = config_error([] { make("dance", "ur5e"); });
+  EXPECT_NE(e.find("'dance'"), std::string::npos) << e;
+  EXPECT_NE(e.find("door, wipe"), std::string::npos) << e;
+  e = config_error([] { make("door", "kuka"); });
+  EXPECT_NE(e.find("'kuka'"), std::string::npos) << e;
+  EXPECT_NE(e.find("panda, ur5e"), std::string::npos) << e;
+  e = config_error([] { make("door", "ur5e", {{"horizon", 0}}); });
+  EXPECT_NE(e.find("'horizon'"), std::string::npos) << e;
+  e = config_error([] { make("door", "ur5e", {{"horizon", 10.5}}); });
+  EXPECT_NE(e.find("'horizon'"), std::string::npos) << e;
+  e = config_error([] { make("wipe", "ur5e", {{"initial_noise", 3.0}}); });
+  EXPECT_NE(e.find("'initial_noise'"), std::string::npos) << e;
+  e = config_error([] { make("wipe", "ur5e", {{"horizn", 10}}); });
+  EXPECT_NE(e.find("'horizn'"), std::string::npos) << e;
+  EXPECT_EQ(make("wipe", "ur5e", {{"horizon", 50}})->spec().horizon, 50);
+}
+
+TEST(Envs, BadActionsAreRejectedNeverThrown) {
+  auto env = make("door", "ur5e");
+  env->reset(1);
+  qavatar_core::StepResult r;
+  EXPECT_NO_THROW(r = env->step({0.1, 0.2}));
+  EXPECT_EQ(r.info.metrics.at("action_rejected"), 1.0);
+  std::vector<double> nan_action(7, 0.0);
+  nan_action[2] = std::nan("");
+  EXPECT_NO_THROW(r = env->step(nan_action));
+  std::vector<double> inf_action(7, 0.0);
+  inf_action[0] = INFINITY;
+  EXPECT_NO_THROW(r = env->step(inf_action));
+  EXPECT_EQ(env->rejected_actions(), 3u);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(env->applied_action()[i], 0.0);
+  // Finite out-of-range actions are clipped.
+  r = env->step({5, -5, 0.5, 0, 0, 0, 2});
+  EXPECT_EQ(env->rejected_actions(), 3u);
+  EXPECT_EQ(r.info.metrics.count("action_rejected"), 0u);
+  EXPECT_EQ(env->applied_action(), (std::vector<double>{1, -1, 0.5, 0, 0, 0, 1}));
+  EXPECT_EQ(env->arm().velocity_controller().target()[0], 0.5);
+  EXPECT_EQ(env->arm().velocity_controller().target()[1], -0.5);
+}
+
+TEST(Envs, HorizonTruncatesAndTheTerminalTreatmentIsASetting) {
+  auto env = make("door", "panda", {{"horizon", 3}});
+  env->reset(0);
+  const std::vector<double> zero(8, 0.0);
+  EXPECT_FALSE(env->step(zero).truncated);
+  EXPECT_FALSE(env->step(zero).truncated);
+  auto r = env->step(zero);
+  EXPECT_TRUE(r.truncated);
+  EXPECT_FALSE(r.terminated);
+  auto env2 = make("door", "panda", {{"horizon", 1}, {"horizon_is_terminal", 1}});
+  env2->reset(0);
+  r = env2->step(zero);
+  EXPECT_TRUE(r.truncated);
+  EXPECT_TRUE(r.terminated);
+}
+
+// A constant joint-velocity command is tracked within 10% after 0.5 s, for every joint, with
+// gravity on (the door is moved out of reach so nothing is touched).
+TEST(Controller, TracksConstantVelocityOnEveryJoint) {
+  for (const std::string robot : {"panda", "ur5e"}) {
+    auto env = make("door", robot);
+    auto* door = dynamic_cast<qs::DoorEnv*>(env.get());
+    ASSERT_NE(door, nullptr);
+    ASSERT_LT(env->model()->opt.gravity[2], -9.0);
+    const size_t n = env->arm().dof();
+    for (size_t j = 0; j < n; ++j) {
+      for (double sign : {1.0, -1.0}) {
+        env->reset(5);
+        door->place_door(3.0, 3.0, 0.0);
+        env->forward();
+        std::vector<double> a(env->spec().action_space.dim(), 0.0);
+        a[j] = 0.6 * sign;  // 0.3 rad/s
+        for (int t = 0; t < 10; ++t) env->step(a);  // 0.5 s
+        const double v = env->data()->qvel[env->arm().dof_address()[j]];
+        EXPECT_NEAR(v, 0.3 * sign, 0.03) << robot << " joint " << j;
+        // The other joints hold still.
+        for (size_t k = 0; k < n; ++k) {
+          if (k != j) {
+            EXPECT_NEAR(env->data()->qvel[env->arm().dof_address()[k]], 0.0, 0.03) << robot << " " << k;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(Controller, GainsFollowRobosuite) {
+  auto panda = make("door", "panda");
+  const auto& kp = panda->arm().velocity_controller().kp();
+  EXPECT_DOUBLE_EQ(kp[0], 480.0);
+  EXPECT_DOUBLE_EQ(kp[6], 72.0);
+  auto ur = make("door", "ur5e");
+  EXPECT_DOUBLE_EQ(ur->arm().velocity_controller().kp()[2], 900.0);
+  EXPECT_DOUBLE_EQ(ur->arm().velocity_controller().kp()[3], 168.0);
+}
+
+TEST(Controller, ClipsTorqueAndCompensatesGravity) {
+  qs::JointVelocityController c({-10, -10}, {10, 10});
+  const double target[2] = {0.5, 0.0};
+  c.set_target(target);
+  const double qvel[2] = {0.0, 0.0};
+  const double bias[2] = {0.0, 3.0};
+  double tau[2];
+  c.update(qvel, bias, tau);
+  EXPECT_EQ(tau[0], 10.0);  // 60 * 0.5 + ... clipped to the range
+  EXPECT_NEAR(tau[1], 3.0, 1e-12);  // zero error: pure bias compensation
+}
+
+namespace {
+
+struct Trajectory {
+  std::vector<double> values;  // observations and rewards, concatenated
+};
+
+Trajectory rollout(qs::SimEnv& env, uint64_t seed, int steps) {
+  Trajectory t;
+  auto obs = env.reset(seed);
+  t.values.insert(t.values.end(), obs.begin(), obs.end());
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> a(env.spec().action_space.dim());
+  for (int i = 0; i < steps; ++i) {
+    for (auto& x : a) x = u(rng);
+    auto r = env.step(a);
+    t.values.insert(t.values.end(), r.observation.begin(), r.observation.end());
+    t.values.push_back(r.reward);
+    if (r.terminated || r.truncated) break;
+  }
+  return t;
+}
+
+bool bit_identical(const Trajectory& a, const Trajectory& b) {
+  return a.values.size() == b.values.size() &&
+         std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0;
+}
+
+}  // namespace
+
+TEST(Determinism, SameSeedGivesBitIdenticalTrajectories) {
+  for (const auto& [task, robot] : std::vector<std::pair<std::string, std::string>>{{"door", "ur5e"}, {"wipe", "panda"}}) {
+    auto e1 = make(task, robot);
+    auto e2 = make(task, robot);
+    const Trajectory a = rollout(*e1, 42, 200);
+    const Trajectory b = rollout(*e2, 42, 200);
+    EXPECT_TRUE(bit_identical(a, b)) << task << "/" << robot;
+    // Reusing the first env (after an episode that changed its state) gives the same again.
+    rollout(*e1, 7, 30);
+    EXPECT_TRUE(bit_identical(a, rollout(*e1, 42, 200))) << task << "/" << robot;
+    EXPECT_FALSE(bit_identical(a, rollout(*e2, 43, 200))) << task << "/" << robot;
+  }
+}
+
+TEST(Determinism, DifferentSeedsMoveTheDoorAndTheMarkers) {
+  auto door = make("door", "ur5e");
+  const auto o1 = door->reset(1);
+  const auto p1 = dynamic_cast<qs::DoorEnv&>(*door).door_placement();
+  const auto o2 = door->reset(2);
+  const auto p2 = dynamic_cast<qs::DoorEnv&>(*door).door_placement();
+  EXPECT_NE(o1[0], o2[0]);  // door_pos_x
+  EXPECT_NE(p1[2], p2[2]);  // yaw
+  for (uint64_t s = 0; s < 20; ++s) {
+    door->reset(s);
+    const auto p = dynamic_cast<qs::DoorEnv&>(*door).door_placement();
+    EXPECT_GE(p[0], -0.2 + 0.07);
+    EXPECT_LE(p[0], -0.2 + 0.09);
+    EXPECT_GE(p[1], -0.35 - 0.01);
+    EXPECT_LE(p[1], -0.35 + 0.01);
+    EXPECT_GE(p[2], -M_PI / 2 - 0.25);
+    EXPECT_LE(p[2], -M_PI / 2);
+  }
+  auto wipe = make("wipe", "panda");
+  auto& w = dynamic_cast<qs::WipeEnv&>(*wipe);
+  wipe->reset(1);
+  const auto m1 = w.marker(0);
+  const auto m1_last = w.marker(99);
+  wipe->reset(2);
+  EXPECT_NE(m1[0], w.marker(0)[0]);
+  EXPECT_NE(m1_last[1], w.marker(99)[1]);
+  // Consecutive markers are 5 mm apart and stay inside the sampling area.
+  for (int i = 1; i < 100; ++i) {
+    const double dx = w.marker(i)[0] - w.marker(i - 1)[0], dy = w.marker(i)[1] - w.marker(i - 1)[1];
+    EXPECT_NEAR(std::hypot(dx, dy), 0.005, 1e-9);
+    EXPECT_LE(std::abs(w.marker(i)[0] - 0.15), 0.25 * 0.6 - 0.02 + 1e-12);
+    EXPECT_LE(std::abs(w.marker(i)[1]), 0.4 * 0.6 - 0.02 + 1e-12);
+  }
+}

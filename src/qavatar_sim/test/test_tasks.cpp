@@ -1,0 +1,230 @@
+// Door and Wipe rewards, success and termination, from states set up by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "qavatar_sim/registry.hpp"
+#include "qavatar_sim/tasks/door.hpp"
+#include "qavatar_sim/tasks/wipe.hpp"
+
+namespace qs = qavatar_sim;
+
+namespace {
+
+template <typename T>
+std::unique_ptr<T> make(const std::string& task, const std::string& robot) {
+  auto env = qs::make_env(task, robot, {}, QAVATAR_SIM_SOURCE_MODELS);
+  auto* typed = dynamic_cast<T*>(env.get());
+  EXPECT_NE(typed, nullptr);
+  env.release();
+  return std::unique_ptr<T>(typed);
+}
+
+const double* site(qs::SimEnv& env, const char* name) {
+  return env.data()->site_xpos + 3 * mj_name2id(env.model(), mjOBJ_SITE, name);
+}
+
+// Opening direction of the door body's centre of mass (world, unit) for a positive hinge rate.
+void opening_direction(qs::DoorEnv& env, double dir[3]) {
+  const mjModel* m = env.model();
+  std::vector<double> jac(3 * m->nv);
+  mj_jacBodyCom(m, env.data(), jac.data(), nullptr, env.door_body());
+  const int dof = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "door_hinge")];
+  double norm = 0;
+  for (int k = 0; k < 3; ++k) {
+    dir[k] = jac[k * m->nv + dof];
+    norm += dir[k] * dir[k];
+  }
+  for (int k = 0; k < 3; ++k) dir[k] /= std::sqrt(norm);
+}
+
+}  // namespace
+
+class DoorTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DoorTest, GripSiteAtTheHandleGivesTheFullReachTerm) {
+  auto env = make<qs::DoorEnv>("door", GetParam());
+  env->reset(4);
+  auto e = env->evaluate();
+  EXPECT_LT(e.metrics.at("reach_reward"), 0.2);  // not there yet at rest
+  const double* grip = site(*env, "grip_site");
+  const double* handle = site(*env, "handle");
+  const auto p = env->door_placement();
+  env->place_door(p[0] + grip[0] - handle[0], p[1] + grip[1] - handle[1], p[2]);
+  // z: the frame height is fixed; move the arm's target instead by shifting the frame body z.
+  env->model()->body_pos[3 * mj_name2id(env->model(), mjOBJ_BODY, "door_frame") + 2] += grip[2] - handle[2];
+  env->forward();
+  e = env->evaluate();
+  EXPECT_LT(e.metrics.at("handle_distance"), 1e-9);
+  EXPECT_NEAR(e.metrics.at("reach_reward"), 0.25, 1e-9);
+  EXPECT_NEAR(e.reward, 0.25 + e.metrics.at("handle_reward"), 1e-12);
+}
+
+TEST_P(DoorTest, HandleTurnedByQuarterPiGivesAnEighth) {
+  auto env = make<qs::DoorEnv>("door", GetParam());
+  env->reset(4);
+  for (double angle : {M_PI / 4, -M_PI / 4}) {
+    env->data()->qpos[env->latch_qpos_address()] = angle;
+    env->forward();
+    const auto e = env->evaluate();
+    EXPECT_NEAR(e.metrics.at("handle_reward"), 0.125, 1e-12);
+    EXPECT_NEAR(e.reward, e.metrics.at("reach_reward") + 0.125, 1e-12);
+    EXPECT_FALSE(e.success);
+  }
+}
+
+TEST_P(DoorTest, HingePastPointThreeIsSuccessWithRewardOne) {
+  auto env = make<qs::DoorEnv>("door", GetParam());
+  env->reset(4);
+  env->data()->qpos[env->hinge_qpos_address()] = 0.29;
+  env->forward();
+  EXPECT_FALSE(env->evaluate().success);
+  EXPECT_LT(env->evaluate().reward, 0.6);
+  env->data()->qpos[env->hinge_qpos_address()] = 0.35;
+  env->forward();
+  const auto e = env->evaluate();
+  EXPECT_TRUE(e.success);
+  EXPECT_DOUBLE_EQ(e.reward, 1.0);
+  EXPECT_FALSE(e.terminated);  // Door does not end on success
+}
+
+TEST_P(DoorTest, DoorSwingsOnlyAfterTheHandleIsTurned) {
+  auto env = make<qs::DoorEnv>("door", GetParam());
+  env->reset(4);
+  // Move the door away from the arm so only the latch can hold it.
+  const auto p = env->door_placement();
+  env->place_door(p[0], p[1] - 1.0, p[2]);
+  env->forward();
+  const int door_body = env->door_body();
+  double dir[3];
+  opening_direction(*env, dir);
+  for (int k = 0; k < 3; ++k) env->data()->xfrc_applied[6 * door_body + k] = 10.0 * dir[k];  // 10 N pull
+  const std::vector<double> zero(env->spec().action_space.dim(), 0.0);
+  for (int t = 0; t < 20; ++t) env->step(zero);  // 1 s
+  const double latched = env->data()->qpos[env->hinge_qpos_address()];
+  EXPECT_LT(latched, 0.02) << "the latch must hold the door";
+  EXPECT_LT(std::abs(env->data()->qpos[env->latch_qpos_address()]), 0.1);
+  // Turn the handle (1.2 N m against the 1 N m/rad spring) and keep pulling.
+  env->data()->qfrc_applied[env->latch_dof_address()] = 1.2;
+  bool success = false;
+  for (int t = 0; t < 40 && !success; ++t) success = env->step(zero).info.success;
+  EXPECT_GT(env->data()->qpos[env->latch_qpos_address()], 0.5);
+  EXPECT_GT(env->data()->qpos[env->hinge_qpos_address()], 0.3);
+  EXPECT_TRUE(success);
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, DoorTest, ::testing::Values("panda", "ur5e"));
+
+class WipeTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  // Raises the table so its top touches the pad's lowest corner (1 mm penetration): the pad is
+  // pressed on the table in the arm's rest pose.
+  static void press_table_to_pad(qs::WipeEnv& env) {
+    double face[3], n[3];
+    env.pad_face(face, n);
+    const mjModel* m = env.model();
+    const int pad = mj_name2id(m, mjOBJ_GEOM, "wipe_pad_geom");
+    const double* r = env.data()->geom_xmat + 9 * pad;
+    const double hx = m->geom_size[3 * pad], hy = m->geom_size[3 * pad + 1];
+    double lowest = 1e9;
+    for (double sx : {-1.0, 1.0}) {
+      for (double sy : {-1.0, 1.0}) lowest = std::min(lowest, face[2] + sx * hx * r[6] + sy * hy * r[7]);
+    }
+    const int table = mj_name2id(m, mjOBJ_BODY, "wipe_table");
+    env.model()->body_pos[3 * table + 2] = lowest + 0.001;  // table body origin = top surface
+    env.forward();
+  }
+};
+
+TEST_P(WipeTest, MarkerUnderThePressedPadIsWipedExactlyOnce) {
+  auto env = make<qs::WipeEnv>("wipe", GetParam());
+  env->reset(11);
+  press_table_to_pad(*env);
+  ASSERT_TRUE(env->tool_in_contact());
+  double face[3], n[3];
+  env->pad_face(face, n);
+  // Marker 0 right under the pad centre (1 mm inside the face); marker 1 just outside the pad.
+  env->set_marker(0, {face[0] - 0.001 * n[0], face[1] - 0.001 * n[1], face[2] - 0.001 * n[2]});
+  const double* xm = env->data()->geom_xmat + 9 * mj_name2id(env->model(), mjOBJ_GEOM, "wipe_pad_geom");
+  env->set_marker(1, {face[0] + 0.07 * xm[0], face[1] + 0.07 * xm[3], face[2] + 0.07 * xm[6]});
+  env->forward();
+  const auto first = env->evaluate();
+  EXPECT_FALSE(first.terminated) << "arm contact " << first.metrics.at("arm_contact");
+  EXPECT_EQ(first.metrics.at("new_wiped"), 1.0);
+  EXPECT_TRUE(env->wiped(0));
+  EXPECT_FALSE(env->wiped(1));
+  const auto second = env->evaluate();
+  EXPECT_EQ(second.metrics.at("new_wiped"), 0.0);
+  EXPECT_EQ(env->wiped_count(), 1);
+  // Same state otherwise, so the difference is the +50 (before scaling).
+  EXPECT_NEAR(first.metrics.at("reward_unscaled") - second.metrics.at("reward_unscaled"), 50.0, 1e-9);
+  EXPECT_NEAR(first.reward - second.reward, 50.0 * env->reward_factor(), 1e-9);
+  EXPECT_NEAR(env->reward_factor(), 1000.0 / (5000.0 + 1000.0 * 25.51), 1e-15);
+  EXPECT_DOUBLE_EQ(env->observation()[0], 0.01);  // proportion_wiped
+  EXPECT_EQ(env->observation().back(), 1.0);      // contact flag
+}
+
+TEST_P(WipeTest, NoContactNoWipe) {
+  auto env = make<qs::WipeEnv>("wipe", GetParam());
+  env->reset(11);
+  ASSERT_FALSE(env->tool_in_contact());
+  double face[3], n[3];
+  env->pad_face(face, n);
+  env->set_marker(0, {face[0] - 0.001 * n[0], face[1] - 0.001 * n[1], face[2] - 0.001 * n[2]});
+  env->forward();
+  EXPECT_EQ(env->evaluate().metrics.at("new_wiped"), 0.0);
+  EXPECT_EQ(env->observation().back(), 0.0);
+}
+
+TEST_P(WipeTest, JointNearALimitPenalisesAndTerminates) {
+  auto env = make<qs::WipeEnv>("wipe", GetParam());
+  env->reset(11);
+  EXPECT_FALSE(env->evaluate().terminated);
+  const int j = env->arm().joint_ids()[0];
+  env->data()->qpos[env->arm().qpos_address()[0]] = env->model()->jnt_range[2 * j + 1] - 0.05;
+  env->forward();
+  const auto e = env->evaluate();
+  EXPECT_TRUE(e.terminated);
+  EXPECT_FALSE(e.success);
+  EXPECT_DOUBLE_EQ(e.metrics.at("reward_unscaled"), -10.0);
+  EXPECT_DOUBLE_EQ(e.reward, -10.0 * env->reward_factor());
+}
+
+TEST_P(WipeTest, ArmCollisionPenalisesAndTerminates) {
+  auto env = make<qs::WipeEnv>("wipe", GetParam());
+  env->reset(11);
+  // Put the table where the arm's wrist is.
+  const int table = mj_name2id(env->model(), mjOBJ_BODY, "wipe_table");
+  const int link = env->arm().arm_bodies()[1];  // the body above the hand/flange
+  for (int k = 0; k < 3; ++k) env->model()->body_pos[3 * table + k] = env->data()->xpos[3 * link + k] + (k == 2 ? 0.02 : 0.0);
+  env->forward();
+  auto e = env->evaluate();
+  EXPECT_EQ(e.metrics.at("arm_contact"), 1.0);
+  EXPECT_TRUE(e.terminated);
+  EXPECT_DOUBLE_EQ(e.metrics.at("reward_unscaled"), -10.0);
+  // Through step() too.
+  const auto r = env->step(std::vector<double>(env->spec().action_space.dim(), 0.0));
+  EXPECT_TRUE(r.terminated);
+  EXPECT_LT(r.reward, 0.0);
+}
+
+TEST_P(WipeTest, AllMarkersWipedIsSuccessAndTerminates) {
+  auto env = make<qs::WipeEnv>("wipe", GetParam());
+  env->reset(11);
+  press_table_to_pad(*env);
+  double face[3], n[3];
+  env->pad_face(face, n);
+  for (int i = 0; i < qs::WipeEnv::kMarkers; ++i) {
+    env->set_marker(i, {face[0] - 0.002 * n[0], face[1] - 0.002 * n[1], face[2] - 0.002 * n[2]});
+  }
+  env->forward();
+  const auto e = env->evaluate();
+  EXPECT_EQ(e.metrics.at("new_wiped"), 100.0);
+  EXPECT_TRUE(e.success);
+  EXPECT_TRUE(e.terminated);
+  // No markers remain, so no distance term: 100 x 50 + 25.5 + the contact-force terms.
+  EXPECT_NEAR(e.metrics.at("reward_unscaled"), 100 * 50.0 + 25.5 + e.metrics.at("force_reward"), 1e-9);
+  EXPECT_DOUBLE_EQ(env->observation()[0], 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, WipeTest, ::testing::Values("panda", "ur5e"));
