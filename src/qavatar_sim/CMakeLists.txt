@@ -51,8 +51,10 @@ target_link_libraries(qavatar_sim_envs PRIVATE qavatar_sim)
 target_compile_options(qavatar_sim_envs PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_sim_envs PROPERTIES OUTPUT_NAME envs)
 
-add_executable(qavatar_sim_probe tools/probe.cpp)
-target_link_libraries(qavatar_sim_probe PRIVATE qavatar_sim)
+# --- sim_node: the only target here that links DDS ------------------------------------------
+add_executable(sim_node nodes/sim_node.cpp)
+target_link_libraries(sim_node PRIVATE qavatar_sim qavatar_msgs::runtime)
+target_compile_options(sim_node PRIVATE ${QAVATAR_WARNINGS})
 
 # --- install and export ---------------------------------------------------------------------
 include(CMakePackageConfigHelpers)
@@ -61,6 +63,7 @@ install(DIRECTORY models/ DESTINATION share/qavatar_sim/models)
 install(TARGETS qavatar_sim EXPORT qavatar_simTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
 install(TARGETS qavatar_sim_envs DESTINATION lib/qavatar/verbs)
+install(TARGETS sim_node DESTINATION lib/qavatar_sim)
 install(EXPORT qavatar_simTargets NAMESPACE qavatar_sim:: DESTINATION share/qavatar_sim/cmake)
 configure_package_config_file(cmake/qavatar_simConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/qavatar_simConfig.cmake INSTALL_DESTINATION share/qavatar_sim/cmake)
@@ -80,4 +83,14 @@ if(BUILD_TESTING)
     add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
     set_tests_properties(${t} PROPERTIES TIMEOUT 120)
   endforeach()
+  # sim_node over DDS: the test process is the scripted policy.
+  add_executable(test_sim_node test/test_sim_node.cpp)
+  target_link_libraries(test_sim_node PRIVATE qavatar_sim qavatar_msgs::runtime GTest::gtest_main)
+  target_compile_options(test_sim_node PRIVATE ${QAVATAR_WARNINGS})
+  target_compile_definitions(test_sim_node PRIVATE
+    QAVATAR_SIM_SOURCE_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/models"
+    QAVATAR_SIM_NODE="$<TARGET_FILE:sim_node>")
+  add_test(NAME test_sim_node COMMAND test_sim_node
+           --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_sim_node.gtest.xml)
+  set_tests_properties(test_sim_node PROPERTIES TIMEOUT 150)
 endif()
