@@ -56,6 +56,11 @@ add_executable(sim_node nodes/sim_node.cpp)
 target_link_libraries(sim_node PRIVATE qavatar_sim qavatar_msgs::runtime)
 target_compile_options(sim_node PRIVATE ${QAVATAR_WARNINGS})
 
+# --- benchmark ------------------------------------------------------------------------------
+add_executable(bench_env_step bench/env_step.cpp)
+target_link_libraries(bench_env_step PRIVATE qavatar_sim)
+target_compile_options(bench_env_step PRIVATE ${QAVATAR_WARNINGS})
+
 # --- install and export ---------------------------------------------------------------------
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ DESTINATION include)
@@ -64,6 +69,7 @@ install(TARGETS qavatar_sim EXPORT qavatar_simTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
 install(TARGETS qavatar_sim_envs DESTINATION lib/qavatar/verbs)
 install(TARGETS sim_node DESTINATION lib/qavatar_sim)
+install(TARGETS bench_env_step DESTINATION lib/qavatar/bench)
 install(EXPORT qavatar_simTargets NAMESPACE qavatar_sim:: DESTINATION share/qavatar_sim/cmake)
 configure_package_config_file(cmake/qavatar_simConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/qavatar_simConfig.cmake INSTALL_DESTINATION share/qavatar_sim/cmake)
