@@ -27,7 +27,10 @@ add_library(qavatar_core_core
   src/nn/mlp.cpp
   src/rl/replay_buffer.cpp
   src/rl/sac.cpp
-  src/rl/sac_config.cpp)
+  src/rl/sac_config.cpp
+  src/io/progress_log.cpp
+  src/rl/evaluation.cpp
+  src/rl/trainer.cpp)
 target_include_directories(qavatar_core_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
@@ -70,7 +73,7 @@ if(BUILD_TESTING)
   target_link_libraries(test_env PRIVATE qavatar_core_env GTest::gtest_main)
   target_compile_options(test_env PRIVATE ${QAVATAR_WARNINGS})
   add_test(NAME test_env COMMAND test_env --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_env.gtest.xml)
-  foreach(t test_nn test_replay_buffer test_sac test_checkpoint)
+  foreach(t test_nn test_replay_buffer test_sac test_checkpoint test_trainer)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE qavatar_core_core GTest::gtest_main)
     target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})

@@ -1,0 +1,353 @@
+#include "qavatar_core/rl/trainer.hpp"
+
+#include <dirent.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "qavatar_core/io/checkpoint.hpp"
+#include "qavatar_core/io/progress_log.hpp"
+#include "qavatar_core/rl/sac.hpp"
+#include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/parameters.hpp"
+
+namespace qavatar_core {
+
+namespace {
+
+constexpr size_t kRolloutWindow = 100;  // SB3's ep_info_buffer
+constexpr uint64_t kTrainStream = 0;
+constexpr uint64_t kEvalStreamBase = 1000;
+
+void make_dirs(const std::string& path) {
+  std::string partial;
+  std::stringstream ss(path);
+  std::string part;
+  if (!path.empty() && path[0] == '/') partial = "/";
+  while (std::getline(ss, part, '/')) {
+    if (part.empty()) continue;
+    partial += part + "/";
+    if (::mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
+      throw std::runtime_error("cannot create directory " + partial);
+    }
+  }
+}
+
+std::string checkpoint_name(int64_t steps) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "ckpt_%08lld", static_cast<long long>(steps));
+  return buf;
+}
+
+const std::vector<std::string>& log_columns() {
+  static const std::vector<std::string> kColumns = {
+      "time/total_timesteps", "time/time_elapsed",  "time/fps",
+      "time/episodes",        "rollout/ep_rew_mean", "rollout/ep_len_mean",
+      "rollout/success_rate", "eval/mean_reward",   "eval/std_reward",
+      "eval/mean_ep_length",  "eval/success_rate",  "train/n_updates",
+      "train/n_skipped",      "train/critic_loss",  "train/actor_loss",
+      "train/ent_coef",       "train/ent_coef_loss", "train/entropy",
+      "train/q_mean"};
+  return kColumns;
+}
+
+}  // namespace
+
+void declare_trainer_parameters(qavatar_msgs::Parameters& p, const std::string& prefix) {
+  const TrainerConfig d;
+  p.declare_range(prefix + "total_steps", d.total_steps, 1, 1e10, "environment steps to train");
+  p.declare_range(prefix + "eval_interval", d.eval_interval, 0, 1e9,
+                  "steps between evaluations (0: never)");
+  p.declare_range(prefix + "eval_episodes", d.eval_episodes, 1, 1000,
+                  "deterministic episodes per evaluation");
+  p.declare_range(prefix + "log_interval", d.log_interval, 1, 1e9, "steps between progress.csv rows");
+  p.declare_range(prefix + "checkpoint_interval", d.checkpoint_interval, 0, 1e9,
+                  "steps between checkpoints (0: only at the end)");
+  p.declare(prefix + "checkpoint_replay_buffer", d.checkpoint_replay_buffer,
+            "store the replay buffer in checkpoints (needed for exact resume)");
+  p.declare_range(prefix + "keep_checkpoints", d.keep_checkpoints, 1, 1000,
+                  "checkpoints kept; older ones are deleted");
+}
+
+TrainerConfig trainer_config_from_parameters(const qavatar_msgs::Parameters& p,
+                                             const std::string& prefix) {
+  TrainerConfig c;
+  c.total_steps = p.get<int64_t>(prefix + "total_steps");
+  c.eval_interval = p.get<int64_t>(prefix + "eval_interval");
+  c.eval_episodes = p.get<int64_t>(prefix + "eval_episodes");
+  c.log_interval = p.get<int64_t>(prefix + "log_interval");
+  c.checkpoint_interval = p.get<int64_t>(prefix + "checkpoint_interval");
+  c.checkpoint_replay_buffer = p.get<bool>(prefix + "checkpoint_replay_buffer");
+  c.keep_checkpoints = p.get<int64_t>(prefix + "keep_checkpoints");
+  return c;
+}
+
+Trainer::Trainer(const TrainerConfig& config, Sac& agent, Env& train_env, Env& eval_env,
+                 std::string run_dir)
+    : config_(config),
+      agent_(agent),
+      train_env_(train_env),
+      eval_env_(eval_env),
+      run_dir_(std::move(run_dir)) {
+  make_dirs(checkpoint_dir());
+  make_dirs(run_dir_ + "/best");
+}
+
+Trainer::~Trainer() = default;
+
+int64_t Trainer::steps() const { return agent_.env_steps(); }
+
+std::string Trainer::checkpoint_dir() const { return run_dir_ + "/checkpoints"; }
+
+bool Trainer::resume() {
+  const std::string latest_path = checkpoint_dir() + "/latest";
+  std::ifstream latest(latest_path);
+  std::string name;
+  if (!latest || !std::getline(latest, name) || name.empty()) return false;
+  const std::string base = checkpoint_dir() + "/" + name;
+  agent_.load_checkpoint(base + ".sac");
+  CheckpointReader state(base + ".state");
+  ByteReader in(state.section("trainer_state"), base + ".state");
+  const auto steps = in.get<int64_t>();
+  if (steps != agent_.env_steps()) {
+    throw CheckpointError(base + ".state: loop state is at step " + std::to_string(steps) +
+                          " but the agent checkpoint at step " +
+                          std::to_string(agent_.env_steps()));
+  }
+  episodes_ = in.get<int64_t>();
+  evaluations_ = in.get<int64_t>();
+  best_eval_mean_ = in.get<double>();
+  elapsed_s_ = in.get<double>();
+  const auto n = in.get<uint64_t>();
+  recent_.clear();
+  for (uint64_t i = 0; i < n; ++i) {
+    EpisodeRecord r{};
+    r.ret = in.get<double>();
+    r.length = in.get<int64_t>();
+    r.success = in.get<uint8_t>() != 0;
+    recent_.push_back(r);
+  }
+  progress_.has_eval = in.get<uint8_t>() != 0;
+  progress_.last_eval_step = in.get<int64_t>();
+  progress_.last_eval_mean = in.get<double>();
+  progress_.last_eval_std = in.get<double>();
+  progress_.best_eval_mean = best_eval_mean_;
+  resumed_at_ = steps;
+  return true;
+}
+
+void Trainer::save_checkpoint() {
+  const int64_t steps = agent_.env_steps();
+  const std::string name = checkpoint_name(steps);
+  const std::string base = checkpoint_dir() + "/" + name;
+  agent_.save_checkpoint(base + ".sac", config_.checkpoint_replay_buffer);
+  ByteWriter out;
+  out.put<int64_t>(steps);
+  out.put<int64_t>(episodes_);
+  out.put<int64_t>(evaluations_);
+  out.put<double>(best_eval_mean_);
+  out.put<double>(elapsed_s_);
+  out.put<uint64_t>(recent_.size());
+  for (const auto& r : recent_) {
+    out.put<double>(r.ret);
+    out.put<int64_t>(r.length);
+    out.put<uint8_t>(r.success ? 1 : 0);
+  }
+  out.put<uint8_t>(progress_.has_eval ? 1 : 0);
+  out.put<int64_t>(progress_.last_eval_step);
+  out.put<double>(progress_.last_eval_mean);
+  out.put<double>(progress_.last_eval_std);
+  CheckpointWriter state(base + ".state");
+  state.add("manifest", format_manifest({{"kind", "trainer_state"}, {"steps", std::to_string(steps)}}));
+  state.add("trainer_state", out.bytes());
+  state.commit();
+  // Only now does `latest` move: a crash before this line leaves the previous one in force.
+  write_file_atomically(checkpoint_dir() + "/latest", name + "\n");
+  // Keep the newest keep_checkpoints (names sort by step: zero-padded).
+  std::vector<std::string> names;
+  if (DIR* dir = ::opendir(checkpoint_dir().c_str())) {
+    while (const dirent* entry = ::readdir(dir)) {
+      const std::string file = entry->d_name;
+      const std::string suffix = ".state";
+      if (file.rfind("ckpt_", 0) == 0 && file.size() > suffix.size() &&
+          file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        names.push_back(file.substr(0, file.size() - suffix.size()));
+      }
+    }
+    ::closedir(dir);
+  }
+  std::sort(names.begin(), names.end());
+  const auto keep = static_cast<size_t>(config_.keep_checkpoints);
+  for (size_t i = 0; i + keep < names.size(); ++i) {
+    if (names[i] == name) continue;
+    std::remove((checkpoint_dir() + "/" + names[i] + ".sac").c_str());
+    std::remove((checkpoint_dir() + "/" + names[i] + ".state").c_str());
+  }
+}
+
+void Trainer::evaluate_now() {
+  const uint64_t stream = kEvalStreamBase + static_cast<uint64_t>(evaluations_);
+  ++evaluations_;
+  last_eval_ = evaluate_policy(
+      eval_env_, [this](const std::vector<double>& obs) { return agent_.act(obs, true); },
+      static_cast<int>(config_.eval_episodes), config_.seed, stream);
+  eval_in_row_ = true;
+  progress_.has_eval = true;
+  progress_.last_eval_step = agent_.env_steps();
+  progress_.last_eval_mean = last_eval_.mean_return();
+  progress_.last_eval_std = last_eval_.std_return();
+  if (last_eval_.mean_return() > best_eval_mean_) {
+    best_eval_mean_ = last_eval_.mean_return();
+    agent_.save_checkpoint(run_dir_ + "/best/sac.ckpt", false);
+    std::ostringstream yaml;
+    yaml.precision(10);
+    yaml << "steps: " << agent_.env_steps() << "\n"
+         << "eval_episodes: " << config_.eval_episodes << "\n"
+         << "eval_mean_return: " << last_eval_.mean_return() << "\n"
+         << "eval_std_return: " << last_eval_.std_return() << "\n"
+         << "eval_success_rate: " << last_eval_.success_rate() << "\n";
+    write_file_atomically(run_dir_ + "/best/eval.yaml", yaml.str());
+  }
+  progress_.best_eval_mean = best_eval_mean_;
+}
+
+void Trainer::write_log_row() {
+  std::map<std::string, double> row;
+  row["time/total_timesteps"] = static_cast<double>(agent_.env_steps());
+  row["time/time_elapsed"] = elapsed_s_;
+  row["time/fps"] = progress_.steps_per_s;
+  row["time/episodes"] = static_cast<double>(episodes_);
+  if (!recent_.empty()) {
+    double ret = 0, len = 0, succ = 0;
+    for (const auto& r : recent_) {
+      ret += r.ret;
+      len += static_cast<double>(r.length);
+      succ += r.success ? 1.0 : 0.0;
+    }
+    const double n = static_cast<double>(recent_.size());
+    row["rollout/ep_rew_mean"] = ret / n;
+    row["rollout/ep_len_mean"] = len / n;
+    row["rollout/success_rate"] = succ / n;
+  }
+  if (eval_in_row_) {
+    row["eval/mean_reward"] = last_eval_.mean_return();
+    row["eval/std_reward"] = last_eval_.std_return();
+    double len = 0;
+    for (int l : last_eval_.lengths) len += l;
+    row["eval/mean_ep_length"] = last_eval_.lengths.empty() ? 0 : len / last_eval_.lengths.size();
+    row["eval/success_rate"] = last_eval_.success_rate();
+    eval_in_row_ = false;
+  }
+  row["train/n_updates"] = static_cast<double>(agent_.n_updates());
+  row["train/n_skipped"] = static_cast<double>(agent_.n_skipped());
+  if (metric_count_ > 0) {
+    // Means over the interval's gradient steps (SB3 logs the last one; a mean is steadier).
+    for (const auto& [key, sum] : metric_sums_) {
+      row["train/" + (key == "entropy_coef" ? std::string("ent_coef")
+                     : key == "entropy_coef_loss" ? std::string("ent_coef_loss") : key)] =
+          sum / static_cast<double>(metric_count_);
+    }
+  }
+  metric_sums_.clear();
+  metric_count_ = 0;
+  log_->write(row);
+}
+
+void Trainer::run(const std::function<bool()>& stop,
+                  const std::function<void(const TrainingProgress&)>& progress,
+                  double progress_period_s) {
+  using clock = std::chrono::steady_clock;
+  log_ = std::make_unique<ProgressLog>(run_dir_ + "/progress.csv", log_columns(), resumed_at_);
+  progress_.total_steps = config_.total_steps;
+
+  // An episode starts at the top of the loop, so a checkpoint taken at an episode boundary
+  // resumes exactly where an uninterrupted run would continue.
+  std::vector<double> obs;
+  bool need_reset = true;
+  double ep_return = 0.0;
+  int64_t ep_length = 0;
+  bool ep_success = false;
+
+  const auto start = clock::now();
+  auto last_report = start;
+  int64_t window_start_steps = agent_.env_steps();
+  auto window_start = start;
+  const double elapsed_before = elapsed_s_;
+
+  while (agent_.env_steps() < config_.total_steps && !stop()) {
+    if (need_reset) {
+      obs = train_env_.reset(
+          episode_seed(config_.seed, kTrainStream, static_cast<uint64_t>(episodes_)));
+      ++episodes_;
+      need_reset = false;
+      ep_return = 0.0;
+      ep_length = 0;
+      ep_success = false;
+    }
+    std::vector<double> action = agent_.act(obs);
+    StepResult step = train_env_.step(action);
+    agent_.observe({obs, action, step.reward, step.observation, step.terminated, step.truncated});
+    ep_return += step.reward;
+    ++ep_length;
+    ep_success = ep_success || step.info.success;
+
+    const Metrics metrics = agent_.update();
+    static const char* const kLogged[] = {"critic_loss", "actor_loss", "entropy_coef",
+                                          "entropy_coef_loss", "entropy", "q_mean"};
+    if (!metrics.empty() && metrics.count("skipped") && metrics.at("skipped") == 0.0) {
+      for (const char* key : kLogged) {
+        auto it = metrics.find(key);
+        if (it != metrics.end()) metric_sums_[key] += it->second;
+      }
+      ++metric_count_;
+    }
+
+    if (step.terminated || step.truncated) {
+      recent_.push_back({ep_return, ep_length, ep_success});
+      if (recent_.size() > kRolloutWindow) recent_.pop_front();
+      need_reset = true;
+    } else {
+      obs = std::move(step.observation);
+    }
+
+    const int64_t steps = agent_.env_steps();
+    const auto now = clock::now();
+    elapsed_s_ = elapsed_before + std::chrono::duration<double>(now - start).count();
+    const double window_s = std::chrono::duration<double>(now - window_start).count();
+    if (window_s >= 10.0) {  // rate over a recent window, not since the start
+      progress_.steps_per_s = static_cast<double>(steps - window_start_steps) / window_s;
+      window_start = now;
+      window_start_steps = steps;
+    } else if (progress_.steps_per_s == 0.0 && window_s > 0.5) {
+      progress_.steps_per_s = static_cast<double>(steps - window_start_steps) / window_s;
+    }
+    if (config_.eval_interval > 0 && steps % config_.eval_interval == 0) evaluate_now();
+    if (steps % config_.log_interval == 0) write_log_row();
+    if (config_.checkpoint_interval > 0 && steps % config_.checkpoint_interval == 0 &&
+        steps < config_.total_steps) {
+      save_checkpoint();
+    }
+    progress_.steps = steps;
+    progress_.episodes = episodes_;
+    progress_.eta_s = progress_.steps_per_s > 0
+                          ? static_cast<double>(config_.total_steps - steps) / progress_.steps_per_s
+                          : 0.0;
+    if (progress && std::chrono::duration<double>(now - last_report).count() >= progress_period_s) {
+      progress(progress_);
+      last_report = now;
+    }
+  }
+  save_checkpoint();
+  if (agent_.env_steps() >= config_.total_steps) {
+    make_dirs(run_dir_ + "/final");
+    agent_.save_checkpoint(run_dir_ + "/final/sac.ckpt", false);
+  }
+  if (progress) progress(progress_);
+}
+
+}  // namespace qavatar_core

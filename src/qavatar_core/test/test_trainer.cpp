@@ -1,0 +1,212 @@
+// The training loop: evaluation arithmetic, progress.csv, best model, and exact resume.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "point_mass_env.hpp"
+#include "qavatar_core/io/progress_log.hpp"
+#include "qavatar_core/rl/evaluation.hpp"
+#include "qavatar_core/rl/sac.hpp"
+#include "qavatar_core/rl/trainer.hpp"
+#include "qavatar_msgs/errors.hpp"
+
+namespace qc = qavatar_core;
+
+namespace {
+
+// Reward 1 per step for `length` steps, success on the last one.
+class CountingEnv : public qc::Env {
+ public:
+  explicit CountingEnv(int length) : length_(length) {
+    spec_.observation_space = qc::Box{{0.0}, {1e9}, {"t"}};
+    spec_.action_space = qc::Box{{-1.0}, {1.0}, {"a"}};
+  }
+  const qc::EnvSpec& spec() const override { return spec_; }
+  std::vector<double> reset(uint64_t seed) override {
+    seeds.push_back(seed);
+    t_ = 0;
+    return {0.0};
+  }
+  qc::StepResult step(const std::vector<double>& a) override {
+    ++t_;
+    qc::StepResult r;
+    r.observation = {static_cast<double>(t_)};
+    r.reward = 1.0 + a.at(0);
+    r.truncated = t_ >= length_;
+    r.info.success = t_ == length_;
+    return r;
+  }
+  std::vector<uint64_t> seeds;
+
+ private:
+  qc::EnvSpec spec_;
+  int length_;
+  int t_ = 0;
+};
+
+std::string temp_dir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/qavatar_trainer_" + name + "_" +
+                          std::to_string(::getpid());
+  std::system(("rm -rf '" + dir + "'").c_str());
+  return dir;
+}
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+// Drops the wall-clock columns (time_elapsed, fps), which differ between runs.
+std::string without_time_columns(const std::string& row) {
+  std::stringstream ss(row);
+  std::string cell, out;
+  int i = 0;
+  while (std::getline(ss, cell, ',')) {
+    if (i != 1 && i != 2) out += cell + ",";
+    ++i;
+  }
+  return out;
+}
+
+TEST(Evaluation, ReturnsLengthsAndSuccessAreCountedPerEpisode) {
+  CountingEnv env(4);
+  const auto r = qc::evaluate_policy(env, [](const std::vector<double>&) {
+    return std::vector<double>{0.5};
+  }, 3, 11);
+  ASSERT_EQ(r.returns.size(), 3u);
+  for (double ret : r.returns) EXPECT_DOUBLE_EQ(ret, 4 * 1.5);
+  EXPECT_EQ(r.lengths, (std::vector<int>{4, 4, 4}));
+  EXPECT_DOUBLE_EQ(r.mean_return(), 6.0);
+  EXPECT_DOUBLE_EQ(r.std_return(), 0.0);
+  EXPECT_DOUBLE_EQ(r.success_rate(), 1.0);
+  // Distinct, reproducible episode seeds.
+  EXPECT_NE(env.seeds[0], env.seeds[1]);
+  EXPECT_EQ(env.seeds[0], qc::episode_seed(11, 1, 0));
+}
+
+TEST(Evaluation, StdIsThePopulationStd) {
+  qc::EvaluationResult r;
+  r.returns = {1.0, 3.0};
+  EXPECT_DOUBLE_EQ(r.mean_return(), 2.0);
+  EXPECT_DOUBLE_EQ(r.std_return(), 1.0);
+}
+
+TEST(ProgressLog, ResumeDropsRowsWrittenAfterTheCheckpoint) {
+  const std::string dir = temp_dir("log");
+  std::system(("mkdir -p '" + dir + "'").c_str());
+  const std::string path = dir + "/progress.csv";
+  {
+    qc::ProgressLog log(path, {"steps", "x"});
+    for (int s = 100; s <= 500; s += 100) log.write({{"steps", s}, {"x", s * 0.5}});
+  }
+  {
+    qc::ProgressLog log(path, {"steps", "x"}, 300);
+    log.write({{"steps", 400}});
+  }
+  EXPECT_EQ(lines_of(path), (std::vector<std::string>{"steps,x", "100,50", "200,100", "300,150", "400,"}));
+  EXPECT_THROW(qc::ProgressLog(path, {"steps", "y"}, 300), qavatar_msgs::ConfigError);
+}
+
+qc::SacConfig small_sac(uint64_t seed) {
+  qc::SacConfig c;
+  c.hidden_sizes = {32, 32};
+  c.batch_size = 32;
+  c.learning_starts = 50;
+  c.seed = seed;
+  return c;
+}
+
+qc::TrainerConfig small_trainer(int64_t steps) {
+  qc::TrainerConfig t;
+  t.total_steps = steps;
+  t.eval_interval = 100;
+  t.eval_episodes = 2;
+  t.log_interval = 100;
+  t.checkpoint_interval = 200;
+  t.seed = 5;
+  return t;
+}
+
+TEST(Trainer, WritesProgressBestModelAndFinalModel) {
+  const std::string dir = temp_dir("basic");
+  qc::test::PointMassEnv train_env, eval_env;
+  qc::Sac sac(small_sac(1), qc::sac_dims_from_spec(train_env.spec()));
+  qc::Trainer trainer(small_trainer(400), sac, train_env, eval_env, dir);
+  int reports = 0;
+  trainer.run([] { return false; }, [&](const qc::TrainingProgress&) { ++reports; }, 0.0);
+  EXPECT_EQ(trainer.steps(), 400);
+  EXPECT_GT(reports, 0);
+  const auto lines = lines_of(dir + "/progress.csv");
+  ASSERT_EQ(lines.size(), 5u);  // header + 4 rows
+  EXPECT_EQ(lines[0].rfind("time/total_timesteps,", 0), 0u);
+  EXPECT_EQ(lines[4].rfind("400,", 0), 0u);
+  EXPECT_NO_THROW(qc::read_checkpoint_manifest(dir + "/best/sac.ckpt"));
+  EXPECT_NO_THROW(qc::read_checkpoint_manifest(dir + "/final/sac.ckpt"));
+  EXPECT_EQ(lines_of(dir + "/checkpoints/latest"), (std::vector<std::string>{"ckpt_00000400"}));
+}
+
+TEST(Trainer, InterruptedAndResumedRunEqualsAnUninterruptedOne) {
+  // Stops at step 200, a checkpoint and an episode boundary (horizon 20), so the resumed run
+  // must reproduce the uninterrupted one row for row.
+  const std::string a = temp_dir("straight"), b = temp_dir("resumed");
+  {
+    qc::test::PointMassEnv train_env, eval_env;
+    qc::Sac sac(small_sac(3), qc::sac_dims_from_spec(train_env.spec()));
+    qc::Trainer trainer(small_trainer(400), sac, train_env, eval_env, a);
+    trainer.run([] { return false; }, nullptr);
+  }
+  {
+    qc::test::PointMassEnv train_env, eval_env;
+    qc::Sac sac(small_sac(3), qc::sac_dims_from_spec(train_env.spec()));
+    qc::Trainer trainer(small_trainer(400), sac, train_env, eval_env, b);
+    trainer.run([&] { return sac.env_steps() >= 200; }, nullptr);
+    EXPECT_EQ(trainer.steps(), 200);
+  }
+  {
+    qc::test::PointMassEnv train_env, eval_env;
+    qc::Sac sac(small_sac(99), qc::sac_dims_from_spec(train_env.spec()));  // seed overwritten by resume
+    qc::Trainer trainer(small_trainer(400), sac, train_env, eval_env, b);
+    ASSERT_TRUE(trainer.resume());
+    EXPECT_EQ(trainer.steps(), 200);
+    trainer.run([] { return false; }, nullptr);
+    EXPECT_EQ(trainer.steps(), 400);
+  }
+  const auto la = lines_of(a + "/progress.csv"), lb = lines_of(b + "/progress.csv");
+  ASSERT_EQ(la.size(), lb.size());
+  for (size_t i = 0; i < la.size(); ++i) {
+    EXPECT_EQ(without_time_columns(la[i]), without_time_columns(lb[i])) << "row " << i;
+  }
+}
+
+TEST(Trainer, ResumeWithoutCheckpointReportsFalse) {
+  const std::string dir = temp_dir("empty");
+  qc::test::PointMassEnv train_env, eval_env;
+  qc::Sac sac(small_sac(1), qc::sac_dims_from_spec(train_env.spec()));
+  qc::Trainer trainer(small_trainer(100), sac, train_env, eval_env, dir);
+  EXPECT_FALSE(trainer.resume());
+}
+
+TEST(Trainer, OnlyTheNewestCheckpointsAreKept) {
+  const std::string dir = temp_dir("keep");
+  qc::test::PointMassEnv train_env, eval_env;
+  qc::Sac sac(small_sac(1), qc::sac_dims_from_spec(train_env.spec()));
+  auto config = small_trainer(1000);
+  config.checkpoint_interval = 100;
+  config.eval_interval = 0;
+  config.checkpoint_replay_buffer = false;
+  qc::Trainer trainer(config, sac, train_env, eval_env, dir);
+  trainer.run([] { return false; }, nullptr);
+  std::ifstream old_one(dir + "/checkpoints/ckpt_00000800.sac");
+  std::ifstream kept(dir + "/checkpoints/ckpt_00000900.sac");
+  std::ifstream newest(dir + "/checkpoints/ckpt_00001000.sac");
+  EXPECT_FALSE(old_one.good());
+  EXPECT_TRUE(kept.good());
+  EXPECT_TRUE(newest.good());
+}
+
+}  // namespace
