@@ -1,9 +1,28 @@
 cmake_minimum_required(VERSION 3.16)
 project(qavatar_bringup VERSION 0.1.0 LANGUAGES CXX)
 
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(QAVATAR_WARNINGS "-Wall;-Wextra;-Wpedantic" CACHE STRING "warning flags for our own code")
+
 find_package(qavatar_msgs REQUIRED)
+find_package(qavatar_core REQUIRED)
+find_package(qavatar_sim REQUIRED)
+
+# --- verbs: `qavatar train`, `qavatar eval` (in-process; no DDS) ---------------------------
+add_library(qavatar_verb_support STATIC verbs/verb_support.cpp)
+target_link_libraries(qavatar_verb_support PUBLIC qavatar_core::core qavatar_msgs::base)
+target_compile_options(qavatar_verb_support PRIVATE ${QAVATAR_WARNINGS})
+foreach(verb train eval)
+  add_executable(qavatar_verb_${verb} verbs/${verb}.cpp)
+  target_link_libraries(qavatar_verb_${verb} PRIVATE qavatar_verb_support qavatar_sim::sim)
+  target_compile_options(qavatar_verb_${verb} PRIVATE ${QAVATAR_WARNINGS})
+  set_target_properties(qavatar_verb_${verb} PROPERTIES OUTPUT_NAME ${verb})
+  install(TARGETS qavatar_verb_${verb} DESTINATION lib/qavatar/verbs)
+endforeach()
 
 install(PROGRAMS scripts/qavatar DESTINATION bin)
+install(DIRECTORY config/ DESTINATION share/qavatar_bringup/config)
 install(FILES package.xml DESTINATION share/qavatar_bringup)
 
 include(CTest)
@@ -11,4 +30,9 @@ if(BUILD_TESTING)
   # The command line itself: dispatch, listing, unknown names -> exit 2.
   add_test(NAME test_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_cli.sh
            ${CMAKE_CURRENT_SOURCE_DIR}/scripts/qavatar)
+  # The train and eval verbs end to end on a short run.
+  add_test(NAME test_train_eval COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_train_eval.sh
+           $<TARGET_FILE:qavatar_verb_train> $<TARGET_FILE:qavatar_verb_eval>
+           ${CMAKE_CURRENT_SOURCE_DIR}/config)
+  set_tests_properties(test_train_eval PROPERTIES TIMEOUT 600)
 endif()

@@ -1,0 +1,27 @@
+# SAC on Wipe with the Panda: the source model of the Wipe transfer (paper: 500k steps,
+# SB3 defaults, gamma 0.9, best checkpoint by evaluation every 2000 steps over 5 episodes).
+#   qavatar train --config <this file> [--steps N] [--seed S] [--out DIR] [--resume]
+train:
+  ros__parameters:
+    task: wipe
+    robot: panda
+    seed: 0
+    env:
+      horizon: 1000
+      horizon_is_terminal: false   # the paper's code treated the horizon as terminal
+      reward_shaping: true
+    sac:
+      learning_rate: 0.0003
+      batch_size: 256
+      buffer_size: 1000000
+      learning_starts: 100
+      tau: 0.005
+      hidden_sizes: [256, 256]
+      ent_coef_init: 1.0
+    train:
+      total_steps: 500000
+      eval_interval: 2000
+      eval_episodes: 5
+      log_interval: 2000
+      checkpoint_interval: 20000
+      checkpoint_replay_buffer: true

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# `qavatar train` and `qavatar eval` end to end: a short Door/Panda run, its files, resume,
+# evaluation of the best model, and the exit codes of bad invocations.
+set -u
+train=$1 eval=$2 config=$3
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0 fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+expect_code() {  # expect_code NAME CODE cmd...
+  local name=$1 code=$2; shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"; local rc=$?
+  if [ "$rc" -eq "$code" ]; then ok; else bad "$name: exit $rc, expected $code: $(tail -3 "$tmp/err")"; fi
+}
+small=(-p env.horizon:=50 -p sac.hidden_sizes:=[32,32] -p sac.batch_size:=32
+       -p train.eval_interval:=100 -p train.eval_episodes:=1 -p train.log_interval:=100
+       -p train.checkpoint_interval:=100)
+run="$tmp/run"
+
+expect_code "short training run" 0 "$train" --config "$config/train_door_panda.yaml" --steps 200 \
+  --seed 3 --out "$run" "${small[@]}"
+grep -q "blas: " "$tmp/err" && ok || bad "BLAS backend not reported"
+[ "$(wc -l < "$run/progress.csv")" -eq 3 ] && ok || bad "progress.csv should have a header and 2 rows: $(cat "$run/progress.csv")"
+head -1 "$run/progress.csv" | grep -q "^time/total_timesteps,.*eval/mean_reward" && ok || bad "progress.csv header"
+[ -f "$run/best/sac.ckpt" ] && [ -f "$run/best/eval.yaml" ] && ok || bad "best model missing"
+[ -f "$run/final/sac.ckpt" ] && ok || bad "final model missing"
+grep -q "seed: 3" "$run/config.yaml" && ok || bad "resolved config lacks the seed"
+
+expect_code "same run directory without --resume" 2 "$train" --config "$config/train_door_panda.yaml" \
+  --steps 300 --seed 3 --out "$run" "${small[@]}"
+expect_code "resume to 300 steps" 0 "$train" --config "$config/train_door_panda.yaml" --steps 300 \
+  --seed 3 --out "$run" --resume "${small[@]}"
+grep -q "resumed .* at step 200" "$tmp/err" && ok || bad "resume not reported: $(cat "$tmp/err")"
+[ "$(wc -l < "$run/progress.csv")" -eq 4 ] && ok || bad "resumed progress.csv should have 3 rows"
+
+expect_code "eval the best model" 0 "$eval" --policy "$run/best" --task door --robot panda \
+  --episodes 2 -p env.horizon:=50 --json
+grep -q '"episodes":2' "$tmp/out" && grep -q '"mean_return":' "$tmp/out" && ok || bad "eval JSON: $(cat "$tmp/out")"
+expect_code "eval on the wrong robot names both dims" 2 "$eval" --policy "$run/best" --task door \
+  --robot ur5e --episodes 1 -p env.horizon:=5
+grep -q "obs 46 / act 8" "$tmp/err" && grep -q "obs 51 / act 7" "$tmp/err" && ok || bad "dims mismatch message: $(cat "$tmp/err")"
+
+expect_code "unknown task" 2 "$train" --task doorr --steps 10 --out "$tmp/x"
+expect_code "unknown key in config" 2 "$train" --config "$config/train_door_panda.yaml" -p sac.lr:=0.1 --out "$tmp/y"
+expect_code "out-of-range value" 2 "$train" -p sac.tau:=2.0 --out "$tmp/z"
+expect_code "missing policy file" 1 "$eval" --policy "$tmp/none.ckpt" --task door --robot panda
+expect_code "help" 0 "$train" --help
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
