@@ -51,6 +51,12 @@ target_link_libraries(qavatar_sim_envs PRIVATE qavatar_sim)
 target_compile_options(qavatar_sim_envs PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_sim_envs PROPERTIES OUTPUT_NAME envs)
 
+find_package(glfw3 REQUIRED)
+add_executable(qavatar_sim_render tools/render.cpp tools/png_writer.cpp)
+target_link_libraries(qavatar_sim_render PRIVATE qavatar_sim glfw)
+target_compile_options(qavatar_sim_render PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_sim_render PROPERTIES OUTPUT_NAME render)
+
 # --- sim_node: the only target here that links DDS ------------------------------------------
 add_executable(sim_node nodes/sim_node.cpp)
 target_link_libraries(sim_node PRIVATE qavatar_sim qavatar_msgs::runtime)
@@ -67,7 +73,7 @@ install(DIRECTORY include/ DESTINATION include)
 install(DIRECTORY models/ DESTINATION share/qavatar_sim/models)
 install(TARGETS qavatar_sim EXPORT qavatar_simTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
-install(TARGETS qavatar_sim_envs DESTINATION lib/qavatar/verbs)
+install(TARGETS qavatar_sim_envs qavatar_sim_render DESTINATION lib/qavatar/verbs)
 install(TARGETS sim_node DESTINATION lib/qavatar_sim)
 install(TARGETS bench_env_step DESTINATION lib/qavatar/bench)
 install(EXPORT qavatar_simTargets NAMESPACE qavatar_sim:: DESTINATION share/qavatar_sim/cmake)

@@ -23,16 +23,17 @@ WipeEnv::WipeEnv(const RobotSpec& robot, const TaskConfig& config)
   table_body_ = id(mjOBJ_BODY, "wipe_table");
   table_geom_ = id(mjOBJ_GEOM, "table_top");
   pad_geom_ = id(mjOBJ_GEOM, "wipe_pad_geom");
-  dirt_body_ = id(mjOBJ_BODY, "dirt");
   const int sensor = id(mjOBJ_SENSOR, "tool_force");
   force_sensor_adr_ = model_->sensor_adr[sensor];
   first_marker_geom_ = id(mjOBJ_GEOM, "dirt_00");
   for (int i = 0; i < kMarkers; ++i) {
     char name[16];
     std::snprintf(name, sizeof name, "dirt_%02d", i);
-    if (id(mjOBJ_GEOM, name) != first_marker_geom_ + i) {
-      throw qavatar_msgs::ConfigError("wipe scene: expected the dirt_NN geoms in order");
+    const int body = id(mjOBJ_BODY, name);
+    if (id(mjOBJ_GEOM, name) != first_marker_geom_ + i || model_->body_mocapid[body] < 0) {
+      throw qavatar_msgs::ConfigError(std::string("wipe scene: expected mocap body and geom '") + name + "' in order");
     }
+    marker_mocap_[i] = model_->body_mocapid[body];
   }
   // Geom roles: arm links vs the tool subtree vs everything else.
   const mjModel* m = model_.get();
@@ -61,10 +62,8 @@ void WipeEnv::show_marker(int i, bool visible) { model_->geom_rgba[4 * (first_ma
 void WipeEnv::set_marker(int i, const std::array<double, 3>& world) {
   markers_[i] = world;
   wiped_[i] = false;
-  // The dirt body sits at the table top centre with identity orientation.
-  const double* origin = model_->body_pos + 3 * table_body_;
-  double* p = model_->geom_pos + 3 * (first_marker_geom_ + i);
-  for (int k = 0; k < 3; ++k) p[k] = world[k] - origin[k];
+  double* p = data_->mocap_pos + 3 * marker_mocap_[i];
+  for (int k = 0; k < 3; ++k) p[k] = world[k];
   show_marker(i, true);
 }
 

@@ -32,7 +32,7 @@ class WipeEnv : public SimEnv {
   int wiped_count() const;
   bool wiped(int i) const { return wiped_[i]; }
   const std::array<double, 3>& marker(int i) const { return markers_[i]; }  // world centre, m
-  // Test hook: moves marker i (world centre) and marks it unwiped.
+  // Test hook: moves marker i (world centre) and marks it unwiped (call forward() to render it).
   void set_marker(int i, const std::array<double, 3>& world);
   bool tool_in_contact() const;
   // World centre of the pad's contact face and its outward normal (toward the wiped surface).
@@ -57,7 +57,8 @@ class WipeEnv : public SimEnv {
   // Centroid and spread (max distance to the centroid) of unwiped markers; false when none.
   bool unwiped_stats(double centroid[3], double* radius) const;
 
-  int table_body_, table_geom_, pad_geom_, dirt_body_, force_sensor_adr_;
+  int table_body_, table_geom_, pad_geom_, force_sensor_adr_;
+  std::array<int, kMarkers> marker_mocap_{};  // mocap index of each marker body
   int first_marker_geom_;
   std::vector<unsigned char> geom_role_;  // [ngeom]
   std::array<std::array<double, 3>, kMarkers> markers_{};
