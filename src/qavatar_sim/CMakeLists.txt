@@ -87,7 +87,7 @@ include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   find_package(Eigen3 REQUIRED NO_MODULE)
-  foreach(t test_models test_envs test_tasks)
+  foreach(t test_models test_envs test_tasks test_arm)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE qavatar_sim Eigen3::Eigen GTest::gtest_main)
     target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})
@@ -105,4 +105,15 @@ if(BUILD_TESTING)
   add_test(NAME test_sim_node COMMAND test_sim_node
            --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_sim_node.gtest.xml)
   set_tests_properties(test_sim_node PROPERTIES TIMEOUT 150)
+  add_executable(test_tools test/test_tools.cpp)
+  target_link_libraries(test_tools PRIVATE GTest::gtest_main)
+  target_compile_options(test_tools PRIVATE ${QAVATAR_WARNINGS})
+  target_compile_definitions(test_tools PRIVATE
+    QAVATAR_SIM_ENVS="$<TARGET_FILE:qavatar_sim_envs>"
+    QAVATAR_SIM_RENDER="$<TARGET_FILE:qavatar_sim_render>")
+  add_test(NAME test_tools COMMAND test_tools
+           --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_tools.gtest.xml)
+  # The tools read the models from the source tree, so the tests do not need an install.
+  set_tests_properties(test_tools PROPERTIES TIMEOUT 120
+    ENVIRONMENT "QAVATAR_SIM_MODELS=${CMAKE_CURRENT_SOURCE_DIR}/models")
 endif()

@@ -1,6 +1,8 @@
 // Door and Wipe rewards, success and termination, from states set up by hand.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "qavatar_sim/registry.hpp"
@@ -228,3 +230,48 @@ TEST_P(WipeTest, AllMarkersWipedIsSuccessAndTerminates) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, WipeTest, ::testing::Values("panda", "ur5e"));
+
+// The whole path: the joint-velocity controller lowers the pad onto the table (resolved-rate
+// motion from the site Jacobian) until it presses on a marker placed on the table under it.
+TEST_P(WipeTest, PressingThePadThroughTheControllerWipesTheMarkerUnderIt) {
+  auto env = make<qs::WipeEnv>("wipe", GetParam());
+  env->reset(11);
+  const mjModel* m = env->model();
+  const double* pad = env->data()->site_xpos + 3 * env->arm().eef_site();
+  // Marker 0 on the table right under the pad centre; the rest far away in a corner.
+  env->set_marker(0, {pad[0], pad[1], qs::WipeEnv::kTableTop_m + qs::WipeEnv::kMarkerHalfHeight_m});
+  for (int i = 1; i < qs::WipeEnv::kMarkers; ++i) env->set_marker(i, {0.35, 0.3, env->marker(0)[2]});
+  env->forward();
+  const size_t n = env->arm().dof();
+  std::vector<double> jac(3 * m->nv);
+  int wiped_steps = 0;
+  double wiped_total = 0;
+  bool pressed = false;
+  for (int t = 0; t < 60 && !pressed; ++t) {
+    mj_jacSite(m, env->data(), jac.data(), nullptr, env->arm().eef_site());
+    Eigen::MatrixXd j(3, n);
+    for (size_t c = 0; c < n; ++c) {
+      for (int r = 0; r < 3; ++r) j(r, c) = jac[r * m->nv + env->arm().dof_address()[c]];
+    }
+    const Eigen::Vector3d v(0, 0, -0.04);  // m/s down
+    const Eigen::VectorXd dq = j.transpose() * (j * j.transpose() + 1e-4 * Eigen::Matrix3d::Identity()).ldlt().solve(v);
+    std::vector<double> a(n);
+    for (size_t i = 0; i < n; ++i) a[i] = std::clamp(dq[i] / 0.5, -1.0, 1.0);
+    const auto r = env->step(a);
+    ASSERT_FALSE(r.terminated) << "step " << t << ": arm contact " << r.info.metrics.at("arm_contact")
+                               << " joint limit " << r.info.metrics.at("joint_limit");
+    wiped_total += r.info.metrics.at("new_wiped");
+    if (r.info.metrics.at("new_wiped") > 0) ++wiped_steps;
+    pressed = env->wiped(0);
+  }
+  EXPECT_TRUE(pressed) << "the pad reached the table and wiped the marker";
+  EXPECT_TRUE(env->tool_in_contact());
+  EXPECT_EQ(wiped_total, 1.0);
+  EXPECT_EQ(wiped_steps, 1);
+  EXPECT_FALSE(env->wiped(1));
+  // Keep pressing: the marker is not counted again.
+  for (int t = 0; t < 5; ++t) {
+    const auto r = env->step(std::vector<double>(n, 0.0));
+    EXPECT_EQ(r.info.metrics.at("new_wiped"), 0.0);
+  }
+}
