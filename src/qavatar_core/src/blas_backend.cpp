@@ -1,8 +1,10 @@
 #include "qavatar_core/blas_backend.hpp"
 
 #include <dlfcn.h>
+#include <malloc.h>
 #include <limits.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -34,6 +36,38 @@ std::string blas_backend() {
     return "reference";
   }
   return path.substr(path.find_last_of('/') + 1);
+}
+
+std::string blas_core() {
+  using CoreName = char* (*)();
+  auto core = reinterpret_cast<CoreName>(::dlsym(RTLD_DEFAULT, "openblas_get_corename"));
+  if (core == nullptr) return "";
+  const char* name = core();
+  return name == nullptr ? "" : name;
+}
+
+void reexec_with_faster_blas_kernel(char** argv) {
+  if (::getenv("OPENBLAS_CORETYPE") != nullptr) return;
+  std::string core = blas_core();
+  std::transform(core.begin(), core.end(), core.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (core != "haswell") return;
+  __builtin_cpu_init();
+  if (!__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512bw") ||
+      !__builtin_cpu_supports("avx512dq") || !__builtin_cpu_supports("avx512vl")) {
+    return;
+  }
+  ::setenv("OPENBLAS_CORETYPE", "SkylakeX", 1);
+  ::execv("/proc/self/exe", argv);
+  ::unsetenv("OPENBLAS_CORETYPE");  // exec failed: carry on as we are
+}
+
+void tune_memory_allocator() {
+  static const bool done = [] {
+    ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    ::mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    return true;
+  }();
+  (void)done;
 }
 
 int set_compute_threads(int threads) {

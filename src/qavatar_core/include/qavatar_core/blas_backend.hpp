@@ -14,10 +14,30 @@ std::string blas_backend();
 // Resolved path of the library that provides sgemm_ ("" when none).
 std::string blas_library_path();
 
+// OpenBLAS's kernel family in use ("Haswell", "SkylakeX", "Zen", ...); "" when the BLAS is not
+// OpenBLAS.
+std::string blas_core();
+
+// Debian 12's OpenBLAS 0.3.21 takes AMD Zen 4 for Haswell and runs its AVX2 sgemm at about
+// half the speed of its AVX-512 ("SkylakeX") kernel on the same CPU (measured 383 vs 191 us
+// for a 256x256x256 sgemm). OpenBLAS reads OPENBLAS_CORETYPE only when it is loaded, so: when
+// OPENBLAS_CORETYPE is unset, this process's OpenBLAS runs the Haswell kernels and the CPU has
+// AVX-512 F/BW/DQ/VL, this sets OPENBLAS_CORETYPE=SkylakeX and re-executes the program
+// (/proc/self/exe, same argv and environment). Returns (doing nothing) otherwise, or when
+// exec fails. Call first thing in main(), before threads exist.
+void reexec_with_faster_blas_kernel(char** argv);
+
 // Sets LibTorch's intra-op threads AND the BLAS library's own pool (OpenBLAS keeps a pthread
 // pool that torch::set_num_threads does not touch; left alone it spins on every core and
 // slows small matmuls down). Returns the BLAS thread count now in effect (-1 when the BLAS
 // has no such control).
 int set_compute_threads(int threads);
+
+// Makes glibc malloc keep freed memory instead of returning it to the kernel (raises
+// M_MMAP_THRESHOLD to 64 MiB and M_TRIM_THRESHOLD to 1 GiB). LibTorch on CPU has no caching
+// allocator: every activation of a 256-wide batch is a fresh 0.25-0.5 MiB block, which glibc
+// otherwise mmaps/trims each time, so each SAC update page-faults its whole working set
+// (measured: about half the update time). Process-wide; idempotent; Sac's constructor calls it.
+void tune_memory_allocator();
 
 }  // namespace qavatar_core

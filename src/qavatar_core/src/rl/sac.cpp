@@ -6,6 +6,7 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/rl/sac_internals.hpp"
 #include "qavatar_msgs/errors.hpp"
 
@@ -216,6 +217,7 @@ Sac::Sac(const SacConfig& config, const SacDims& dims) {
   validate(config);
   if (dims.obs_dim <= 0 || dims.act_dim <= 0) throw qavatar_msgs::ConfigError("SAC: obs_dim and act_dim must be positive");
   if (!(dims.gamma > 0 && dims.gamma < 1)) throw qavatar_msgs::ConfigError("SAC: gamma " + exact(dims.gamma) + " is not in (0, 1)");
+  tune_memory_allocator();
   impl_ = std::make_unique<Impl>(config, dims);
 }
 
