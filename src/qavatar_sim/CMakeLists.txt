@@ -75,6 +75,8 @@ install(TARGETS qavatar_sim EXPORT qavatar_simTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
 install(TARGETS qavatar_sim_envs qavatar_sim_render DESTINATION lib/qavatar/verbs)
 install(TARGETS sim_node DESTINATION lib/qavatar_sim)
+# Also as a verb: `qavatar sim -p task:=door -p robot:=ur5e ...`.
+install(PROGRAMS $<TARGET_FILE:sim_node> DESTINATION lib/qavatar/verbs RENAME sim)
 install(TARGETS bench_env_step DESTINATION lib/qavatar/bench)
 install(EXPORT qavatar_simTargets NAMESPACE qavatar_sim:: DESTINATION share/qavatar_sim/cmake)
 configure_package_config_file(cmake/qavatar_simConfig.cmake.in

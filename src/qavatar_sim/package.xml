@@ -15,10 +15,12 @@
 
   <buildtool_depend>cmake</buildtool_depend>
   <depend>libmujoco-dev</depend>
+  <depend>libglfw3-dev</depend>
   <depend>libeigen3-dev</depend>
   <depend>qavatar_core</depend>
   <depend>qavatar_msgs</depend>
   <test_depend>libgtest-dev</test_depend>
+  <test_depend>xvfb</test_depend>
 
   <export>
     <build_type>cmake</build_type>

@@ -170,7 +170,12 @@ class SimNode {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         collect_stale_locked();
-        if (pending_ && Clock::now() - received_at_ <= 2 * period) action = pending_;
+        // Like a drive, the last command stays in force until the watchdog expires.
+        if (pending_ && Clock::now() - received_at_ <= 2 * period) {
+          action = pending_;
+          std::vector<double> v(action->values().begin(), action->values().end());
+          if (!env_->valid_action(v)) pending_.reset();  // rejected once, not every period
+        }
       }
       if (!do_step(action ? &*action : nullptr)) break;
       if (Clock::now() > next) {
@@ -222,7 +227,7 @@ class SimNode {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       ++step_;
-      pending_.reset();
+      if (lockstep_) pending_.reset();  // lockstep: each action answers exactly one step
     }
     if (!done) {
       publish_observation();

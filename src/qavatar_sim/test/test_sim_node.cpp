@@ -190,6 +190,36 @@ TEST(SimNode, RealtimeHoldsOnSilenceAndRejectsBadActions) {
   EXPECT_GT(s.at("steps"), 10u) << stats;
 }
 
+TEST(SimNode, RealtimeFollowsAStreamOfValidActions) {
+  const int domain = qavatar_sim_test::private_domain(4);
+  setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
+  qm::Node node("streaming_policy");
+  auto act_pub = node.create_publisher<qm::msg::Action>("/ur5e/action", qm::Qos::reliable());
+  Child sim(QAVATAR_SIM_NODE,
+            {"-p", "task:=door", "-p", "robot:=ur5e", "-p", "mode:=realtime", "-p", "env_id:=1", "-p",
+             "models_dir:=" QAVATAR_SIM_SOURCE_MODELS},
+            domain);
+  ASSERT_EQ(sim.read_line(), "sim_node ready");
+  ASSERT_TRUE(act_pub->wait_for_matched(1, 20s));
+  qm::msg::Action a;
+  a.env_id(1);
+  a.episode(0);
+  a.values(std::vector<float>(7, 0.05f));
+  for (int i = 0; i < 60; ++i) {  // 1.5 s at 40 Hz, faster than the 20 Hz control rate
+    a.step(i);
+    act_pub->publish(a);
+    std::this_thread::sleep_for(25ms);
+  }
+  sim.signal(SIGINT);
+  const auto s = parse_stats(read_until(sim, "sim_node stats"));
+  EXPECT_EQ(sim.wait(20s), 0);
+  ASSERT_FALSE(s.empty());
+  EXPECT_EQ(s.at("rejected_actions"), 0u);
+  EXPECT_GE(s.at("steps"), 20u);
+  // Only the steps before the first action arrived may hold.
+  EXPECT_LT(s.at("watchdog_holds"), s.at("steps") / 3) << "holds " << s.at("watchdog_holds") << " of " << s.at("steps");
+}
+
 TEST(SimNode, BadParametersExitTwo) {
   const int domain = qavatar_sim_test::private_domain(2);
   for (const std::vector<std::string>& args :

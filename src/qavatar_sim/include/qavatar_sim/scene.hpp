@@ -1,7 +1,7 @@
 #pragma once
 
 // Builds a MuJoCo model from the MJCF files in models/: a scene template (door_scene.xml,
-// wipe_scene.xml, arm_scene.xml) whose <include file="..."/> elements and ${name} variables
+// wipe_scene.xml) whose <include file="..."/> elements and ${name} variables
 // are expanded here, so one arm file serves every scene and end effector. Included files are
 // whole MJCF documents; their <mujoco> root is dropped and their children are inserted where
 // the include stood (MuJoCo's own include semantics, plus variables). Comments are removed

@@ -149,7 +149,7 @@ qavatar_core::StepResult SimEnv::step(const std::vector<double>& action) {
   if (arm_->has_gripper()) cmd.gripper = applied_action_[n];
   arm_->write(cmd);
   physics_step();
-  return finish_step(false);
+  return finish_step();
 }
 
 qavatar_core::StepResult SimEnv::hold() {
@@ -158,7 +158,7 @@ qavatar_core::StepResult SimEnv::hold() {
   for (size_t i = 0; i < n; ++i) applied_action_[i] = 0.0;
   if (arm_->has_gripper()) applied_action_[n] = arm_->gripper_controller()->command();
   physics_step();
-  return finish_step(false);
+  return finish_step();
 }
 
 qavatar_core::StepResult SimEnv::hold_impl_rejected() {
@@ -167,7 +167,7 @@ qavatar_core::StepResult SimEnv::hold_impl_rejected() {
   return r;
 }
 
-qavatar_core::StepResult SimEnv::finish_step(bool rejected) {
+qavatar_core::StepResult SimEnv::finish_step() {
   ++elapsed_steps_;
   Evaluation e = evaluate();
   qavatar_core::StepResult r;
@@ -177,7 +177,6 @@ qavatar_core::StepResult SimEnv::finish_step(bool rejected) {
   r.terminated = e.terminated || (r.truncated && config_.horizon_is_terminal);
   r.info.success = e.success;
   r.info.metrics = std::move(e.metrics);
-  if (rejected) r.info.metrics["action_rejected"] = 1.0;
   success_seen_ = success_seen_ || e.success;
   for (double v : r.observation) {
     if (!std::isfinite(v)) {  // diverged physics: end the episode rather than feed NaNs on

@@ -105,7 +105,7 @@ class SimEnv : public qavatar_core::Env {
   std::vector<std::string> object_names_;  // [object_dim]
 
  private:
-  qavatar_core::StepResult finish_step(bool rejected);
+  qavatar_core::StepResult finish_step();
   qavatar_core::StepResult hold_impl_rejected();
 
   std::vector<double> applied_action_;  // [act_dim]
