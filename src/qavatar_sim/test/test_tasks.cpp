@@ -275,3 +275,55 @@ TEST_P(WipeTest, PressingThePadThroughTheControllerWipesTheMarkerUnderIt) {
     EXPECT_EQ(r.info.metrics.at("new_wiped"), 0.0);
   }
 }
+
+namespace {
+
+// Resolved-rate step toward `target` (world, m) for the eef site: a = J+ k (target - eef) / 0.5.
+std::vector<double> reach_action(qs::SimEnv& env, const double target[3], double gain, size_t act_dim, double grip) {
+  const mjModel* m = env.model();
+  const size_t n = env.arm().dof();
+  std::vector<double> jac(3 * m->nv);
+  mj_jacSite(m, env.data(), jac.data(), nullptr, env.arm().eef_site());
+  Eigen::MatrixXd j(3, n);
+  for (size_t c = 0; c < n; ++c) {
+    for (int r = 0; r < 3; ++r) j(r, c) = jac[r * m->nv + env.arm().dof_address()[c]];
+  }
+  const double* eef = env.data()->site_xpos + 3 * env.arm().eef_site();
+  Eigen::Vector3d v(target[0] - eef[0], target[1] - eef[1], target[2] - eef[2]);
+  v *= gain;
+  if (v.norm() > 0.15) v *= 0.15 / v.norm();  // m/s
+  const Eigen::VectorXd dq = j.transpose() * (j * j.transpose() + 1e-4 * Eigen::Matrix3d::Identity()).ldlt().solve(v);
+  std::vector<double> a(act_dim, 0.0);
+  for (size_t i = 0; i < n; ++i) a[i] = std::clamp(dq[i] / 0.5, -1.0, 1.0);
+  if (act_dim > n) a[n] = grip;
+  return a;
+}
+
+}  // namespace
+
+// The task is physically solvable by the arm: the gripper, driven through the controller, pushes
+// the lever down and the handle turns (the handle term rises).
+TEST_P(DoorTest, PushingTheLeverDownThroughTheControllerTurnsTheHandle) {
+  auto env = make<qs::DoorEnv>("door", GetParam());
+  env->reset(4);
+  const size_t dim = env->spec().action_space.dim();
+  const double* handle = site(*env, "handle");
+  // Above the bar, 3 cm in from its free end, then 8 cm down.
+  const int latch = mj_name2id(env->model(), mjOBJ_BODY, "latch");
+  const double* latch_pos = env->data()->xpos + 3 * latch;
+  double above[3], below[3];
+  for (int k = 0; k < 3; ++k) above[k] = handle[k] + 0.2 * (latch_pos[k] - handle[k]);
+  above[2] = handle[2] + 0.06;
+  std::copy(above, above + 3, below);
+  below[2] = handle[2] - 0.08;
+  for (int t = 0; t < 60; ++t) env->step(reach_action(*env, above, 4.0, dim, 1.0));
+  const double* eef = env->data()->site_xpos + 3 * env->arm().eef_site();
+  EXPECT_LT(std::hypot(eef[0] - above[0], eef[1] - above[1], eef[2] - above[2]), 0.03);
+  double best_handle = 0.0;
+  for (int t = 0; t < 40; ++t) {
+    const auto r = env->step(reach_action(*env, below, 4.0, dim, 1.0));
+    best_handle = std::max(best_handle, r.info.metrics.at("handle_reward"));
+  }
+  EXPECT_GT(std::abs(env->data()->qpos[env->latch_qpos_address()]), 0.36) << "past the latch release angle";
+  EXPECT_GT(best_handle, 0.06);
+}
