@@ -71,6 +71,7 @@ target_compile_options(bench_env_step PRIVATE ${QAVATAR_WARNINGS})
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ DESTINATION include)
 install(DIRECTORY models/ DESTINATION share/qavatar_sim/models)
+install(DIRECTORY config/ DESTINATION share/qavatar_sim/config)
 install(TARGETS qavatar_sim EXPORT qavatar_simTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
 install(TARGETS qavatar_sim_envs qavatar_sim_render DESTINATION lib/qavatar/verbs)
@@ -103,7 +104,8 @@ if(BUILD_TESTING)
   target_compile_options(test_sim_node PRIVATE ${QAVATAR_WARNINGS})
   target_compile_definitions(test_sim_node PRIVATE
     QAVATAR_SIM_SOURCE_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/models"
-    QAVATAR_SIM_NODE="$<TARGET_FILE:sim_node>")
+    QAVATAR_SIM_NODE="$<TARGET_FILE:sim_node>"
+    QAVATAR_SIM_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config")
   add_test(NAME test_sim_node COMMAND test_sim_node
            --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_sim_node.gtest.xml)
   set_tests_properties(test_sim_node PROPERTIES TIMEOUT 150)

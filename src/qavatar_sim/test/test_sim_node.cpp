@@ -86,7 +86,7 @@ TEST(SimNode, LockstepTwoEpisodesWithAScriptedPolicy) {
   auto act_pub = node.create_publisher<qm::msg::Action>("/ur5e/action", qm::Qos::reliable());
 
   Child sim(QAVATAR_SIM_NODE,
-            {"-p", "env_id:=3", "-p", "task:=door", "-p", "robot:=ur5e", "-p", "mode:=lockstep", "-p",
+            {"--params-file", QAVATAR_SIM_CONFIG "/sim_node.yaml", "-p", "env_id:=3", "-p", "task:=door", "-p", "robot:=ur5e", "-p", "mode:=lockstep", "-p",
              "episodes:=2", "-p", "horizon:=50", "-p", "seed:=5", "-p", "wait_for_subscribers:=1", "-p",
              "models_dir:=" QAVATAR_SIM_SOURCE_MODELS},
             domain);
