@@ -216,7 +216,7 @@ TEST(Controller, ClipsTorqueAndCompensatesGravity) {
 namespace {
 
 struct Trajectory {
-  std::vector<double> values;  // observations and rewards, concatenated
+  std::vector<double> values;  // observations, rewards and terminated flags, concatenated
 };
 
 Trajectory rollout(qs::SimEnv& env, uint64_t seed, int steps) {
@@ -231,7 +231,7 @@ Trajectory rollout(qs::SimEnv& env, uint64_t seed, int steps) {
     auto r = env.step(a);
     t.values.insert(t.values.end(), r.observation.begin(), r.observation.end());
     t.values.push_back(r.reward);
-    if (r.terminated || r.truncated) break;
+    t.values.push_back(r.terminated ? 1.0 : 0.0);  // keep stepping: all `steps` are compared
   }
   return t;
 }
@@ -249,6 +249,7 @@ TEST(Determinism, SameSeedGivesBitIdenticalTrajectories) {
     auto e2 = make(task, robot);
     const Trajectory a = rollout(*e1, 42, 200);
     const Trajectory b = rollout(*e2, 42, 200);
+    ASSERT_EQ(a.values.size(), (200 + 1) * e1->spec().observation_space.dim() + 200 * 2);
     EXPECT_TRUE(bit_identical(a, b)) << task << "/" << robot;
     // Reusing the first env (after an episode that changed its state) gives the same again.
     rollout(*e1, 7, 30);
