@@ -57,7 +57,7 @@ class WipeEnv : public SimEnv {
   // Centroid and spread (max distance to the centroid) of unwiped markers; false when none.
   bool unwiped_stats(double centroid[3], double* radius) const;
 
-  int table_body_, table_geom_, pad_geom_, force_sensor_adr_;
+  int table_geom_, pad_geom_, force_sensor_adr_;
   std::array<int, kMarkers> marker_mocap_{};  // mocap index of each marker body
   int first_marker_geom_;
   std::vector<unsigned char> geom_role_;  // [ngeom]
