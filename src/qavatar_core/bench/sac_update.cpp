@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
@@ -33,6 +34,13 @@ namespace {
 
 constexpr int64_t kObs = 51, kAct = 7, kBatch = 256, kHidden = 256;
 constexpr int64_t kFill = 20000;  // transitions in the replay buffer
+
+// Thread CPU time: on a shared machine it excludes time this thread waited for a core.
+double cpu_s() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -285,14 +293,17 @@ int main(int argc, char** argv) {
   }
 
   const double peak = sgemm_gflops(1.0);
-  std::vector<double> ours_ms, naive_ms;
+  std::vector<double> ours_ms, naive_ms, ours_cpu_ms, naive_cpu_ms;
   for (int r = 0; r < rounds; ++r) {
-    double start = now_s();
+    double start = now_s(), start_cpu = cpu_s();
     for (int i = 0; i < updates; ++i) sac.train_step();
     ours_ms.push_back((now_s() - start) * 1e3 / updates);
+    ours_cpu_ms.push_back((cpu_s() - start_cpu) * 1e3 / updates);
     start = now_s();
+    start_cpu = cpu_s();
     for (int i = 0; i < updates; ++i) naive.update();
     naive_ms.push_back((now_s() - start) * 1e3 / updates);
+    naive_cpu_ms.push_back((cpu_s() - start_cpu) * 1e3 / updates);
   }
   const double peak_after = sgemm_gflops(1.0);
   const double ours = median(ours_ms), base = median(naive_ms);
@@ -305,6 +316,7 @@ int main(int argc, char** argv) {
                                   ",\"baseline_min\":" + fmt(*std::min_element(naive_ms.begin(), naive_ms.end())) +
                                   ",\"updates\":" + std::to_string(updates) + ",\"rounds\":" + std::to_string(rounds) +
                                   context);
+  emit("cpu_ms_per_update", median(ours_cpu_ms), vs_baseline(median(naive_cpu_ms), median(ours_cpu_ms)));
   emit("gflop_per_update", flops_ours / 1e9, vs_baseline(flops_naive / 1e9, flops_ours / 1e9));
   emit("gflops", gflops_ours, vs_baseline(gflops_naive, gflops_ours));
   emit("fraction_of_sgemm_peak", gflops_ours / best_peak, vs_baseline(gflops_naive / best_peak, gflops_ours / best_peak));

@@ -61,13 +61,15 @@ void reexec_with_faster_blas_kernel(char** argv) {
   ::unsetenv("OPENBLAS_CORETYPE");  // exec failed: carry on as we are
 }
 
-void tune_memory_allocator() {
+bool tune_memory_allocator() {
   static const bool done = [] {
-    ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
-    ::mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    return true;
+    // 32 MiB is glibc's upper limit for M_MMAP_THRESHOLD on 64-bit (larger values are
+    // rejected, and any explicit setting turns the dynamic threshold off, leaving 128 KiB).
+    const bool mmap_ok = ::mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1;
+    const bool trim_ok = ::mallopt(M_TRIM_THRESHOLD, 1 << 30) == 1;
+    return mmap_ok && trim_ok;
   }();
-  (void)done;
+  return done;
 }
 
 int set_compute_threads(int threads) {

@@ -98,6 +98,7 @@ struct Sac::Impl {
   }
 
   Metrics train_step() {
+    torch::AutoGradMode enable_grad(true);  // also when a caller holds a NoGradGuard
     if (buffer.size() == 0) throw std::logic_error("Sac::train_step: the replay buffer is empty");
     if (!buffer.sample(config.batch_size, rng, batch_data.data_ptr<float>())) {
       return skipped_metrics("skipped_nonfinite_batch");
