@@ -24,12 +24,14 @@
       <geom name="door_top" class="object" type="box" pos="-0.02 0.01 0.35" size="0.29 0.03 0.02" material="wood_dark"/>
       <geom name="door_bottom" class="object" type="box" pos="-0.02 0.01 -0.315" size="0.29 0.03 0.015" material="wood_dark"/>
       <geom name="door_keeper" class="object" type="box" pos="-0.25 -0.021 -0.20" size="0.02 0.0095 0.02" material="metal"/>
-      <body name="door" pos="0.22 0 0">
-        <inertial pos="-0.22 0 0" mass="2.0" diaginertia="0.0563 0.0883 0.0325"/>
-        <joint name="door_hinge" type="hinge" axis="0 0 1" limited="true" range="0 0.4" damping="0.1"
-               frictionloss="0"/>
-        <geom name="door_panel" class="object" type="box" pos="-0.22 0 0" size="0.22 0.02 0.29" material="wood"/>
-        <body name="latch" pos="-0.37 -0.02 -0.20">
+      <!-- The door body's origin is the panel centre (as in robosuite), so door_pos moves as
+           the door swings; the hinge axis is at the panel's +x edge. -->
+      <body name="door" pos="0 0 0">
+        <inertial pos="0 0 0" mass="2.0" diaginertia="0.0563 0.0883 0.0325"/>
+        <joint name="door_hinge" type="hinge" pos="0.22 0 0" axis="0 0 1" limited="true" range="0 0.4"
+               damping="0.1" frictionloss="0"/>
+        <geom name="door_panel" class="object" type="box" pos="0 0 0" size="0.22 0.02 0.29" material="wood"/>
+        <body name="latch" pos="-0.15 -0.02 -0.20">
           <inertial pos="0.005 -0.03 0" mass="0.1" diaginertia="2e-4 3e-4 2e-4"/>
           <joint name="latch" type="hinge" axis="0 1 0" limited="true" range="-1.57 1.57" stiffness="1"
                  springref="0" frictionloss="0.1" damping="0.01" armature="0.001"/>

@@ -90,6 +90,22 @@ TEST_P(DoorTest, HingePastPointThreeIsSuccessWithRewardOne) {
   EXPECT_FALSE(e.terminated);  // Door does not end on success
 }
 
+TEST_P(DoorTest, DoorPosIsThePanelCentreAndMovesAsTheDoorSwings) {
+  auto env = make<qs::DoorEnv>("door", GetParam());
+  env->reset(2);
+  const auto closed = env->observation();
+  // door_pos (obs 0..2) is the panel's centre: the panel geom's world position.
+  const int panel = mj_name2id(env->model(), mjOBJ_GEOM, "door_panel");
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(closed[k], env->data()->geom_xpos[3 * panel + k], 1e-9);
+  env->data()->qpos[env->hinge_qpos_address()] = 0.35;
+  env->forward();
+  const auto open = env->observation();
+  const double moved = std::hypot(open[0] - closed[0], open[1] - closed[1]);
+  EXPECT_NEAR(moved, 2 * 0.22 * std::sin(0.35 / 2), 1e-6);  // chord of the panel's half-width
+  // door_to_eef_pos (obs 6..8) = door_pos - eef_pos follows it.
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(open[6 + k] - closed[6 + k], open[k] - closed[k], 1e-9);
+}
+
 TEST_P(DoorTest, DoorSwingsOnlyAfterTheHandleIsTurned) {
   auto env = make<qs::DoorEnv>("door", GetParam());
   env->reset(4);
@@ -227,6 +243,30 @@ TEST_P(WipeTest, AllMarkersWipedIsSuccessAndTerminates) {
   // No markers remain, so no distance term: 100 x 50 + 25.5 + the contact-force terms.
   EXPECT_NEAR(e.metrics.at("reward_unscaled"), 100 * 50.0 + 25.5 + e.metrics.at("force_reward"), 1e-9);
   EXPECT_DOUBLE_EQ(env->observation()[0], 1.0);
+}
+
+TEST_P(WipeTest, CentroidOffsetIsZeroOnceEveryMarkerIsWiped) {
+  auto env = make<qs::WipeEnv>("wipe", GetParam());
+  env->reset(11);
+  press_table_to_pad(*env);
+  double face[3], n[3];
+  env->pad_face(face, n);
+  for (int i = 0; i < qs::WipeEnv::kMarkers; ++i) {
+    env->set_marker(i, {face[0] - 0.002 * n[0], face[1] - 0.002 * n[1], face[2] - 0.002 * n[2]});
+  }
+  env->forward();
+  env->evaluate();
+  const auto obs = env->observation();
+  for (int k = 5; k < 8; ++k) EXPECT_EQ(obs[k], 0.0) << "gripper_to_wipe_centroid[" << k - 5 << "]";
+}
+
+TEST_P(WipeTest, PadFrictionLeavesTheTableFrictionInForce) {
+  // MuJoCo takes the larger of two geoms' frictions: the pad's must not exceed the table's.
+  auto env = make<qs::WipeEnv>("wipe", GetParam());
+  const mjModel* m = env->model();
+  const int pad = mj_name2id(m, mjOBJ_GEOM, "wipe_pad_geom");
+  ASSERT_GE(pad, 0);
+  EXPECT_LE(m->geom_friction[3 * pad], 0.03);
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, WipeTest, ::testing::Values("panda", "ur5e"));

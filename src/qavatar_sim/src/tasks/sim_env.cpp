@@ -101,7 +101,8 @@ std::vector<double> SimEnv::reset(uint64_t seed) {
   mjModel* m = model_.get();
   mjData* d = data_.get();
   mj_resetData(m, d);
-  std::normal_distribution<double> noise(0.0, config_.initial_noise_rad);
+  // (sigma must be > 0 for std::normal_distribution; 0 means no noise and draws nothing)
+  std::normal_distribution<double> noise(0.0, std::max(config_.initial_noise_rad, 1e-12));
   const auto& qadr = arm_->qpos_address();
   for (size_t i = 0; i < arm_->dof(); ++i) {
     const double q = robot_.rest_pose[i] + (config_.initial_noise_rad > 0 ? noise(rng) : 0.0);

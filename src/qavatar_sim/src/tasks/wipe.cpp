@@ -91,7 +91,9 @@ void WipeEnv::randomize(std::mt19937_64& rng) {
 }
 
 void WipeEnv::after_reset() {
-  for (int k = 0; k < 3; ++k) force_bias_[k] = data_->sensordata[force_sensor_adr_ + k];
+  // The reset state is unactuated (every ctrl is 0), so its sensor reading is not the tool's
+  // resting load; like robosuite, take the bias after the first controlled step.
+  force_bias_pending_ = true;
 }
 
 WipeEnv::ContactSummary WipeEnv::contacts() const {
@@ -152,6 +154,10 @@ Evaluation WipeEnv::evaluate() {
   }
   const double* f = d->sensordata + force_sensor_adr_;
   const double force = norm3(f);
+  if (force_bias_pending_) {
+    for (int k = 0; k < 3; ++k) force_bias_[k] = f[k];
+    force_bias_pending_ = false;
+  }
   const double df[3] = {f[0] - force_bias_[0], f[1] - force_bias_[1], f[2] - force_bias_[2]};
   int new_wiped = 0;
   double r = 0.0;
@@ -217,13 +223,13 @@ Evaluation WipeEnv::evaluate() {
 
 void WipeEnv::object_observation(double* out) const {
   double centroid[3], radius;
-  unwiped_stats(centroid, &radius);
+  const bool remaining = unwiped_stats(centroid, &radius);
   out[0] = static_cast<double>(wiped_count()) / kMarkers;
   out[1] = radius;
   const double* eef = data_->site_xpos + 3 * arm_->eef_site();
   for (int k = 0; k < 3; ++k) {
     out[2 + k] = centroid[k];
-    out[5 + k] = centroid[k] - eef[k];
+    out[5 + k] = remaining ? centroid[k] - eef[k] : 0.0;  // robosuite: zeros once all are wiped
   }
 }
 

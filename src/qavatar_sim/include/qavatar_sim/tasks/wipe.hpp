@@ -63,7 +63,8 @@ class WipeEnv : public SimEnv {
   std::vector<unsigned char> geom_role_;  // [ngeom]
   std::array<std::array<double, 3>, kMarkers> markers_{};
   std::array<bool, kMarkers> wiped_{};
-  std::array<double, 3> force_bias_{};   // N, sensor reading at reset
+  std::array<double, 3> force_bias_{};   // N, sensor reading after the first controlled step
+  bool force_bias_pending_ = true;       // set at reset; the first evaluate() takes the bias
 };
 
 }  // namespace qavatar_sim
