@@ -1,6 +1,7 @@
 // Throttled logging, log levels and the shutdown signal's wake-up.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <thread>
 
 #include "qavatar_msgs/errors.hpp"
@@ -66,6 +67,24 @@ TEST(ShutdownSignal, RequestWakesWaiters) {
   EXPECT_TRUE(shutdown.requested());
   EXPECT_EQ(shutdown.signal_number(), 0);
   stopper.join();
+}
+
+}  // namespace
+
+namespace {
+
+TEST(ShutdownSignal, SignalDeliveredToAnotherThreadStillStops) {
+  qm::ShutdownSignal shutdown;
+  // A thread started before or after, that does not block the signal, may receive it.
+  std::thread other([] { ::raise(SIGTERM); });  // raise() targets the calling thread
+  other.join();
+  EXPECT_TRUE(shutdown.wait_for(5s));
+  EXPECT_EQ(shutdown.signal_number(), SIGTERM);
+}
+
+TEST(ShutdownSignal, OnlyOneAtATime) {
+  qm::ShutdownSignal first;
+  EXPECT_THROW(qm::ShutdownSignal second, std::logic_error);
 }
 
 }  // namespace

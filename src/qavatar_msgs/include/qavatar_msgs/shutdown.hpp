@@ -8,10 +8,10 @@
 
 namespace qavatar_msgs {
 
-// Turns SIGINT/SIGTERM into a flag and a wake-up, safely: the signals are blocked in the
-// constructing thread (and so in every thread started after it) and received by one
-// dedicated thread with sigtimedwait, which may lock and notify. Construct it first in main,
-// before any DDS entity starts its threads.
+// Turns SIGINT/SIGTERM into a flag and a wake-up, safely from any thread: the handler only
+// writes to a pipe, and a dedicated watcher thread sets the flag and notifies. One instance per
+// process at a time (construct it early in main); the previous handlers come back when it is
+// destroyed.
 class ShutdownSignal {
  public:
   ShutdownSignal();
