@@ -180,6 +180,13 @@ TEST(TwinCritic, ShapesTargetCopyAndPolyak) {
   const torch::Tensor q = critic.q(obs, act);
   expect_shape(q, {2, 5});
   EXPECT_FALSE(torch::allclose(q[0], q[1]));  // members are initialised independently
+  const torch::Tensor qf = critic.q_frozen(torch::cat({obs, act}, 1));
+  expect_shape(qf, {2, 5});
+  EXPECT_TRUE(torch::allclose(qf, q));
+  expect_shape(critic.parameters().flat(), {critic.parameters().numel()});
+  expect_shape(critic.parameters().flat_grad(), {critic.parameters().numel()});
+  // Each member: (4 + 2) * 16 + 16 + 16 * 16 + 16 + 16 + 1 parameters.
+  EXPECT_EQ(critic.parameters().numel(), 2 * ((6 * 16 + 16) + (16 * 16 + 16) + (16 + 1)));
   torch::NoGradGuard no_grad;
   expect_shape(critic.q_target(torch::cat({obs, act}, 1)), {2, 5});
   EXPECT_TRUE(torch::equal(critic.parameters().flat(), critic.target_parameters().flat()));
