@@ -110,7 +110,7 @@ if(BUILD_TESTING)
            --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_sim_node.gtest.xml)
   set_tests_properties(test_sim_node PROPERTIES TIMEOUT 150)
   add_executable(test_tools test/test_tools.cpp)
-  target_link_libraries(test_tools PRIVATE GTest::gtest_main)
+  target_link_libraries(test_tools PRIVATE qavatar_msgs::base GTest::gtest_main)  # base: the testing headers
   target_compile_options(test_tools PRIVATE ${QAVATAR_WARNINGS})
   target_compile_definitions(test_tools PRIVATE
     QAVATAR_SIM_ENVS="$<TARGET_FILE:qavatar_sim_envs>"

@@ -6,7 +6,7 @@
 
 #include "qavatar_msgs/messages.hpp"
 #include "qavatar_msgs/node.hpp"
-#include "test_support.hpp"
+#include "qavatar_msgs/testing/child_process.hpp"
 
 namespace qm = qavatar_msgs;
 using namespace std::chrono_literals;
@@ -17,7 +17,7 @@ const std::string kPeer = QAVATAR_TEST_PEER;
 const std::string kData = QAVATAR_TEST_DATA;
 
 TEST(MultiProcess, TenThousandTransitionsNoneLostNoneDuplicated) {
-  const int domain = qavatar_test::private_domain();
+  const int domain = qavatar_msgs::testing::private_domain();
   qm::Node node("receiver", {domain, ""});
   std::mutex mutex;
   std::vector<uint32_t> steps;
@@ -26,7 +26,7 @@ TEST(MultiProcess, TenThousandTransitionsNoneLostNoneDuplicated) {
         std::lock_guard<std::mutex> lock(mutex);
         steps.push_back(t.step());
       });
-  qavatar_test::Child peer(kPeer, {"-p", "mode:=transitions", "-p", "count:=10000"}, domain);
+  qavatar_msgs::testing::Child peer(kPeer, {"-p", "mode:=transitions", "-p", "count:=10000"}, domain);
   EXPECT_EQ(peer.read_line(), "done");
   EXPECT_EQ(peer.wait(30s), 0);
   ASSERT_TRUE(qm::detail::wait_until_count(
@@ -48,8 +48,8 @@ TEST(MultiProcess, TenThousandTransitionsNoneLostNoneDuplicated) {
 }
 
 TEST(MultiProcess, LateJoinerGetsTheLastLatchedSampleAndPeerStopsCleanlyOnSigterm) {
-  const int domain = qavatar_test::private_domain();
-  qavatar_test::Child peer(kPeer, {"-p", "mode:=latched", "-p", "count:=3"}, domain);
+  const int domain = qavatar_msgs::testing::private_domain();
+  qavatar_msgs::testing::Child peer(kPeer, {"-p", "mode:=latched", "-p", "count:=3"}, domain);
   ASSERT_EQ(peer.read_line(), "ready");  // published before this process subscribed
   qm::Node node("late_joiner", {domain, ""});
   std::mutex mutex;
@@ -76,8 +76,8 @@ TEST(MultiProcess, LateJoinerGetsTheLastLatchedSampleAndPeerStopsCleanlyOnSigter
 }
 
 TEST(MultiProcess, SigintAlsoStopsCleanly) {
-  qavatar_test::Child peer(kPeer, {"-p", "mode:=latched", "-p", "count:=1"},
-                           qavatar_test::private_domain());
+  qavatar_msgs::testing::Child peer(kPeer, {"-p", "mode:=latched", "-p", "count:=1"},
+                           qavatar_msgs::testing::private_domain());
   ASSERT_EQ(peer.read_line(), "ready");
   peer.signal(SIGINT);
   EXPECT_EQ(peer.wait(10s), 0);
@@ -85,7 +85,7 @@ TEST(MultiProcess, SigintAlsoStopsCleanly) {
 
 // Bad configuration: exit 2, one line on stderr naming the problem, no hang.
 int exit_code_of(const std::vector<std::string>& args) {
-  qavatar_test::Child peer(kPeer, args, qavatar_test::private_domain());
+  qavatar_msgs::testing::Child peer(kPeer, args, qavatar_msgs::testing::private_domain());
   return peer.wait(20s);
 }
 
@@ -109,7 +109,7 @@ TEST(MultiProcess, DdsEntityThatCannotBeCreatedExitsWithCode1) {
 }
 
 TEST(MultiProcess, BadDomainIdExitsWithCode2) {
-  qavatar_test::Child peer(kPeer, {}, 233);  // ROS_DOMAIN_ID=233: out of range
+  qavatar_msgs::testing::Child peer(kPeer, {}, 233);  // ROS_DOMAIN_ID=233: out of range
   EXPECT_EQ(peer.wait(20s), 2);
 }
 

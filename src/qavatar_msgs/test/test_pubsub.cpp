@@ -6,7 +6,7 @@
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/messages.hpp"
 #include "qavatar_msgs/node.hpp"
-#include "test_support.hpp"
+#include "qavatar_msgs/testing/child_process.hpp"
 
 namespace qm = qavatar_msgs;
 using qavatar_msgs::msg::Transition;
@@ -38,7 +38,7 @@ Transition transition(uint32_t step) {
 }
 
 TEST(PubSub, TenThousandReliableMessagesAllArriveInOrder) {
-  const int domain = qavatar_test::private_domain();
+  const int domain = qavatar_msgs::testing::private_domain();
   qm::Node sender("sender", {domain, ""});
   qm::Node receiver("receiver", {domain, ""});
   Received got;
@@ -62,7 +62,7 @@ TEST(PubSub, TenThousandReliableMessagesAllArriveInOrder) {
 }
 
 TEST(PubSub, OnePublisherAndSubscriberInTheSameNode) {
-  qm::Node node("loopback", {qavatar_test::private_domain(), ""});
+  qm::Node node("loopback", {qavatar_msgs::testing::private_domain(), ""});
   Received got;
   auto sub = node.create_subscription<Transition>("/test/self", qm::Qos::reliable(),
                                                   [&](const Transition& t) { got.add(t); });
@@ -75,7 +75,7 @@ TEST(PubSub, OnePublisherAndSubscriberInTheSameNode) {
 }
 
 TEST(PubSub, ThrowingCallbackIsCountedAndTheNodeKeepsReceiving) {
-  qm::Node node("thrower", {qavatar_test::private_domain(), ""});
+  qm::Node node("thrower", {qavatar_msgs::testing::private_domain(), ""});
   Received got;
   auto sub = node.create_subscription<Transition>("/test/bad", qm::Qos::reliable(),
                                                   [&](const Transition& t) {
@@ -92,7 +92,7 @@ TEST(PubSub, ThrowingCallbackIsCountedAndTheNodeKeepsReceiving) {
 }
 
 TEST(Domains, ParticipantsOnDifferentDomainsDoNotSeeEachOther) {
-  const int a = qavatar_test::private_domain();
+  const int a = qavatar_msgs::testing::private_domain();
   const int b = a + 1;
   qm::Node on_a("node_a", {a, ""});
   qm::Node on_b("node_b", {b, ""});

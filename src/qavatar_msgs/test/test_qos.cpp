@@ -4,7 +4,7 @@
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/messages.hpp"
 #include "qavatar_msgs/node.hpp"
-#include "test_support.hpp"
+#include "qavatar_msgs/testing/child_process.hpp"
 
 namespace qm = qavatar_msgs;
 using qavatar_msgs::msg::Observation;
@@ -49,12 +49,12 @@ TEST(TopicNames, InvalidNamesAreRejected) {
 }
 
 TEST(XmlProfiles, MissingProfilesFileIsAConfigError) {
-  EXPECT_THROW(qm::Node("n", {qavatar_test::private_domain(), "/nonexistent/profiles.xml"}),
+  EXPECT_THROW(qm::Node("n", {qavatar_msgs::testing::private_domain(), "/nonexistent/profiles.xml"}),
                qm::ConfigError);
 }
 
 TEST(XmlProfiles, UnknownProfileNameIsAConfigError) {
-  qm::Node node("n", {qavatar_test::private_domain(), kData + "/profiles.xml"});
+  qm::Node node("n", {qavatar_msgs::testing::private_domain(), kData + "/profiles.xml"});
   try {
     node.create_publisher<Observation>("/test/obs", qm::Qos::from_name("profile:no_such"));
     FAIL() << "no error";
@@ -64,7 +64,7 @@ TEST(XmlProfiles, UnknownProfileNameIsAConfigError) {
 }
 
 TEST(XmlProfiles, NamedProfilesCarryMessages) {
-  qm::Node node("n", {qavatar_test::private_domain(), kData + "/profiles.xml"});
+  qm::Node node("n", {qavatar_msgs::testing::private_domain(), kData + "/profiles.xml"});
   std::atomic<int> got{0};
   auto sub = node.create_subscription<Observation>(
       "/test/profiled", qm::Qos::from_name("profile:test_keep_all_reader"),
@@ -78,7 +78,7 @@ TEST(XmlProfiles, NamedProfilesCarryMessages) {
 }
 
 TEST(XmlProfiles, WriterDdsRefusesIsARuntimeErrorNotAConfigError) {
-  qm::Node node("n", {qavatar_test::private_domain(), kData + "/profiles.xml"});
+  qm::Node node("n", {qavatar_msgs::testing::private_domain(), kData + "/profiles.xml"});
   try {
     node.create_publisher<Observation>("/test/bad_qos",
                                        qm::Qos::from_name("profile:test_inconsistent_writer"));
@@ -92,7 +92,7 @@ TEST(XmlProfiles, WriterDdsRefusesIsARuntimeErrorNotAConfigError) {
 }
 
 TEST(Topics, OneTopicNameCannotCarryTwoTypes) {
-  qm::Node node("n", {qavatar_test::private_domain(), ""});
+  qm::Node node("n", {qavatar_msgs::testing::private_domain(), ""});
   auto pub = node.create_publisher<Observation>("/test/typed", qm::Qos::reliable());
   EXPECT_THROW(node.create_publisher<qm::msg::Action>("/test/typed", qm::Qos::reliable()),
                qm::ConfigError);

@@ -9,13 +9,13 @@
 #include <mutex>
 #include <set>
 
-#include "child_process.hpp"
+#include "qavatar_msgs/testing/child_process.hpp"
 #include "qavatar_msgs/messages.hpp"
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_sim/registry.hpp"
 
 namespace qm = qavatar_msgs;
-using qavatar_sim_test::Child;
+using qavatar_msgs::testing::Child;
 using namespace std::chrono_literals;
 
 namespace {
@@ -56,7 +56,7 @@ std::string read_until(Child& c, const std::string& prefix) {
 }  // namespace
 
 TEST(SimNode, LockstepTwoEpisodesWithAScriptedPolicy) {
-  const int domain = qavatar_sim_test::private_domain();
+  const int domain = qavatar_msgs::testing::private_domain();
   setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
   qm::Node node("scripted_policy");
   const uint32_t kEnv = 3, kHorizon = 50, kSeed = 5;
@@ -159,7 +159,7 @@ TEST(SimNode, LockstepTwoEpisodesWithAScriptedPolicy) {
 }
 
 TEST(SimNode, RealtimeHoldsOnSilenceAndRejectsBadActions) {
-  const int domain = qavatar_sim_test::private_domain(1);
+  const int domain = qavatar_msgs::testing::private_domain(1);
   setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
   qm::Node node("bad_policy");
   auto act_pub = node.create_publisher<qm::msg::Action>("/arm0/action", qm::Qos::reliable());
@@ -191,7 +191,7 @@ TEST(SimNode, RealtimeHoldsOnSilenceAndRejectsBadActions) {
 }
 
 TEST(SimNode, RealtimeFollowsAStreamOfValidActions) {
-  const int domain = qavatar_sim_test::private_domain(4);
+  const int domain = qavatar_msgs::testing::private_domain(4);
   setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
   qm::Node node("streaming_policy");
   auto act_pub = node.create_publisher<qm::msg::Action>("/ur5e/action", qm::Qos::reliable());
@@ -221,7 +221,7 @@ TEST(SimNode, RealtimeFollowsAStreamOfValidActions) {
 }
 
 TEST(SimNode, BadParametersExitTwo) {
-  const int domain = qavatar_sim_test::private_domain(2);
+  const int domain = qavatar_msgs::testing::private_domain(2);
   for (const std::vector<std::string>& args :
        std::vector<std::vector<std::string>>{{"-p", "task:=dance"},
                                              {"-p", "mode:=fast"},

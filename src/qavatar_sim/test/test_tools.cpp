@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "child_process.hpp"
+#include "qavatar_msgs/testing/child_process.hpp"
 
-using qavatar_sim_test::Child;
+using qavatar_msgs::testing::Child;
 using namespace std::chrono_literals;
 
 namespace {
@@ -21,7 +21,7 @@ std::string all_output(Child& c) {
 }  // namespace
 
 TEST(Tools, EnvsListsEveryPairWithSizes) {
-  Child c(QAVATAR_SIM_ENVS, {"--json"}, qavatar_sim_test::private_domain(3));
+  Child c(QAVATAR_SIM_ENVS, {"--json"}, qavatar_msgs::testing::private_domain(3));
   const std::string out = all_output(c);
   EXPECT_EQ(c.wait(30s), 0);
   for (const char* row : {"{\"task\":\"door\",\"robot\":\"panda\",\"obs_dim\":46,\"act_dim\":8",
@@ -30,7 +30,7 @@ TEST(Tools, EnvsListsEveryPairWithSizes) {
                           "{\"task\":\"wipe\",\"robot\":\"ur5e\",\"obs_dim\":34,\"act_dim\":6"}) {
     EXPECT_NE(out.find(row), std::string::npos) << row << "\n" << out;
   }
-  Child bad(QAVATAR_SIM_ENVS, {"--yaml"}, qavatar_sim_test::private_domain(3));
+  Child bad(QAVATAR_SIM_ENVS, {"--yaml"}, qavatar_msgs::testing::private_domain(3));
   EXPECT_EQ(bad.wait(30s), 2);
 }
 
@@ -40,7 +40,7 @@ TEST(Tools, RenderUsageErrorsExitTwo) {
            {"--task", "door", "--robot", "kuka", "--out", "/tmp/x"},
            {"--task", "door", "--robot", "ur5e"},
            {"--task", "door", "--robot", "ur5e", "--out", "/tmp/x", "--steps", "-1"}}) {
-    Child c(QAVATAR_SIM_RENDER, args, qavatar_sim_test::private_domain(3));
+    Child c(QAVATAR_SIM_RENDER, args, qavatar_msgs::testing::private_domain(3));
     EXPECT_EQ(c.wait(30s), 2) << args[1] << " " << args[3];
   }
 }
@@ -51,7 +51,7 @@ TEST(Tools, RenderWritesPngFiles) {
   std::filesystem::remove_all(dir);
   Child c("/usr/bin/xvfb-run", {"-a", QAVATAR_SIM_RENDER, "--task", "wipe", "--robot", "ur5e", "--out", dir.string(),
                                 "--steps", "2", "--width", "160", "--height", "120"},
-          qavatar_sim_test::private_domain(3));
+          qavatar_msgs::testing::private_domain(3));
   const std::string out = all_output(c);
   ASSERT_EQ(c.wait(60s), 0) << out;
   for (const char* name : {"wipe_ur5e.png", "wipe_ur5e_0001.png", "wipe_ur5e_0002.png"}) {

@@ -1,6 +1,7 @@
 #pragma once
 
-// Small helpers shared by the runtime's tests: a per-process domain id and a child process.
+// Test helpers for multi-process tests of any package: a per-process DDS domain id and a child
+// process with its stdout on a pipe and its own ROS_DOMAIN_ID. Header-only; tests only.
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -8,18 +9,18 @@
 
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 extern char** environ;
 
-namespace qavatar_test {
+namespace qavatar_msgs::testing {
 
 // A domain id private to this test process, so concurrent test runs do not see each other.
-inline int private_domain() { return 10 + static_cast<int>(getpid() % 200); }
+inline int private_domain(int offset = 0) { return 10 + static_cast<int>((getpid() + offset) % 200); }
 
-// A child process with its stdout on a pipe.
 class Child {
  public:
   Child(const std::string& exe, const std::vector<std::string>& args, int domain) {
@@ -56,6 +57,9 @@ class Child {
     }
     if (out_ != nullptr) fclose(out_);
   }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
   // Next line of the child's stdout ("" at end of file).
   std::string read_line() {
     char buf[4096];
@@ -65,7 +69,7 @@ class Child {
     return s;
   }
   void signal(int sig) { kill(pid_, sig); }
-  // Exit code, or -1 when it did not exit within the timeout (it is then killed).
+  // Exit code, or -1 when it did not exit within the timeout.
   int wait(std::chrono::duration<double> timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     int status = 0;
@@ -83,4 +87,4 @@ class Child {
   FILE* out_ = nullptr;
 };
 
-}  // namespace qavatar_test
+}  // namespace qavatar_msgs::testing
