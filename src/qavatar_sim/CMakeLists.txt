@@ -9,16 +9,7 @@ set(QAVATAR_WARNINGS "-Wall;-Wextra;-Wpedantic" CACHE STRING "warning flags for 
 find_package(qavatar_core REQUIRED)
 find_package(qavatar_msgs REQUIRED)
 find_package(mujoco REQUIRED)
-# Debian's libmujoco-dev 2.2.2 lists /usr/include/libqhull_r/ in the target's include dirs
-# without shipping it; CMake refuses non-existent paths, so keep only the existing ones.
-get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
-set(_mujoco_existing)
-foreach(_dir ${_mujoco_includes})
-  if(EXISTS "${_dir}")
-    list(APPEND _mujoco_existing "${_dir}")
-  endif()
-endforeach()
-set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing}")
+include(cmake/mujoco_include_fix.cmake)
 find_package(Threads REQUIRED)
 include(GNUInstallDirs)
 
@@ -82,7 +73,8 @@ install(TARGETS bench_env_step DESTINATION lib/qavatar/bench)
 install(EXPORT qavatar_simTargets NAMESPACE qavatar_sim:: DESTINATION share/qavatar_sim/cmake)
 configure_package_config_file(cmake/qavatar_simConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/qavatar_simConfig.cmake INSTALL_DESTINATION share/qavatar_sim/cmake)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/qavatar_simConfig.cmake DESTINATION share/qavatar_sim/cmake)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/qavatar_simConfig.cmake cmake/mujoco_include_fix.cmake
+        DESTINATION share/qavatar_sim/cmake)
 install(FILES package.xml DESTINATION share/qavatar_sim)
 
 # --- tests ----------------------------------------------------------------------------------
