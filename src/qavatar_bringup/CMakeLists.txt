@@ -23,6 +23,7 @@ endforeach()
 
 install(PROGRAMS scripts/qavatar DESTINATION bin)
 install(DIRECTORY config/ DESTINATION share/qavatar_bringup/config)
+install(DIRECTORY sources/ DESTINATION share/qavatar_bringup/sources)
 install(FILES package.xml DESTINATION share/qavatar_bringup)
 
 include(CTest)
