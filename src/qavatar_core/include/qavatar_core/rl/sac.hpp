@@ -34,7 +34,8 @@ class TwinCritic;
 class Sac {
  public:
   // Validates the config (ConfigError). Seeds network init, the noise generator and the
-  // sampling RNG from config.seed.
+  // sampling RNG from config.seed. Side effect on the whole process: tune_memory_allocator()
+  // (glibc keeps freed memory; see blas_backend.hpp), without which every update page-faults.
   Sac(const SacConfig& config, const SacDims& dims);
   ~Sac();
   Sac(const Sac&) = delete;
