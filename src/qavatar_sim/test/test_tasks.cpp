@@ -152,6 +152,17 @@ class WipeTest : public ::testing::TestWithParam<std::string> {
     env.model()->body_pos[3 * table + 2] = lowest + 0.001;  // table body origin = top surface
     env.forward();
   }
+  // Resets, presses the table against the pad and puts all 100 markers just inside its face.
+  static void put_every_marker_under_the_pressed_pad(qs::WipeEnv& env) {
+    env.reset(11);
+    press_table_to_pad(env);
+    double face[3], n[3];
+    env.pad_face(face, n);
+    for (int i = 0; i < qs::WipeEnv::kMarkers; ++i) {
+      env.set_marker(i, {face[0] - 0.002 * n[0], face[1] - 0.002 * n[1], face[2] - 0.002 * n[2]});
+    }
+    env.forward();
+  }
 };
 
 TEST_P(WipeTest, MarkerUnderThePressedPadIsWipedExactlyOnce) {
@@ -228,14 +239,7 @@ TEST_P(WipeTest, ArmCollisionPenalisesAndTerminates) {
 
 TEST_P(WipeTest, AllMarkersWipedIsSuccessAndTerminates) {
   auto env = make<qs::WipeEnv>("wipe", GetParam());
-  env->reset(11);
-  press_table_to_pad(*env);
-  double face[3], n[3];
-  env->pad_face(face, n);
-  for (int i = 0; i < qs::WipeEnv::kMarkers; ++i) {
-    env->set_marker(i, {face[0] - 0.002 * n[0], face[1] - 0.002 * n[1], face[2] - 0.002 * n[2]});
-  }
-  env->forward();
+  put_every_marker_under_the_pressed_pad(*env);
   const auto e = env->evaluate();
   EXPECT_EQ(e.metrics.at("new_wiped"), 100.0);
   EXPECT_TRUE(e.success);
@@ -247,14 +251,7 @@ TEST_P(WipeTest, AllMarkersWipedIsSuccessAndTerminates) {
 
 TEST_P(WipeTest, CentroidOffsetIsZeroOnceEveryMarkerIsWiped) {
   auto env = make<qs::WipeEnv>("wipe", GetParam());
-  env->reset(11);
-  press_table_to_pad(*env);
-  double face[3], n[3];
-  env->pad_face(face, n);
-  for (int i = 0; i < qs::WipeEnv::kMarkers; ++i) {
-    env->set_marker(i, {face[0] - 0.002 * n[0], face[1] - 0.002 * n[1], face[2] - 0.002 * n[2]});
-  }
-  env->forward();
+  put_every_marker_under_the_pressed_pad(*env);
   env->evaluate();
   const auto obs = env->observation();
   for (int k = 5; k < 8; ++k) EXPECT_EQ(obs[k], 0.0) << "gripper_to_wipe_centroid[" << k - 5 << "]";
