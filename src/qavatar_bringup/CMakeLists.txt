@@ -22,7 +22,6 @@ foreach(verb train eval)
 endforeach()
 
 install(PROGRAMS scripts/qavatar DESTINATION bin)
-install(DIRECTORY config/ DESTINATION share/qavatar_bringup/config)
 install(DIRECTORY sources/ DESTINATION share/qavatar_bringup/sources)
 install(FILES package.xml DESTINATION share/qavatar_bringup)
 
@@ -34,6 +33,6 @@ if(BUILD_TESTING)
   # The train and eval verbs end to end on a short run.
   add_test(NAME test_train_eval COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_train_eval.sh
            $<TARGET_FILE:qavatar_verb_train> $<TARGET_FILE:qavatar_verb_eval>
-           ${CMAKE_CURRENT_SOURCE_DIR}/config)
+           ${CMAKE_CURRENT_SOURCE_DIR}/../../config)
   set_tests_properties(test_train_eval PROPERTIES TIMEOUT 600)
 endif()

@@ -3,6 +3,8 @@
 
 #include <cstdio>
 #include <iostream>
+#include <memory>
+#include <random>
 
 #include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/rl/evaluation.hpp"
@@ -19,6 +21,7 @@ namespace {
 
 const std::vector<Flag> kFlags = {
     {"--policy", "policy", true, "checkpoint file, or a directory holding sac.ckpt"},
+    {"--baseline", "baseline", true, "score a reference policy instead: motionless | random"},
     {"--task", "task", true, "task name"},
     {"--robot", "robot", true, "robot name"},
     {"--episodes", "episodes", true, "episodes to run"},
@@ -41,6 +44,9 @@ int main(int argc, char** argv) {
   return qm::guarded_main("qavatar eval", [&] {
     qm::Parameters params("eval");
     params.declare("policy", std::string(), "checkpoint file, or a directory holding sac.ckpt");
+    params.declare_choice("baseline", std::string(), {"", "motionless", "random"},
+                          "reference policy instead of --policy: motionless (zero action) or "
+                          "random (uniform in [-1, 1], seeded)");
     params.declare("task", std::string("door"), "task: door | wipe");
     params.declare("robot", std::string("panda"), "robot: panda | ur5e");
     params.declare_range("episodes", int64_t{20}, 1, 100000, "episodes to run");
@@ -50,35 +56,48 @@ int main(int argc, char** argv) {
     params.declare_range("threads", int64_t{1}, 1, 64, "LibTorch and BLAS threads");
     qavatar_bringup::declare_env_parameters(params);
     if (qavatar_bringup::parse_verb_args(params, kFlags, argc, argv)) {
-      std::cout << "usage: qavatar eval --policy DIR --task T --robot R [--episodes N] [--seed S]"
+      std::cout << "usage: qavatar eval (--policy DIR | --baseline motionless|random) --task T --robot R [--episodes N] [--seed S]"
                    " [--stochastic] [--json]\n\n"
                 << qavatar_bringup::flags_help(kFlags) << "\n"
                 << params.help();
       return 0;
     }
     std::string policy = params.get<std::string>("policy");
-    if (policy.empty()) throw qm::ConfigError("--policy is required");
+    const auto baseline = params.get<std::string>("baseline");
+    if (policy.empty() == baseline.empty()) {
+      throw qm::ConfigError("give exactly one of --policy and --baseline");
+    }
     if (is_directory(policy)) policy += "/sac.ckpt";
     const auto task = params.get<std::string>("task");
     const auto robot = params.get<std::string>("robot");
     auto env = qavatar_sim::make_env(task, robot, qavatar_bringup::env_config_from_parameters(params));
     qc::set_compute_threads(static_cast<int>(params.get<int64_t>("threads")));
 
-    auto sac = qc::load_sac(policy);
     const auto& spec = env->spec();
-    if (sac->dims().obs_dim != static_cast<int64_t>(spec.observation_space.dim()) ||
-        sac->dims().act_dim != static_cast<int64_t>(spec.action_space.dim())) {
-      throw qm::ConfigError(policy + ": policy has obs " + std::to_string(sac->dims().obs_dim) +
-                            " / act " + std::to_string(sac->dims().act_dim) + ", " + task + "/" +
-                            robot + " has obs " + std::to_string(spec.observation_space.dim()) +
-                            " / act " + std::to_string(spec.action_space.dim()));
-    }
     const bool deterministic = !params.get<bool>("stochastic");
     const int episodes = static_cast<int>(params.get<int64_t>("episodes"));
     const auto seed = static_cast<uint64_t>(params.get<int64_t>("seed"));
-    const auto result = qc::evaluate_policy(
-        *env, [&](const std::vector<double>& obs) { return sac->act(obs, deterministic); },
-        episodes, seed, kEvalVerbStream);
+    qc::PolicyFn act;
+    std::unique_ptr<qc::Sac> sac;
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+    const size_t act_dim = spec.action_space.dim();
+    if (baseline == "motionless") {
+      policy = "baseline:motionless";
+      act = [act_dim](const std::vector<double>&) { return std::vector<double>(act_dim, 0.0); };
+    } else if (baseline == "random") {
+      policy = "baseline:random";
+      act = [&](const std::vector<double>&) {
+        std::vector<double> a(act_dim);
+        for (auto& x : a) x = uniform(rng);
+        return a;
+      };
+    } else {
+      sac = qc::load_sac(policy);  // (load_sac reads the checkpoint's dims and task version)
+      act = [&](const std::vector<double>& obs) { return sac->act(obs, deterministic); };
+    }
+    if (sac) qc::require_compatible(sac->dims(), spec, policy);
+    const auto result = qc::evaluate_policy(*env, act, episodes, seed, kEvalVerbStream);
     if (params.get<bool>("json")) {
       std::printf(
           "{\"policy\":\"%s\",\"task\":\"%s\",\"robot\":\"%s\",\"episodes\":%d,\"seed\":%llu,"

@@ -30,7 +30,7 @@ TEST(TanhGaussianLogProb, MatchesClosedFormValues) {
   const torch::Tensor mean = torch::tensor({{0.0f, 0.0f}, {0.5f, 0.0f}, {0.0f, 0.5f}});
   const float l = std::log(0.5f);
   const torch::Tensor log_std = torch::tensor({{0.0f, 0.0f}, {l, 0.0f}, {0.0f, l}});
-  const torch::Tensor lp = qc::tanh_gaussian_log_prob(u, mean, log_std);
+  const torch::Tensor lp = qc::tanh_gaussian_log_prob(u, mean, log_std, qc::TanhCorrection::kExact);
   expect_shape(lp, {3});
   const double g = -0.91893853320467274;
   const double row1 = -0.72579135264472743 + 0.86756212;
@@ -43,8 +43,25 @@ TEST(TanhGaussianLogProb, StableWhenSaturated) {
   // u = 30: 1 - tanh(30)^2 underflows to 0 in float, the stable form gives
   // log(1 - tanh^2) = 2 (log 2 - 30 - softplus(-60)) = -58.6137056.
   const torch::Tensor u = torch::tensor({{30.0f}});
-  const torch::Tensor lp = qc::tanh_gaussian_log_prob(u, torch::tensor({{30.0f}}), torch::tensor({{0.0f}}));
+  const torch::Tensor lp = qc::tanh_gaussian_log_prob(u, torch::tensor({{30.0f}}), torch::tensor({{0.0f}}),
+                                                      qc::TanhCorrection::kExact);
   EXPECT_NEAR(lp.item<double>(), -0.91893853 + 58.6137056, 1e-3);
+}
+
+TEST(TanhGaussianLogProb, Sb3FormAddsEpsilonInsideTheLog) {
+  // SB3 1.7: log pi = log N(u) - log(1 - tanh(u)^2 + 1e-6). At u = 1 (mean 1, std 1):
+  //   log N = -0.91893853, 1 - tanh(1)^2 = 0.41997434, log(0.41997534) = -0.86755974.
+  // Saturated (u = 30): the correction is capped at log(1e-6) = -13.8155106, where the exact
+  // form gives -58.61: the two differ exactly there, and agree to ~2e-6 elsewhere.
+  const torch::Tensor u = torch::tensor({{1.0f}, {30.0f}});
+  const torch::Tensor mean = torch::tensor({{1.0f}, {30.0f}});
+  const torch::Tensor log_std = torch::zeros({2, 1});
+  const torch::Tensor sb3 = qc::tanh_gaussian_log_prob(u, mean, log_std);  // the default
+  const torch::Tensor exact = qc::tanh_gaussian_log_prob(u, mean, log_std, qc::TanhCorrection::kExact);
+  EXPECT_NEAR(sb3[0].item<double>(), -0.91893853 + 0.86755974, 1e-5);
+  EXPECT_NEAR(sb3[1].item<double>(), -0.91893853 + 13.8155106, 1e-4);
+  EXPECT_NEAR(exact[0].item<double>() - sb3[0].item<double>(), 0.86756212 - 0.86755974, 1e-5);
+  EXPECT_GT(exact[1].item<double>() - sb3[1].item<double>(), 44.0);
 }
 
 TEST(TanhGaussianLogProb, DensityOverActionsIntegratesToOne) {
@@ -52,7 +69,8 @@ TEST(TanhGaussianLogProb, DensityOverActionsIntegratesToOne) {
   const int n = 200000;
   const torch::Tensor a = torch::linspace(-1.0 + 1e-7, 1.0 - 1e-7, n, torch::kFloat64);
   const torch::Tensor u = torch::atanh(a).to(torch::kFloat32).unsqueeze(1);
-  const torch::Tensor lp = qc::tanh_gaussian_log_prob(u, torch::full({n, 1}, 0.3f), torch::full({n, 1}, -0.5f));
+  const torch::Tensor lp = qc::tanh_gaussian_log_prob(u, torch::full({n, 1}, 0.3f), torch::full({n, 1}, -0.5f),
+                                                      qc::TanhCorrection::kExact);
   const double integral = torch::trapz(torch::exp(lp.to(torch::kFloat64)), a).item<double>();
   EXPECT_NEAR(integral, 1.0, 2e-3);
 }

@@ -1,5 +1,6 @@
 <!-- Panda two-finger parallel gripper (bodies, mounted in panda_hand's frame): two slide
-     joints, 0 (closed) to 0.04 m (open) each, fingers at z = 0.0584 from the hand, 0.015 kg
+     joints along the hand's +y with robosuite's signs: finger 1 runs 0 (closed) to 0.04 (open),
+     finger 2 runs -0.04 (open) to 0 (closed), fingers at z = 0.0584 from the hand, 0.015 kg
      each. "grip_site" sits between the fingertips. Actuation: panda_gripper_actuators.xml. -->
 <mujoco>
   <geom name="panda_hand_geom" type="box" pos="0 0 0.03" size="0.025 0.095 0.028" material="panda_white"/>
@@ -13,7 +14,7 @@
   </body>
   <body name="panda_rightfinger" pos="0 0 0.0584" childclass="robot">
     <inertial pos="0 -0.01 0.027" mass="0.015" diaginertia="2.4e-6 2.4e-6 1.0e-6"/>
-    <joint name="panda_finger_joint2" type="slide" axis="0 -1 0" range="0 0.04" damping="2" armature="0.01"/>
+    <joint name="panda_finger_joint2" type="slide" axis="0 1 0" range="-0.04 0" damping="2" armature="0.01"/>
     <geom name="panda_rightfinger_geom" type="box" pos="0 -0.01 0.027" size="0.01 0.01 0.027"
           material="panda_dark" friction="2 0.05 0.0001"/>
   </body>

@@ -1,10 +1,10 @@
 <!-- One position servo per Panda finger (m); the gripper controller drives both to the same
-     opening. -->
+     opening (finger 2 with the negative sign). -->
 <mujoco>
   <actuator>
     <position name="panda_finger1_servo" joint="panda_finger_joint1" kp="200" ctrllimited="true"
               ctrlrange="0 0.04" forcelimited="true" forcerange="-20 20"/>
     <position name="panda_finger2_servo" joint="panda_finger_joint2" kp="200" ctrllimited="true"
-              ctrlrange="0 0.04" forcelimited="true" forcerange="-20 20"/>
+              ctrlrange="-0.04 0" forcelimited="true" forcerange="-20 20"/>
   </actuator>
 </mujoco>

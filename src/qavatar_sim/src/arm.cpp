@@ -54,8 +54,12 @@ ReturnType MujocoArm::on_configure() {
       if (a < 0) return fail("expected gripper actuator '" + name + "' in the model, found none");
       gripper_actuator_id_.push_back(a);
     }
-    gripper_ = std::make_unique<GripperController>(spec_.gripper.open_ctrl, spec_.gripper.closed_ctrl,
-                                                   kGripperStep);
+    if (spec_.gripper.open_ctrl.size() != gripper_actuator_id_.size() ||
+        spec_.gripper.closed_ctrl.size() != gripper_actuator_id_.size()) {
+      return fail("robot '" + spec_.name + "': expected open/closed setpoints for " +
+                  std::to_string(gripper_actuator_id_.size()) + " gripper actuators");
+    }
+    gripper_ = std::make_unique<GripperController>();
   }
   hand_body_ = mj_name2id(m_, mjOBJ_BODY, spec_.hand_body.c_str());
   if (hand_body_ < 0) return fail("expected body '" + spec_.hand_body + "' in the model, found none");
@@ -70,7 +74,7 @@ ReturnType MujocoArm::on_configure() {
     if (b == base) break;
   }
   if (arm_bodies_.back() != base) return fail("expected body '" + spec_.hand_body + "' below '" + spec_.base_body + "'");
-  velocity_ = std::make_unique<JointVelocityController>(tmin, tmax);
+  velocity_ = std::make_unique<JointVelocityController>(tmin, tmax, kMaxJointVelocity);
   qvel_.assign(n, 0.0); bias_.assign(n, 0.0); torque_.assign(n, 0.0); target_.assign(n, 0.0);
   configured_ = true;
   return ReturnType::kOk;
@@ -79,7 +83,7 @@ ReturnType MujocoArm::on_configure() {
 ReturnType MujocoArm::on_activate() {
   if (!configured_) return fail("activate before configure");
   velocity_->reset();
-  if (gripper_) gripper_->reset(-1.0);
+  if (gripper_) gripper_->reset();
   std::fill(torque_.begin(), torque_.end(), 0.0);
   active_ = true;
   return ReturnType::kOk;
@@ -127,17 +131,14 @@ ReturnType MujocoArm::write(const ArmCommand& c) {
     target_[i] = std::clamp(v, -kMaxJointVelocity, kMaxJointVelocity);
   }
   velocity_->set_target(target_.data());
-  if (gripper_) {
-    if (std::isfinite(c.gripper)) gripper_->set_command(c.gripper);
-    gripper_->tick();
-  }
+  if (gripper_ && std::isfinite(c.gripper)) gripper_->set_command(c.gripper);
   return ReturnType::kOk;
 }
 
 void MujocoArm::hold() {
   std::fill(target_.begin(), target_.end(), 0.0);
   if (velocity_) velocity_->set_target(target_.data());
-  if (gripper_) gripper_->tick();  // keeps moving toward the last accepted command
+  if (gripper_) gripper_->set_command(0.0);  // sign 0: the fingers stay where they are
 }
 
 void MujocoArm::apply_control() {
@@ -149,8 +150,11 @@ void MujocoArm::apply_control() {
   velocity_->update(qvel_.data(), bias_.data(), torque_.data());
   for (size_t i = 0; i < n; ++i) d_->ctrl[actuator_id_[i]] = torque_[i];
   if (gripper_) {
-    const double s = gripper_->servo_setpoint();
-    for (int a : gripper_actuator_id_) d_->ctrl[a] = s;
+    gripper_->tick();  // robosuite moves the gripper command at every physics step
+    for (size_t k = 0; k < gripper_actuator_id_.size(); ++k) {
+      d_->ctrl[gripper_actuator_id_[k]] =
+          gripper_->servo_setpoint(spec_.gripper.open_ctrl[k], spec_.gripper.closed_ctrl[k]);
+    }
   }
 }
 

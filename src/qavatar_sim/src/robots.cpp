@@ -7,6 +7,9 @@
 namespace qavatar_sim {
 namespace {
 
+// Base origin height of both arms: robosuite mounts them on a pedestal whose top is ~0.91 m.
+constexpr double kMountHeight_m = 0.91;
+
 RobotSpec make_panda() {
   RobotSpec r;
   r.name = "panda";
@@ -18,15 +21,16 @@ RobotSpec make_panda() {
     r.actuators.push_back("panda_joint" + std::to_string(i) + "_motor");
   }
   r.rest_pose = {0.0, M_PI / 16.0, 0.0, -5.0 * M_PI / 6.0, 0.0, M_PI - 0.2, M_PI / 4.0};
-  r.door_mount_height_m = 0.86;
-  r.wipe_mount_height_m = 0.83;
+  r.mount_height_m = kMountHeight_m;
   r.gripper.bodies_file = "panda_gripper.xml";
   r.gripper.extras_file = "panda_gripper_actuators.xml";
   r.gripper.joints = {"panda_finger_joint1", "panda_finger_joint2"};
   r.gripper.actuators = {"panda_finger1_servo", "panda_finger2_servo"};
-  r.gripper.open_ctrl = 0.04;
-  r.gripper.closed_ctrl = 0.0;
-  r.gripper.open_qpos = {0.04, 0.04};
+  // robosuite's signs: finger 1 opens toward +0.04, finger 2 toward -0.04 (both axes +y).
+  r.gripper.open_ctrl = {0.04, -0.04};
+  r.gripper.closed_ctrl = {0.0, 0.0};
+  r.gripper.open_qpos = {0.04, -0.04};
+  r.gripper.closed_qpos = {0.0, 0.0};
   return r;
 }
 
@@ -40,17 +44,17 @@ RobotSpec make_ur5e() {
               "ur5e_wrist_1", "ur5e_wrist_2", "ur5e_wrist_3"};
   for (const auto& j : r.joints) r.actuators.push_back(j + "_motor");
   r.rest_pose = {-0.470, -1.735, 2.480, -2.275, -1.590, -1.991};
-  r.door_mount_height_m = 0.88;
-  r.wipe_mount_height_m = 0.81;
+  r.mount_height_m = kMountHeight_m;
   r.gripper.bodies_file = "robotiq85.xml";
   r.gripper.extras_file = "robotiq85_actuators.xml";
   r.gripper.joints = {"robotiq_left_outer_knuckle", "robotiq_left_inner_knuckle",
                       "robotiq_left_inner_finger", "robotiq_right_outer_knuckle",
                       "robotiq_right_inner_knuckle", "robotiq_right_inner_finger"};
   r.gripper.actuators = {"robotiq_servo"};
-  r.gripper.open_ctrl = 0.0;
-  r.gripper.closed_ctrl = 0.8;
+  r.gripper.open_ctrl = {0.0};
+  r.gripper.closed_ctrl = {0.8};
   r.gripper.open_qpos = {0, 0, 0, 0, 0, 0};
+  r.gripper.closed_qpos = {0.8, 0.8, -0.8, 0.8, 0.8, -0.8};  // the joint equalities' signs
   return r;
 }
 

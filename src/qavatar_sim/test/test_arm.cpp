@@ -1,6 +1,7 @@
 // The arm layer (configure/activate/read/write, hold) and the gripper controller.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "qavatar_sim/registry.hpp"
@@ -31,11 +32,11 @@ TEST(Arm, LifecycleReadWriteAndHold) {
   ASSERT_EQ(arm.write(ok), qs::ReturnType::kOk);
   EXPECT_EQ(arm.velocity_controller().target()[1], -0.5);
   EXPECT_EQ(arm.velocity_controller().target()[6], 0.5);
-  EXPECT_NEAR(arm.gripper_controller()->setpoint(), -1.0 + qs::MujocoArm::kGripperStep, 1e-12);
-  // Hold: zero velocity, gripper keeps moving toward the last accepted command.
+  EXPECT_EQ(arm.gripper_controller()->command(), 1.0);
+  // Hold: zero velocity, the gripper command's sign 0 (the fingers stay where they are).
   arm.hold();
   for (double v : arm.velocity_controller().target()) EXPECT_EQ(v, 0.0);
-  EXPECT_NEAR(arm.gripper_controller()->setpoint(), -1.0 + 2 * qs::MujocoArm::kGripperStep, 1e-12);
+  EXPECT_EQ(arm.gripper_controller()->command(), 0.0);
   ASSERT_EQ(arm.on_deactivate(), qs::ReturnType::kOk);
   EXPECT_EQ(arm.write(ok), qs::ReturnType::kError);
 }
@@ -54,17 +55,60 @@ TEST(Arm, HoldKeepsTheArmStillUnderGravity) {
   }
 }
 
-TEST(GripperController, MovesAtABoundedRate) {
-  qs::GripperController g(0.04, 0.0, 0.2);
-  g.reset(-1.0);
-  EXPECT_DOUBLE_EQ(g.servo_setpoint(), 0.04);
+// robosuite integrates the SIGN of the gripper action: 0.01 per physics step, 0.25 per control
+// step, from 0 (half open) at a reset, clipped to [-1, 1].
+TEST(GripperController, IntegratesTheSignOfTheCommand) {
+  qs::GripperController g;
+  g.reset();
+  EXPECT_EQ(g.position(), 0.0);
+  EXPECT_DOUBLE_EQ(g.servo_setpoint(0.04, 0.0), 0.02);
+  g.set_command(0.3);  // any positive value closes at the same rate
+  for (int i = 0; i < 25; ++i) g.tick();
+  EXPECT_NEAR(g.position(), 0.25, 1e-12);
   g.set_command(1.0);
-  for (int i = 0; i < 5; ++i) g.tick();
-  EXPECT_NEAR(g.setpoint(), 0.0, 1e-12);
-  EXPECT_NEAR(g.servo_setpoint(), 0.02, 1e-12);
-  for (int i = 0; i < 10; ++i) g.tick();
-  EXPECT_DOUBLE_EQ(g.setpoint(), 1.0);
-  EXPECT_DOUBLE_EQ(g.servo_setpoint(), 0.0);
-  g.set_command(7.0);  // clipped
-  EXPECT_DOUBLE_EQ(g.command(), 1.0);
+  for (int i = 0; i < 200; ++i) g.tick();
+  EXPECT_DOUBLE_EQ(g.position(), 1.0);  // clipped
+  EXPECT_DOUBLE_EQ(g.servo_setpoint(0.04, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(g.servo_setpoint(-0.04, 0.0), 0.0);
+  g.set_command(0.0);  // sign 0 holds
+  for (int i = 0; i < 25; ++i) g.tick();
+  EXPECT_DOUBLE_EQ(g.position(), 1.0);
+  g.set_command(-7.0);  // clipped to -1; moves by 0.01 per tick
+  EXPECT_DOUBLE_EQ(g.command(), -1.0);
+  for (int i = 0; i < 50; ++i) g.tick();
+  EXPECT_NEAR(g.position(), 0.5, 1e-12);
+}
+
+// Through the env: k control steps of a constant action move the command by 0.25 k (clipped),
+// from 0 at the reset, whatever the magnitude of the action.
+TEST(GripperController, CommandAfterKControlStepsOfAConstantAction) {
+  for (const std::string robot : {"panda", "ur5e"}) {
+    auto env = qs::make_env("door", robot, {}, QAVATAR_SIM_SOURCE_MODELS);
+    const size_t dim = env->spec().action_space.dim();
+    for (double g : {0.4, -1.0}) {
+      env->reset(0);
+      std::vector<double> a(dim, 0.0);
+      a.back() = g;
+      for (int k = 1; k <= 6; ++k) {
+        env->step(a);
+        const double expected = std::clamp(0.25 * k * (g > 0 ? 1.0 : -1.0), -1.0, 1.0);
+        EXPECT_NEAR(env->arm().gripper_controller()->position(), expected, 1e-9) << robot << " g " << g << " k " << k;
+      }
+    }
+  }
+}
+
+// Finger signs are robosuite's: Panda finger 1 opens toward +0.04, finger 2 toward -0.04; the
+// reset state is half open (robosuite's gripper command starts at 0).
+TEST(GripperController, PandaFingerSignsAndHalfOpenReset) {
+  auto env = qs::make_env("door", "panda", {}, QAVATAR_SIM_SOURCE_MODELS);
+  env->reset(0);
+  const auto& adr = env->arm().gripper_qpos_address();
+  EXPECT_NEAR(env->data()->qpos[adr[0]], 0.02, 1e-12);
+  EXPECT_NEAR(env->data()->qpos[adr[1]], -0.02, 1e-12);
+  std::vector<double> open(env->spec().action_space.dim(), 0.0);
+  open.back() = -1.0;
+  for (int t = 0; t < 20; ++t) env->step(open);
+  EXPECT_NEAR(env->data()->qpos[adr[0]], 0.04, 0.003);
+  EXPECT_NEAR(env->data()->qpos[adr[1]], -0.04, 0.003);
 }

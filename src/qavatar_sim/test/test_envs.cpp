@@ -202,7 +202,7 @@ TEST(Controller, GainsFollowRobosuite) {
 }
 
 TEST(Controller, ClipsTorqueAndCompensatesGravity) {
-  qs::JointVelocityController c({-10, -10}, {10, 10});
+  qs::JointVelocityController c({-10, -10}, {10, 10}, 0.5);
   const double target[2] = {0.5, 0.0};
   c.set_target(target);
   const double qvel[2] = {0.0, 0.0};
@@ -211,6 +211,52 @@ TEST(Controller, ClipsTorqueAndCompensatesGravity) {
   c.update(qvel, bias, tau);
   EXPECT_EQ(tau[0], 10.0);  // 60 * 0.5 + ... clipped to the range
   EXPECT_NEAR(tau[1], 3.0, 1e-12);  // zero error: pure bias compensation
+}
+
+// robosuite clips the MEASURED velocity to the output limits before forming the error: a joint
+// at 2 rad/s is braked exactly as hard as one at 0.5 rad/s.
+TEST(Controller, MeasuredVelocityIsClippedBeforeTheError) {
+  qs::JointVelocityController fast({-1000}, {1000}, 0.5), limit({-1000}, {1000}, 0.5);
+  const double target[1] = {0.0}, bias[1] = {0.0};
+  fast.set_target(target);
+  limit.set_target(target);
+  const double v_fast[1] = {2.0}, v_limit[1] = {0.5};
+  double tau_fast[1], tau_limit[1];
+  fast.update(v_fast, bias, tau_fast);
+  limit.update(v_limit, bias, tau_limit);
+  // kp = 6000: e = -0.5, first step de = e (one filled entry): 6000 (-0.5) + 30 (-0.5) + 6 (-0.5).
+  EXPECT_DOUBLE_EQ(tau_fast[0], tau_limit[0]);
+  EXPECT_NEAR(tau_fast[0], -0.5 * (6000.0 + 30.0 + 6.0), 1e-9);
+}
+
+// The derivative term averages only the entries filled since the reset: after k steps
+// (k <= 5) it is the mean of k differences, not their sum over 5.
+TEST(Controller, DerivativeAveragesOnlyFilledEntriesAfterAReset) {
+  qs::JointVelocityController c({-1e6}, {1e6}, 0.5);
+  const double target[1] = {0.4}, bias[1] = {0.0};
+  c.set_target(target);
+  const double kp = 3.0 * 2e6, ki = 0.005 * kp, kd = 0.001 * kp;
+  // Measured velocities 0, 0.1, 0.2, 0.3 in the first 4 physics steps: errors 0.4, 0.3, 0.2, 0.1
+  // and differences 0.4 (from the reset's 0), -0.1, -0.1, -0.1.
+  const double measured[4] = {0.0, 0.1, 0.2, 0.3};
+  const double errors[4] = {0.4, 0.3, 0.2, 0.1};
+  const double deltas[4] = {0.4, -0.1, -0.1, -0.1};
+  double summed = 0.0, delta_sum = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    double tau[1];
+    c.update(&measured[k], bias, tau);
+    summed += errors[k];
+    delta_sum += deltas[k];
+    const double expected = kp * errors[k] + ki * summed + kd * delta_sum / (k + 1);
+    EXPECT_NEAR(tau[0], expected, 1e-6 * std::abs(expected)) << "physics step " << k + 1;
+  }
+  // A reset empties the ring: the next step's derivative is its own difference again.
+  c.reset();
+  c.set_target(target);
+  double tau[1];
+  const double zero[1] = {0.0};
+  c.update(zero, bias, tau);
+  EXPECT_NEAR(tau[0], kp * 0.4 + ki * 0.4 + kd * 0.4, 1e-6 * tau[0]);
 }
 
 namespace {

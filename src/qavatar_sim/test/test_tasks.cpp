@@ -1,4 +1,4 @@
-// Door and Wipe rewards, success and termination, from states set up by hand.
+// Wipe rewards, success and termination, from states set up by hand (Door: test_door.cpp).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "qavatar_sim/registry.hpp"
-#include "qavatar_sim/tasks/door.hpp"
 #include "qavatar_sim/tasks/wipe.hpp"
 
 namespace qs = qavatar_sim;
@@ -22,116 +21,8 @@ std::unique_ptr<T> make(const std::string& task, const std::string& robot) {
   return std::unique_ptr<T>(typed);
 }
 
-const double* site(qs::SimEnv& env, const char* name) {
-  return env.data()->site_xpos + 3 * mj_name2id(env.model(), mjOBJ_SITE, name);
-}
-
-// Opening direction of the door body's centre of mass (world, unit) for a positive hinge rate.
-void opening_direction(qs::DoorEnv& env, double dir[3]) {
-  const mjModel* m = env.model();
-  std::vector<double> jac(3 * m->nv);
-  mj_jacBodyCom(m, env.data(), jac.data(), nullptr, env.door_body());
-  const int dof = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "door_hinge")];
-  double norm = 0;
-  for (int k = 0; k < 3; ++k) {
-    dir[k] = jac[k * m->nv + dof];
-    norm += dir[k] * dir[k];
-  }
-  for (int k = 0; k < 3; ++k) dir[k] /= std::sqrt(norm);
-}
 
 }  // namespace
-
-class DoorTest : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(DoorTest, GripSiteAtTheHandleGivesTheFullReachTerm) {
-  auto env = make<qs::DoorEnv>("door", GetParam());
-  env->reset(4);
-  auto e = env->evaluate();
-  EXPECT_LT(e.metrics.at("reach_reward"), 0.2);  // not there yet at rest
-  const double* grip = site(*env, "grip_site");
-  const double* handle = site(*env, "handle");
-  const auto p = env->door_placement();
-  env->place_door(p[0] + grip[0] - handle[0], p[1] + grip[1] - handle[1], p[2]);
-  // z: the frame height is fixed; move the arm's target instead by shifting the frame body z.
-  env->model()->body_pos[3 * mj_name2id(env->model(), mjOBJ_BODY, "door_frame") + 2] += grip[2] - handle[2];
-  env->forward();
-  e = env->evaluate();
-  EXPECT_LT(e.metrics.at("handle_distance"), 1e-9);
-  EXPECT_NEAR(e.metrics.at("reach_reward"), 0.25, 1e-9);
-  EXPECT_NEAR(e.reward, 0.25 + e.metrics.at("handle_reward"), 1e-12);
-}
-
-TEST_P(DoorTest, HandleTurnedByQuarterPiGivesAnEighth) {
-  auto env = make<qs::DoorEnv>("door", GetParam());
-  env->reset(4);
-  for (double angle : {M_PI / 4, -M_PI / 4}) {
-    env->data()->qpos[env->latch_qpos_address()] = angle;
-    env->forward();
-    const auto e = env->evaluate();
-    EXPECT_NEAR(e.metrics.at("handle_reward"), 0.125, 1e-12);
-    EXPECT_NEAR(e.reward, e.metrics.at("reach_reward") + 0.125, 1e-12);
-    EXPECT_FALSE(e.success);
-  }
-}
-
-TEST_P(DoorTest, HingePastPointThreeIsSuccessWithRewardOne) {
-  auto env = make<qs::DoorEnv>("door", GetParam());
-  env->reset(4);
-  env->data()->qpos[env->hinge_qpos_address()] = 0.29;
-  env->forward();
-  EXPECT_FALSE(env->evaluate().success);
-  EXPECT_LT(env->evaluate().reward, 0.6);
-  env->data()->qpos[env->hinge_qpos_address()] = 0.35;
-  env->forward();
-  const auto e = env->evaluate();
-  EXPECT_TRUE(e.success);
-  EXPECT_DOUBLE_EQ(e.reward, 1.0);
-  EXPECT_FALSE(e.terminated);  // Door does not end on success
-}
-
-TEST_P(DoorTest, DoorPosIsThePanelCentreAndMovesAsTheDoorSwings) {
-  auto env = make<qs::DoorEnv>("door", GetParam());
-  env->reset(2);
-  const auto closed = env->observation();
-  // door_pos (obs 0..2) is the panel's centre: the panel geom's world position.
-  const int panel = mj_name2id(env->model(), mjOBJ_GEOM, "door_panel");
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(closed[k], env->data()->geom_xpos[3 * panel + k], 1e-9);
-  env->data()->qpos[env->hinge_qpos_address()] = 0.35;
-  env->forward();
-  const auto open = env->observation();
-  const double moved = std::hypot(open[0] - closed[0], open[1] - closed[1]);
-  EXPECT_NEAR(moved, 2 * 0.22 * std::sin(0.35 / 2), 1e-6);  // chord of the panel's half-width
-  // door_to_eef_pos (obs 6..8) = door_pos - eef_pos follows it.
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(open[6 + k] - closed[6 + k], open[k] - closed[k], 1e-9);
-}
-
-TEST_P(DoorTest, DoorSwingsOnlyAfterTheHandleIsTurned) {
-  auto env = make<qs::DoorEnv>("door", GetParam());
-  env->reset(4);
-  // Move the door away from the arm so only the latch can hold it.
-  const auto p = env->door_placement();
-  env->place_door(p[0], p[1] - 1.0, p[2]);
-  env->forward();
-  const int door_body = env->door_body();
-  double dir[3];
-  opening_direction(*env, dir);
-  for (int k = 0; k < 3; ++k) env->data()->xfrc_applied[6 * door_body + k] = 10.0 * dir[k];  // 10 N pull
-  const std::vector<double> zero(env->spec().action_space.dim(), 0.0);
-  for (int t = 0; t < 20; ++t) env->step(zero);  // 1 s
-  const double latched = env->data()->qpos[env->hinge_qpos_address()];
-  EXPECT_LT(latched, 0.02) << "the latch must hold the door";
-  EXPECT_LT(std::abs(env->data()->qpos[env->latch_qpos_address()]), 0.1);
-  // Turn the handle (1.2 N m against the 1 N m/rad spring) and keep pulling.
-  env->data()->qfrc_applied[env->latch_dof_address()] = 1.2;
-  bool success = false;
-  for (int t = 0; t < 40 && !success; ++t) success = env->step(zero).info.success;
-  EXPECT_GT(env->data()->qpos[env->latch_qpos_address()], 0.5);
-  EXPECT_GT(env->data()->qpos[env->hinge_qpos_address()], 0.3);
-  EXPECT_TRUE(success);
-}
-
-INSTANTIATE_TEST_SUITE_P(Robots, DoorTest, ::testing::Values("panda", "ur5e"));
 
 class WipeTest : public ::testing::TestWithParam<std::string> {
  protected:
@@ -311,56 +202,4 @@ TEST_P(WipeTest, PressingThePadThroughTheControllerWipesTheMarkerUnderIt) {
     const auto r = env->step(std::vector<double>(n, 0.0));
     EXPECT_EQ(r.info.metrics.at("new_wiped"), 0.0);
   }
-}
-
-namespace {
-
-// Resolved-rate step toward `target` (world, m) for the eef site: a = J+ k (target - eef) / 0.5.
-std::vector<double> reach_action(qs::SimEnv& env, const double target[3], double gain, size_t act_dim, double grip) {
-  const mjModel* m = env.model();
-  const size_t n = env.arm().dof();
-  std::vector<double> jac(3 * m->nv);
-  mj_jacSite(m, env.data(), jac.data(), nullptr, env.arm().eef_site());
-  Eigen::MatrixXd j(3, n);
-  for (size_t c = 0; c < n; ++c) {
-    for (int r = 0; r < 3; ++r) j(r, c) = jac[r * m->nv + env.arm().dof_address()[c]];
-  }
-  const double* eef = env.data()->site_xpos + 3 * env.arm().eef_site();
-  Eigen::Vector3d v(target[0] - eef[0], target[1] - eef[1], target[2] - eef[2]);
-  v *= gain;
-  if (v.norm() > 0.15) v *= 0.15 / v.norm();  // m/s
-  const Eigen::VectorXd dq = j.transpose() * (j * j.transpose() + 1e-4 * Eigen::Matrix3d::Identity()).ldlt().solve(v);
-  std::vector<double> a(act_dim, 0.0);
-  for (size_t i = 0; i < n; ++i) a[i] = std::clamp(dq[i] / 0.5, -1.0, 1.0);
-  if (act_dim > n) a[n] = grip;
-  return a;
-}
-
-}  // namespace
-
-// The task is physically solvable by the arm: the gripper, driven through the controller, pushes
-// the lever down and the handle turns (the handle term rises).
-TEST_P(DoorTest, PushingTheLeverDownThroughTheControllerTurnsTheHandle) {
-  auto env = make<qs::DoorEnv>("door", GetParam());
-  env->reset(4);
-  const size_t dim = env->spec().action_space.dim();
-  const double* handle = site(*env, "handle");
-  // Above the bar, 3 cm in from its free end, then 8 cm down.
-  const int latch = mj_name2id(env->model(), mjOBJ_BODY, "latch");
-  const double* latch_pos = env->data()->xpos + 3 * latch;
-  double above[3], below[3];
-  for (int k = 0; k < 3; ++k) above[k] = handle[k] + 0.2 * (latch_pos[k] - handle[k]);
-  above[2] = handle[2] + 0.06;
-  std::copy(above, above + 3, below);
-  below[2] = handle[2] - 0.08;
-  for (int t = 0; t < 60; ++t) env->step(reach_action(*env, above, 4.0, dim, 1.0));
-  const double* eef = env->data()->site_xpos + 3 * env->arm().eef_site();
-  EXPECT_LT(std::hypot(eef[0] - above[0], eef[1] - above[1], eef[2] - above[2]), 0.03);
-  double best_handle = 0.0;
-  for (int t = 0; t < 40; ++t) {
-    const auto r = env->step(reach_action(*env, below, 4.0, dim, 1.0));
-    best_handle = std::max(best_handle, r.info.metrics.at("handle_reward"));
-  }
-  EXPECT_GT(std::abs(env->data()->qpos[env->latch_qpos_address()]), 0.36) << "past the latch release angle";
-  EXPECT_GT(best_handle, 0.06);
 }

@@ -34,6 +34,9 @@ struct EnvSpec {
   int horizon = 1000;                // control steps before truncation
   double control_period_s = 0.05;    // 20 Hz
   double gamma = 0.9;                // discount the task is meant to be learned with
+  // Bumped whenever the task's scene, dynamics, observation or reward change, so a model
+  // trained on another version is refused by name. 0: unversioned (test environments).
+  int task_version = 0;
 };
 
 struct StepInfo {

@@ -10,23 +10,27 @@ namespace {
 const double kHalfLog2Pi = 0.5 * std::log(2.0 * M_PI);
 const double kLog2 = std::log(2.0);
 
-// log(1 - tanh(u)^2), stable for large |u|. [batch, act_dim]
-torch::Tensor log_one_minus_tanh_sq(const torch::Tensor& u) {
+// The tanh correction per dimension. [batch, act_dim]
+torch::Tensor tanh_correction(const torch::Tensor& u, TanhCorrection correction) {
+  if (correction == TanhCorrection::kSb3) {
+    const torch::Tensor a = torch::tanh(u);
+    return torch::log(1.0 - a * a + 1e-6);
+  }
   return 2.0 * (kLog2 - u - torch::softplus(-2.0 * u));
 }
 
 }  // namespace
 
 torch::Tensor tanh_gaussian_log_prob(const torch::Tensor& u, const torch::Tensor& mean,
-                                     const torch::Tensor& log_std) {
+                                     const torch::Tensor& log_std, TanhCorrection correction) {
   const torch::Tensor z = (u - mean) * torch::exp(-log_std);
-  const torch::Tensor per_dim = -0.5 * z * z - log_std - kHalfLog2Pi - log_one_minus_tanh_sq(u);
+  const torch::Tensor per_dim = -0.5 * z * z - log_std - kHalfLog2Pi - tanh_correction(u, correction);
   return per_dim.sum(1);
 }
 
 TanhGaussianActor::TanhGaussianActor(int64_t obs_dim, int64_t act_dim, const std::vector<int64_t>& hidden,
-                                     torch::Generator& init_generator)
-    : obs_dim_(obs_dim), act_dim_(act_dim), net_(MlpSizes{obs_dim, hidden, 2 * act_dim}, 0, init_generator) {}
+                                     torch::Generator& init_generator, TanhCorrection correction)
+    : obs_dim_(obs_dim), act_dim_(act_dim), correction_(correction), net_(MlpSizes{obs_dim, hidden, 2 * act_dim}, 0, init_generator) {}
 
 std::pair<torch::Tensor, torch::Tensor> TanhGaussianActor::distribution(const torch::Tensor& obs) const {
   const torch::Tensor out = net_.forward(obs);  // [batch, 2 * act_dim]
@@ -39,7 +43,7 @@ ActorSample TanhGaussianActor::sample(const torch::Tensor& obs, torch::Generator
   const torch::Tensor u = torch::addcmul(mean, torch::exp(log_std), eps);
   // (u - mean) / std == eps exactly in the reparameterisation, so the Gaussian term needs
   // neither a division nor a gradient path through u.
-  const torch::Tensor per_dim = (-0.5 * eps * eps - kHalfLog2Pi) - log_std - log_one_minus_tanh_sq(u);
+  const torch::Tensor per_dim = (-0.5 * eps * eps - kHalfLog2Pi) - log_std - tanh_correction(u, correction_);
   return {torch::tanh(u), per_dim.sum(1)};
 }
 

@@ -70,7 +70,8 @@ struct Sac::Impl {
         init_generator(at::detail::createCPUGenerator(c.seed)),
         generator(at::detail::createCPUGenerator(c.seed + 1)),
         rng(c.seed + 2),
-        actor(d.obs_dim, d.act_dim, c.hidden_sizes, init_generator),
+        actor(d.obs_dim, d.act_dim, c.hidden_sizes, init_generator,
+              c.tanh_log_prob == "exact" ? TanhCorrection::kExact : TanhCorrection::kSb3),
         critic(d.obs_dim, d.act_dim, c.hidden_sizes, init_generator),
         actor_optim(&actor.parameters(), {c.learning_rate}),
         critic_optim(&critic.parameters(), {c.learning_rate}),
@@ -182,6 +183,9 @@ struct Sac::Impl {
             {"act_dim", std::to_string(dims.act_dim)},
             {"hidden_sizes", list_text(config.hidden_sizes)},
             {"gamma", exact(dims.gamma)},
+            {"task", dims.task},
+            {"robot", dims.robot},
+            {"task_version", std::to_string(dims.task_version)},
             {"env_steps", std::to_string(env_steps)},
             {"n_updates", std::to_string(n_updates)},
             {"n_skipped", std::to_string(n_skipped)},
@@ -436,6 +440,14 @@ std::unique_ptr<Sac> load_sac(const std::string& path, SacConfig config) {
   };
   if (field("algorithm") != "sac") throw qavatar_msgs::ConfigError("checkpoint " + path + " is not a SAC checkpoint");
   SacDims dims{std::stoll(field("obs_dim")), std::stoll(field("act_dim")), std::stod(field("gamma"))};
+  // Checkpoints written before tasks had versions carry none of these: they are version 1.
+  auto optional = [&](const char* key, const std::string& fallback) {
+    auto it = m.find(key);
+    return it == m.end() ? fallback : it->second;
+  };
+  dims.task = optional("task", "unknown");
+  dims.robot = optional("robot", "unknown");
+  dims.task_version = std::stoi(optional("task_version", "1"));
   config.hidden_sizes.clear();
   std::string hidden = field("hidden_sizes");
   for (char& c : hidden) {

@@ -39,6 +39,8 @@ void validate(const SacConfig& c) {
           "ent_coef_init = " + num(c.ent_coef_init) + " is not positive");
   require(c.train_freq >= 1, "train_freq = " + num(c.train_freq) + " is not >= 1");
   require(c.gradient_steps >= 0, "gradient_steps = " + num(c.gradient_steps) + " is negative");
+  require(c.tanh_log_prob == "sb3" || c.tanh_log_prob == "exact",
+          "tanh_log_prob = '" + c.tanh_log_prob + "' is not one of sb3, exact");
 }
 
 void declare_sac_parameters(qavatar_msgs::Parameters& p, const std::string& prefix) {
@@ -56,6 +58,9 @@ void declare_sac_parameters(qavatar_msgs::Parameters& p, const std::string& pref
   p.declare_range(prefix + "gradient_steps", d.gradient_steps, 0, 1e6, "gradient steps per update round");
   p.declare(prefix + "truncation_is_terminal", d.truncation_is_terminal,
             "treat time-limit truncation as terminal (no bootstrap), as the paper's code did");
+  p.declare_choice(prefix + "tanh_log_prob", d.tanh_log_prob, {"sb3", "exact"},
+                   "tanh correction of log pi: sb3 = log(1 - tanh(u)^2 + 1e-6) as SB3 1.7 (the "
+                   "paper's runs), exact = the stable softplus form");
 }
 
 SacConfig sac_config_from_parameters(const qavatar_msgs::Parameters& p, const std::string& prefix) {
@@ -71,6 +76,7 @@ SacConfig sac_config_from_parameters(const qavatar_msgs::Parameters& p, const st
   c.train_freq = p.get<int64_t>(prefix + "train_freq");
   c.gradient_steps = p.get<int64_t>(prefix + "gradient_steps");
   c.truncation_is_terminal = p.get<bool>(prefix + "truncation_is_terminal");
+  c.tanh_log_prob = p.get<std::string>(prefix + "tanh_log_prob");
   for (int64_t h : c.hidden_sizes) {
     if (h < 1 || h > 65536) {
       throw qavatar_msgs::ConfigError(p.source(prefix + "hidden_sizes") + ": parameter '" + prefix +
@@ -96,7 +102,25 @@ SacDims sac_dims_from_spec(const EnvSpec& spec) {
     throw qavatar_msgs::ConfigError("env " + spec.task + "/" + spec.robot + ": gamma " + num(spec.gamma) +
                                     " is not in (0, 1)");
   }
-  return {static_cast<int64_t>(spec.observation_space.dim()), static_cast<int64_t>(a.dim()), spec.gamma};
+  return {static_cast<int64_t>(spec.observation_space.dim()), static_cast<int64_t>(a.dim()), spec.gamma,
+          spec.task, spec.robot, spec.task_version};
+}
+
+void require_compatible(const SacDims& trained, const EnvSpec& spec, const std::string& what) {
+  const std::string env = spec.task + "/" + spec.robot;
+  if (trained.obs_dim != static_cast<int64_t>(spec.observation_space.dim()) ||
+      trained.act_dim != static_cast<int64_t>(spec.action_space.dim())) {
+    throw qavatar_msgs::ConfigError(what + ": model has obs " + num(trained.obs_dim) + " / act " +
+                                    num(trained.act_dim) + ", " + env + " has obs " +
+                                    num(spec.observation_space.dim()) + " / act " +
+                                    num(spec.action_space.dim()));
+  }
+  if (spec.task_version != 0 && trained.task_version != spec.task_version) {
+    throw qavatar_msgs::ConfigError(what + ": model was trained on " + trained.task + "/" + trained.robot +
+                                    " task version " + num(trained.task_version) + ", this build's " +
+                                    env + " is task version " + num(spec.task_version) +
+                                    " (retrain it on the current task)");
+  }
 }
 
 }  // namespace qavatar_core

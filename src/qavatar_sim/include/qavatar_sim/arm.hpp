@@ -31,18 +31,19 @@ struct ArmState {
 
 struct ArmCommand {
   std::vector<double> joint_velocity;  // [n] rad/s, clipped to +-max_joint_velocity
-  double gripper = -1.0;               // [-1 open, +1 closed]; ignored without a gripper
+  double gripper = 0.0;                // sign: -1 opens, +1 closes, 0 holds (GripperController);
+                                       // ignored without a gripper
 };
 
 class ArmInterface {
  public:
   virtual ~ArmInterface() = default;
   virtual ReturnType on_configure() = 0;   // resolve the hardware description
-  virtual ReturnType on_activate() = 0;    // reset controllers; start in hold
+  virtual ReturnType on_activate() = 0;    // reset controllers (gripper half open); start in hold
   virtual ReturnType on_deactivate() = 0;  // hold and stop accepting commands
   virtual ReturnType read(ArmState* state) = 0;
   virtual ReturnType write(const ArmCommand& command) = 0;
-  // Watchdog hold: zero joint velocity, gripper target kept.
+  // Watchdog hold: zero joint velocity, gripper held where it is.
   virtual void hold() = 0;
   virtual const std::vector<std::string>& joint_names() const = 0;
   virtual const std::string& last_error() const = 0;
@@ -54,7 +55,6 @@ class ArmInterface {
 class MujocoArm : public ArmInterface {
  public:
   static constexpr double kMaxJointVelocity = 0.5;  // rad/s, the scale of a normalised action
-  static constexpr double kGripperStep = 0.2;       // normalised gripper travel per period
 
   // eef_site: the site reported as eef_position ("grip_site" or "wipe_site").
   MujocoArm(const mjModel* model, mjData* data, RobotSpec spec, bool with_gripper, std::string eef_site);

@@ -6,15 +6,16 @@
 
 namespace qavatar_sim {
 
-// A position-servo gripper: every listed actuator is driven to one setpoint.
+// A position-servo gripper driven by one normalised command (see GripperController).
 struct GripperSpec {
   std::string bodies_file;               // MJCF fragment mounted on the hand/flange
   std::string extras_file;               // actuators / equalities
   std::vector<std::string> joints;       // [g] joints reported in observations
-  std::vector<std::string> actuators;    // position servos
-  double open_ctrl = 0.0;                // servo setpoint when fully open (m or rad)
-  double closed_ctrl = 0.0;              // servo setpoint when fully closed
-  std::vector<double> open_qpos;         // [g] joint positions when open (reset state)
+  std::vector<std::string> actuators;    // [k] position servos
+  std::vector<double> open_ctrl;         // [k] servo setpoints when fully open (m or rad)
+  std::vector<double> closed_ctrl;       // [k] servo setpoints when fully closed
+  std::vector<double> open_qpos;         // [g] joint positions when fully open
+  std::vector<double> closed_qpos;       // [g] joint positions when fully closed
 };
 
 struct RobotSpec {
@@ -25,9 +26,8 @@ struct RobotSpec {
   std::vector<std::string> joints;       // [n] arm joints, base to wrist
   std::vector<std::string> actuators;    // [n] torque motors, same order
   std::vector<double> rest_pose;         // [n] rad
-  // Height (m) of the arm's base origin above the floor = pedestal height, per task.
-  double door_mount_height_m = 0.0;
-  double wipe_mount_height_m = 0.0;
+  // Height (m) of the arm's base origin above the floor = pedestal height (robosuite's mount).
+  double mount_height_m = 0.0;
   GripperSpec gripper;                   // used by Door; Wipe mounts the wiping tool instead
 };
 

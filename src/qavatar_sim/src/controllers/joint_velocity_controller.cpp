@@ -6,8 +6,10 @@
 namespace qavatar_sim {
 
 JointVelocityController::JointVelocityController(std::vector<double> torque_min,
-                                                 std::vector<double> torque_max)
-    : torque_min_(std::move(torque_min)), torque_max_(std::move(torque_max)) {
+                                                 std::vector<double> torque_max,
+                                                 double velocity_limit)
+    : torque_min_(std::move(torque_min)), torque_max_(std::move(torque_max)),
+      velocity_limit_(velocity_limit) {
   if (torque_min_.size() != torque_max_.size() || torque_min_.empty()) {
     throw std::invalid_argument("JointVelocityController: torque ranges must be non-empty and equal in size");
   }
@@ -33,6 +35,7 @@ void JointVelocityController::reset() {
   std::fill(last_error_.begin(), last_error_.end(), 0.0);
   for (auto& d : error_deltas_) d.fill(0.0);
   delta_head_ = 0;
+  delta_count_ = 0;
   saturated_ = false;
 }
 
@@ -42,14 +45,15 @@ void JointVelocityController::set_target(const double* velocity) {
 
 void JointVelocityController::update(const double* qvel, const double* bias, double* torque) {
   bool saturated = false;
+  delta_count_ = std::min(delta_count_ + 1, kDerivativeWindow);
   for (size_t i = 0; i < kp_.size(); ++i) {
-    const double error = target_[i] - qvel[i];
+    const double error = target_[i] - std::clamp(qvel[i], -velocity_limit_, velocity_limit_);
     error_deltas_[i][delta_head_] = error - last_error_[i];
     last_error_[i] = error;
     if (!saturated_) summed_error_[i] += error;
     double mean_delta = 0.0;
-    for (double d : error_deltas_[i]) mean_delta += d;
-    mean_delta /= static_cast<double>(kDerivativeWindow);
+    for (size_t k = 0; k < delta_count_; ++k) mean_delta += error_deltas_[i][k];
+    mean_delta /= static_cast<double>(delta_count_);
     const double raw = kp_[i] * error + ki_[i] * summed_error_[i] + kd_[i] * mean_delta + bias[i];
     torque[i] = std::clamp(raw, torque_min_[i], torque_max_[i]);
     if (torque[i] != raw) saturated = true;

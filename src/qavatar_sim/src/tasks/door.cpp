@@ -19,9 +19,9 @@ std::vector<std::string> door_object_names() {
 }  // namespace
 
 DoorEnv::DoorEnv(const RobotSpec& robot, const TaskConfig& config)
-    : SimEnv("door", robot, config, "door_scene.xml", true, "grip_site", robot.door_mount_height_m,
+    : SimEnv("door", robot, config, "door_scene.xml", true, "grip_site", robot.mount_height_m,
              kBaseX_m, door_object_names()) {
-  frame_body_ = id(mjOBJ_BODY, "door_frame");
+  root_body_ = id(mjOBJ_BODY, "door_root");
   door_body_ = id(mjOBJ_BODY, "door");
   hinge_joint_ = id(mjOBJ_JOINT, "door_hinge");
   latch_joint_ = id(mjOBJ_JOINT, "latch");
@@ -36,11 +36,11 @@ int DoorEnv::latch_dof_address() const { return model_->jnt_dofadr[latch_joint_]
 
 void DoorEnv::place_door(double x, double y, double yaw) {
   placement_ = {x, y, yaw};
-  double* pos = model_->body_pos + 3 * frame_body_;
+  double* pos = model_->body_pos + 3 * root_body_;
   pos[0] = x;
   pos[1] = y;
-  pos[2] = kFrameZ_m;
-  double* q = model_->body_quat + 4 * frame_body_;
+  pos[2] = kRootZ_m;
+  double* q = model_->body_quat + 4 * root_body_;
   q[0] = std::cos(0.5 * yaw);
   q[1] = 0.0;
   q[2] = 0.0;

@@ -29,6 +29,7 @@ SimEnv::SimEnv(const std::string& task, const RobotSpec& robot, const TaskConfig
   spec_.horizon = config.horizon;
   spec_.control_period_s = kControlPeriod_s;
   spec_.gamma = 0.9;
+  spec_.task_version = kTaskVersion;
   const std::string dir = config.models_dir.empty() ? default_models_dir() : config.models_dir;
   const std::map<std::string, std::string> vars = {
       {"robot", robot.name},
@@ -91,7 +92,6 @@ void SimEnv::finish_spec() {
     a.high.push_back(1);
   }
   applied_action_.assign(a.dim(), 0.0);
-  velocity_cmd_.assign(n, 0.0);
 }
 
 void SimEnv::forward() { mj_forward(model_.get(), data_.get()); }
@@ -109,7 +109,10 @@ std::vector<double> SimEnv::reset(uint64_t seed) {
     d->qpos[qadr[i]] = q;
   }
   const auto& gadr = arm_->gripper_qpos_address();
-  for (size_t i = 0; i < gadr.size(); ++i) d->qpos[gadr[i]] = robot_.gripper.open_qpos[i];
+  // Half open, where the gripper controller's reset command (c = 0) holds it.
+  for (size_t i = 0; i < gadr.size(); ++i) {
+    d->qpos[gadr[i]] = 0.5 * (robot_.gripper.open_qpos[i] + robot_.gripper.closed_qpos[i]);
+  }
   randomize(rng);
   mj_forward(m, d);
   arm_->on_activate();
@@ -157,7 +160,7 @@ qavatar_core::StepResult SimEnv::hold() {
   arm_->hold();
   const size_t n = arm_->dof();
   for (size_t i = 0; i < n; ++i) applied_action_[i] = 0.0;
-  if (arm_->has_gripper()) applied_action_[n] = arm_->gripper_controller()->command();
+  if (arm_->has_gripper()) applied_action_[n] = 0.0;
   physics_step();
   return finish_step();
 }

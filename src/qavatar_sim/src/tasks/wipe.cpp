@@ -19,7 +19,7 @@ double norm3(const double* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2
 }  // namespace
 
 WipeEnv::WipeEnv(const RobotSpec& robot, const TaskConfig& config)
-    : SimEnv("wipe", robot, config, "wipe_scene.xml", false, "wipe_site", robot.wipe_mount_height_m,
+    : SimEnv("wipe", robot, config, "wipe_scene.xml", false, "wipe_site", robot.mount_height_m,
              kBaseX_m, wipe_object_names()) {
   table_geom_ = id(mjOBJ_GEOM, "table_top");
   pad_geom_ = id(mjOBJ_GEOM, "wipe_pad_geom");
@@ -194,7 +194,7 @@ Evaluation WipeEnv::evaluate() {
     }
     double force_reward = 0.0;
     if (config_.reward_shaping) {
-      if (con.tool > 0 && norm3(df) > 1.0) force_reward += 0.01;
+      if (con.tool > 0 && norm3(df) > kContactForce_n) force_reward += 0.01;
       if (force > 60.0) {
         force_reward -= 0.05 * force;
       } else if (force > 0.5 && con.tool > 1) {
@@ -233,7 +233,15 @@ void WipeEnv::object_observation(double* out) const {
   }
 }
 
-void WipeEnv::proprio_tail(double* out) const { out[0] = tool_in_contact() ? 1.0 : 0.0; }
+bool WipeEnv::force_contact() const {
+  if (force_bias_pending_) return false;  // no bias yet: the reset observation reads no contact
+  const double* f = data_->sensordata + force_sensor_adr_;
+  const double df[3] = {f[0] - force_bias_[0], f[1] - force_bias_[1], f[2] - force_bias_[2]};
+  return norm3(df) > kContactForce_n;
+}
+
+// robosuite's `contact`: a force test on the tool's sensor, not a geometric one.
+void WipeEnv::proprio_tail(double* out) const { out[0] = force_contact() ? 1.0 : 0.0; }
 
 std::vector<std::string> WipeEnv::proprio_tail_names() const { return {"contact"}; }
 

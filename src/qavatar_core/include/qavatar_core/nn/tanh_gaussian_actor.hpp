@@ -14,12 +14,19 @@ namespace qavatar_core {
 constexpr double kLogStdMin = -20.0;
 constexpr double kLogStdMax = 2.0;
 
+// How the tanh change of variables enters log pi:
+//   kSb3:   log(1 - tanh(u)^2 + 1e-6), as Stable-Baselines3 1.7 computes it (the paper's
+//           sources and baselines were trained with it; the 1e-6 caps the correction at
+//           ~13.8 per dimension when the action saturates);
+//   kExact: log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)), exact and stable for any u.
+enum class TanhCorrection { kSb3, kExact };
+
 // log pi(a|s) for a = tanh(u), u ~ N(mean, exp(log_std)^2), summed over action dims:
-//   sum_i [ log N(u_i; mean_i, std_i) - log(1 - tanh(u_i)^2) ]
-// with the stable identity log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)).
+//   sum_i [ log N(u_i; mean_i, std_i) - correction(u_i) ]
 // u, mean, log_std [batch, act_dim] float32 -> [batch] float32.
 torch::Tensor tanh_gaussian_log_prob(const torch::Tensor& u, const torch::Tensor& mean,
-                                     const torch::Tensor& log_std);
+                                     const torch::Tensor& log_std,
+                                     TanhCorrection correction = TanhCorrection::kSb3);
 
 struct ActorSample {
   torch::Tensor action;    // [batch, act_dim] float32, tanh(u), reparameterised (has grad)
@@ -30,7 +37,8 @@ class TanhGaussianActor {
  public:
   // Network: obs_dim -> hidden... -> 2 * act_dim (mean, then log-std), torch.nn.Linear init.
   TanhGaussianActor(int64_t obs_dim, int64_t act_dim, const std::vector<int64_t>& hidden,
-                    torch::Generator& init_generator);
+                    torch::Generator& init_generator,
+                    TanhCorrection correction = TanhCorrection::kSb3);
 
   // obs [batch, obs_dim] -> mean [batch, act_dim], log_std [batch, act_dim] clamped to
   // [kLogStdMin, kLogStdMax].
@@ -49,6 +57,7 @@ class TanhGaussianActor {
  private:
   int64_t obs_dim_;
   int64_t act_dim_;
+  TanhCorrection correction_;
   Mlp net_;
 };
 

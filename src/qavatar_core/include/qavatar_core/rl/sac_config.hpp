@@ -26,6 +26,7 @@ struct SacConfig {
   int64_t train_freq = 1;                 // env steps between update rounds
   int64_t gradient_steps = 1;             // gradient steps per round
   bool truncation_is_terminal = false;    // the authors' code bootstrapped neither; SB3 does
+  std::string tanh_log_prob = "sb3";      // "sb3": log(1 - tanh^2 + 1e-6); "exact": softplus form
   uint64_t seed = 0;                      // not a parameter: set by the caller (--seed)
 };
 
@@ -44,10 +45,19 @@ struct SacDims {
   int64_t obs_dim = 0;
   int64_t act_dim = 0;
   double gamma = 0.99;
+  // The task the model is trained on (recorded in checkpoints; a checkpoint written before
+  // tasks had versions reads as version 1).
+  std::string task = {};
+  std::string robot = {};
+  int task_version = 0;
 };
 
-// Dims and gamma of an Env; ConfigError when the action space is not [-1, 1]^act_dim (SAC's
-// tanh policy produces normalised actions).
+// Dims, gamma and task identity of an Env; ConfigError when the action space is not
+// [-1, 1]^act_dim (SAC's tanh policy produces normalised actions).
 SacDims sac_dims_from_spec(const EnvSpec& spec);
+
+// ConfigError unless a model trained on `trained` fits `spec`: same observation and action
+// sizes and, for a versioned task, the same task version. `what` names the model (a path).
+void require_compatible(const SacDims& trained, const EnvSpec& spec, const std::string& what);
 
 }  // namespace qavatar_core

@@ -1,28 +1,32 @@
 #pragma once
 
-// Gripper command g in [-1 open, +1 closed] moved toward at a bounded rate: the normalised
-// setpoint changes by at most `max_step` per control period, then maps linearly onto the
-// servo range [open_ctrl, closed_ctrl].
+// Gripper command with robosuite's semantics: the policy's g in [-1, 1] is read for its SIGN
+// only. At every physics step the internal command c (-1 fully open, +1 fully closed) moves by
+// kStepPerPhysicsStep * sign(g), clipped to [-1, 1] (0.25 per 20 Hz control step, so full travel
+// takes 8 control steps). c maps linearly onto each finger servo's [open, closed] setpoint.
+// c starts at 0 (half open) after a reset, as robosuite's gripper does.
 namespace qavatar_sim {
 
 class GripperController {
  public:
-  GripperController(double open_ctrl, double closed_ctrl, double max_step);
+  static constexpr double kStepPerPhysicsStep = 0.01;
 
-  // Setpoint and command to `normalised` (default: fully open).
-  void reset(double normalised = -1.0);
-  // Target in [-1, 1] (clipped).
-  void set_command(double normalised);
+  // c to `position` (default: half open, robosuite's reset state); command to 0 (hold).
+  void reset(double position = 0.0);
+  // g in [-1, 1]; only its sign is used. Held until the next call.
+  void set_command(double g);
   double command() const { return command_; }
-  // Once per control period: moves the setpoint toward the command.
+  // Once per physics step: c += kStepPerPhysicsStep * sign(g), clipped.
   void tick();
-  double setpoint() const { return setpoint_; }  // normalised, [-1, 1]
-  double servo_setpoint() const;                 // actuator units (m or rad)
+  double position() const { return position_; }  // c, in [-1, 1]
+  // Servo setpoint for an actuator whose open and closed setpoints are given (m or rad).
+  double servo_setpoint(double open_ctrl, double closed_ctrl) const {
+    return open_ctrl + 0.5 * (position_ + 1.0) * (closed_ctrl - open_ctrl);
+  }
 
  private:
-  double open_ctrl_, closed_ctrl_, max_step_;
-  double command_ = -1.0;
-  double setpoint_ = -1.0;
+  double command_ = 0.0;
+  double position_ = 0.0;
 };
 
 }  // namespace qavatar_sim

@@ -2,9 +2,13 @@
 
 // Joint-velocity controller with robosuite's JOINT_VELOCITY semantics, run at every physics
 // step on torque-motor actuators:
-//   e = v_des - qdot;  tau = kp e + ki sum(e) + kd mean(last 5 de) + qfrc_bias;  tau clipped
-// with kp_i = 3 (tau_max_i - tau_min_i), ki = 0.005 kp, kd = 0.001 kp, and anti-windup: the
-// error is integrated only while the previous output was not clipped.
+//   e = v_des - clip(qdot, -v_max, v_max);
+//   tau = kp e + ki sum(e) + kd mean(last 5 de) + qfrc_bias;  tau clipped to the actuator range
+// with kp_i = 3 (tau_max_i - tau_min_i), ki = 0.005 kp, kd = 0.001 kp. The measured velocity is
+// clipped to the output limits (v_max = 0.5 rad/s) so that a fast joint is braked no harder than
+// one at v_max; the derivative averages only the de entries filled since the reset (the first
+// step after a reset uses de = e); anti-windup: the error is integrated only while the previous
+// output was not clipped.
 #include <array>
 #include <cstddef>
 #include <vector>
@@ -15,8 +19,9 @@ class JointVelocityController {
  public:
   static constexpr size_t kDerivativeWindow = 5;
 
-  // torque_min/max: [n] N m, the actuator control ranges.
-  JointVelocityController(std::vector<double> torque_min, std::vector<double> torque_max);
+  // torque_min/max: [n] N m, the actuator control ranges; velocity_limit: v_max, rad/s.
+  JointVelocityController(std::vector<double> torque_min, std::vector<double> torque_max,
+                          double velocity_limit);
 
   size_t size() const { return kp_.size(); }
   const std::vector<double>& kp() const { return kp_; }
@@ -36,7 +41,9 @@ class JointVelocityController {
   std::vector<double> summed_error_;           // [n] rad/s * steps
   std::vector<double> last_error_;             // [n] rad/s
   std::vector<std::array<double, kDerivativeWindow>> error_deltas_;  // [n][5] ring buffer
+  double velocity_limit_;
   size_t delta_head_ = 0;
+  size_t delta_count_ = 0;  // filled entries of the ring, <= kDerivativeWindow
   bool saturated_ = false;
 };
 

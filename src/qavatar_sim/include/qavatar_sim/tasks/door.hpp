@@ -10,8 +10,10 @@ class DoorEnv : public SimEnv {
  public:
   static constexpr double kBaseX_m = -0.56;       // arm base, facing +x
   static constexpr double kSuccessHinge_rad = 0.3;
-  // Door placement: reference (x, y, z) plus U ranges; z is fixed by the stand (top at 0.8).
-  static constexpr double kRefX_m = -0.2, kRefY_m = -0.35, kFrameZ_m = 1.13;
+  // Door placement (robosuite's sampler): the table's top centre (-0.2, -0.35, 0.8) plus
+  // x U[0.07, 0.09], y U[-0.01, 0.01], yaw U[-pi/2 - 0.25, -pi/2], applied to the object's
+  // root, whose bottom (0.3 below it) stands on the table top.
+  static constexpr double kRefX_m = -0.2, kRefY_m = -0.35, kRootZ_m = 1.1;
 
   DoorEnv(const RobotSpec& robot, const TaskConfig& config);
 
@@ -19,7 +21,7 @@ class DoorEnv : public SimEnv {
   // "handle_reward", "hinge_qpos", "handle_qpos", "handle_distance"). Never terminates.
   Evaluation evaluate() override;
 
-  // Test hooks: the door frame's world placement (origin, yaw) and the joint addresses.
+  // Test hooks: the door root's world placement (x, y, yaw about z) and the joint addresses.
   void place_door(double x, double y, double yaw);
   std::array<double, 3> door_placement() const { return placement_; }  // x, y, yaw
   int hinge_qpos_address() const;
@@ -34,7 +36,7 @@ class DoorEnv : public SimEnv {
   std::vector<std::string> proprio_tail_names() const override;
 
  private:
-  int frame_body_, door_body_, hinge_joint_, latch_joint_, handle_site_;
+  int root_body_, door_body_, hinge_joint_, latch_joint_, handle_site_;
   std::array<double, 3> placement_{};
 };
 

@@ -41,6 +41,10 @@ class SimEnv : public qavatar_core::Env {
   static constexpr int kSubsteps = 25;            // physics steps per control period
   static constexpr double kTimestep_s = 0.002;    // physics step
   static constexpr double kControlPeriod_s = 0.05;  // 20 Hz
+  // Version of the Door and Wipe tasks (EnvSpec::task_version). 1: the first re-creation
+  // (door head-on in front of the arm); 2: Door composed as robosuite composes it, robosuite's
+  // controller/gripper semantics, force-based Wipe contact, 0.91 m mounts.
+  static constexpr int kTaskVersion = 2;
 
   ~SimEnv() override;
 
@@ -50,7 +54,7 @@ class SimEnv : public qavatar_core::Env {
   // non-finite action never throws: it is rejected, counted, and the step runs as hold()
   // (info.metrics["action_rejected"] = 1).
   qavatar_core::StepResult step(const std::vector<double>& action) override;
-  // Watchdog step: zero joint velocity, gripper target kept.
+  // Watchdog step: zero joint velocity, gripper held where it is.
   qavatar_core::StepResult hold();
 
   bool valid_action(const std::vector<double>& action) const;
@@ -66,6 +70,7 @@ class SimEnv : public qavatar_core::Env {
   const mjModel* model() const { return model_.get(); }
   const mjData* data() const { return data_.get(); }
   MujocoArm& arm() { return *arm_; }
+  const MujocoArm& arm() const { return *arm_; }
   const RobotSpec& robot() const { return robot_; }
   const TaskConfig& config() const { return config_; }
   void forward();
@@ -109,7 +114,6 @@ class SimEnv : public qavatar_core::Env {
   qavatar_core::StepResult hold_impl_rejected();
 
   std::vector<double> applied_action_;  // [act_dim]
-  std::vector<double> velocity_cmd_;    // [n] rad/s scratch
   uint64_t rejected_actions_ = 0;
   int elapsed_steps_ = 0;
   bool success_seen_ = false;

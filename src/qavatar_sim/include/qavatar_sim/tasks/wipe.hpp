@@ -20,6 +20,7 @@ class WipeEnv : public SimEnv {
   static constexpr double kJointLimitMargin_rad = 0.1;
   static constexpr double kUnitWipedReward = 50.0, kTaskCompleteReward = 25.5;
   static constexpr double kArmPenalty = -10.0;
+  static constexpr double kContactForce_n = 1.0;  // |tool force - bias| above this is "contact"
 
   WipeEnv(const RobotSpec& robot, const TaskConfig& config);
 
@@ -34,7 +35,9 @@ class WipeEnv : public SimEnv {
   const std::array<double, 3>& marker(int i) const { return markers_[i]; }  // world centre, m
   // Test hook: moves marker i (world centre) and marks it unwiped (call forward() to render it).
   void set_marker(int i, const std::array<double, 3>& world);
-  bool tool_in_contact() const;
+  bool tool_in_contact() const;  // geometric: the tool touches anything
+  // The `contact` observation: |tool force - bias| > 1 N (false until the bias is taken).
+  bool force_contact() const;
   // World centre of the pad's contact face and its outward normal (toward the wiped surface).
   void pad_face(double centre[3], double normal[3]) const;
   int table_geom() const { return table_geom_; }

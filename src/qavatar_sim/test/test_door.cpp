@@ -1,0 +1,358 @@
+// Door as robosuite composes it: world poses of its parts against the hand derivation in
+// src/qavatar_sim/README.md, rewards, the latch, and a scripted opening through the joint-velocity
+// controller (no applied forces) at the four extreme placements, for both arms.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "qavatar_sim/registry.hpp"
+#include "qavatar_sim/tasks/door.hpp"
+
+namespace qs = qavatar_sim;
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+namespace {
+
+std::unique_ptr<qs::DoorEnv> make_door(const std::string& robot) {
+  auto env = qs::make_env("door", robot, {}, QAVATAR_SIM_SOURCE_MODELS);
+  auto* door = dynamic_cast<qs::DoorEnv*>(env.get());
+  EXPECT_NE(door, nullptr);
+  env.release();
+  return std::unique_ptr<qs::DoorEnv>(door);
+}
+
+Vector3d site_pos(const qs::SimEnv& env, const char* name) {
+  return Eigen::Map<const Vector3d>(env.data()->site_xpos + 3 * mj_name2id(env.model(), mjOBJ_SITE, name));
+}
+Vector3d body_pos(const qs::SimEnv& env, const char* name) {
+  return Eigen::Map<const Vector3d>(env.data()->xpos + 3 * mj_name2id(env.model(), mjOBJ_BODY, name));
+}
+Vector3d joint_anchor(const qs::SimEnv& env, const char* name) {
+  return Eigen::Map<const Vector3d>(env.data()->xanchor + 3 * mj_name2id(env.model(), mjOBJ_JOINT, name));
+}
+Vector3d joint_axis(const qs::SimEnv& env, const char* name) {
+  return Eigen::Map<const Vector3d>(env.data()->xaxis + 3 * mj_name2id(env.model(), mjOBJ_JOINT, name));
+}
+
+// The frame's turn inside the door object: the angle of robosuite's quaternion (0.707388, 0, 0,
+// -0.706825) about z (-89.95 degrees).
+const double kFrameTurn = 2.0 * std::atan2(-0.706825, 0.707388);
+
+// The four extreme placements of robosuite's sampler: x offset 0.07 / 0.09, yaw -pi/2 and
+// -pi/2 - 0.25 (y offset 0).
+struct Placement {
+  double dx, yaw;
+};
+const Placement kExtremes[] = {{0.07, -M_PI / 2}, {0.09, -M_PI / 2}, {0.07, -M_PI / 2 - 0.25},
+                               {0.09, -M_PI / 2 - 0.25}};
+
+void place(qs::DoorEnv& env, const Placement& p) {
+  env.place_door(qs::DoorEnv::kRefX_m + p.dx, qs::DoorEnv::kRefY_m, p.yaw);
+  env.forward();
+}
+
+}  // namespace
+
+// The derivation (README): with the root at (x, y, 1.1) turned by yaw, the frame turned by a
+// further kFrameTurn, t = yaw + kFrameTurn, c = cos t, s = sin t:
+//   door body   = (x + 0.3 c,            y + 0.3 s,            1.1)
+//   handle site = (x + 0.3 c + 0.15 s,   y + 0.3 s - 0.15 c,   1.075)
+//   hinge axis  = vertical through (x + 0.6 c, y + 0.6 s)
+//   latch axis  = through (x + 0.15 c, y + 0.15 s, 1.075), along (-s, c, 0) (door-local +y)
+TEST(DoorScene, PartsStandWhereTheDerivationPutsThem) {
+  auto env = make_door("panda");
+  env->reset(0);
+  for (const auto& p : kExtremes) {
+    place(*env, p);
+    const double x = qs::DoorEnv::kRefX_m + p.dx, y = qs::DoorEnv::kRefY_m;
+    const double t = p.yaw + kFrameTurn, c = std::cos(t), s = std::sin(t);
+    SCOPED_TRACE("dx " + std::to_string(p.dx) + " yaw " + std::to_string(p.yaw));
+    EXPECT_LT((body_pos(*env, "door") - Vector3d(x + 0.3 * c, y + 0.3 * s, 1.1)).norm(), 1e-6);
+    EXPECT_LT((site_pos(*env, "handle") - Vector3d(x + 0.3 * c + 0.15 * s, y + 0.3 * s - 0.15 * c, 1.075)).norm(), 1e-6);
+    const Vector3d hinge = joint_anchor(*env, "door_hinge");
+    EXPECT_LT((hinge.head<2>() - Eigen::Vector2d(x + 0.6 * c, y + 0.6 * s)).norm(), 1e-6);
+    EXPECT_LT((joint_axis(*env, "door_hinge") - Vector3d(0, 0, 1)).norm(), 1e-6);
+    EXPECT_LT((joint_anchor(*env, "latch") - Vector3d(x + 0.15 * c, y + 0.15 * s, 1.075)).norm(), 1e-6);
+    EXPECT_LT((joint_axis(*env, "latch") - Vector3d(-s, c, 0)).norm(), 1e-6);
+    // The object's bottom stands on the table top.
+    EXPECT_NEAR(site_pos(*env, "door_bottom")[2], 0.8, 1e-9);
+  }
+  // Nominal placement (x offset 0.08, yaw -pi/2): the reference's hand figures.
+  place(*env, {0.08, -M_PI / 2});
+  EXPECT_LT((site_pos(*env, "handle") - Vector3d(-0.42, -0.20, 1.075)).norm(), 1e-3);
+  EXPECT_LT((body_pos(*env, "door") - Vector3d(-0.42, -0.35, 1.1)).norm(), 1e-3);
+  // The table is to the arm's right: its top centre at (-0.2, -0.35, 0.8).
+  const int top = mj_name2id(env->model(), mjOBJ_GEOM, "door_table_top");
+  EXPECT_NEAR(env->data()->geom_xpos[3 * top + 1], -0.35, 1e-12);
+  EXPECT_NEAR(env->data()->geom_xpos[3 * top + 2] + env->model()->geom_size[3 * top + 2], 0.8, 1e-12);
+}
+
+class DoorTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DoorTest, HandleTurnedByQuarterPiGivesAnEighth) {
+  auto env = make_door(GetParam());
+  env->reset(4);
+  for (double angle : {-M_PI / 4, 0.1}) {
+    env->data()->qpos[env->latch_qpos_address()] = angle;
+    env->forward();
+    const auto e = env->evaluate();
+    EXPECT_NEAR(e.metrics.at("handle_reward"), 0.25 * std::abs(angle) / (M_PI / 2), 1e-12);
+    EXPECT_NEAR(e.reward, e.metrics.at("reach_reward") + e.metrics.at("handle_reward"), 1e-12);
+    EXPECT_FALSE(e.success);
+  }
+}
+
+TEST_P(DoorTest, GripSiteAtTheHandleGivesTheFullReachTerm) {
+  auto env = make_door(GetParam());
+  env->reset(4);
+  const Vector3d grip = site_pos(*env, "grip_site");
+  const Vector3d handle = site_pos(*env, "handle");
+  const int root = mj_name2id(env->model(), mjOBJ_BODY, "door_root");
+  for (int k = 0; k < 3; ++k) env->model()->body_pos[3 * root + k] += grip[k] - handle[k];
+  env->forward();
+  const auto e = env->evaluate();
+  EXPECT_LT(e.metrics.at("handle_distance"), 1e-9);
+  EXPECT_NEAR(e.metrics.at("reach_reward"), 0.25, 1e-9);
+}
+
+TEST_P(DoorTest, HingePastPointThreeIsSuccessWithRewardOne) {
+  auto env = make_door(GetParam());
+  env->reset(4);
+  env->data()->qpos[env->hinge_qpos_address()] = 0.29;
+  env->forward();
+  EXPECT_FALSE(env->evaluate().success);
+  EXPECT_LT(env->evaluate().reward, 0.6);
+  env->data()->qpos[env->hinge_qpos_address()] = 0.31;
+  env->forward();
+  const auto e = env->evaluate();
+  EXPECT_TRUE(e.success);
+  EXPECT_DOUBLE_EQ(e.reward, 1.0);
+  EXPECT_FALSE(e.terminated);  // Door does not end on success
+}
+
+TEST_P(DoorTest, DoorPosIsTheDoorBodyAndMovesAsTheDoorSwings) {
+  auto env = make_door(GetParam());
+  env->reset(2);
+  const auto closed = env->observation();
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(closed[k], env->data()->xpos[3 * env->door_body() + k], 1e-12);
+  env->data()->qpos[env->hinge_qpos_address()] = 0.35;
+  env->forward();
+  const auto open = env->observation();
+  // The door body's origin is 0.3 m from the hinge axis: it moves by the chord.
+  EXPECT_NEAR(std::hypot(open[0] - closed[0], open[1] - closed[1]), 2 * 0.3 * std::sin(0.35 / 2), 1e-6);
+  // ... toward the arm's base line (y = 0): the door opens toward the robot.
+  EXPECT_GT(open[1], closed[1]);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(open[6 + k] - closed[6 + k], open[k] - closed[k], 1e-9);
+}
+
+// The latch holds the door against a pull until the handle is turned past the bolt's clearance.
+TEST_P(DoorTest, DoorSwingsOnlyAfterTheHandleIsTurned) {
+  auto env = make_door(GetParam());
+  env->reset(4);
+  const mjModel* m = env->model();
+  const int hinge_dof = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "door_hinge")];
+  // Away from the arm, so that only the latch can hold the door.
+  env->place_door(qs::DoorEnv::kRefX_m + 0.08, qs::DoorEnv::kRefY_m - 1.0, -M_PI / 2);
+  env->forward();
+  const std::vector<double> zero(env->spec().action_space.dim(), 0.0);
+  env->data()->qfrc_applied[hinge_dof] = 2.0;  // 2 N m opening the door
+  for (int t = 0; t < 20; ++t) env->step(zero);
+  EXPECT_LT(env->data()->qpos[env->hinge_qpos_address()], 0.03) << "the latch must hold the door";
+  EXPECT_GT(env->data()->qpos[env->latch_qpos_address()], -0.1);
+  // Turn the handle (-2 N m against the 1 N m/rad spring: it settles near -1.5 rad).
+  env->data()->qfrc_applied[env->latch_dof_address()] = -2.0;
+  bool success = false;
+  for (int t = 0; t < 60 && !success; ++t) success = env->step(zero).info.success;
+  EXPECT_LT(env->data()->qpos[env->latch_qpos_address()], -1.2);
+  EXPECT_TRUE(success) << "hinge " << env->data()->qpos[env->hinge_qpos_address()];
+}
+
+// At rest the gripper is far from the handle and a motionless arm collects little: the return
+// comes from reaching, turning and pulling (measured figures; README of qavatar_sim).
+TEST_P(DoorTest, RestPoseIsFarFromTheHandleAndAMotionlessArmScoresLittle) {
+  auto env = make_door(GetParam());
+  const bool panda = GetParam() == "panda";
+  // Measured: rest-pose grip-to-handle distance (nominal placement, no reset noise) and the
+  // return of a motionless arm over one 1000-step episode.
+  const double distance_m = panda ? 0.411 : 0.486;
+  const double motionless_return = panda ? 1.6 : 0.6;
+  env->reset(0);
+  env->place_door(qs::DoorEnv::kRefX_m + 0.08, qs::DoorEnv::kRefY_m, -M_PI / 2);
+  for (size_t i = 0; i < env->arm().dof(); ++i) env->data()->qpos[env->arm().qpos_address()[i]] = env->robot().rest_pose[i];
+  env->forward();
+  EXPECT_NEAR((site_pos(*env, "grip_site") - site_pos(*env, "handle")).norm(), distance_m, 0.01);
+  env->reset(0);
+  double total = 0.0;
+  const std::vector<double> zero(env->spec().action_space.dim(), 0.0);
+  for (int t = 0; t < env->spec().horizon; ++t) total += env->step(zero).reward;
+  EXPECT_NEAR(total, motionless_return, 0.5 * motionless_return + 0.5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, DoorTest, ::testing::Values("panda", "ur5e"));
+
+// ---------------------------------------------------------------------------------------------
+// Scripted opening through the controller: resolved-rate control of the grip site's pose
+// (position and orientation), turned into normalised joint-velocity actions a = qdot / 0.5.
+
+namespace {
+
+struct Pose {
+  Vector3d p;
+  Matrix3d r;  // columns: the hand's x, y, z axes in the world
+};
+
+Pose grip_pose(const qs::SimEnv& env) {
+  const int s = env.arm().eef_site();
+  Pose g;
+  g.p = Eigen::Map<const Vector3d>(env.data()->site_xpos + 3 * s);
+  g.r = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(env.data()->site_xmat + 9 * s);
+  return g;
+}
+
+Vector3d rotation_vector(const Matrix3d& r) {
+  const Eigen::AngleAxisd aa(r);
+  return aa.angle() * aa.axis();
+}
+
+// One control step toward `target`; returns the pose error (m + rad).
+double servo(qs::SimEnv& env, const Pose& target, double grip, std::vector<double>* action) {
+  const mjModel* m = env.model();
+  const size_t n = env.arm().dof();
+  std::vector<double> jp(3 * m->nv), jr(3 * m->nv);
+  mj_jacSite(m, env.data(), jp.data(), jr.data(), env.arm().eef_site());
+  Eigen::MatrixXd j(6, n);
+  for (size_t c = 0; c < n; ++c) {
+    for (int r = 0; r < 3; ++r) {
+      j(r, c) = jp[r * m->nv + env.arm().dof_address()[c]];
+      j(3 + r, c) = jr[r * m->nv + env.arm().dof_address()[c]];
+    }
+  }
+  const Pose now = grip_pose(env);
+  Eigen::Matrix<double, 6, 1> twist;
+  const Vector3d dp = target.p - now.p;
+  const Vector3d dr = rotation_vector(target.r * now.r.transpose());
+  twist.head<3>() = 3.0 * dp;
+  twist.tail<3>() = 2.0 * dr;
+  if (twist.head<3>().norm() > 0.12) twist.head<3>() *= 0.12 / twist.head<3>().norm();
+  if (twist.tail<3>().norm() > 0.6) twist.tail<3>() *= 0.6 / twist.tail<3>().norm();
+  const Eigen::MatrixXd jjt = j * j.transpose() + 1e-3 * Eigen::MatrixXd::Identity(6, 6);
+  const Eigen::VectorXd dq = j.transpose() * jjt.ldlt().solve(twist);
+  action->assign(env.spec().action_space.dim(), 0.0);
+  for (size_t i = 0; i < n; ++i) (*action)[i] = std::clamp(dq[i] / 0.5, -1.0, 1.0);
+  (*action)[n] = grip;
+  return dp.norm() + dr.norm();
+}
+
+Matrix3d rotation_about(const Vector3d& axis, double angle) { return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(); }
+
+struct OpeningResult {
+  double reach_error = 1e9;  // pose error at the grasp, m + rad
+  double latch_min = 0.0;    // most negative handle angle reached, rad
+  double hinge_max = 0.0;    // widest door opening, rad
+  bool success = false;
+};
+
+// Grasp the bar at the handle site from above (fingers pinching its front and back faces),
+// turn the handle to -1.35 rad with the hand following the bar, then swing the door open with
+// the hand following the handle.
+OpeningResult open_door(qs::DoorEnv& env) {
+  OpeningResult out;
+  const int latch_body = mj_name2id(env.model(), mjOBJ_BODY, "latch");
+  auto latch_rotation = [&] {
+    return Matrix3d(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(env.data()->xmat + 9 * latch_body));
+  };
+  // Hand axes in the latch frame: z (approach) = -latch z (down), y (finger travel) = +-latch y,
+  // the sign that is nearer the hand's orientation at the start (the fingers are symmetric).
+  const double finger_sign = grip_pose(env).r.col(1).dot(latch_rotation().col(1)) >= 0 ? 1.0 : -1.0;
+  auto grasp = [&] {
+    const Matrix3d l = latch_rotation();
+    Pose g;
+    g.p = site_pos(env, "handle");
+    g.r.col(2) = -l.col(2);
+    g.r.col(1) = finger_sign * l.col(1);
+    g.r.col(0) = g.r.col(1).cross(g.r.col(2));
+    return g;
+  };
+  std::vector<double> a;
+  auto step = [&](const Pose& target, double grip) {
+    const double err = servo(env, target, grip, &a);
+    const auto r = env.step(a);
+    out.latch_min = std::min(out.latch_min, env.data()->qpos[env.latch_qpos_address()]);
+    out.hinge_max = std::max(out.hinge_max, env.data()->qpos[env.hinge_qpos_address()]);
+    out.success = out.success || r.info.success;
+    return err;
+  };
+  // 1. Above the grasp (8 cm), gripper opening; 2. down onto the bar.
+  Pose above = grasp();
+  above.p[2] += 0.08;
+  for (int t = 0; t < 160; ++t) {
+    const double e = step(above, -1.0);
+    if (std::getenv("DOOR_DEBUG")) std::printf("t %d err %.3f\n", t, e);
+    if (e < 0.01) break;
+  }
+  if (std::getenv("DOOR_DEBUG")) {
+    const mjModel* m = env.model();
+    for (int j : env.arm().joint_ids()) {
+      std::printf("joint %d q %.3f range [%.3f %.3f]\n", j, env.data()->qpos[m->jnt_qposadr[j]], m->jnt_range[2 * j], m->jnt_range[2 * j + 1]);
+    }
+    for (int c = 0; c < env.data()->ncon; ++c) {
+      std::printf("contact %s - %s\n", mj_id2name(m, mjOBJ_GEOM, env.data()->contact[c].geom1), mj_id2name(m, mjOBJ_GEOM, env.data()->contact[c].geom2));
+    }
+  }
+  for (int t = 0; t < 80; ++t) out.reach_error = step(grasp(), -1.0);
+  // 3. Close (8 control steps from fully open to fully closed), holding the pose.
+  const Pose held = grasp();
+  for (int t = 0; t < 12; ++t) step(held, 1.0);
+  // 4. Turn: the target is the grasp rotated about the latch axis toward -1.35 rad.
+  for (int t = 0; t < 120 && env.data()->qpos[env.latch_qpos_address()] > -1.3; ++t) {
+    const double q = env.data()->qpos[env.latch_qpos_address()];
+    const double goal = std::max(q - 0.08, -1.35);
+    const Vector3d anchor = joint_anchor(env, "latch");
+    const Matrix3d turn = rotation_about(joint_axis(env, "latch"), goal - q);
+    Pose g = grasp();
+    g.p = anchor + turn * (g.p - anchor);
+    g.r = turn * g.r;
+    step(g, 1.0);
+  }
+  // 5. Pull: the grasp rotated about the hinge axis toward 0.35 rad, handle held turned.
+  for (int t = 0; t < 200 && !out.success; ++t) {
+    const double q = env.data()->qpos[env.hinge_qpos_address()];
+    const double goal = std::min(q + 0.05, 0.35);
+    const Vector3d anchor = joint_anchor(env, "door_hinge");
+    const Matrix3d swing = rotation_about(joint_axis(env, "door_hinge"), goal - q);
+    const double l = env.data()->qpos[env.latch_qpos_address()];
+    const Matrix3d hold_turn = rotation_about(joint_axis(env, "latch"), std::min(0.0, -1.35 - l));
+    const Vector3d latch_anchor = joint_anchor(env, "latch");
+    Pose g = grasp();
+    g.p = latch_anchor + hold_turn * (g.p - latch_anchor);
+    g.r = hold_turn * g.r;
+    g.p = anchor + swing * (g.p - anchor);
+    g.r = swing * g.r;
+    step(g, 1.0);
+  }
+  return out;
+}
+
+}  // namespace
+
+class DoorOpeningTest : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
+
+TEST_P(DoorOpeningTest, ScriptedOpeningThroughTheController) {
+  const auto& [robot, index] = GetParam();
+  auto env = make_door(robot);
+  env->reset(1);
+  place(*env, kExtremes[index]);
+  const OpeningResult r = open_door(*env);
+  EXPECT_LT(r.reach_error, 0.05) << "grasp pose reached";
+  EXPECT_LT(r.latch_min, -1.2) << "handle turned past the latch";
+  EXPECT_GT(r.hinge_max, 0.3) << "door opened";
+  EXPECT_TRUE(r.success);
+}
+
+INSTANTIATE_TEST_SUITE_P(ExtremePlacements, DoorOpeningTest,
+                         ::testing::Combine(::testing::Values("panda", "ur5e"), ::testing::Range(0, 4)));
