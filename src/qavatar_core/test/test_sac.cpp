@@ -103,6 +103,42 @@ TEST(SacConfig, DimsFromSpecRequireNormalisedActions) {
   EXPECT_THROW(qc::sac_dims_from_spec(spec), qavatar_msgs::ConfigError);
 }
 
+// A model trained on another version of a task is refused, naming both versions; the task
+// identity travels in the checkpoint.
+TEST(SacCheckpoint, TaskVersionIsRecordedAndAMismatchIsRefused) {
+  qc::test::PointMassEnv env;
+  qc::EnvSpec spec = env.spec();
+  spec.task = "door";
+  spec.robot = "panda";
+  spec.task_version = 1;
+  qc::Sac old_task(small_config(3), qc::sac_dims_from_spec(spec));
+  const auto path = std::filesystem::temp_directory_path() / ("task_version." + std::to_string(::getpid()) + ".ckpt");
+  old_task.save_checkpoint(path.string(), false);
+  const auto loaded = qc::load_sac(path.string());
+  EXPECT_EQ(loaded->dims().task, "door");
+  EXPECT_EQ(loaded->dims().robot, "panda");
+  EXPECT_EQ(loaded->dims().task_version, 1);
+  EXPECT_NO_THROW(qc::require_compatible(loaded->dims(), spec, path.string()));
+  spec.task_version = 2;
+  try {
+    qc::require_compatible(loaded->dims(), spec, path.string());
+    ADD_FAILURE() << "a version mismatch must be refused";
+  } catch (const qavatar_msgs::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("task version 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("task version 2"), std::string::npos) << what;
+    EXPECT_NE(what.find(path.string()), std::string::npos) << what;
+  }
+  // Unversioned test environments accept any model of the right size.
+  spec.task_version = 0;
+  EXPECT_NO_THROW(qc::require_compatible(loaded->dims(), spec, path.string()));
+  spec.observation_space.names.push_back("extra");
+  spec.observation_space.low.push_back(0);
+  spec.observation_space.high.push_back(0);
+  EXPECT_THROW(qc::require_compatible(loaded->dims(), spec, path.string()), qavatar_msgs::ConfigError);
+  std::filesystem::remove(path);
+}
+
 TEST(Sac, WarmUpThenOneGradientStepPerEnvStep) {
   qc::Sac sac(small_config(), {3, 2, 0.9});
   std::mt19937_64 rng(1);

@@ -216,31 +216,31 @@ TEST(Controller, ClipsTorqueAndCompensatesGravity) {
 // robosuite clips the MEASURED velocity to the output limits before forming the error: a joint
 // at 2 rad/s is braked exactly as hard as one at 0.5 rad/s.
 TEST(Controller, MeasuredVelocityIsClippedBeforeTheError) {
-  qs::JointVelocityController fast({-1000}, {1000}, 0.5), limit({-1000}, {1000}, 0.5);
-  const double target[1] = {0.0}, bias[1] = {0.0};
+  qs::JointVelocityController fast({-1e5}, {1e5}, 0.5), limit({-1e5}, {1e5}, 0.5);
+  const double target[1] = {0.45}, bias[1] = {0.0};
   fast.set_target(target);
   limit.set_target(target);
   const double v_fast[1] = {2.0}, v_limit[1] = {0.5};
   double tau_fast[1], tau_limit[1];
   fast.update(v_fast, bias, tau_fast);
   limit.update(v_limit, bias, tau_limit);
-  // kp = 6000: e = -0.5, first step de = e (one filled entry): 6000 (-0.5) + 30 (-0.5) + 6 (-0.5).
+  // kp = 6e5: e = 0.45 - 0.5, first step de = e (one filled entry): (6e5 + 3000 + 600) (-0.05).
   EXPECT_DOUBLE_EQ(tau_fast[0], tau_limit[0]);
-  EXPECT_NEAR(tau_fast[0], -0.5 * (6000.0 + 30.0 + 6.0), 1e-9);
+  EXPECT_NEAR(tau_fast[0], -0.05 * (6e5 + 3000.0 + 600.0), 1e-6);
 }
 
 // The derivative term averages only the entries filled since the reset: after k steps
 // (k <= 5) it is the mean of k differences, not their sum over 5.
 TEST(Controller, DerivativeAveragesOnlyFilledEntriesAfterAReset) {
-  qs::JointVelocityController c({-1e6}, {1e6}, 0.5);
-  const double target[1] = {0.4}, bias[1] = {0.0};
+  qs::JointVelocityController c({-1e9}, {1e9}, 0.5);
+  const double target[1] = {0.04}, bias[1] = {0.0};
   c.set_target(target);
-  const double kp = 3.0 * 2e6, ki = 0.005 * kp, kd = 0.001 * kp;
-  // Measured velocities 0, 0.1, 0.2, 0.3 in the first 4 physics steps: errors 0.4, 0.3, 0.2, 0.1
-  // and differences 0.4 (from the reset's 0), -0.1, -0.1, -0.1.
-  const double measured[4] = {0.0, 0.1, 0.2, 0.3};
-  const double errors[4] = {0.4, 0.3, 0.2, 0.1};
-  const double deltas[4] = {0.4, -0.1, -0.1, -0.1};
+  const double kp = 3.0 * 2e9, ki = 0.005 * kp, kd = 0.001 * kp;
+  // Measured velocities 0, 0.01, 0.02, 0.03 in the first 4 physics steps: errors 0.04 .. 0.01
+  // and differences 0.04 (from the reset's 0), -0.01, -0.01, -0.01.
+  const double measured[4] = {0.0, 0.01, 0.02, 0.03};
+  const double errors[4] = {0.04, 0.03, 0.02, 0.01};
+  const double deltas[4] = {0.04, -0.01, -0.01, -0.01};
   double summed = 0.0, delta_sum = 0.0;
   for (int k = 0; k < 4; ++k) {
     double tau[1];
@@ -256,7 +256,7 @@ TEST(Controller, DerivativeAveragesOnlyFilledEntriesAfterAReset) {
   double tau[1];
   const double zero[1] = {0.0};
   c.update(zero, bias, tau);
-  EXPECT_NEAR(tau[0], kp * 0.4 + ki * 0.4 + kd * 0.4, 1e-6 * tau[0]);
+  EXPECT_NEAR(tau[0], kp * 0.04 + ki * 0.04 + kd * 0.04, 1e-6 * tau[0]);
 }
 
 namespace {

@@ -81,7 +81,31 @@ TEST_P(WipeTest, MarkerUnderThePressedPadIsWipedExactlyOnce) {
   EXPECT_NEAR(first.reward - second.reward, 50.0 * env->reward_factor(), 1e-9);
   EXPECT_NEAR(env->reward_factor(), 1000.0 / (5000.0 + 1000.0 * 25.51), 1e-15);
   EXPECT_DOUBLE_EQ(env->observation()[0], 0.01);  // proportion_wiped
-  EXPECT_EQ(env->observation().back(), 1.0);      // contact flag
+}
+
+// robosuite's `contact` observation is a force test (|f - bias| > 1 N), not a geometric one:
+// a light touch is a contact but not a `contact`; a press is both.
+TEST_P(WipeTest, ContactFlagIsAForceTestLightTouchVsPress) {
+  auto env = make<qs::WipeEnv>("wipe", GetParam());
+  env->reset(11);
+  EXPECT_EQ(env->observation().back(), 0.0);  // no bias yet at the reset
+  const std::vector<double> zero(env->spec().action_space.dim(), 0.0);
+  env->step(zero);  // the bias is taken here, the pad in the air
+  EXPECT_EQ(env->observation().back(), 0.0);
+  const int table = mj_name2id(env->model(), mjOBJ_BODY, "wipe_table");
+  press_table_to_pad(*env);  // top 1 mm into the pad's lowest corner
+  const double touch_z = env->model()->body_pos[3 * table + 2];
+  auto flag_at = [&](double depth_m) {
+    env->model()->body_pos[3 * table + 2] = touch_z - 0.001 + depth_m;
+    env->forward();
+    return std::make_pair(env->tool_in_contact(), env->observation().back());
+  };
+  const auto light = flag_at(0.00002);  // 0.02 mm
+  EXPECT_TRUE(light.first);
+  EXPECT_EQ(light.second, 0.0) << "a light touch is below 1 N";
+  const auto press = flag_at(0.004);  // 4 mm
+  EXPECT_TRUE(press.first);
+  EXPECT_EQ(press.second, 1.0) << "a press is above 1 N";
 }
 
 TEST_P(WipeTest, NoContactNoWipe) {
@@ -175,13 +199,14 @@ TEST_P(WipeTest, PressingThePadThroughTheControllerWipesTheMarkerUnderIt) {
   int wiped_steps = 0;
   double wiped_total = 0;
   bool pressed = false;
-  for (int t = 0; t < 60 && !pressed; ++t) {
+  for (int t = 0; t < 120 && !pressed; ++t) {
     mj_jacSite(m, env->data(), jac.data(), nullptr, env->arm().eef_site());
     Eigen::MatrixXd j(3, n);
     for (size_t c = 0; c < n; ++c) {
       for (int r = 0; r < 3; ++r) j(r, c) = jac[r * m->nv + env->arm().dof_address()[c]];
     }
-    const Eigen::Vector3d v(0, 0, -0.04);  // m/s down
+    // 6 cm/s down (the pad starts ~13 cm above the table), holding x, y over the marker.
+    const Eigen::Vector3d v(2.0 * (env->marker(0)[0] - pad[0]), 2.0 * (env->marker(0)[1] - pad[1]), -0.06);
     const Eigen::VectorXd dq = j.transpose() * (j * j.transpose() + 1e-4 * Eigen::Matrix3d::Identity()).ldlt().solve(v);
     std::vector<double> a(n);
     for (size_t i = 0; i < n; ++i) a[i] = std::clamp(dq[i] / 0.5, -1.0, 1.0);
@@ -192,7 +217,11 @@ TEST_P(WipeTest, PressingThePadThroughTheControllerWipesTheMarkerUnderIt) {
     if (r.info.metrics.at("new_wiped") > 0) ++wiped_steps;
     pressed = env->wiped(0);
   }
-  EXPECT_TRUE(pressed) << "the pad reached the table and wiped the marker";
+  double face[3], normal[3];
+  env->pad_face(face, normal);
+  EXPECT_TRUE(pressed) << "the pad reached the table and wiped the marker; pad face at z " << face[2]
+                       << ", marker at " << env->marker(0)[0] - face[0] << ", " << env->marker(0)[1] - face[1]
+                       << " from it, normal z " << normal[2];
   EXPECT_TRUE(env->tool_in_contact());
   EXPECT_EQ(wiped_total, 1.0);
   EXPECT_EQ(wiped_steps, 1);
