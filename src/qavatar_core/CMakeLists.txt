@@ -18,7 +18,7 @@ add_library(qavatar_core::env ALIAS qavatar_core_env)
 # --- core: the learning library (LibTorch, Eigen, qavatar_msgs::base; no DDS, no MuJoCo) ---
 find_package(Torch REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(qavatar_msgs REQUIRED)
+find_package(qavatar_msgs REQUIRED COMPONENTS base)
 add_library(qavatar_core_core
   src/blas_backend.cpp
   src/io/checkpoint.cpp
@@ -57,10 +57,14 @@ qavatar_core_reuse_pch(bench_sac_update)
 # --- install and export -------------------------------------------------------------------
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ DESTINATION include)
-install(TARGETS qavatar_core_env qavatar_core_core EXPORT qavatar_coreTargets
+# One export set per component (see cmake/qavatar_coreConfig.cmake.in): a project that asks for
+# `env` never looks for LibTorch.
+install(TARGETS qavatar_core_env EXPORT qavatar_core_envTargets)
+install(TARGETS qavatar_core_core EXPORT qavatar_core_coreTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
 install(TARGETS bench_sac_update DESTINATION lib/qavatar/bench)
-install(EXPORT qavatar_coreTargets NAMESPACE qavatar_core:: DESTINATION share/qavatar_core/cmake)
+install(EXPORT qavatar_core_envTargets NAMESPACE qavatar_core:: DESTINATION share/qavatar_core/cmake)
+install(EXPORT qavatar_core_coreTargets NAMESPACE qavatar_core:: DESTINATION share/qavatar_core/cmake)
 configure_package_config_file(cmake/qavatar_coreConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/qavatar_coreConfig.cmake INSTALL_DESTINATION share/qavatar_core/cmake)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/qavatar_coreConfig.cmake DESTINATION share/qavatar_core/cmake)

@@ -90,10 +90,15 @@ install(FILES ${gen_headers} DESTINATION include/qavatar_msgs/generated/qavatar_
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/qavatar_msgs/type_support.hpp
         DESTINATION include/qavatar_msgs/generated/qavatar_msgs)
 install(DIRECTORY msg/ DESTINATION share/qavatar_msgs/msg)
-install(TARGETS qavatar_msgs_base qavatar_msgs_types qavatar_msgs_runtime EXPORT qavatar_msgsTargets
+# Two export sets, one per component (see cmake/qavatar_msgsConfig.cmake.in): a project that
+# asks for `base` never looks for Fast DDS.
+install(TARGETS qavatar_msgs_base EXPORT qavatar_msgs_baseTargets
+        LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
+install(TARGETS qavatar_msgs_types qavatar_msgs_runtime EXPORT qavatar_msgs_runtimeTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
 install(TARGETS bench_dds_roundtrip DESTINATION lib/qavatar/bench)
-install(EXPORT qavatar_msgsTargets NAMESPACE qavatar_msgs:: DESTINATION share/qavatar_msgs/cmake)
+install(EXPORT qavatar_msgs_baseTargets NAMESPACE qavatar_msgs:: DESTINATION share/qavatar_msgs/cmake)
+install(EXPORT qavatar_msgs_runtimeTargets NAMESPACE qavatar_msgs:: DESTINATION share/qavatar_msgs/cmake)
 configure_package_config_file(cmake/qavatar_msgsConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/qavatar_msgsConfig.cmake INSTALL_DESTINATION share/qavatar_msgs/cmake)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/qavatar_msgsConfigVersion.cmake

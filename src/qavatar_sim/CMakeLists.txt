@@ -6,8 +6,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(QAVATAR_WARNINGS "-Wall;-Wextra;-Wpedantic" CACHE STRING "warning flags for our own code")
 
-find_package(qavatar_core REQUIRED)
-find_package(qavatar_msgs REQUIRED)
+# The Env API only (no LibTorch); base for the library, runtime for sim_node.
+find_package(qavatar_core REQUIRED COMPONENTS env)
+find_package(qavatar_msgs REQUIRED COMPONENTS base runtime)
 find_package(mujoco REQUIRED)
 include(cmake/mujoco_include_fix.cmake)
 find_package(Threads REQUIRED)
