@@ -16,5 +16,9 @@ if(BUILD_TESTING)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/boundaries/check_consumer.sh
                    ${CMAKE_CURRENT_SOURCE_DIR}/boundaries/core_consumer ${CMAKE_BINARY_DIR}/core_consumer
                    -DCMAKE_DISABLE_FIND_PACKAGE_fastrtps=ON -DCMAKE_DISABLE_FIND_PACKAGE_fastcdr=ON)
-  set_tests_properties(boundary_sim_without_torch boundary_core_without_dds PROPERTIES TIMEOUT 300)
+  add_test(NAME boundary_sim_package_without_torch
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/boundaries/check_sim_package.sh
+                   ${CMAKE_CURRENT_SOURCE_DIR}/../src/qavatar_sim ${CMAKE_BINARY_DIR}/sim_package)
+  set_tests_properties(boundary_sim_without_torch boundary_core_without_dds boundary_sim_package_without_torch
+                       PROPERTIES TIMEOUT 300)
 endif()
