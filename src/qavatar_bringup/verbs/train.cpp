@@ -6,10 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 
 #include "qavatar_core/blas_backend.hpp"
+#include "qavatar_core/io/atomic_file.hpp"
 #include "qavatar_core/rl/sac.hpp"
 #include "qavatar_core/rl/sac_config.hpp"
 #include "qavatar_core/rl/trainer.hpp"
@@ -103,13 +103,11 @@ int main(int argc, char** argv) {
       if (!trainer.resume()) throw qm::ConfigError("--resume: no checkpoint in '" + out + "'");
       std::cerr << "qavatar train: resumed " << out << " at step " << trainer.steps() << "\n";
     }
-    {
-      std::ofstream config_out(out + "/config.yaml");
-      config_out << "# resolved parameters of this run (source after '#')\n" << params.to_yaml();
-      std::ofstream cmd(out + "/command.txt", std::ios::app);
-      for (int i = 0; i < argc; ++i) cmd << (i ? " " : "") << argv[i];
-      cmd << "\n";
-    }
+    qc::write_file_atomically(out + "/config.yaml",
+                              "# resolved parameters of this run (source after '#')\n" + params.to_yaml());
+    std::string command;  // one line per invocation (a resumed run adds one)
+    for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
+    qc::AppendFile(out + "/command.txt").append(command + "\n");
     std::cerr << "qavatar train: " << task << "/" << robot << " obs "
               << train_env->spec().observation_space.dim() << " act "
               << train_env->spec().action_space.dim() << ", " << trainer_config.total_steps

@@ -1,4 +1,5 @@
-// Checkpoints: exact resume, corruption and truncation, interrupted writes, manifest checks.
+// Checkpoints: exact resume, corruption and truncation, interrupted writes, manifest checks,
+// atomic files.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -57,6 +58,11 @@ class CheckpointTest : public ::testing::Test {
 };
 
 TEST(Crc32, KnownValue) { EXPECT_EQ(qc::crc32("123456789", 9), 0xCBF43926u); }
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
 
 TEST_F(CheckpointTest, ResumedRunMatchesUninterruptedRun) {
   const qc::SacDims dims{3, 2, 0.9};
@@ -184,6 +190,25 @@ TEST_F(CheckpointTest, InterruptedWriteLeavesThePreviousCheckpoint) {
     ++files;
   }
   EXPECT_EQ(files, 1) << "temp file left behind";
+}
+
+TEST_F(CheckpointTest, AtomicWriteReplacesTheWholeFileAndLeavesNoTempFile) {
+  qc::write_file_atomically(path("f.txt"), "a longer first version\n");
+  qc::write_file_atomically(path("f.txt"), "second\n");
+  EXPECT_EQ(file_bytes(path("f.txt")), "second\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+  {
+    qc::AtomicFile abandoned(path("f.txt"));
+    abandoned.write("third\n", 6);
+  }  // no commit: the old content stays
+  EXPECT_EQ(file_bytes(path("f.txt")), "second\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+  try {
+    qc::write_file_atomically(path("missing_dir/f.txt"), "x");
+    FAIL() << "wrote into a missing directory";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path("missing_dir/f.txt")), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

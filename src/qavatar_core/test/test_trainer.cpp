@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -13,6 +14,7 @@
 #include "qavatar_msgs/errors.hpp"
 
 namespace qc = qavatar_core;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -110,6 +112,24 @@ TEST(ProgressLog, ResumeDropsRowsWrittenAfterTheCheckpoint) {
   }
   EXPECT_EQ(lines_of(path), (std::vector<std::string>{"steps,x", "100,50", "200,100", "300,150", "400,"}));
   EXPECT_THROW(qc::ProgressLog(path, {"steps", "y"}, 300), qavatar_msgs::ConfigError);
+}
+
+TEST(ProgressLog, ResumeDropsARowTornByACrash) {
+  const std::string dir = temp_dir("torn");
+  fs::create_directories(dir);
+  const std::string path = dir + "/progress.csv";
+  {
+    qc::ProgressLog log(path, {"steps", "x"});
+    for (int s = 100; s <= 200; s += 100) log.write({{"steps", s}, {"x", 1}});
+  }
+  // The process died while appending the row "300,1": only "3" reached the file.
+  std::ofstream(path, std::ios::app) << "3";
+  {
+    qc::ProgressLog log(path, {"steps", "x"}, 200);
+    log.write({{"steps", 300}, {"x", 2}});
+  }
+  EXPECT_EQ(lines_of(path), (std::vector<std::string>{"steps,x", "100,1", "200,1", "300,2"}));
+  fs::remove_all(dir);
 }
 
 qc::SacConfig small_sac(uint64_t seed) {

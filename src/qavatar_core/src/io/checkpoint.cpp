@@ -1,9 +1,5 @@
 #include "qavatar_core/io/checkpoint.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <array>
 #include <cerrno>
 #include <cstdio>
@@ -26,15 +22,6 @@ std::array<uint32_t, 256> make_crc_table() {
   return table;
 }
 
-std::string errno_text() { return std::strerror(errno); }
-
-std::string directory_of(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  if (slash == std::string::npos) return ".";
-  if (slash == 0) return "/";
-  return path.substr(0, slash);
-}
-
 }  // namespace
 
 uint32_t crc32(const void* data, size_t bytes, uint32_t crc) {
@@ -45,33 +32,16 @@ uint32_t crc32(const void* data, size_t bytes, uint32_t crc) {
   return ~crc;
 }
 
-CheckpointWriter::CheckpointWriter(std::string path) : path_(std::move(path)) {
-  temp_path_ = path_ + ".tmp." + std::to_string(::getpid());
-  fd_ = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw CheckpointError("cannot create " + temp_path_ + ": " + errno_text());
+CheckpointWriter::CheckpointWriter(std::string path) : file_(std::move(path)) {
   write(kMagic, sizeof(kMagic));
   const uint32_t version = kCheckpointFormatVersion;
   write(&version, sizeof(version));
 }
 
-CheckpointWriter::~CheckpointWriter() {
-  if (fd_ >= 0) ::close(fd_);
-  if (!committed_) ::unlink(temp_path_.c_str());
-}
-
 void CheckpointWriter::write(const void* data, size_t bytes) {
   crc_ = crc32(data, bytes, crc_);
   length_ += bytes;
-  const char* p = static_cast<const char*>(data);
-  while (bytes > 0) {
-    const ssize_t n = ::write(fd_, p, bytes);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw CheckpointError("cannot write " + temp_path_ + ": " + errno_text());
-    }
-    p += n;
-    bytes -= static_cast<size_t>(n);
-  }
+  file_.write(data, bytes);
 }
 
 void CheckpointWriter::add(const std::string& name, const void* data, size_t bytes) {
@@ -81,7 +51,6 @@ void CheckpointWriter::add(const std::string& name, const void* data, size_t byt
 void CheckpointWriter::add_pieces(const std::string& name,
                                   const std::vector<std::pair<const void*, size_t>>& pieces) {
   if (name.empty()) throw std::invalid_argument("checkpoint section name must not be empty");
-  if (committed_) throw std::logic_error("CheckpointWriter: add after commit");
   const uint32_t name_len = static_cast<uint32_t>(name.size());
   write(&name_len, sizeof(name_len));
   write(name.data(), name.size());
@@ -99,27 +68,13 @@ void CheckpointWriter::commit() {
   const uint64_t length = length_;
   write(&length, sizeof(length));
   const uint32_t crc = crc_;
-  if (::write(fd_, &crc, sizeof(crc)) != static_cast<ssize_t>(sizeof(crc))) {
-    throw CheckpointError("cannot write " + temp_path_ + ": " + errno_text());
-  }
-  if (::fsync(fd_) != 0) throw CheckpointError("cannot fsync " + temp_path_ + ": " + errno_text());
-  ::close(fd_);
-  fd_ = -1;
-  if (::rename(temp_path_.c_str(), path_.c_str()) != 0) {
-    throw CheckpointError("cannot rename " + temp_path_ + " to " + path_ + ": " + errno_text());
-  }
-  committed_ = true;
-  const std::string dir = directory_of(path_);
-  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir_fd >= 0) {
-    ::fsync(dir_fd);
-    ::close(dir_fd);
-  }
+  file_.write(&crc, sizeof(crc));  // not through write(): the CRC does not cover itself
+  file_.commit();
 }
 
 CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw CheckpointError("cannot open checkpoint " + path + ": " + errno_text());
+  if (!in) throw CheckpointError("cannot open checkpoint " + path + ": " + std::strerror(errno));
   std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string bad = "checkpoint " + path + " is truncated or corrupt: ";
   constexpr size_t kTrailer = sizeof(uint64_t) + sizeof(uint32_t);

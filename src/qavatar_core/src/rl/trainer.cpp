@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "qavatar_core/io/atomic_file.hpp"
 #include "qavatar_core/io/checkpoint.hpp"
 #include "qavatar_core/io/progress_log.hpp"
 #include "qavatar_core/rl/sac.hpp"

@@ -1,9 +1,9 @@
 #pragma once
 
-// The checkpoint container: named binary sections in one file, written atomically (temp file
-// in the same directory, fsync, rename, fsync of the directory) and closed by a length and a
-// CRC-32 over everything before it, so a truncated or corrupted file is always detected and an
-// interrupted write never replaces the previous checkpoint.
+// The checkpoint container: named binary sections in one file, written atomically (through
+// AtomicFile: temp file in the same directory, fsync, rename, fsync of the directory) and
+// closed by a length and a CRC-32 over everything before it, so a truncated or corrupted file
+// is always detected and an interrupted write never replaces the previous checkpoint.
 //
 // Layout (little-endian):
 //   "QAVCKPT\n"  u32 format_version
@@ -16,6 +16,8 @@
 #include <string>
 #include <type_traits>
 #include <vector>
+
+#include "qavatar_core/io/atomic_file.hpp"
 
 namespace qavatar_core {
 
@@ -31,11 +33,9 @@ uint32_t crc32(const void* data, size_t bytes, uint32_t crc = 0);
 
 class CheckpointWriter {
  public:
-  // Opens `<path>.tmp.<pid>` next to `path`; nothing at `path` changes until commit().
+  // Opens `<path>.tmp.<pid>` next to `path`; nothing at `path` changes until commit(), and
+  // destroying the writer without commit() removes the temp file.
   explicit CheckpointWriter(std::string path);
-  ~CheckpointWriter();  // removes the temp file unless committed
-  CheckpointWriter(const CheckpointWriter&) = delete;
-  CheckpointWriter& operator=(const CheckpointWriter&) = delete;
 
   void add(const std::string& name, const void* data, size_t bytes);
   void add(const std::string& name, const std::string& bytes) { add(name, bytes.data(), bytes.size()); }
@@ -46,12 +46,9 @@ class CheckpointWriter {
 
  private:
   void write(const void* data, size_t bytes);
-  std::string path_;
-  std::string temp_path_;
-  int fd_ = -1;
+  AtomicFile file_;
   uint64_t length_ = 0;
   uint32_t crc_ = 0;
-  bool committed_ = false;
 };
 
 class CheckpointReader {

@@ -3,10 +3,12 @@
 // progress.csv: one row per log interval, columns fixed when the log is opened, SB3-like keys
 // ("time/total_timesteps", "eval/mean_reward", ...). No LibTorch.
 #include <cstdint>
-#include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "qavatar_core/io/atomic_file.hpp"
 
 namespace qavatar_core {
 
@@ -14,11 +16,13 @@ class ProgressLog {
  public:
   // Creates `path` with a header row. With resume_at_steps >= 0 an existing log is kept up
   // to and including the rows whose first column is <= resume_at_steps (rows written after
-  // the checkpoint being resumed are dropped, so the curve has no duplicates); its header must
-  // equal `columns` (else ConfigError naming both).
+  // the checkpoint being resumed are dropped, so the curve has no duplicates, and so is a row
+  // torn by a crash: one without its '\n'); its header must equal `columns` (else ConfigError
+  // naming both). Either way the file is replaced atomically, then rows are appended
+  // (AppendFile: see qavatar_core/io/atomic_file.hpp for why appends stay safe).
   ProgressLog(std::string path, std::vector<std::string> columns, int64_t resume_at_steps = -1);
 
-  // Writes one row; a column missing from `row` is left empty. Flushed at once.
+  // Appends one row; a column missing from `row` is left empty. In the kernel on return.
   void write(const std::map<std::string, double>& row);
   const std::vector<std::string>& columns() const { return columns_; }
   const std::string& path() const { return path_; }
@@ -26,11 +30,7 @@ class ProgressLog {
  private:
   std::string path_;
   std::vector<std::string> columns_;
-  std::ofstream out_;
+  std::optional<AppendFile> out_;  // opened once the file has been replaced
 };
-
-// Writes `content` to `path` atomically: temp file in the same directory, fsync, rename,
-// fsync of the directory. Throws std::runtime_error naming the path on failure.
-void write_file_atomically(const std::string& path, const std::string& content);
 
 }  // namespace qavatar_core
