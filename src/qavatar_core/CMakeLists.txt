@@ -19,6 +19,7 @@ add_library(qavatar_core::env ALIAS qavatar_core_env)
 find_package(Torch REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(qavatar_msgs REQUIRED COMPONENTS base)
+find_package(ZLIB REQUIRED)
 add_library(qavatar_core_core
   src/blas_backend.cpp
   src/io/checkpoint.cpp
@@ -35,7 +36,7 @@ target_include_directories(qavatar_core_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(qavatar_core_core PUBLIC qavatar_core_env torch Eigen3::Eigen qavatar_msgs::base
-  PRIVATE ${CMAKE_DL_LIBS})
+  PRIVATE ${CMAKE_DL_LIBS} ZLIB::ZLIB)
 target_compile_options(qavatar_core_core PRIVATE ${QAVATAR_WARNINGS})
 # LibTorch's headers dominate compile time; parse them once per target.
 target_precompile_headers(qavatar_core_core PRIVATE <torch/torch.h>)

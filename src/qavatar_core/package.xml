@@ -16,6 +16,7 @@
   <depend>libtorch-dev</depend>
   <depend>libeigen3-dev</depend>
   <depend>libyaml-cpp-dev</depend>
+  <depend>zlib1g-dev</depend>
   <depend>qavatar_msgs</depend>
   <exec_depend>libopenblas0-pthread</exec_depend>
   <test_depend>libgtest-dev</test_depend>

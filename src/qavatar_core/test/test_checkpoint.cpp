@@ -1,5 +1,5 @@
 // Checkpoints: exact resume, corruption and truncation, interrupted writes, manifest checks,
-// atomic files.
+// the on-disk format (byte for byte, and the shipped source models still load), atomic files.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -59,9 +59,52 @@ class CheckpointTest : public ::testing::Test {
 
 TEST(Crc32, KnownValue) { EXPECT_EQ(qc::crc32("123456789", 9), 0xCBF43926u); }
 
+TEST(Crc32, ContinuesAnEarlierValue) {  // CheckpointWriter streams the CRC piece by piece
+  EXPECT_EQ(qc::crc32("6789", 4, qc::crc32("12345", 5)), 0xCBF43926u);
+  EXPECT_EQ(qc::crc32(nullptr, 0, 0xCBF43926u), 0xCBF43926u);
+}
+
 std::string file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST_F(CheckpointTest, OnDiskLayoutIsUnchanged) {
+  qc::CheckpointWriter writer(path("tiny.ckpt"));
+  writer.add("ab", std::string("xyz"));
+  writer.commit();
+  // Format version 1 spelled out; the CRC-32 was computed outside this code base.
+  const std::string expected("QAVCKPT\n"
+                             "\x01\0\0\0"                      // format_version
+                             "\x02\0\0\0" "ab"                  // name_len, name
+                             "\x03\0\0\0\0\0\0\0" "xyz"        // size, bytes
+                             "\0\0\0\0"                        // end of sections
+                             "\x21\0\0\0\0\0\0\0"              // 33 bytes before this field
+                             "\xd3\x2c\x3b\x52",                // CRC-32 0x523b2cd3
+                             45);
+  EXPECT_EQ(file_bytes(path("tiny.ckpt")), expected);
+  EXPECT_EQ(qc::CheckpointReader(path("tiny.ckpt")).section("ab"), "xyz");
+}
+
+TEST(ShippedSources, EveryShippedSourceCheckpointLoads) {
+  qc::set_compute_threads(1);
+  // This file is src/qavatar_core/test/; the sources ship in src/qavatar_bringup/sources/.
+  const fs::path sources = fs::path(__FILE__).parent_path() / "../../qavatar_bringup/sources";
+  ASSERT_TRUE(fs::is_directory(sources)) << sources;
+  int loaded = 0;
+  for (const auto& entry : fs::directory_iterator(sources)) {
+    const fs::path ckpt = entry.path() / "sac.ckpt";
+    if (!fs::exists(ckpt)) continue;
+    SCOPED_TRACE(ckpt.string());
+    std::unique_ptr<qc::Sac> sac;
+    ASSERT_NO_THROW(sac = qc::load_sac(ckpt.string()));
+    const qc::Manifest m = qc::read_checkpoint_manifest(ckpt.string());
+    EXPECT_EQ(m.at("algorithm"), "sac");
+    const auto action = sac->act(std::vector<double>(static_cast<size_t>(sac->dims().obs_dim), 0.0), true);
+    EXPECT_EQ(static_cast<int64_t>(action.size()), sac->dims().act_dim);
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 1) << "no */sac.ckpt under " << sources;
 }
 
 TEST_F(CheckpointTest, ResumedRunMatchesUninterruptedRun) {

@@ -1,6 +1,7 @@
 #include "qavatar_core/io/checkpoint.hpp"
 
-#include <array>
+#include <zlib.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <fstream>
@@ -12,24 +13,13 @@ namespace {
 
 constexpr char kMagic[8] = {'Q', 'A', 'V', 'C', 'K', 'P', 'T', '\n'};
 
-std::array<uint32_t, 256> make_crc_table() {
-  std::array<uint32_t, 256> table{};
-  for (uint32_t i = 0; i < 256; ++i) {
-    uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    table[i] = c;
-  }
-  return table;
-}
-
 }  // namespace
 
 uint32_t crc32(const void* data, size_t bytes, uint32_t crc) {
-  static const std::array<uint32_t, 256> kTable = make_crc_table();
-  const auto* p = static_cast<const unsigned char*>(data);
-  crc = ~crc;
-  for (size_t i = 0; i < bytes; ++i) crc = kTable[(crc ^ p[i]) & 0xFFu] ^ (crc >> 8);
-  return ~crc;
+  // crc32_z takes a size_t length (plain crc32 stops at 4 GiB, a large replay buffer's size).
+  // zlib answers 0 for a null buffer whatever `crc` is: no bytes leave the CRC unchanged.
+  if (bytes == 0) return crc;
+  return static_cast<uint32_t>(::crc32_z(crc, static_cast<const Bytef*>(data), bytes));
 }
 
 CheckpointWriter::CheckpointWriter(std::string path) : file_(std::move(path)) {

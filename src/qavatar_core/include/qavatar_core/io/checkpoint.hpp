@@ -2,8 +2,9 @@
 
 // The checkpoint container: named binary sections in one file, written atomically (through
 // AtomicFile: temp file in the same directory, fsync, rename, fsync of the directory) and
-// closed by a length and a CRC-32 over everything before it, so a truncated or corrupted file
-// is always detected and an interrupted write never replaces the previous checkpoint.
+// closed by a length and a CRC-32 (zlib's) over everything before it, so a truncated or
+// corrupted file is always detected and an interrupted write never replaces the previous
+// checkpoint.
 //
 // Layout (little-endian):
 //   "QAVCKPT\n"  u32 format_version
@@ -29,6 +30,7 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The CRC-32 of zip and PNG (zlib's crc32); `crc` continues an earlier value.
 uint32_t crc32(const void* data, size_t bytes, uint32_t crc = 0);
 
 class CheckpointWriter {
