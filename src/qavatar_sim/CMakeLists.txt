@@ -44,8 +44,9 @@ target_compile_options(qavatar_sim_envs PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_sim_envs PROPERTIES OUTPUT_NAME envs)
 
 find_package(glfw3 REQUIRED)
+find_package(PNG REQUIRED)
 add_executable(qavatar_sim_render tools/render.cpp tools/png_writer.cpp)
-target_link_libraries(qavatar_sim_render PRIVATE qavatar_sim glfw)
+target_link_libraries(qavatar_sim_render PRIVATE qavatar_sim glfw PNG::PNG)
 target_compile_options(qavatar_sim_render PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_sim_render PROPERTIES OUTPUT_NAME render)
 
@@ -102,8 +103,9 @@ if(BUILD_TESTING)
   add_test(NAME test_sim_node COMMAND test_sim_node
            --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_sim_node.gtest.xml)
   set_tests_properties(test_sim_node PROPERTIES TIMEOUT 150)
-  add_executable(test_tools test/test_tools.cpp)
+  add_executable(test_tools test/test_tools.cpp tools/png_writer.cpp)
   target_link_libraries(test_tools PRIVATE qavatar_msgs::base GTest::gtest_main)  # base: the testing headers
+  target_link_libraries(test_tools PRIVATE qavatar_core::env PNG::PNG)  # the PNG writer and its round trip
   target_compile_options(test_tools PRIVATE ${QAVATAR_WARNINGS})
   target_compile_definitions(test_tools PRIVATE
     QAVATAR_SIM_ENVS="$<TARGET_FILE:qavatar_sim_envs>"

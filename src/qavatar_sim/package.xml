@@ -16,6 +16,7 @@
   <buildtool_depend>cmake</buildtool_depend>
   <depend>libmujoco-dev</depend>
   <depend>libglfw3-dev</depend>
+  <depend>libpng-dev</depend>
   <depend>libeigen3-dev</depend>
   <depend>qavatar_core</depend>
   <depend>qavatar_msgs</depend>

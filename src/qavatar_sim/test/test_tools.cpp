@@ -1,10 +1,13 @@
 // The installed tools: `qavatar envs [--json]`, `qavatar render` (under xvfb-run when present)
-// and their usage errors (exit 2).
+// and their usage errors (exit 2); the PNG writer decoded back with libpng.
 #include <gtest/gtest.h>
+#include <png.h>
 
 #include <filesystem>
 #include <fstream>
+#include <random>
 
+#include "../tools/png_writer.hpp"
 #include "qavatar_msgs/testing/child_process.hpp"
 
 using qavatar_msgs::testing::Child;
@@ -63,4 +66,35 @@ TEST(Tools, RenderWritesPngFiles) {
     EXPECT_GT(std::filesystem::file_size(dir / name), 1000u) << name;
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST(PngWriter, DecodesBackToExactlyThePixelsWritten) {
+  const int width = 37, height = 23;  // odd sizes: rows are not multiples of anything
+  std::vector<uint8_t> rgb(3 * width * height);
+  std::mt19937 rng(7);
+  for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = i < rgb.size() / 2 ? rng() & 0xFF : i % 3 * 100;
+  const auto path = std::filesystem::temp_directory_path() / ("qavatar_png_" + std::to_string(getpid()) + ".png");
+  qavatar_sim::write_png(path.string(), width, height, rgb);
+
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  ASSERT_TRUE(png_image_begin_read_from_file(&image, path.c_str())) << image.message;
+  EXPECT_EQ(image.width, static_cast<png_uint_32>(width));
+  EXPECT_EQ(image.height, static_cast<png_uint_32>(height));
+  EXPECT_EQ(image.format, static_cast<png_uint_32>(PNG_FORMAT_RGB));  // the file itself: 8-bit RGB, no alpha
+  image.format = PNG_FORMAT_RGB;
+  std::vector<uint8_t> decoded(PNG_IMAGE_SIZE(image));
+  ASSERT_TRUE(png_image_finish_read(&image, nullptr, decoded.data(), 0, nullptr)) << image.message;
+  EXPECT_EQ(decoded, rgb);
+  std::filesystem::remove(path);
+}
+
+TEST(PngWriter, RejectsAWrongBufferAndNamesAnUnwritablePath) {
+  EXPECT_THROW(qavatar_sim::write_png("/tmp/never.png", 4, 4, std::vector<uint8_t>(47)), std::invalid_argument);
+  try {
+    qavatar_sim::write_png("/nonexistent_dir/x.png", 2, 2, std::vector<uint8_t>(12));
+    FAIL() << "wrote into a missing directory";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent_dir/x.png"), std::string::npos) << e.what();
+  }
 }

@@ -1,17 +1,14 @@
 #pragma once
 
-// A small PNG encoder (RGB, 8 bit): "Up"-filtered scanlines, deflate with fixed Huffman codes
-// and greedy LZ77 matching, zlib framing. Written here to avoid a new library dependency.
+// PNG files of rendered frames (RGB, 8 bit), encoded by libpng and written atomically.
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace qavatar_sim {
 
-// rgb: [height][width][3], top row first. Returns false when the file cannot be written.
-bool write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb);
-
-// zlib stream (RFC 1950/1951) of `data`; exposed for tests.
-std::vector<uint8_t> zlib_compress(const std::vector<uint8_t>& data);
+// rgb: [height][width][3], top row first. Replaces `path` atomically (temp file, fsync,
+// rename), so a reader never sees half an image. Throws std::runtime_error naming the path.
+void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb);
 
 }  // namespace qavatar_sim

@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
         std::memcpy(&flipped[3 * width * y], &pixels[3 * width * (height - 1 - y)], 3 * width);
       }
       const std::string path = (std::filesystem::path(o.out) / name).string();
-      if (!qs::write_png(path, width, height, flipped)) throw std::runtime_error("cannot write " + path);
+      qs::write_png(path, width, height, flipped);
       std::cout << path << "\n";
     };
     env->reset(o.seed);
