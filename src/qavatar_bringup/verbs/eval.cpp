@@ -1,7 +1,6 @@
 // qavatar eval: mean, std and success rate of a trained policy over N episodes.
-#include <sys/stat.h>
-
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <random>
@@ -33,11 +32,6 @@ const std::vector<Flag> kFlags = {
 // The evaluation stream: distinct from the training (0) and in-training eval (1000+) streams.
 constexpr uint64_t kEvalVerbStream = 7;
 
-bool is_directory(const std::string& path) {
-  struct stat st;
-  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -67,7 +61,7 @@ int main(int argc, char** argv) {
     if (policy.empty() == baseline.empty()) {
       throw qm::ConfigError("give exactly one of --policy and --baseline");
     }
-    if (is_directory(policy)) policy += "/sac.ckpt";
+    if (std::filesystem::is_directory(policy)) policy += "/sac.ckpt";
     const auto task = params.get<std::string>("task");
     const auto robot = params.get<std::string>("robot");
     auto env = qavatar_sim::make_env(task, robot, qavatar_bringup::env_config_from_parameters(params));

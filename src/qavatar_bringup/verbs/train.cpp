@@ -1,11 +1,11 @@
 // qavatar train: SAC on one task/robot pair in-process, with evaluation, best model,
 // progress.csv, periodic checkpoints and --resume.
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "qavatar_core/blas_backend.hpp"
@@ -46,11 +46,6 @@ std::string format_duration(double s) {
   return buf;
 }
 
-bool exists(const std::string& path) {
-  struct stat st;
-  return ::stat(path.c_str(), &st) == 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,7 +82,7 @@ int main(int argc, char** argv) {
     sac_config.seed = seed;
     qc::TrainerConfig trainer_config = qc::trainer_config_from_parameters(params, "train.");
     trainer_config.seed = seed;
-    if (!resume && exists(out + "/checkpoints/latest")) {
+    if (!resume && std::filesystem::exists(out + "/checkpoints/latest")) {
       throw qm::ConfigError("run directory '" + out +
                             "' already has checkpoints: pass --resume to continue it, or --out "
                             "for a new run");

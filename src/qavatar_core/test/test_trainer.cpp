@@ -51,7 +51,7 @@ class CountingEnv : public qc::Env {
 std::string temp_dir(const std::string& name) {
   const std::string dir = ::testing::TempDir() + "/qavatar_trainer_" + name + "_" +
                           std::to_string(::getpid());
-  std::system(("rm -rf '" + dir + "'").c_str());
+  fs::remove_all(dir);
   return dir;
 }
 
@@ -100,7 +100,7 @@ TEST(Evaluation, StdIsThePopulationStd) {
 
 TEST(ProgressLog, ResumeDropsRowsWrittenAfterTheCheckpoint) {
   const std::string dir = temp_dir("log");
-  std::system(("mkdir -p '" + dir + "'").c_str());
+  fs::create_directories(dir);
   const std::string path = dir + "/progress.csv";
   {
     qc::ProgressLog log(path, {"steps", "x"});

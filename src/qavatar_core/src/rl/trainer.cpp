@@ -1,12 +1,10 @@
 #include "qavatar_core/rl/trainer.hpp"
 
-#include <dirent.h>
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -25,19 +23,7 @@ constexpr size_t kRolloutWindow = 100;  // SB3's ep_info_buffer
 constexpr uint64_t kTrainStream = 0;
 constexpr uint64_t kEvalStreamBase = 1000;
 
-void make_dirs(const std::string& path) {
-  std::string partial;
-  std::stringstream ss(path);
-  std::string part;
-  if (!path.empty() && path[0] == '/') partial = "/";
-  while (std::getline(ss, part, '/')) {
-    if (part.empty()) continue;
-    partial += part + "/";
-    if (::mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
-      throw std::runtime_error("cannot create directory " + partial);
-    }
-  }
-}
+namespace fs = std::filesystem;
 
 std::string checkpoint_name(int64_t steps) {
   char buf[32];
@@ -95,8 +81,8 @@ Trainer::Trainer(const TrainerConfig& config, Sac& agent, Env& train_env, Env& e
       train_env_(train_env),
       eval_env_(eval_env),
       run_dir_(std::move(run_dir)) {
-  make_dirs(checkpoint_dir());
-  make_dirs(run_dir_ + "/best");
+  fs::create_directories(checkpoint_dir());
+  fs::create_directories(run_dir_ + "/best");
 }
 
 Trainer::~Trainer() = default;
@@ -171,23 +157,19 @@ void Trainer::save_checkpoint() {
   write_file_atomically(checkpoint_dir() + "/latest", name + "\n");
   // Keep the newest keep_checkpoints (names sort by step: zero-padded).
   std::vector<std::string> names;
-  if (DIR* dir = ::opendir(checkpoint_dir().c_str())) {
-    while (const dirent* entry = ::readdir(dir)) {
-      const std::string file = entry->d_name;
-      const std::string suffix = ".state";
-      if (file.rfind("ckpt_", 0) == 0 && file.size() > suffix.size() &&
-          file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0) {
-        names.push_back(file.substr(0, file.size() - suffix.size()));
-      }
+  for (const auto& entry : fs::directory_iterator(checkpoint_dir())) {
+    const fs::path file = entry.path().filename();
+    if (file.extension() == ".state" && file.string().rfind("ckpt_", 0) == 0) {
+      names.push_back(file.stem().string());
     }
-    ::closedir(dir);
   }
   std::sort(names.begin(), names.end());
   const auto keep = static_cast<size_t>(config_.keep_checkpoints);
+  std::error_code ignored;  // a file that cannot be deleted costs disk, not the run
   for (size_t i = 0; i + keep < names.size(); ++i) {
     if (names[i] == name) continue;
-    std::remove((checkpoint_dir() + "/" + names[i] + ".sac").c_str());
-    std::remove((checkpoint_dir() + "/" + names[i] + ".state").c_str());
+    fs::remove(checkpoint_dir() + "/" + names[i] + ".sac", ignored);
+    fs::remove(checkpoint_dir() + "/" + names[i] + ".state", ignored);
   }
 }
 
@@ -345,7 +327,7 @@ void Trainer::run(const std::function<bool()>& stop,
   }
   save_checkpoint();
   if (agent_.env_steps() >= config_.total_steps) {
-    make_dirs(run_dir_ + "/final");
+    fs::create_directories(run_dir_ + "/final");
     agent_.save_checkpoint(run_dir_ + "/final/sac.ckpt", false);
   }
   if (progress) progress(progress_);
