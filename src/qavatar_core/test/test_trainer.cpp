@@ -1,6 +1,8 @@
 // The training loop: evaluation arithmetic, progress.csv, best model, and exact resume.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -168,6 +170,40 @@ TEST(Trainer, WritesProgressBestModelAndFinalModel) {
   EXPECT_NO_THROW(qc::read_checkpoint_manifest(dir + "/best/sac.ckpt"));
   EXPECT_NO_THROW(qc::read_checkpoint_manifest(dir + "/final/sac.ckpt"));
   EXPECT_EQ(lines_of(dir + "/checkpoints/latest"), (std::vector<std::string>{"ckpt_00000400"}));
+}
+
+// PointMassEnv under a name that YAML must quote and escape.
+class AwkwardlyNamedEnv : public qc::test::PointMassEnv {
+ public:
+  AwkwardlyNamedEnv() : spec_(PointMassEnv::spec()) {
+    spec_.task = "door: \"v2\"\nsecond line";
+    spec_.robot = "'panda' # not a comment";
+  }
+  const qc::EnvSpec& spec() const override { return spec_; }
+
+ private:
+  qc::EnvSpec spec_;
+};
+
+TEST(Trainer, BestEvalYamlReadsBackToTheSameValues) {
+  const std::string dir = temp_dir("eval_yaml");
+  AwkwardlyNamedEnv train_env, eval_env;
+  // (the agent's dims keep the plain name: this test is about eval.yaml, not the manifest)
+  qc::Sac sac(small_sac(1), qc::sac_dims_from_spec(qc::test::PointMassEnv().spec()));
+  qc::Trainer trainer(small_trainer(100), sac, train_env, eval_env, dir);
+  trainer.run([] { return false; }, nullptr);
+  const YAML::Node yaml = YAML::LoadFile(dir + "/best/eval.yaml");
+  EXPECT_EQ(yaml["task"].as<std::string>(), "door: \"v2\"\nsecond line");
+  EXPECT_EQ(yaml["robot"].as<std::string>(), "'panda' # not a comment");
+  EXPECT_EQ(yaml["steps"].as<int64_t>(), 100);
+  EXPECT_EQ(yaml["eval_episodes"].as<int64_t>(), 2);
+  const auto& p = trainer.last_progress();
+  ASSERT_TRUE(p.has_eval);
+  EXPECT_NEAR(yaml["eval_mean_return"].as<double>(), p.last_eval_mean, 1e-8 * std::abs(p.last_eval_mean));
+  EXPECT_NEAR(yaml["eval_std_return"].as<double>(), p.last_eval_std, 1e-8 * std::abs(p.last_eval_std) + 1e-12);
+  const double success = yaml["eval_success_rate"].as<double>();
+  EXPECT_TRUE(success == 0.0 || success == 0.5 || success == 1.0) << success;  // 2 episodes
+  fs::remove_all(dir);
 }
 
 TEST(Trainer, InterruptedAndResumedRunEqualsAnUninterruptedOne) {

@@ -1,12 +1,13 @@
 #include "qavatar_core/rl/trainer.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "qavatar_core/io/atomic_file.hpp"
 #include "qavatar_core/io/checkpoint.hpp"
@@ -187,14 +188,19 @@ void Trainer::evaluate_now() {
   if (last_eval_.mean_return() > best_eval_mean_) {
     best_eval_mean_ = last_eval_.mean_return();
     agent_.save_checkpoint(run_dir_ + "/best/sac.ckpt", false);
-    std::ostringstream yaml;
-    yaml.precision(10);
-    yaml << "steps: " << agent_.env_steps() << "\n"
-         << "eval_episodes: " << config_.eval_episodes << "\n"
-         << "eval_mean_return: " << last_eval_.mean_return() << "\n"
-         << "eval_std_return: " << last_eval_.std_return() << "\n"
-         << "eval_success_rate: " << last_eval_.success_rate() << "\n";
-    write_file_atomically(run_dir_ + "/best/eval.yaml", yaml.str());
+    // The emitter quotes and escapes the env's names as YAML needs (they are free text).
+    YAML::Emitter yaml;
+    yaml.SetDoublePrecision(10);
+    yaml << YAML::BeginMap
+         << YAML::Key << "task" << YAML::Value << eval_env_.spec().task
+         << YAML::Key << "robot" << YAML::Value << eval_env_.spec().robot
+         << YAML::Key << "steps" << YAML::Value << agent_.env_steps()
+         << YAML::Key << "eval_episodes" << YAML::Value << config_.eval_episodes
+         << YAML::Key << "eval_mean_return" << YAML::Value << last_eval_.mean_return()
+         << YAML::Key << "eval_std_return" << YAML::Value << last_eval_.std_return()
+         << YAML::Key << "eval_success_rate" << YAML::Value << last_eval_.success_rate()
+         << YAML::EndMap;
+    write_file_atomically(run_dir_ + "/best/eval.yaml", std::string(yaml.c_str()) + "\n");
   }
   progress_.best_eval_mean = best_eval_mean_;
 }
