@@ -34,10 +34,6 @@ void CheckpointWriter::write(const void* data, size_t bytes) {
   file_.write(data, bytes);
 }
 
-void CheckpointWriter::add(const std::string& name, const void* data, size_t bytes) {
-  add_pieces(name, {{data, bytes}});
-}
-
 void CheckpointWriter::add_pieces(const std::string& name,
                                   const std::vector<std::pair<const void*, size_t>>& pieces) {
   if (name.empty()) throw std::invalid_argument("checkpoint section name must not be empty");
@@ -89,9 +85,10 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
     std::snprintf(text, sizeof(text), "CRC-32 mismatch (stored %08x, computed %08x)", stored_crc, crc);
     throw CheckpointError(bad + text);
   }
-  std::memcpy(&format_version_, data.data() + sizeof(kMagic), sizeof(format_version_));
-  if (format_version_ != kCheckpointFormatVersion) {
-    throw CheckpointError("checkpoint " + path + " has format version " + std::to_string(format_version_) +
+  uint32_t format_version = 0;
+  std::memcpy(&format_version, data.data() + sizeof(kMagic), sizeof(format_version));
+  if (format_version != kCheckpointFormatVersion) {
+    throw CheckpointError("checkpoint " + path + " has format version " + std::to_string(format_version) +
                           ", this build reads version " + std::to_string(kCheckpointFormatVersion));
   }
   size_t pos = sizeof(kMagic) + sizeof(uint32_t);

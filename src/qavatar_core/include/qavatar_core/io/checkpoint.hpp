@@ -39,8 +39,7 @@ class CheckpointWriter {
   // destroying the writer without commit() removes the temp file.
   explicit CheckpointWriter(std::string path);
 
-  void add(const std::string& name, const void* data, size_t bytes);
-  void add(const std::string& name, const std::string& bytes) { add(name, bytes.data(), bytes.size()); }
+  void add(const std::string& name, const std::string& bytes) { add_pieces(name, {{bytes.data(), bytes.size()}}); }
   // A section given as several pieces (avoids copying large arrays into one buffer).
   void add_pieces(const std::string& name, const std::vector<std::pair<const void*, size_t>>& pieces);
   // Writes the trailer, fsyncs, renames over `path`, fsyncs the directory.
@@ -62,11 +61,9 @@ class CheckpointReader {
   // Throws CheckpointError when the section is missing.
   const std::string& section(const std::string& name) const;
   const std::string& path() const { return path_; }
-  uint32_t format_version() const { return format_version_; }
 
  private:
   std::string path_;
-  uint32_t format_version_ = 0;
   std::map<std::string, std::string> sections_;
 };
 

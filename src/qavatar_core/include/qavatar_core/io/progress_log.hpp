@@ -24,8 +24,6 @@ class ProgressLog {
 
   // Appends one row; a column missing from `row` is left empty. In the kernel on return.
   void write(const std::map<std::string, double>& row);
-  const std::vector<std::string>& columns() const { return columns_; }
-  const std::string& path() const { return path_; }
 
  private:
   std::string path_;
