@@ -21,6 +21,12 @@ foreach(verb train eval)
   install(TARGETS qavatar_verb_${verb} DESTINATION lib/qavatar/verbs)
 endforeach()
 
+add_executable(qavatar_verb_export_policy verbs/export_policy.cpp)
+target_link_libraries(qavatar_verb_export_policy PRIVATE qavatar_verb_support)
+target_compile_options(qavatar_verb_export_policy PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_verb_export_policy PROPERTIES OUTPUT_NAME export-policy)
+install(TARGETS qavatar_verb_export_policy DESTINATION lib/qavatar/verbs)
+
 install(PROGRAMS scripts/qavatar DESTINATION bin)
 install(DIRECTORY sources/ DESTINATION share/qavatar_bringup/sources)
 install(FILES package.xml DESTINATION share/qavatar_bringup)

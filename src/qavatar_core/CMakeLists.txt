@@ -23,6 +23,7 @@ find_package(ZLIB REQUIRED)
 add_library(qavatar_core_core
   src/blas_backend.cpp
   src/io/checkpoint.cpp
+  src/io/state_list.cpp
   src/nn/actor_critic.cpp
   src/nn/flat_parameters.cpp
   src/nn/mlp.cpp

@@ -23,6 +23,7 @@ add_library(qavatar_sim
   src/arm.cpp
   src/controllers/joint_velocity_controller.cpp
   src/controllers/gripper_controller.cpp
+  src/tasks/task_config.cpp
   src/tasks/sim_env.cpp
   src/tasks/door.cpp
   src/tasks/wipe.cpp

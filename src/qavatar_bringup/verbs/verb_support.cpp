@@ -52,23 +52,6 @@ std::string flags_help(const std::vector<Flag>& flags) {
   return out.str();
 }
 
-void declare_env_parameters(qavatar_msgs::Parameters& p) {
-  p.declare_range("env.horizon", int64_t{1000}, 1, 1000000, "control steps per episode");
-  p.declare("env.horizon_is_terminal", false,
-            "also mark the horizon step terminated (what the paper's code did)");
-  p.declare_range("env.initial_noise", 0.02, 0.0, 0.5, "rest-pose noise sigma, rad");
-  p.declare("env.reward_shaping", true, "dense shaped reward (false: sparse task reward)");
-  p.declare_range("env.reward_scale", 1.0, 1e-9, 1e6, "reward multiplier");
-}
-
-std::map<std::string, double> env_config_from_parameters(const qavatar_msgs::Parameters& p) {
-  return {{"horizon", static_cast<double>(p.get<int64_t>("env.horizon"))},
-          {"horizon_is_terminal", p.get<bool>("env.horizon_is_terminal") ? 1.0 : 0.0},
-          {"initial_noise", p.get<double>("env.initial_noise")},
-          {"reward_shaping", p.get<bool>("env.reward_shaping") ? 1.0 : 0.0},
-          {"reward_scale", p.get<double>("env.reward_scale")}};
-}
-
 void report_blas(const std::string& program) {
   const std::string backend = qavatar_core::blas_backend();
   std::cerr << program << ": blas: " << backend << " (" << qavatar_core::blas_library_path()

@@ -1,7 +1,7 @@
 #pragma once
 
 // What the `qavatar train` and `qavatar eval` verbs share: command-line flags translated into
-// parameter overrides, the env.* parameter section, BLAS reporting.
+// parameter overrides, BLAS reporting. (The env.* section is qavatar_sim's task_config.hpp.)
 #include <map>
 #include <string>
 #include <vector>
@@ -23,10 +23,6 @@ struct Flag {
 bool parse_verb_args(qavatar_msgs::Parameters& params, const std::vector<Flag>& flags, int argc,
                      const char* const* argv);
 std::string flags_help(const std::vector<Flag>& flags);
-
-// env.horizon, env.horizon_is_terminal, env.initial_noise, env.reward_shaping, env.reward_scale
-void declare_env_parameters(qavatar_msgs::Parameters& params);
-std::map<std::string, double> env_config_from_parameters(const qavatar_msgs::Parameters& params);
 
 // "blas: openblas (/path)"; warns on stderr when LibTorch runs on the reference BLAS.
 void report_blas(const std::string& program);

@@ -9,7 +9,7 @@ sim_node:
     namespace: ""         # topics under /<namespace>/...; empty: the robot name
     episodes: 0           # stop after this many episodes; 0: run until SIGINT/SIGTERM
     seed: 0               # episode k resets with seed + k
-    horizon: 0            # control steps per episode; 0: the task's 1000
+    horizon: 1000         # control steps per episode
     horizon_is_terminal: false   # true: the horizon step is also `terminated` (paper's treatment)
     models_dir: ""        # empty: the installed share/qavatar_sim/models
     observation_resend_s: 1.0    # lockstep: re-send the pending observation after this long

@@ -53,11 +53,8 @@ class SimNode {
         seed_(static_cast<uint64_t>(p.get<int64_t>("seed"))),
         resend_s_(p.get<double>("observation_resend_s")),
         wait_for_subscribers_(static_cast<size_t>(p.get<int64_t>("wait_for_subscribers"))) {
-    qs::EnvConfig config;
-    if (p.get<int64_t>("horizon") > 0) config["horizon"] = static_cast<double>(p.get<int64_t>("horizon"));
-    config["horizon_is_terminal"] = p.get<bool>("horizon_is_terminal") ? 1.0 : 0.0;
-    env_ = qs::make_env(p.get<std::string>("task"), p.get<std::string>("robot"), config,
-                        p.get<std::string>("models_dir"));
+    env_ = qs::make_env(p.get<std::string>("task"), p.get<std::string>("robot"),
+                        qs::task_config_from_parameters(p, ""));
     std::string ns = p.get<std::string>("namespace");
     if (ns.empty()) ns = p.get<std::string>("robot");
     const std::string prefix = "/" + ns;
@@ -357,9 +354,7 @@ int main(int argc, char** argv) {
     p.declare("namespace", std::string(), "topic namespace (/<namespace>/observation ...); empty: the robot name");
     p.declare_range("episodes", int64_t{0}, 0, 1e9, "stop after this many episodes (0: run until stopped)");
     p.declare_range("seed", int64_t{0}, 0, 1e15, "episode k is reset with seed + k");
-    p.declare_range("horizon", int64_t{0}, 0, 1e6, "control steps per episode (0: the task's 1000)");
-    p.declare("horizon_is_terminal", false, "mark the horizon step terminated as well as truncated");
-    p.declare("models_dir", std::string(), "MJCF directory (empty: the installed share/qavatar_sim/models)");
+    qs::declare_task_parameters(p, "");  // horizon, horizon_is_terminal, ..., models_dir
     p.declare_range("observation_resend_s", 1.0, 0.01, 60.0, "lockstep: re-send the pending observation after this");
     p.declare_range("wait_for_subscribers", int64_t{0}, 0, 1000,
                     "wait for this many transition subscribers before the first step");

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/parameters.hpp"
 #include "qavatar_sim/registry.hpp"
 #include "qavatar_sim/tasks/door.hpp"
 #include "qavatar_sim/tasks/wipe.hpp"
@@ -16,7 +17,7 @@ namespace qs = qavatar_sim;
 
 namespace {
 
-std::unique_ptr<qs::SimEnv> make(const std::string& task, const std::string& robot, qs::EnvConfig c = {}) {
+std::unique_ptr<qs::SimEnv> make(const std::string& task, const std::string& robot, qs::TaskConfig c = {}) {
   return qs::make_env(task, robot, c, QAVATAR_SIM_SOURCE_MODELS);
 }
 
@@ -111,15 +112,36 @@ TEST(Registry, UnknownNamesAndBadConfigAreConfigErrors) {
   e = config_error([] { make("door", "kuka"); });
   EXPECT_NE(e.find("'kuka'"), std::string::npos) << e;
   EXPECT_NE(e.find("panda, ur5e"), std::string::npos) << e;
-  e = config_error([] { make("door", "ur5e", {{"horizon", 0}}); });
-  EXPECT_NE(e.find("'horizon'"), std::string::npos) << e;
-  e = config_error([] { make("door", "ur5e", {{"horizon", 10.5}}); });
-  EXPECT_NE(e.find("'horizon'"), std::string::npos) << e;
-  e = config_error([] { make("wipe", "ur5e", {{"initial_noise", 3.0}}); });
-  EXPECT_NE(e.find("'initial_noise'"), std::string::npos) << e;
-  e = config_error([] { make("wipe", "ur5e", {{"horizn", 10}}); });
-  EXPECT_NE(e.find("'horizn'"), std::string::npos) << e;
-  EXPECT_EQ(make("wipe", "ur5e", {{"horizon", 50}})->spec().horizon, 50);
+  qs::TaskConfig bad;
+  bad.horizon = 0;
+  e = config_error([&] { make("door", "ur5e", bad); });
+  EXPECT_NE(e.find("horizon"), std::string::npos) << e;
+  bad = {};
+  bad.initial_noise_rad = 3.0;
+  e = config_error([&] { make("wipe", "ur5e", bad); });
+  EXPECT_NE(e.find("initial_noise"), std::string::npos) << e;
+  qs::TaskConfig short_episodes;
+  short_episodes.horizon = 50;
+  EXPECT_EQ(make("wipe", "ur5e", short_episodes)->spec().horizon, 50);
+}
+
+// The task parameters are declared once: a params section reads into a TaskConfig, and keys,
+// types and ranges are checked by the parameter system (naming the key).
+TEST(Registry, TaskParametersAreDeclaredOnce) {
+  qavatar_msgs::Parameters p("node");
+  qs::declare_task_parameters(p, "env.");
+  p.set_override("env.horizon:=50");
+  p.set_override("env.reward_shaping:=false");
+  const qs::TaskConfig c = qs::task_config_from_parameters(p, "env.");
+  EXPECT_EQ(c.horizon, 50);
+  EXPECT_FALSE(c.reward_shaping);
+  EXPECT_DOUBLE_EQ(c.initial_noise_rad, 0.02);
+  std::string e = config_error([&] { p.set_override("env.horizon:=0"); });
+  EXPECT_NE(e.find("env.horizon"), std::string::npos) << e;
+  e = config_error([&] { p.set_override("env.horizn:=10"); });
+  EXPECT_NE(e.find("env.horizn"), std::string::npos) << e;
+  e = config_error([&] { p.set_override("env.initial_noise:=3.0"); });
+  EXPECT_NE(e.find("env.initial_noise"), std::string::npos) << e;
 }
 
 TEST(Envs, BadActionsAreRejectedNeverThrown) {
@@ -146,7 +168,9 @@ TEST(Envs, BadActionsAreRejectedNeverThrown) {
 }
 
 TEST(Envs, HorizonTruncatesAndTheTerminalTreatmentIsASetting) {
-  auto env = make("door", "panda", {{"horizon", 3}});
+  qs::TaskConfig three;
+  three.horizon = 3;
+  auto env = make("door", "panda", three);
   env->reset(0);
   const std::vector<double> zero(8, 0.0);
   EXPECT_FALSE(env->step(zero).truncated);
@@ -154,7 +178,10 @@ TEST(Envs, HorizonTruncatesAndTheTerminalTreatmentIsASetting) {
   auto r = env->step(zero);
   EXPECT_TRUE(r.truncated);
   EXPECT_FALSE(r.terminated);
-  auto env2 = make("door", "panda", {{"horizon", 1}, {"horizon_is_terminal", 1}});
+  qs::TaskConfig one_terminal;
+  one_terminal.horizon = 1;
+  one_terminal.horizon_is_terminal = true;
+  auto env2 = make("door", "panda", one_terminal);
   env2->reset(0);
   r = env2->step(zero);
   EXPECT_TRUE(r.truncated);

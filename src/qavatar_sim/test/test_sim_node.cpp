@@ -127,7 +127,9 @@ TEST(SimNode, LockstepTwoEpisodesWithAScriptedPolicy) {
   }
   ASSERT_EQ(by_id.size(), 2u * kHorizon);
   // The same episodes re-run in-process give the same rewards: the node applied exactly our actions.
-  auto env = qavatar_sim::make_env("door", "ur5e", {{"horizon", kHorizon}}, QAVATAR_SIM_SOURCE_MODELS);
+  qavatar_sim::TaskConfig config;
+  config.horizon = kHorizon;
+  auto env = qavatar_sim::make_env("door", "ur5e", config, QAVATAR_SIM_SOURCE_MODELS);
   for (uint32_t ep = 0; ep < 2; ++ep) {
     double sum = 0.0;
     env->reset(kSeed + ep);

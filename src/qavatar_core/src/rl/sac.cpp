@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <sstream>
 
 #include <ATen/CPUGeneratorImpl.h>
 
 #include "qavatar_core/blas_backend.hpp"
+#include "qavatar_core/io/state_list.hpp"
 #include "qavatar_core/rl/sac_internals.hpp"
 #include "qavatar_msgs/errors.hpp"
 
@@ -24,24 +26,6 @@ std::string list_text(const std::vector<int64_t>& v) {
   std::string s = "[";
   for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
   return s + "]";
-}
-
-// Float tensor <-> bytes for checkpoint sections.
-void put_tensor(ByteWriter& w, const torch::Tensor& t) {
-  const torch::Tensor c = t.contiguous();
-  w.put<int64_t>(c.numel());
-  w.put_bytes(c.data_ptr<float>(), sizeof(float) * static_cast<size_t>(c.numel()));
-}
-
-torch::Tensor get_tensor(ByteReader& r, int64_t expected_numel, const std::string& what) {
-  const auto n = r.get<int64_t>();
-  if (n != expected_numel) {
-    throw CheckpointError("checkpoint tensor " + what + " has " + std::to_string(n) + " values, expected " +
-                          std::to_string(expected_numel));
-  }
-  torch::Tensor t = torch::empty({n}, torch::kFloat32);
-  r.get_bytes(t.data_ptr<float>(), sizeof(float) * static_cast<size_t>(n));
-  return t;
 }
 
 // Adam on one scalar (the log entropy coefficient), torch.optim.Adam arithmetic in double.
@@ -176,6 +160,43 @@ struct Sac::Impl {
     return metrics;
   }
 
+  // Everything a checkpoint holds besides the manifest and the replay buffer, in one list.
+  StateList state() {
+    StateList l;
+    l.tensor("actor.params", actor.parameters().flat());
+    l.adam("actor.adam", &actor_optim);
+    l.tensor("critic.params", critic.parameters().flat());
+    l.tensor("critic.target", critic.target_parameters().flat());
+    l.adam("critic.adam", &critic_optim);
+    l.values("entropy", &log_ent_coef, &ent_optim.exp_avg, &ent_optim.exp_avg_sq, &ent_optim.step);
+    l.add(
+        "rng",
+        [this](ByteWriter& w) {
+          const torch::Tensor g = generator.get_state();
+          w.put<int64_t>(g.numel());
+          w.put_bytes(g.data_ptr<uint8_t>(), static_cast<size_t>(g.numel()));
+          std::ostringstream text;
+          text << rng;
+          w.put_string(text.str());
+        },
+        [this](ByteReader& r) -> std::function<void()> {
+          const auto size = r.get<int64_t>();
+          if (size != generator.get_state().numel()) throw CheckpointError("rng: torch generator state has another size");
+          torch::Tensor g = torch::empty({size}, torch::kUInt8);
+          r.get_bytes(g.data_ptr<uint8_t>(), static_cast<size_t>(size));
+          std::mt19937_64 staged;
+          std::istringstream text(r.get_string());
+          text >> staged;
+          if (text.fail()) throw CheckpointError("rng: bad sampling RNG state");
+          return [this, g, staged] {
+            generator.set_state(g);
+            rng = staged;
+          };
+        });
+    l.values("counters", &env_steps, &n_updates, &n_skipped);
+    return l;
+  }
+
   Manifest manifest() const {
     return {{"format_version", std::to_string(kCheckpointFormatVersion)},
             {"algorithm", "sac"},
@@ -273,48 +294,7 @@ void Sac::save_checkpoint(const std::string& path, bool include_replay_buffer) c
   Manifest manifest = s.manifest();
   manifest["replay_buffer"] = include_replay_buffer ? "included" : "omitted";
   writer.add("manifest", format_manifest(manifest));
-  auto params = [&](const char* name, const FlatParameters& p) {
-    ByteWriter w;
-    put_tensor(w, p.flat());
-    writer.add(name, w.bytes());
-  };
-  auto adam = [&](const char* name, const FlatAdam& a) {
-    ByteWriter w;
-    w.put<int64_t>(a.steps());
-    put_tensor(w, a.exp_avg());
-    put_tensor(w, a.exp_avg_sq());
-    writer.add(name, w.bytes());
-  };
-  params("actor.params", s.actor.parameters());
-  adam("actor.adam", s.actor_optim);
-  params("critic.params", s.critic.parameters());
-  params("critic.target", s.critic.target_parameters());
-  adam("critic.adam", s.critic_optim);
-  {
-    ByteWriter w;
-    w.put<double>(s.log_ent_coef);
-    w.put<double>(s.ent_optim.exp_avg);
-    w.put<double>(s.ent_optim.exp_avg_sq);
-    w.put<int64_t>(s.ent_optim.step);
-    writer.add("entropy", w.bytes());
-  }
-  {
-    ByteWriter w;
-    const torch::Tensor state = s.generator.get_state();
-    w.put<int64_t>(state.numel());
-    w.put_bytes(state.data_ptr<uint8_t>(), static_cast<size_t>(state.numel()));
-    std::ostringstream rng_text;
-    rng_text << s.rng;
-    w.put_string(rng_text.str());
-    writer.add("rng", w.bytes());
-  }
-  {
-    ByteWriter w;
-    w.put<int64_t>(s.env_steps);
-    w.put<int64_t>(s.n_updates);
-    w.put<int64_t>(s.n_skipped);
-    writer.add("counters", w.bytes());
-  }
+  impl_->state().save(writer);  // (the list binds the state; saving only reads it)
   if (include_replay_buffer) s.buffer.write_sections(writer);
   writer.commit();
 }
@@ -336,68 +316,14 @@ void Sac::load_checkpoint(const std::string& path) {
   if (!mismatch.empty()) {
     throw qavatar_msgs::ConfigError("checkpoint " + path + " does not match this SAC: " + mismatch);
   }
-  // Decode everything before changing any state.
-  auto params = [&](const char* name, const FlatParameters& p) {
-    ByteReader r(reader.section(name), name);
-    return get_tensor(r, p.numel(), name);
-  };
-  struct AdamState {
-    int64_t step;
-    torch::Tensor m, v;
-  };
-  auto adam = [&](const char* name, const FlatParameters& p) {
-    ByteReader r(reader.section(name), name);
-    AdamState a;
-    a.step = r.get<int64_t>();
-    a.m = get_tensor(r, p.numel(), name);
-    a.v = get_tensor(r, p.numel(), name);
-    return a;
-  };
-  const torch::Tensor actor_params = params("actor.params", s.actor.parameters());
-  const AdamState actor_adam = adam("actor.adam", s.actor.parameters());
-  const torch::Tensor critic_params = params("critic.params", s.critic.parameters());
-  const torch::Tensor critic_target = params("critic.target", s.critic.target_parameters());
-  const AdamState critic_adam = adam("critic.adam", s.critic.parameters());
-  ByteReader ent(reader.section("entropy"), "entropy");
-  const auto log_ent_coef = ent.get<double>();
-  ScalarAdam ent_optim = s.ent_optim;
-  ent_optim.exp_avg = ent.get<double>();
-  ent_optim.exp_avg_sq = ent.get<double>();
-  ent_optim.step = ent.get<int64_t>();
-  ByteReader rng_reader(reader.section("rng"), "rng");
-  const auto state_size = rng_reader.get<int64_t>();
-  const torch::Tensor current_state = s.generator.get_state();
-  if (state_size != current_state.numel()) throw CheckpointError("checkpoint " + path + ": torch generator state has another size");
-  torch::Tensor gen_state = torch::empty({state_size}, torch::kUInt8);
-  rng_reader.get_bytes(gen_state.data_ptr<uint8_t>(), static_cast<size_t>(state_size));
-  std::mt19937_64 rng;
-  std::istringstream rng_text(rng_reader.get_string());
-  rng_text >> rng;
-  if (rng_text.fail()) throw CheckpointError("checkpoint " + path + ": bad sampling RNG state");
-  ByteReader counters(reader.section("counters"), "counters");
-  const auto env_steps = counters.get<int64_t>();
-  const auto n_updates = counters.get<int64_t>();
-  const auto n_skipped = counters.get<int64_t>();
-  const bool with_buffer = reader.has("replay.meta");
-  if (with_buffer) {
-    ReplayBuffer buffer(s.config.buffer_size, s.dims.obs_dim, s.dims.act_dim, s.config.truncation_is_terminal);
-    buffer.read_sections(reader);
-    s.buffer = std::move(buffer);
+  // Decode everything (state list and buffer) before changing anything.
+  std::optional<ReplayBuffer> buffer;
+  if (reader.has("replay.meta")) {
+    buffer.emplace(s.config.buffer_size, s.dims.obs_dim, s.dims.act_dim, s.config.truncation_is_terminal);
+    buffer->read_sections(reader);
   }
-  // Apply.
-  torch::NoGradGuard no_grad;
-  torch::Tensor(s.actor.parameters().flat()).copy_(actor_params);
-  s.actor_optim.set_state(actor_adam.m, actor_adam.v, actor_adam.step);
-  torch::Tensor(s.critic.parameters().flat()).copy_(critic_params);
-  torch::Tensor(s.critic.target_parameters().flat()).copy_(critic_target);
-  s.critic_optim.set_state(critic_adam.m, critic_adam.v, critic_adam.step);
-  s.log_ent_coef = log_ent_coef;
-  s.ent_optim = ent_optim;
-  s.generator.set_state(gen_state);
-  s.rng = rng;
-  s.env_steps = env_steps;
-  s.n_updates = n_updates;
-  s.n_skipped = n_skipped;
+  s.state().load(reader);
+  if (buffer) s.buffer = std::move(*buffer);
 }
 
 ActorWeights Sac::export_actor() const {

@@ -14,19 +14,10 @@
 #include "qavatar_sim/arm.hpp"
 #include "qavatar_sim/mujoco_handles.hpp"
 #include "qavatar_sim/robots.hpp"
+#include "qavatar_sim/tasks/task_config.hpp"
 
 namespace qavatar_sim {
 
-// Settings shared by the arm tasks (registry keys in brackets; see registry.hpp).
-struct TaskConfig {
-  int horizon = 1000;                // [horizon] control steps per episode, then truncation
-  bool horizon_is_terminal = false;  // [horizon_is_terminal] also mark the last step terminated
-                                     // (what the paper's code did); truncated stays set
-  double initial_noise_rad = 0.02;   // [initial_noise] sigma of the rest-pose noise
-  bool reward_shaping = true;        // [reward_shaping] false: sparse task reward only
-  double reward_scale = 1.0;         // [reward_scale]
-  std::string models_dir;            // empty: default_models_dir()
-};
 
 // What a task's evaluation of the current state yields.
 struct Evaluation {

@@ -1,0 +1,75 @@
+#include "qavatar_core/io/state_list.hpp"
+
+namespace qavatar_core {
+
+void StateList::add(std::string section, Encode encode, Decode decode) {
+  entries_.push_back({std::move(section), std::move(encode), std::move(decode)});
+}
+
+void StateList::tensor(std::string section, torch::Tensor target) {
+  const std::string name = section;
+  add(
+      std::move(section), [target](ByteWriter& w) { put_tensor(w, target); },
+      [target, name](ByteReader& r) -> std::function<void()> {
+        const torch::Tensor staged = get_tensor(r, target.numel(), name);
+        return [target, staged] {
+          torch::NoGradGuard no_grad;
+          torch::Tensor(target).copy_(staged.view(target.sizes()));
+        };
+      });
+}
+
+void StateList::adam(std::string section, FlatAdam* optimiser) {
+  const std::string name = section;
+  add(
+      std::move(section),
+      [optimiser](ByteWriter& w) {
+        w.put<int64_t>(optimiser->steps());
+        put_tensor(w, optimiser->exp_avg());
+        put_tensor(w, optimiser->exp_avg_sq());
+      },
+      [optimiser, name](ByteReader& r) -> std::function<void()> {
+        const auto step = r.get<int64_t>();
+        const int64_t n = optimiser->exp_avg().numel();
+        const torch::Tensor m = get_tensor(r, n, name);
+        const torch::Tensor v = get_tensor(r, n, name);
+        return [optimiser, m, v, step] { optimiser->set_state(m, v, step); };
+      });
+}
+
+void StateList::save(CheckpointWriter& writer) const {
+  for (const auto& e : entries_) {
+    ByteWriter w;
+    e.encode(w);
+    writer.add(e.section, w.bytes());
+  }
+}
+
+void StateList::load(const CheckpointReader& reader) const {
+  std::vector<std::function<void()>> apply;
+  apply.reserve(entries_.size());
+  for (const auto& e : entries_) {
+    ByteReader r(reader.section(e.section), e.section);
+    apply.push_back(e.decode(r));
+  }
+  for (auto& a : apply) a();
+}
+
+void put_tensor(ByteWriter& w, const torch::Tensor& t) {
+  const torch::Tensor c = t.contiguous();
+  w.put<int64_t>(c.numel());
+  w.put_bytes(c.data_ptr<float>(), sizeof(float) * static_cast<size_t>(c.numel()));
+}
+
+torch::Tensor get_tensor(ByteReader& r, int64_t expected_numel, const std::string& what) {
+  const auto n = r.get<int64_t>();
+  if (n != expected_numel) {
+    throw CheckpointError("checkpoint tensor " + what + " has " + std::to_string(n) + " values, expected " +
+                          std::to_string(expected_numel));
+  }
+  torch::Tensor t = torch::empty({n}, torch::kFloat32);
+  r.get_bytes(t.data_ptr<float>(), sizeof(float) * static_cast<size_t>(n));
+  return t;
+}
+
+}  // namespace qavatar_core

@@ -1,0 +1,33 @@
+#pragma once
+
+// The settings shared by the arm tasks, and their one parameter declaration: every program
+// that builds a task (the train/eval verbs, sim_node) declares and reads them here, so keys,
+// defaults and ranges exist once.
+#include <string>
+
+namespace qavatar_msgs {
+class Parameters;
+}
+
+namespace qavatar_sim {
+
+struct TaskConfig {
+  int horizon = 1000;                // control steps per episode, then truncation
+  bool horizon_is_terminal = false;  // also mark the last step terminated (what the paper's
+                                     // code did); truncated stays set
+  double initial_noise_rad = 0.02;   // sigma of the rest-pose noise
+  bool reward_shaping = true;        // false: sparse task reward only
+  double reward_scale = 1.0;
+  std::string models_dir;            // empty: default_models_dir()
+};
+
+// ConfigError naming the first field out of range.
+void validate(const TaskConfig& config);
+
+// Declares `<prefix>horizon`, `<prefix>horizon_is_terminal`, `<prefix>initial_noise`,
+// `<prefix>reward_shaping`, `<prefix>reward_scale` and `<prefix>models_dir` with the defaults
+// above and their ranges.
+void declare_task_parameters(qavatar_msgs::Parameters& params, const std::string& prefix);
+TaskConfig task_config_from_parameters(const qavatar_msgs::Parameters& params, const std::string& prefix);
+
+}  // namespace qavatar_sim
