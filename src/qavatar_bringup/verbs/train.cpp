@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
     params.declare("out", std::string(), "run directory (default runs/<task>_<robot>_s<seed>)");
     params.declare("resume", false, "continue from the newest checkpoint in the run directory");
     params.declare_range("threads", int64_t{1}, 1, 64, "LibTorch and BLAS threads");
-    qavatar_bringup::declare_env_parameters(params);
+    qavatar_sim::declare_task_parameters(params, "env.");
     qc::declare_sac_parameters(params, "sac.");
     qc::declare_trainer_parameters(params, "train.");
     if (qavatar_bringup::parse_verb_args(params, kFlags, argc, argv)) {
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     const bool resume = params.get<bool>("resume");
 
     // Everything that can be wrong with the configuration fails here, before any work.
-    const auto env_config = qavatar_bringup::env_config_from_parameters(params);
+    const auto env_config = qavatar_sim::task_config_from_parameters(params, "env.");
     auto train_env = qavatar_sim::make_env(task, robot, env_config);
     auto eval_env = qavatar_sim::make_env(task, robot, env_config);
     qc::SacConfig sac_config = qc::sac_config_from_parameters(params, "sac.");
