@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
 
 #include <yaml-cpp/yaml.h>
 
@@ -374,12 +375,34 @@ std::string Parameters::help() const {
 }
 
 std::string Parameters::to_yaml() const {
-  std::ostringstream out;
-  out << node_name_ << ":\n  ros__parameters:\n";
+  // The emitter quotes and escapes strings as YAML needs (they are free text: paths, names).
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::BeginMap << YAML::Key << node_name_ << YAML::Value << YAML::BeginMap
+      << YAML::Key << "ros__parameters" << YAML::Value << YAML::BeginMap;
   for (const auto& [name, e] : entries_) {
-    out << "    " << name << ": " << to_string(e.value) << "  # " << e.source << "\n";
+    out << YAML::Key << name << YAML::Value;
+    std::visit(
+        [&out](const auto& v) {
+          using V = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<V, std::vector<bool>>) {
+            out << YAML::Flow << YAML::BeginSeq;
+            for (bool b : v) out << b;
+            out << YAML::EndSeq;
+          } else if constexpr (std::is_same_v<V, std::vector<int64_t>> || std::is_same_v<V, std::vector<double>> ||
+                               std::is_same_v<V, std::vector<std::string>>) {
+            out << YAML::Flow << v;
+          } else if constexpr (std::is_same_v<V, std::string>) {
+            out << YAML::DoubleQuoted << v;
+          } else {
+            out << v;
+          }
+        },
+        e.value);
+    out << YAML::Comment(e.source);
   }
-  return out.str();
+  out << YAML::EndMap << YAML::EndMap << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
 }
 
 template <typename T>

@@ -176,4 +176,30 @@ TEST(Parameters, ResolvedYamlLoadsBackToTheSameValues) {
   EXPECT_DOUBLE_EQ(q.get<double>("sac.lr"), 3e-4);
 }
 
+// Strings are free text (paths, names): one with a colon, quotes, a hash and a newline must
+// come back unchanged, as must doubles to the last bit.
+TEST(Parameters, ResolvedYamlEscapesStrings) {
+  qm::Parameters p("test_node");
+  p.declare("label", std::string(), "free text");
+  p.declare("names", std::vector<std::string>{}, "names");
+  p.declare("gain", 0.1, "a double");
+  const std::string tricky = "a: \"quoted\" 'x' # not a comment\nsecond line";
+  p.set("label", tricky, "test");
+  p.set("names", std::vector<std::string>{"x: y", "#z"}, "test");
+  p.set("gain", 1.0 / 3.0, "test");
+  const std::string path = ::testing::TempDir() + "/escaped.yaml";
+  {
+    std::ofstream out(path);
+    out << p.to_yaml();
+  }
+  qm::Parameters q("test_node");
+  q.declare("label", std::string(), "free text");
+  q.declare("names", std::vector<std::string>{}, "names");
+  q.declare("gain", 0.1, "a double");
+  q.load_file(path);
+  EXPECT_EQ(q.get<std::string>("label"), tricky);
+  EXPECT_EQ(q.get<std::vector<std::string>>("names"), (std::vector<std::string>{"x: y", "#z"}));
+  EXPECT_EQ(q.get<double>("gain"), 1.0 / 3.0);
+}
+
 }  // namespace

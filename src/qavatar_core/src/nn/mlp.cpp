@@ -5,12 +5,6 @@
 
 namespace qavatar_core {
 
-int64_t MlpSizes::macs_per_sample() const {
-  int64_t macs = 0;
-  for (int64_t l = 0; l < layers(); ++l) macs += in_of(l) * out_of(l);
-  return macs;
-}
-
 std::vector<std::vector<int64_t>> mlp_parameter_shapes(const MlpSizes& sizes, int64_t members) {
   if (sizes.in <= 0 || sizes.out <= 0) throw std::invalid_argument("MLP sizes must be positive");
   for (int64_t h : sizes.hidden) {

@@ -37,7 +37,6 @@ class Logger {
   Logger(std::string name, LogLevel min_level);
 
   const std::string& name() const { return name_; }
-  void set_level(LogLevel level) { min_level_ = level; }
   bool enabled(LogLevel level) const { return level >= min_level_; }
   void write(LogLevel level, const std::string& text) const;
 

@@ -18,6 +18,4 @@ inline msg::Time now_stamp() {
   return t;
 }
 
-inline double to_seconds(const msg::Time& t) { return t.sec() + 1e-9 * t.nanosec(); }
-
 }  // namespace qavatar_msgs

@@ -51,7 +51,6 @@ class Parameters {
   // Where the current value came from ("default", "file.yaml", "-p").
   const std::string& source(const std::string& name) const;
 
-  const std::string& node_name() const { return node_name_; }
   std::string help() const;
   // The resolved parameters as a ROS 2 params file (for run directories).
   std::string to_yaml() const;

@@ -21,7 +21,6 @@ double norm3(const double* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2
 WipeEnv::WipeEnv(const RobotSpec& robot, const TaskConfig& config)
     : SimEnv("wipe", robot, config, "wipe_scene.xml", false, "wipe_site", robot.mount_height_m,
              kBaseX_m, wipe_object_names()) {
-  table_geom_ = id(mjOBJ_GEOM, "table_top");
   pad_geom_ = id(mjOBJ_GEOM, "wipe_pad_geom");
   const int sensor = id(mjOBJ_SENSOR, "tool_force");
   force_sensor_adr_ = model_->sensor_adr[sensor];

@@ -20,8 +20,6 @@ struct MlpSizes {
   int64_t layers() const { return static_cast<int64_t>(hidden.size()) + 1; }
   int64_t in_of(int64_t layer) const { return layer == 0 ? in : hidden[layer - 1]; }
   int64_t out_of(int64_t layer) const { return layer + 1 == layers() ? out : hidden[layer]; }
-  // Multiply-accumulates of one forward pass per sample (per member).
-  int64_t macs_per_sample() const;
 };
 
 // Shapes in FlatParameters order (W0, b0, W1, b1, ...). members == 0: W [in, out], b [out];

@@ -52,7 +52,6 @@ class SimEnv : public qavatar_core::Env {
   uint64_t rejected_actions() const { return rejected_actions_; }
   // The action as applied in the last step ([act_dim], after clipping; zeros for the arm on hold).
   const std::vector<double>& applied_action() const { return applied_action_; }
-  int elapsed_steps() const { return elapsed_steps_; }
   bool success_seen() const { return success_seen_; }
 
   // Inspection and test hooks. After editing qpos or the model call forward().

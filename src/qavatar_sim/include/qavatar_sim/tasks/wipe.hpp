@@ -40,7 +40,6 @@ class WipeEnv : public SimEnv {
   bool force_contact() const;
   // World centre of the pad's contact face and its outward normal (toward the wiped surface).
   void pad_face(double centre[3], double normal[3]) const;
-  int table_geom() const { return table_geom_; }
 
  protected:
   void randomize(std::mt19937_64& rng) override;
@@ -60,7 +59,7 @@ class WipeEnv : public SimEnv {
   // Centroid and spread (max distance to the centroid) of unwiped markers; false when none.
   bool unwiped_stats(double centroid[3], double* radius) const;
 
-  int table_geom_, pad_geom_, force_sensor_adr_;
+  int pad_geom_, force_sensor_adr_;
   std::array<int, kMarkers> marker_mocap_{};  // mocap index of each marker body
   int first_marker_geom_;
   std::vector<unsigned char> geom_role_;  // [ngeom]
