@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
     params.declare_range("threads", int64_t{1}, 1, 64, "LibTorch and BLAS threads");
     qavatar_sim::declare_task_parameters(params, "env.");
     if (qavatar_bringup::parse_verb_args(params, kFlags, argc, argv)) {
-      std::cout << "usage: qavatar eval (--policy DIR | --baseline motionless|random) --task T --robot R [--episodes N] [--seed S]"
+      std::cout << "usage: qavatar eval (--policy DIR | --baseline motionless|random) --task T "
+                   "--robot R [--episodes N] [--seed S]"
                    " [--stochastic] [--json]\n\n"
                 << qavatar_bringup::flags_help(kFlags) << "\n"
                 << params.help();
@@ -64,7 +65,8 @@ int main(int argc, char** argv) {
     if (std::filesystem::is_directory(policy)) policy += "/sac.ckpt";
     const auto task = params.get<std::string>("task");
     const auto robot = params.get<std::string>("robot");
-    auto env = qavatar_sim::make_env(task, robot, qavatar_sim::task_config_from_parameters(params, "env."));
+    auto env = qavatar_sim::make_env(task, robot,
+                                     qavatar_sim::task_config_from_parameters(params, "env."));
     qc::set_compute_threads(static_cast<int>(params.get<int64_t>("threads")));
 
     const auto& spec = env->spec();

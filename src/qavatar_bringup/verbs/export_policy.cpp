@@ -13,7 +13,8 @@ using qavatar_bringup::Flag;
 int main(int argc, char** argv) {
   return qm::guarded_main("qavatar export-policy", [&] {
     const std::vector<Flag> flags = {
-        {"--policy", "policy", true, "SAC checkpoint to read (a trainer checkpoint or a best/ model)"},
+        {"--policy", "policy", true,
+         "SAC checkpoint to read (a trainer checkpoint or a best/ model)"},
         {"--out", "out", true, "checkpoint file to write, without the replay buffer"},
     };
     qm::Parameters params("export_policy");
@@ -29,7 +30,8 @@ int main(int argc, char** argv) {
     if (in.empty() || out.empty()) throw qm::ConfigError("--policy and --out are required");
     auto sac = qavatar_core::load_sac(in);
     sac->save_checkpoint(out, false);
-    std::cout << "export-policy: " << in << " (" << sac->env_steps() << " steps) -> " << out << "\n";
+    std::cout << "export-policy: " << in << " (" << sac->env_steps() << " steps) -> " << out
+              << "\n";
     return 0;
   });
 }

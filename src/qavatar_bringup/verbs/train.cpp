@@ -62,9 +62,10 @@ int main(int argc, char** argv) {
     qc::declare_sac_parameters(params, "sac.");
     qc::declare_trainer_parameters(params, "train.");
     if (qavatar_bringup::parse_verb_args(params, kFlags, argc, argv)) {
-      std::cout << "usage: qavatar train --config F [--steps N] [--seed S] [--out DIR] [--resume]\n\n"
-                << qavatar_bringup::flags_help(kFlags) << "\n"
-                << params.help();
+      std::cout
+          << "usage: qavatar train --config F [--steps N] [--seed S] [--out DIR] [--resume]\n\n"
+          << qavatar_bringup::flags_help(kFlags) << "\n"
+          << params.help();
       return 0;
     }
     const auto task = params.get<std::string>("task");
@@ -98,8 +99,9 @@ int main(int argc, char** argv) {
       if (!trainer.resume()) throw qm::ConfigError("--resume: no checkpoint in '" + out + "'");
       std::cerr << "qavatar train: resumed " << out << " at step " << trainer.steps() << "\n";
     }
-    qc::write_file_atomically(out + "/config.yaml",
-                              "# resolved parameters of this run (source after '#')\n" + params.to_yaml());
+    qc::write_file_atomically(
+        out + "/config.yaml",
+        "# resolved parameters of this run (source after '#')\n" + params.to_yaml());
     std::string command;  // one line per invocation (a resumed run adds one)
     for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
     qc::AppendFile(out + "/command.txt").append(command + "\n");

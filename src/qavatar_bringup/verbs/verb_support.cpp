@@ -42,7 +42,8 @@ bool parse_verb_args(qavatar_msgs::Parameters& params, const std::vector<Flag>& 
 
 std::string flags_help(const std::vector<Flag>& flags) {
   std::ostringstream out;
-  out << "  --config F              ROS 2 params file (" << "section named after the verb, or /**)\n";
+  out << "  --config F              ROS 2 params file ("
+      << "section named after the verb, or /**)\n";
   for (const auto& f : flags) {
     std::string left = f.name + (f.takes_value ? " V" : "");
     left.resize(24, ' ');

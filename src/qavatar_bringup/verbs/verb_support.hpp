@@ -11,9 +11,9 @@
 namespace qavatar_bringup {
 
 struct Flag {
-  std::string name;        // "--steps"
-  std::string parameter;   // "train.total_steps"
-  bool takes_value = true; // false: a switch that sets a bool parameter to true
+  std::string name;         // "--steps"
+  std::string parameter;    // "train.total_steps"
+  bool takes_value = true;  // false: a switch that sets a bool parameter to true
   std::string help;
 };
 

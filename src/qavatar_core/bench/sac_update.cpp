@@ -61,10 +61,10 @@ int64_t mlp_macs(const std::vector<int64_t>& widths) {
 double update_flops(bool critic_weight_grads_in_actor_pass) {
   const double a = mlp_macs({kObs, kHidden, kHidden, 2 * kAct});
   const double c = mlp_macs({kObs + kAct, kHidden, kHidden, 1});
-  double macs = 2 * a + 3 * 2 * c;                         // forwards
-  macs += 2 * (2 * c) - 2 * (kObs + kAct) * kHidden;       // critic loss backward
+  double macs = 2 * a + 3 * 2 * c;                                    // forwards
+  macs += 2 * (2 * c) - 2 * (kObs + kAct) * kHidden;                  // critic loss backward
   macs += 2 * c + (critic_weight_grads_in_actor_pass ? 2 * c : 0.0);  // actor loss through critic
-  macs += 2 * a - kObs * kHidden;                          // actor backward
+  macs += 2 * a - kObs * kHidden;                                     // actor backward
   return 2.0 * macs * kBatch;
 }
 
@@ -86,8 +86,9 @@ double sgemm_gflops(double seconds) {
 // --- the naive baseline: what a straightforward LibTorch port of SB3's SAC looks like -------
 struct NaiveActorImpl : torch::nn::Module {
   NaiveActorImpl() {
-    latent = register_module("latent", torch::nn::Sequential(torch::nn::Linear(kObs, kHidden), torch::nn::ReLU(),
-                                                             torch::nn::Linear(kHidden, kHidden), torch::nn::ReLU()));
+    latent = register_module(
+        "latent", torch::nn::Sequential(torch::nn::Linear(kObs, kHidden), torch::nn::ReLU(),
+                                        torch::nn::Linear(kHidden, kHidden), torch::nn::ReLU()));
     mu = register_module("mu", torch::nn::Linear(kHidden, kAct));
     log_std = register_module("log_std", torch::nn::Linear(kHidden, kAct));
   }
@@ -98,7 +99,8 @@ struct NaiveActorImpl : torch::nn::Module {
     const torch::Tensor std = torch::exp(ls);
     const torch::Tensor u = mean + std * torch::randn_like(mean);
     const torch::Tensor a = torch::tanh(u);
-    torch::Tensor lp = (-((u - mean) * (u - mean)) / (2 * std * std) - ls - std::log(std::sqrt(2 * M_PI))).sum(1);
+    torch::Tensor lp =
+        (-((u - mean) * (u - mean)) / (2 * std * std) - ls - std::log(std::sqrt(2 * M_PI))).sum(1);
     lp = lp - torch::log(1 - a * a + 1e-6).sum(1);
     return {a, lp};
   }
@@ -109,7 +111,8 @@ TORCH_MODULE(NaiveActor);
 
 torch::nn::Sequential naive_q() {
   return torch::nn::Sequential(torch::nn::Linear(kObs + kAct, kHidden), torch::nn::ReLU(),
-                               torch::nn::Linear(kHidden, kHidden), torch::nn::ReLU(), torch::nn::Linear(kHidden, 1));
+                               torch::nn::Linear(kHidden, kHidden), torch::nn::ReLU(),
+                               torch::nn::Linear(kHidden, 1));
 }
 
 struct NaiveSac {
@@ -122,8 +125,10 @@ struct NaiveSac {
     copy(q2, q2_target);
     std::vector<torch::Tensor> critic_params = q1->parameters();
     for (const auto& p : q2->parameters()) critic_params.push_back(p);
-    actor_optim = std::make_unique<torch::optim::Adam>(actor->parameters(), torch::optim::AdamOptions(3e-4));
-    critic_optim = std::make_unique<torch::optim::Adam>(critic_params, torch::optim::AdamOptions(3e-4));
+    actor_optim =
+        std::make_unique<torch::optim::Adam>(actor->parameters(), torch::optim::AdamOptions(3e-4));
+    critic_optim =
+        std::make_unique<torch::optim::Adam>(critic_params, torch::optim::AdamOptions(3e-4));
     log_ent_coef = torch::zeros({1}, torch::requires_grad());
     ent_optim = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_ent_coef},
                                                      torch::optim::AdamOptions(3e-4));
@@ -141,8 +146,9 @@ struct NaiveSac {
   }
   void update() {
     const torch::Tensor idx = torch::randint(kFill, {kBatch}, torch::kLong);
-    const torch::Tensor o = obs.index_select(0, idx), a = act.index_select(0, idx), r = rew.index_select(0, idx),
-                        o2 = next_obs.index_select(0, idx), d = done.index_select(0, idx);
+    const torch::Tensor o = obs.index_select(0, idx), a = act.index_select(0, idx),
+                        r = rew.index_select(0, idx), o2 = next_obs.index_select(0, idx),
+                        d = done.index_select(0, idx);
     auto [a_pi, log_prob] = actor->action_log_prob(o);
     log_prob = log_prob.reshape({-1, 1});
     const torch::Tensor ent_coef = torch::exp(log_ent_coef.detach());
@@ -196,14 +202,14 @@ std::string fmt(double v) {
 }
 
 void emit(const std::string& metric, double value, const std::string& extra = "") {
-  std::printf("{\"bench\":\"sac_update\",\"metric\":\"%s\",\"value\":%s%s}\n", metric.c_str(), fmt(value).c_str(),
-              extra.c_str());
+  std::printf("{\"bench\":\"sac_update\",\"metric\":\"%s\",\"value\":%s%s}\n", metric.c_str(),
+              fmt(value).c_str(), extra.c_str());
   std::fflush(stdout);
 }
 
 std::string vs_baseline(double baseline_value, double value) {
-  return ",\"baseline\":\"naive_libtorch\",\"baseline_value\":" + fmt(baseline_value) + ",\"ratio\":" +
-         fmt(value / baseline_value);
+  return ",\"baseline\":\"naive_libtorch\",\"baseline_value\":" + fmt(baseline_value) +
+         ",\"ratio\":" + fmt(value / baseline_value);
 }
 
 double median(std::vector<double> v) {
@@ -246,15 +252,17 @@ int main(int argc, char** argv) {
     } else if (arg == "--rounds" && i + 1 < argc) {
       rounds = std::stoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: bench_sac_update [--updates N] [--rounds R] [--default-blas-kernel]\n");
+      std::fprintf(stderr,
+                   "usage: bench_sac_update [--updates N] [--rounds R] [--default-blas-kernel]\n");
       return arg == "--help" || arg == "-h" ? 0 : 2;
     }
   }
   if (!default_kernel) qc::reexec_with_faster_blas_kernel(argv);
   const int blas_threads = qc::set_compute_threads(1);
   torch::manual_seed(0);
-  const std::string context = ",\"threads\":1,\"blas\":\"" + qc::blas_backend() + "\",\"blas_core\":\"" +
-                              qc::blas_core() + "\",\"blas_threads\":" + std::to_string(blas_threads);
+  const std::string context = ",\"threads\":1,\"blas\":\"" + qc::blas_backend() +
+                              "\",\"blas_core\":\"" + qc::blas_core() +
+                              "\",\"blas_threads\":" + std::to_string(blas_threads);
   const double naive_default_malloc_ms = in_child([&] {
     NaiveSac naive;
     for (int i = 0; i < 20; ++i) naive.update();
@@ -308,20 +316,27 @@ int main(int argc, char** argv) {
   const double peak_after = sgemm_gflops(1.0);
   const double ours = median(ours_ms), base = median(naive_ms);
   const double flops_ours = update_flops(false), flops_naive = update_flops(true);
-  const double gflops_ours = flops_ours / (ours * 1e-3) / 1e9, gflops_naive = flops_naive / (base * 1e-3) / 1e9;
+  const double gflops_ours = flops_ours / (ours * 1e-3) / 1e9,
+               gflops_naive = flops_naive / (base * 1e-3) / 1e9;
   const double best_peak = std::max(peak, peak_after);
-  emit("sgemm_peak_gflops", best_peak, ",\"shape\":\"256x256x256\",\"before\":" + fmt(peak) + ",\"after\":" +
-                                           fmt(peak_after) + context);
-  emit("ms_per_update", ours, vs_baseline(base, ours) + ",\"min\":" + fmt(*std::min_element(ours_ms.begin(), ours_ms.end())) +
-                                  ",\"baseline_min\":" + fmt(*std::min_element(naive_ms.begin(), naive_ms.end())) +
-                                  ",\"updates\":" + std::to_string(updates) + ",\"rounds\":" + std::to_string(rounds) +
-                                  context);
-  emit("cpu_ms_per_update", median(ours_cpu_ms), vs_baseline(median(naive_cpu_ms), median(ours_cpu_ms)));
+  emit("sgemm_peak_gflops", best_peak,
+       ",\"shape\":\"256x256x256\",\"before\":" + fmt(peak) + ",\"after\":" + fmt(peak_after) +
+           context);
+  emit("ms_per_update", ours,
+       vs_baseline(base, ours) +
+           ",\"min\":" + fmt(*std::min_element(ours_ms.begin(), ours_ms.end())) +
+           ",\"baseline_min\":" + fmt(*std::min_element(naive_ms.begin(), naive_ms.end())) +
+           ",\"updates\":" + std::to_string(updates) + ",\"rounds\":" + std::to_string(rounds) +
+           context);
+  emit("cpu_ms_per_update", median(ours_cpu_ms),
+       vs_baseline(median(naive_cpu_ms), median(ours_cpu_ms)));
   emit("gflop_per_update", flops_ours / 1e9, vs_baseline(flops_naive / 1e9, flops_ours / 1e9));
   emit("gflops", gflops_ours, vs_baseline(gflops_naive, gflops_ours));
-  emit("fraction_of_sgemm_peak", gflops_ours / best_peak, vs_baseline(gflops_naive / best_peak, gflops_ours / best_peak));
+  emit("fraction_of_sgemm_peak", gflops_ours / best_peak,
+       vs_baseline(gflops_naive / best_peak, gflops_ours / best_peak));
   emit("floor_ms_at_sgemm_peak", flops_ours / best_peak / 1e6);
   emit("naive_ms_per_update_default_malloc", naive_default_malloc_ms,
-       ",\"note\":\"naive baseline in a child process with glibc default malloc settings\"" + context);
+       ",\"note\":\"naive baseline in a child process with glibc default malloc settings\"" +
+           context);
   return 0;
 }

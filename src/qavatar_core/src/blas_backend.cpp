@@ -1,8 +1,8 @@
 #include "qavatar_core/blas_backend.hpp"
 
 #include <dlfcn.h>
-#include <malloc.h>
 #include <limits.h>
+#include <malloc.h>
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -27,12 +27,14 @@ std::string blas_backend() {
   const std::string path = blas_library_path();
   if (path.empty()) return "none";
   std::string lower = path;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   for (const char* name : {"openblas", "mkl", "blis", "atlas"}) {
     if (lower.find(name) != std::string::npos) return name;
   }
   // Debian's Netlib reference BLAS: /usr/lib/<triplet>/blas/libblas.so.3
-  if (lower.find("/blas/libblas") != std::string::npos || lower.find("refblas") != std::string::npos) {
+  if (lower.find("/blas/libblas") != std::string::npos ||
+      lower.find("refblas") != std::string::npos) {
     return "reference";
   }
   return path.substr(path.find_last_of('/') + 1);
@@ -49,7 +51,8 @@ std::string blas_core() {
 void reexec_with_faster_blas_kernel(char** argv) {
   if (::getenv("OPENBLAS_CORETYPE") != nullptr) return;
   std::string core = blas_core();
-  std::transform(core.begin(), core.end(), core.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(core.begin(), core.end(), core.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (core != "haswell") return;
   __builtin_cpu_init();
   if (!__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512bw") ||

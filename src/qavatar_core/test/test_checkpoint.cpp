@@ -74,14 +74,17 @@ TEST_F(CheckpointTest, OnDiskLayoutIsUnchanged) {
   writer.add("ab", std::string("xyz"));
   writer.commit();
   // Format version 1 spelled out; the CRC-32 was computed outside this code base.
-  const std::string expected("QAVCKPT\n"
-                             "\x01\0\0\0"                      // format_version
-                             "\x02\0\0\0" "ab"                  // name_len, name
-                             "\x03\0\0\0\0\0\0\0" "xyz"        // size, bytes
-                             "\0\0\0\0"                        // end of sections
-                             "\x21\0\0\0\0\0\0\0"              // 33 bytes before this field
-                             "\xd3\x2c\x3b\x52",                // CRC-32 0x523b2cd3
-                             45);
+  const std::string expected(
+      "QAVCKPT\n"
+      "\x01\0\0\0"  // format_version
+      "\x02\0\0\0"
+      "ab"  // name_len, name
+      "\x03\0\0\0\0\0\0\0"
+      "xyz"                 // size, bytes
+      "\0\0\0\0"            // end of sections
+      "\x21\0\0\0\0\0\0\0"  // 33 bytes before this field
+      "\xd3\x2c\x3b\x52",   // CRC-32 0x523b2cd3
+      45);
   EXPECT_EQ(file_bytes(path("tiny.ckpt")), expected);
   EXPECT_EQ(qc::CheckpointReader(path("tiny.ckpt")).section("ab"), "xyz");
 }
@@ -100,7 +103,8 @@ TEST(ShippedSources, EveryShippedSourceCheckpointLoads) {
     ASSERT_NO_THROW(sac = qc::load_sac(ckpt.string()));
     const qc::Manifest m = qc::read_checkpoint_manifest(ckpt.string());
     EXPECT_EQ(m.at("algorithm"), "sac");
-    const auto action = sac->act(std::vector<double>(static_cast<size_t>(sac->dims().obs_dim), 0.0), true);
+    const auto action =
+        sac->act(std::vector<double>(static_cast<size_t>(sac->dims().obs_dim), 0.0), true);
     EXPECT_EQ(static_cast<int64_t>(action.size()), sac->dims().act_dim);
     ++loaded;
   }
@@ -125,11 +129,19 @@ TEST_F(CheckpointTest, ResumedRunMatchesUninterruptedRun) {
   for (int i = 0; i < 3; ++i) {
     const qc::Metrics mb = step(b, data_b);
     ASSERT_EQ(mb.size(), ma[i].size());
-    for (const auto& [key, value] : ma[i]) EXPECT_NEAR(mb.at(key), value, 1e-6) << key << " at step " << i;
+    for (const auto& [key, value] : ma[i])
+      EXPECT_NEAR(mb.at(key), value, 1e-6) << key << " at step " << i;
   }
-  EXPECT_LE((a.actor().parameters().flat() - b.actor().parameters().flat()).abs().max().item<double>(), 1e-6);
-  EXPECT_LE((a.critic().parameters().flat() - b.critic().parameters().flat()).abs().max().item<double>(), 1e-6);
-  EXPECT_LE((a.critic().target_parameters().flat() - b.critic().target_parameters().flat()).abs().max().item<double>(),
+  EXPECT_LE(
+      (a.actor().parameters().flat() - b.actor().parameters().flat()).abs().max().item<double>(),
+      1e-6);
+  EXPECT_LE(
+      (a.critic().parameters().flat() - b.critic().parameters().flat()).abs().max().item<double>(),
+      1e-6);
+  EXPECT_LE((a.critic().target_parameters().flat() - b.critic().target_parameters().flat())
+                .abs()
+                .max()
+                .item<double>(),
             1e-6);
   EXPECT_DOUBLE_EQ(a.entropy_coef(), b.entropy_coef());
   EXPECT_EQ(a.act({0.1, 0.2, 0.3}), b.act({0.1, 0.2, 0.3}));  // policy noise generator restored
@@ -176,7 +188,8 @@ TEST_F(CheckpointTest, DimsMismatchNamesBothSides) {
   } catch (const qavatar_msgs::ConfigError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("obs_dim: checkpoint 3, expected 4"), std::string::npos) << what;
-    EXPECT_NE(what.find("hidden_sizes: checkpoint [32, 32], expected [16]"), std::string::npos) << what;
+    EXPECT_NE(what.find("hidden_sizes: checkpoint [32, 32], expected [16]"), std::string::npos)
+        << what;
     EXPECT_NE(what.find("gamma: checkpoint 0.9"), std::string::npos) << what;
     EXPECT_EQ(what.find("act_dim"), std::string::npos) << what;  // only what differs
   }
@@ -210,7 +223,8 @@ TEST_F(CheckpointTest, CorruptOrTruncatedFileIsRejectedAndStateKept) {
     }
   };
   expect_rejected(write("flipped.ckpt", flipped), "CRC-32 mismatch");
-  expect_rejected(write("truncated.ckpt", bytes.substr(0, bytes.size() - 100)), "truncated or corrupt");
+  expect_rejected(write("truncated.ckpt", bytes.substr(0, bytes.size() - 100)),
+                  "truncated or corrupt");
   expect_rejected(write("short.ckpt", bytes.substr(0, 10)), "truncated or corrupt");
   expect_rejected(write("garbage.ckpt", "not a checkpoint at all"), "bad magic");
   expect_rejected(path("missing.ckpt"), "cannot open");

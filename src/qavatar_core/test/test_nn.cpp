@@ -43,8 +43,8 @@ TEST(TanhGaussianLogProb, StableWhenSaturated) {
   // u = 30: 1 - tanh(30)^2 underflows to 0 in float, the stable form gives
   // log(1 - tanh^2) = 2 (log 2 - 30 - softplus(-60)) = -58.6137056.
   const torch::Tensor u = torch::tensor({{30.0f}});
-  const torch::Tensor lp = qc::tanh_gaussian_log_prob(u, torch::tensor({{30.0f}}), torch::tensor({{0.0f}}),
-                                                      qc::TanhCorrection::kExact);
+  const torch::Tensor lp = qc::tanh_gaussian_log_prob(
+      u, torch::tensor({{30.0f}}), torch::tensor({{0.0f}}), qc::TanhCorrection::kExact);
   EXPECT_NEAR(lp.item<double>(), -0.91893853 + 58.6137056, 1e-3);
 }
 
@@ -57,7 +57,8 @@ TEST(TanhGaussianLogProb, Sb3FormAddsEpsilonInsideTheLog) {
   const torch::Tensor mean = torch::tensor({{1.0f}, {30.0f}});
   const torch::Tensor log_std = torch::zeros({2, 1});
   const torch::Tensor sb3 = qc::tanh_gaussian_log_prob(u, mean, log_std);  // the default
-  const torch::Tensor exact = qc::tanh_gaussian_log_prob(u, mean, log_std, qc::TanhCorrection::kExact);
+  const torch::Tensor exact =
+      qc::tanh_gaussian_log_prob(u, mean, log_std, qc::TanhCorrection::kExact);
   EXPECT_NEAR(sb3[0].item<double>(), -0.91893853 + 0.86755974, 1e-5);
   EXPECT_NEAR(sb3[1].item<double>(), -0.91893853 + 13.8155106, 1e-4);
   EXPECT_NEAR(exact[0].item<double>() - sb3[0].item<double>(), 0.86756212 - 0.86755974, 1e-5);
@@ -69,8 +70,8 @@ TEST(TanhGaussianLogProb, DensityOverActionsIntegratesToOne) {
   const int n = 200000;
   const torch::Tensor a = torch::linspace(-1.0 + 1e-7, 1.0 - 1e-7, n, torch::kFloat64);
   const torch::Tensor u = torch::atanh(a).to(torch::kFloat32).unsqueeze(1);
-  const torch::Tensor lp = qc::tanh_gaussian_log_prob(u, torch::full({n, 1}, 0.3f), torch::full({n, 1}, -0.5f),
-                                                      qc::TanhCorrection::kExact);
+  const torch::Tensor lp = qc::tanh_gaussian_log_prob(
+      u, torch::full({n, 1}, 0.3f), torch::full({n, 1}, -0.5f), qc::TanhCorrection::kExact);
   const double integral = torch::trapz(torch::exp(lp.to(torch::kFloat64)), a).item<double>();
   EXPECT_NEAR(integral, 1.0, 2e-3);
 }
@@ -97,7 +98,7 @@ TEST(Mlp, InitialisationIsLinearDefaultUniform) {
   auto gen = seeded(2);
   qc::Mlp mlp(qc::MlpSizes{100, {50}, 3}, 0, gen);
   const auto& p = mlp.parameters().frozen();
-  EXPECT_LE(p[0].abs().max().item<double>(), 0.1 + 1e-7);   // 1/sqrt(100)
+  EXPECT_LE(p[0].abs().max().item<double>(), 0.1 + 1e-7);  // 1/sqrt(100)
   EXPECT_GT(p[0].abs().max().item<double>(), 0.09);
   EXPECT_LE(p[2].abs().max().item<double>(), 1.0 / std::sqrt(50.0) + 1e-7);
 }
@@ -111,7 +112,8 @@ TEST(StackedMlp, EachMemberEqualsItsOwnMlp) {
   const auto& p = stacked.parameters().frozen();
   for (int64_t k = 0; k < 3; ++k) {
     std::vector<torch::Tensor> member;
-    for (const auto& t : p) member.push_back(t.dim() == 3 && t.size(1) == 1 ? t[k].squeeze(0) : t[k]);
+    for (const auto& t : p)
+      member.push_back(t.dim() == 3 && t.size(1) == 1 ? t[k].squeeze(0) : t[k]);
     const torch::Tensor yk = qc::mlp_forward(x, member);
     EXPECT_TRUE(torch::allclose(y[k], yk, 1e-5, 1e-6)) << "member " << k;
   }
@@ -173,7 +175,8 @@ TEST(TanhGaussianActor, ShapesBoundsAndConsistentLogProb) {
   EXPECT_TRUE(s.action.requires_grad());
   EXPECT_LT(s.action.abs().max().item<double>(), 1.0);
   const torch::Tensor u = torch::atanh(s.action.detach().to(torch::kFloat64)).to(torch::kFloat32);
-  EXPECT_TRUE(torch::allclose(s.log_prob.detach(), qc::tanh_gaussian_log_prob(u, mean, log_std).detach(), 1e-3, 1e-3));
+  EXPECT_TRUE(torch::allclose(s.log_prob.detach(),
+                              qc::tanh_gaussian_log_prob(u, mean, log_std).detach(), 1e-3, 1e-3));
   const torch::Tensor det = actor.deterministic(obs);
   expect_shape(det, {10, 3});
   EXPECT_TRUE(torch::allclose(det, torch::tanh(mean)));
@@ -184,7 +187,7 @@ TEST(TanhGaussianActor, LogStdIsClamped) {
   qc::TanhGaussianActor actor(2, 1, {4}, gen);
   const auto& p = actor.parameters().frozen();
   torch::NoGradGuard no_grad;
-  torch::Tensor(p[2]).zero_();                      // last weight [4, 2]
+  torch::Tensor(p[2]).zero_();                               // last weight [4, 2]
   torch::Tensor(p[3]).copy_(torch::tensor({0.0f, 100.0f}));  // bias: mean 0, log-std 100
   EXPECT_FLOAT_EQ(actor.distribution(torch::zeros({1, 2})).second.item<float>(), 2.0f);
   torch::Tensor(p[3]).copy_(torch::tensor({0.0f, -100.0f}));

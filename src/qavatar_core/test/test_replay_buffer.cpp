@@ -20,7 +20,8 @@ qc::Transition numbered(int i, bool terminated = false, bool truncated = false) 
 }
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / (name + "." + std::to_string(::getpid()))).string();
+  return (std::filesystem::temp_directory_path() / (name + "." + std::to_string(::getpid())))
+      .string();
 }
 
 TEST(ReplayBuffer, RowLayout) {
@@ -42,7 +43,8 @@ TEST(ReplayBuffer, WrapsAroundKeepingTheNewest) {
   EXPECT_EQ(buffer.newest_index(), 1);  // 0,1,2 then 3 -> slot 0, 4 -> slot 1
   std::vector<float> rows(3 * buffer.layout().width());
   ASSERT_TRUE(buffer.copy_rows(0, 3, rows.data()));
-  for (int r = 0; r < 3; ++r) EXPECT_EQ(rows[r * buffer.layout().width()], float(r + 2)) << "row " << r;
+  for (int r = 0; r < 3; ++r)
+    EXPECT_EQ(rows[r * buffer.layout().width()], float(r + 2)) << "row " << r;
 }
 
 TEST(ReplayBuffer, MaskUsesTerminatedAndOptionallyTruncated) {
@@ -102,7 +104,8 @@ TEST(ReplayBuffer, NonFiniteRowsAreReported) {
   std::mt19937_64 rng(1);
   std::vector<float> rows(4 * buffer.layout().width());
   EXPECT_FALSE(buffer.sample(4, rng, rows.data()));
-  EXPECT_THROW(buffer.add(qc::Transition{{1.0}, {1.0}, 0.0, {1.0, 2.0}, false, false}), std::invalid_argument);
+  EXPECT_THROW(buffer.add(qc::Transition{{1.0}, {1.0}, 0.0, {1.0, 2.0}, false, false}),
+               std::invalid_argument);
 }
 
 TEST(ReplayBuffer, SaveLoadRoundTrip) {
@@ -132,7 +135,9 @@ TEST(ReplayBuffer, SaveLoadRoundTrip) {
     other.load(path);
     FAIL() << "loaded a buffer of other dims";
   } catch (const qc::CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("replay.obs_dim: checkpoint 2, expected 3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("replay.obs_dim: checkpoint 2, expected 3"),
+              std::string::npos)
+        << e.what();
   }
   std::remove(path.c_str());
 }

@@ -40,7 +40,8 @@ qc::Transition random_transition(std::mt19937_64& rng, int64_t obs_dim, int64_t 
 }
 
 std::string write_file(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / (name + "." + std::to_string(::getpid()) + ".yaml");
+  const auto path =
+      std::filesystem::temp_directory_path() / (name + "." + std::to_string(::getpid()) + ".yaml");
   std::ofstream(path) << text;
   return path.string();
 }
@@ -53,8 +54,9 @@ TEST(SacConfig, ParametersFromYamlWithUnknownKeyAndRangeErrors) {
   };
   {
     auto p = make();
-    p.load_file(write_file("sac_ok", "qavatar_train:\n  ros__parameters:\n    sac:\n      tau: 0.01\n"
-                                     "      hidden_sizes: [64, 32]\n      batch_size: 128\n"));
+    p.load_file(write_file("sac_ok",
+                           "qavatar_train:\n  ros__parameters:\n    sac:\n      tau: 0.01\n"
+                           "      hidden_sizes: [64, 32]\n      batch_size: 128\n"));
     const qc::SacConfig c = qc::sac_config_from_parameters(p);
     EXPECT_DOUBLE_EQ(c.tau, 0.01);
     EXPECT_EQ(c.batch_size, 128);
@@ -66,7 +68,8 @@ TEST(SacConfig, ParametersFromYamlWithUnknownKeyAndRangeErrors) {
   {
     auto p = make();
     try {
-      p.load_file(write_file("sac_unknown", "qavatar_train:\n  ros__parameters:\n    sac:\n      taw: 0.01\n"));
+      p.load_file(write_file("sac_unknown",
+                             "qavatar_train:\n  ros__parameters:\n    sac:\n      taw: 0.01\n"));
       FAIL() << "unknown key accepted";
     } catch (const qavatar_msgs::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find("sac.taw"), std::string::npos) << e.what();
@@ -75,7 +78,8 @@ TEST(SacConfig, ParametersFromYamlWithUnknownKeyAndRangeErrors) {
   {
     auto p = make();
     try {
-      p.load_file(write_file("sac_range", "qavatar_train:\n  ros__parameters:\n    sac:\n      tau: 2.0\n"));
+      p.load_file(write_file("sac_range",
+                             "qavatar_train:\n  ros__parameters:\n    sac:\n      tau: 2.0\n"));
       FAIL() << "tau 2 accepted";
     } catch (const qavatar_msgs::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find("sac.tau"), std::string::npos) << e.what();
@@ -83,7 +87,9 @@ TEST(SacConfig, ParametersFromYamlWithUnknownKeyAndRangeErrors) {
   }
   {
     auto p = make();
-    p.load_file(write_file("sac_hidden", "qavatar_train:\n  ros__parameters:\n    sac:\n      hidden_sizes: [64, 0]\n"));
+    p.load_file(
+        write_file("sac_hidden",
+                   "qavatar_train:\n  ros__parameters:\n    sac:\n      hidden_sizes: [64, 0]\n"));
     EXPECT_THROW(qc::sac_config_from_parameters(p), qavatar_msgs::ConfigError);
   }
   qc::SacConfig bad;
@@ -112,7 +118,8 @@ TEST(SacCheckpoint, TaskVersionIsRecordedAndAMismatchIsRefused) {
   spec.robot = "panda";
   spec.task_version = 1;
   qc::Sac old_task(small_config(3), qc::sac_dims_from_spec(spec));
-  const auto path = std::filesystem::temp_directory_path() / ("task_version." + std::to_string(::getpid()) + ".ckpt");
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("task_version." + std::to_string(::getpid()) + ".ckpt");
   old_task.save_checkpoint(path.string(), false);
   const auto loaded = qc::load_sac(path.string());
   EXPECT_EQ(loaded->dims().task, "door");
@@ -135,7 +142,8 @@ TEST(SacCheckpoint, TaskVersionIsRecordedAndAMismatchIsRefused) {
   spec.observation_space.names.push_back("extra");
   spec.observation_space.low.push_back(0);
   spec.observation_space.high.push_back(0);
-  EXPECT_THROW(qc::require_compatible(loaded->dims(), spec, path.string()), qavatar_msgs::ConfigError);
+  EXPECT_THROW(qc::require_compatible(loaded->dims(), spec, path.string()),
+               qavatar_msgs::ConfigError);
   std::filesystem::remove(path);
 }
 
@@ -151,8 +159,9 @@ TEST(Sac, WarmUpThenOneGradientStepPerEnvStep) {
   }
   sac.observe(random_transition(rng, 3, 2));  // env_steps 11 > learning_starts 10
   const qc::Metrics m = sac.update();
-  for (const char* key : {"critic_loss", "actor_loss", "entropy_coef", "entropy_coef_loss", "entropy", "q_mean",
-                          "q_pi_mean", "target_q_mean", "n_updates", "n_skipped", "skipped"}) {
+  for (const char* key :
+       {"critic_loss", "actor_loss", "entropy_coef", "entropy_coef_loss", "entropy", "q_mean",
+        "q_pi_mean", "target_q_mean", "n_updates", "n_skipped", "skipped"}) {
     EXPECT_EQ(m.count(key), 1u) << key;
   }
   EXPECT_EQ(m.at("n_updates"), 1.0);
@@ -210,7 +219,8 @@ class ShiftingHook : public qc::ActorQHook {
     EXPECT_EQ(batch.obs.sizes().vec(), (std::vector<int64_t>{32, 3}));
     metrics["hook_calls"] = calls_;
   }
-  torch::Tensor actor_q(const qc::SacBatch&, const torch::Tensor& actions, const torch::Tensor& q_min) override {
+  torch::Tensor actor_q(const qc::SacBatch&, const torch::Tensor& actions,
+                        const torch::Tensor& q_min) override {
     EXPECT_EQ(actions.sizes().vec(), (std::vector<int64_t>{32, 2}));
     EXPECT_EQ(q_min.sizes().vec(), (std::vector<int64_t>{32}));
     return q_min + shift_;
@@ -300,11 +310,13 @@ TEST(SacLearning, SolvesPointMassWithin6000Steps) {
     if (step % 500 == 0) {
       const double ret = evaluate(sac, 10);
       best = std::max(best, ret);
-      std::cout << "step " << step << " eval return " << ret << " entropy_coef " << sac.entropy_coef() << "\n";
+      std::cout << "step " << step << " eval return " << ret << " entropy_coef "
+                << sac.entropy_coef() << "\n";
       if (ret >= -1.8) break;  // past the target with a margin: stop early
     }
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "untrained " << untrained << ", best " << best << ", " << seconds << " s\n";
   EXPECT_LT(untrained, -2.0);
   EXPECT_GE(best, -2.0);

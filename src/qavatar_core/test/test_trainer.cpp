@@ -51,8 +51,8 @@ class CountingEnv : public qc::Env {
 };
 
 std::string temp_dir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/qavatar_trainer_" + name + "_" +
-                          std::to_string(::getpid());
+  const std::string dir =
+      ::testing::TempDir() + "/qavatar_trainer_" + name + "_" + std::to_string(::getpid());
   fs::remove_all(dir);
   return dir;
 }
@@ -79,9 +79,8 @@ std::string without_time_columns(const std::string& row) {
 
 TEST(Evaluation, ReturnsLengthsAndSuccessAreCountedPerEpisode) {
   CountingEnv env(4);
-  const auto r = qc::evaluate_policy(env, [](const std::vector<double>&) {
-    return std::vector<double>{0.5};
-  }, 3, 11);
+  const auto r = qc::evaluate_policy(
+      env, [](const std::vector<double>&) { return std::vector<double>{0.5}; }, 3, 11);
   ASSERT_EQ(r.returns.size(), 3u);
   for (double ret : r.returns) EXPECT_DOUBLE_EQ(ret, 4 * 1.5);
   EXPECT_EQ(r.lengths, (std::vector<int>{4, 4, 4}));
@@ -112,7 +111,8 @@ TEST(ProgressLog, ResumeDropsRowsWrittenAfterTheCheckpoint) {
     qc::ProgressLog log(path, {"steps", "x"}, 300);
     log.write({{"steps", 400}});
   }
-  EXPECT_EQ(lines_of(path), (std::vector<std::string>{"steps,x", "100,50", "200,100", "300,150", "400,"}));
+  EXPECT_EQ(lines_of(path),
+            (std::vector<std::string>{"steps,x", "100,50", "200,100", "300,150", "400,"}));
   EXPECT_THROW(qc::ProgressLog(path, {"steps", "y"}, 300), qavatar_msgs::ConfigError);
 }
 
@@ -199,8 +199,10 @@ TEST(Trainer, BestEvalYamlReadsBackToTheSameValues) {
   EXPECT_EQ(yaml["eval_episodes"].as<int64_t>(), 2);
   const auto& p = trainer.last_progress();
   ASSERT_TRUE(p.has_eval);
-  EXPECT_NEAR(yaml["eval_mean_return"].as<double>(), p.last_eval_mean, 1e-8 * std::abs(p.last_eval_mean));
-  EXPECT_NEAR(yaml["eval_std_return"].as<double>(), p.last_eval_std, 1e-8 * std::abs(p.last_eval_std) + 1e-12);
+  EXPECT_NEAR(yaml["eval_mean_return"].as<double>(), p.last_eval_mean,
+              1e-8 * std::abs(p.last_eval_mean));
+  EXPECT_NEAR(yaml["eval_std_return"].as<double>(), p.last_eval_std,
+              1e-8 * std::abs(p.last_eval_std) + 1e-12);
   const double success = yaml["eval_success_rate"].as<double>();
   EXPECT_TRUE(success == 0.0 || success == 0.5 || success == 1.0) << success;  // 2 episodes
   fs::remove_all(dir);
@@ -225,7 +227,8 @@ TEST(Trainer, InterruptedAndResumedRunEqualsAnUninterruptedOne) {
   }
   {
     qc::test::PointMassEnv train_env, eval_env;
-    qc::Sac sac(small_sac(99), qc::sac_dims_from_spec(train_env.spec()));  // seed overwritten by resume
+    qc::Sac sac(small_sac(99),
+                qc::sac_dims_from_spec(train_env.spec()));  // seed overwritten by resume
     qc::Trainer trainer(small_trainer(400), sac, train_env, eval_env, b);
     ASSERT_TRUE(trainer.resume());
     EXPECT_EQ(trainer.steps(), 200);

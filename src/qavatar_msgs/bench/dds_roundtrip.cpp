@@ -82,7 +82,8 @@ fdds::DataWriterQos plain_writer_qos(fdds::Publisher* p) {
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = 10;
-  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  q.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   return q;
 }
 fdds::DataReaderQos plain_reader_qos(fdds::Subscriber* s) {
@@ -91,7 +92,8 @@ fdds::DataReaderQos plain_reader_qos(fdds::Subscriber* s) {
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = 10;
-  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  q.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   return q;
 }
 
@@ -108,13 +110,16 @@ class PlainPeer : public fdds::DataReaderListener {
     fdds::TypeSupport in_type(new InType());
     out_type.register_type(participant_);
     in_type.register_type(participant_);
-    auto* out_t = participant_->create_topic(out_topic, out_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-    auto* in_t = participant_->create_topic(in_topic, in_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    auto* out_t =
+        participant_->create_topic(out_topic, out_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    auto* in_t =
+        participant_->create_topic(in_topic, in_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     writer_ = publisher_->create_datawriter(out_t, plain_writer_qos(publisher_));
     reader_ = subscriber_->create_datareader(in_t, plain_reader_qos(subscriber_), this);
-    if (writer_ == nullptr || reader_ == nullptr) throw std::runtime_error("plain DDS setup failed");
+    if (writer_ == nullptr || reader_ == nullptr)
+      throw std::runtime_error("plain DDS setup failed");
   }
   ~PlainPeer() override {
     reader_->set_listener(nullptr);
@@ -146,8 +151,10 @@ class PlainPeer : public fdds::DataReaderListener {
   fdds::DataReader* reader_ = nullptr;
 };
 
-using PlainClient = PlainPeer<Observation, qm::msg::ObservationPubSubType, Action, qm::msg::ActionPubSubType>;
-using PlainEcho = PlainPeer<Action, qm::msg::ActionPubSubType, Observation, qm::msg::ObservationPubSubType>;
+using PlainClient =
+    PlainPeer<Observation, qm::msg::ObservationPubSubType, Action, qm::msg::ActionPubSubType>;
+using PlainEcho =
+    PlainPeer<Action, qm::msg::ActionPubSubType, Observation, qm::msg::ObservationPubSubType>;
 
 // ---------------------------------------------------------------- echo processes
 int run_echo(const std::string& impl) {
@@ -229,7 +236,8 @@ std::vector<double> run_runtime(const char* self, size_t count) {
       throw std::runtime_error("echo process did not match");
     }
     std::this_thread::sleep_for(200ms);
-    s = measure(box, [&](const Observation& o) { pub->publish(o); }, count);
+    s = measure(
+        box, [&](const Observation& o) { pub->publish(o); }, count);
   }
   stop(echo);
   return s;
@@ -251,7 +259,8 @@ std::vector<double> run_plain(const char* self, size_t count) {
       std::this_thread::sleep_for(5ms);
     }
     std::this_thread::sleep_for(200ms);
-    s = measure(box, [&](const Observation& o) { client.write(o); }, count);
+    s = measure(
+        box, [&](const Observation& o) { client.write(o); }, count);
   }
   stop(echo);
   return s;
@@ -259,7 +268,8 @@ std::vector<double> run_plain(const char* self, size_t count) {
 
 void print(const char* metric, double value, double baseline) {
   std::printf(
-      "{\"bench\":\"dds_roundtrip\",\"metric\":\"%s\",\"value\":%.2f,\"baseline\":\"plain_fastdds\","
+      "{\"bench\":\"dds_roundtrip\",\"metric\":\"%s\",\"value\":%.2f,\"baseline\":\"plain_"
+      "fastdds\","
       "\"baseline_value\":%.2f,\"ratio\":%.3f}\n",
       metric, value, baseline, value / baseline);
 }

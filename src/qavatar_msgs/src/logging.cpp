@@ -42,10 +42,14 @@ LogLevel level_from_environment() {
 
 const char* level_tag(LogLevel level) {
   switch (level) {
-    case LogLevel::kDebug: return "DEBUG";
-    case LogLevel::kInfo: return "INFO";
-    case LogLevel::kWarn: return "WARN";
-    case LogLevel::kError: return "ERROR";
+    case LogLevel::kDebug:
+      return "DEBUG";
+    case LogLevel::kInfo:
+      return "INFO";
+    case LogLevel::kWarn:
+      return "WARN";
+    case LogLevel::kError:
+      return "ERROR";
   }
   return "?";
 }
@@ -58,9 +62,8 @@ Logger::Logger(std::string name, LogLevel min_level)
 
 void Logger::write(LogLevel level, const std::string& text) const {
   if (!enabled(level)) return;
-  const double t = std::chrono::duration<double>(
-                       std::chrono::system_clock::now().time_since_epoch())
-                       .count();
+  const double t =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   // One fprintf per line keeps lines from several threads whole.
   std::fprintf(stderr, "[%s] [%.6f] [%s]: %s\n", level_tag(level), t, name_.c_str(), text.c_str());
 }

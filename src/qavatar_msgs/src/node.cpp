@@ -98,7 +98,7 @@ struct NodeImpl {
   }
 
   fdds::Topic* acquire_topic(const std::string& ros_topic, const char* type_name,
-                            const TypeFactory& factory) {
+                             const TypeFactory& factory) {
     const std::string topic_name = dds_topic_name(ros_topic);
     std::lock_guard<std::mutex> lock(mutex);
     if (types.count(type_name) == 0) {

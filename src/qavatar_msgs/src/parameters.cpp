@@ -60,7 +60,8 @@ ParameterValue scalar_value(const YAML::Node& node) {
   return text;
 }
 
-ParameterValue yaml_value(const YAML::Node& node, const std::string& key, const std::string& where) {
+ParameterValue yaml_value(const YAML::Node& node, const std::string& key,
+                          const std::string& where) {
   if (node.IsScalar()) return scalar_value(node);
   if (node.IsSequence()) {
     std::vector<ParameterValue> items;
@@ -72,10 +73,13 @@ ParameterValue yaml_value(const YAML::Node& node, const std::string& key, const 
     }
     if (items.empty()) return std::vector<double>{};  // matches any list type, see check()
     auto all = [&](auto pred) {
-      for (const auto& v : items) if (!pred(v)) return false;
+      for (const auto& v : items)
+        if (!pred(v)) return false;
       return true;
     };
-    auto is = [](auto tag) { return [](const ParameterValue& v) { return std::holds_alternative<decltype(tag)>(v); }; };
+    auto is = [](auto tag) {
+      return [](const ParameterValue& v) { return std::holds_alternative<decltype(tag)>(v); };
+    };
     if (all(is(bool{}))) {
       std::vector<bool> out;
       for (const auto& v : items) out.push_back(std::get<bool>(v));
@@ -91,8 +95,9 @@ ParameterValue yaml_value(const YAML::Node& node, const std::string& key, const 
         })) {
       std::vector<double> out;
       for (const auto& v : items) {
-        out.push_back(std::holds_alternative<double>(v) ? std::get<double>(v)
-                                                        : static_cast<double>(std::get<int64_t>(v)));
+        out.push_back(std::holds_alternative<double>(v)
+                          ? std::get<double>(v)
+                          : static_cast<double>(std::get<int64_t>(v)));
       }
       return out;
     }
@@ -138,8 +143,8 @@ bool list_empty(const ParameterValue& v) {
 }  // namespace
 
 std::string type_name(const ParameterValue& value) {
-  static const char* const kNames[] = {"bool",    "integer",   "double",   "string",
-                                       "bool[]",  "integer[]", "double[]", "string[]"};
+  static const char* const kNames[] = {"bool",   "integer",   "double",   "string",
+                                       "bool[]", "integer[]", "double[]", "string[]"};
   return kNames[value.index()];
 }
 
@@ -250,14 +255,16 @@ void Parameters::set(const std::string& name, const ParameterValue& value,
       converted = std::vector<double>(ints.begin(), ints.end());
     } else if (is_list(e.value) && is_list(value) && list_empty(value)) {
       converted = e.value;
-      std::visit([](auto& x) {
-        if constexpr (!std::is_same_v<std::decay_t<decltype(x)>, bool> &&
-                      !std::is_same_v<std::decay_t<decltype(x)>, int64_t> &&
-                      !std::is_same_v<std::decay_t<decltype(x)>, double> &&
-                      !std::is_same_v<std::decay_t<decltype(x)>, std::string>) {
-          x.clear();
-        }
-      }, converted);
+      std::visit(
+          [](auto& x) {
+            if constexpr (!std::is_same_v<std::decay_t<decltype(x)>, bool> &&
+                          !std::is_same_v<std::decay_t<decltype(x)>, int64_t> &&
+                          !std::is_same_v<std::decay_t<decltype(x)>, double> &&
+                          !std::is_same_v<std::decay_t<decltype(x)>, std::string>) {
+              x.clear();
+            }
+          },
+          converted);
     } else {
       throw ConfigError(source + ": parameter '" + name + "' expects " + type_name(e.value) +
                         ", found " + type_name(value) + " (" + to_string(value) + ")");
@@ -306,8 +313,8 @@ void Parameters::load_file(const std::string& path) {
     // A file that does not mention this node is almost always a typo in the node name.
     std::string names;
     for (const auto& kv : root) names += (names.empty() ? "" : ", ") + kv.first.as<std::string>();
-    throw ConfigError(path + ": no section for node '" + node_name_ + "' or '/**' (found: " +
-                      names + ")");
+    throw ConfigError(path + ": no section for node '" + node_name_ +
+                      "' or '/**' (found: " + names + ")");
   }
 }
 
@@ -348,8 +355,8 @@ bool Parameters::parse_command_line(int argc, const char* const* argv) {
     } else if (arg == "-p" || arg == "--param") {
       overrides.push_back(next(arg));
     } else {
-      throw ConfigError("unknown argument '" + arg +
-                        "' (usage: " + node_name_ + " [--params-file F]... [-p name:=value]... [--help])");
+      throw ConfigError("unknown argument '" + arg + "' (usage: " + node_name_ +
+                        " [--params-file F]... [-p name:=value]... [--help])");
     }
   }
   if (help) return true;
@@ -378,8 +385,8 @@ std::string Parameters::to_yaml() const {
   // The emitter quotes and escapes strings as YAML needs (they are free text: paths, names).
   YAML::Emitter out;
   out.SetDoublePrecision(17);
-  out << YAML::BeginMap << YAML::Key << node_name_ << YAML::Value << YAML::BeginMap
-      << YAML::Key << "ros__parameters" << YAML::Value << YAML::BeginMap;
+  out << YAML::BeginMap << YAML::Key << node_name_ << YAML::Value << YAML::BeginMap << YAML::Key
+      << "ros__parameters" << YAML::Value << YAML::BeginMap;
   for (const auto& [name, e] : entries_) {
     out << YAML::Key << name << YAML::Value;
     std::visit(
@@ -389,7 +396,8 @@ std::string Parameters::to_yaml() const {
             out << YAML::Flow << YAML::BeginSeq;
             for (bool b : v) out << b;
             out << YAML::EndSeq;
-          } else if constexpr (std::is_same_v<V, std::vector<int64_t>> || std::is_same_v<V, std::vector<double>> ||
+          } else if constexpr (std::is_same_v<V, std::vector<int64_t>> ||
+                               std::is_same_v<V, std::vector<double>> ||
                                std::is_same_v<V, std::vector<std::string>>) {
             out << YAML::Flow << v;
           } else if constexpr (std::is_same_v<V, std::string>) {
@@ -422,6 +430,7 @@ template std::string Parameters::get<std::string>(const std::string&) const;
 template std::vector<bool> Parameters::get<std::vector<bool>>(const std::string&) const;
 template std::vector<int64_t> Parameters::get<std::vector<int64_t>>(const std::string&) const;
 template std::vector<double> Parameters::get<std::vector<double>>(const std::string&) const;
-template std::vector<std::string> Parameters::get<std::vector<std::string>>(const std::string&) const;
+template std::vector<std::string> Parameters::get<std::vector<std::string>>(
+    const std::string&) const;
 
 }  // namespace qavatar_msgs

@@ -39,7 +39,8 @@ TEST(Logger, LineCarriesLevelAndNodeName) {
   log.warn("action rejected: size ", 3, ", expected ", 7);
   const std::string line = ::testing::internal::GetCapturedStderr();
   EXPECT_NE(line.find("[WARN]"), std::string::npos) << line;
-  EXPECT_NE(line.find("[sim_node]: action rejected: size 3, expected 7"), std::string::npos) << line;
+  EXPECT_NE(line.find("[sim_node]: action rejected: size 3, expected 7"), std::string::npos)
+      << line;
 }
 
 TEST(Logger, ThrottledLineReportsSuppressedCount) {

@@ -26,7 +26,8 @@ TEST(MultiProcess, TenThousandTransitionsNoneLostNoneDuplicated) {
         std::lock_guard<std::mutex> lock(mutex);
         steps.push_back(t.step());
       });
-  qavatar_msgs::testing::Child peer(kPeer, {"-p", "mode:=transitions", "-p", "count:=10000"}, domain);
+  qavatar_msgs::testing::Child peer(kPeer, {"-p", "mode:=transitions", "-p", "count:=10000"},
+                                    domain);
   EXPECT_EQ(peer.read_line(), "done");
   EXPECT_EQ(peer.wait(30s), 0);
   ASSERT_TRUE(qm::detail::wait_until_count(
@@ -77,7 +78,7 @@ TEST(MultiProcess, LateJoinerGetsTheLastLatchedSampleAndPeerStopsCleanlyOnSigter
 
 TEST(MultiProcess, SigintAlsoStopsCleanly) {
   qavatar_msgs::testing::Child peer(kPeer, {"-p", "mode:=latched", "-p", "count:=1"},
-                           qavatar_msgs::testing::private_domain());
+                                    qavatar_msgs::testing::private_domain());
   ASSERT_EQ(peer.read_line(), "ready");
   peer.signal(SIGINT);
   EXPECT_EQ(peer.wait(10s), 0);

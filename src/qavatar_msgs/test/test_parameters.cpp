@@ -52,7 +52,7 @@ TEST(Parameters, DefaultsWhenNothingGiven) {
 TEST(Parameters, ValidFileWithWildcardAndNodeSection) {
   auto p = declared();
   parse(p, {"--params-file", kData + "/valid.yaml"});
-  EXPECT_EQ(p.get<int64_t>("env_id"), 4);  // node section wins over /**
+  EXPECT_EQ(p.get<int64_t>("env_id"), 4);            // node section wins over /**
   EXPECT_DOUBLE_EQ(p.get<double>("rate_hz"), 10.0);  // integer promoted to double
   EXPECT_EQ(p.get<std::string>("mode"), "lockstep");
   EXPECT_EQ(p.get<std::vector<double>>("gains"), (std::vector<double>{1, 2.5, 3}));

@@ -79,7 +79,8 @@ TEST(PubSub, ThrowingCallbackIsCountedAndTheNodeKeepsReceiving) {
   Received got;
   auto sub = node.create_subscription<Transition>("/test/bad", qm::Qos::reliable(),
                                                   [&](const Transition& t) {
-                                                    if (t.step() % 2 == 1) throw std::runtime_error("odd");
+                                                    if (t.step() % 2 == 1)
+                                                      throw std::runtime_error("odd");
                                                     got.add(t);
                                                   });
   auto pub = node.create_publisher<Transition>("/test/bad", qm::Qos::reliable());

@@ -49,8 +49,9 @@ TEST(TopicNames, InvalidNamesAreRejected) {
 }
 
 TEST(XmlProfiles, MissingProfilesFileIsAConfigError) {
-  EXPECT_THROW(qm::Node("n", {qavatar_msgs::testing::private_domain(), "/nonexistent/profiles.xml"}),
-               qm::ConfigError);
+  EXPECT_THROW(
+      qm::Node("n", {qavatar_msgs::testing::private_domain(), "/nonexistent/profiles.xml"}),
+      qm::ConfigError);
 }
 
 TEST(XmlProfiles, UnknownProfileNameIsAConfigError) {
@@ -74,7 +75,8 @@ TEST(XmlProfiles, NamedProfilesCarryMessages) {
   ASSERT_TRUE(pub->wait_for_matched(1, 10s));
   ASSERT_TRUE(sub->wait_for_matched(1, 10s));
   for (int i = 0; i < 100; ++i) ASSERT_TRUE(pub->publish(Observation()));
-  EXPECT_TRUE(qm::detail::wait_until_count([&] { return static_cast<size_t>(got.load()); }, 100, 10s));
+  EXPECT_TRUE(
+      qm::detail::wait_until_count([&] { return static_cast<size_t>(got.load()); }, 100, 10s));
 }
 
 TEST(XmlProfiles, WriterDdsRefusesIsARuntimeErrorNotAConfigError) {
@@ -87,7 +89,8 @@ TEST(XmlProfiles, WriterDdsRefusesIsARuntimeErrorNotAConfigError) {
     FAIL() << "expected a runtime failure, got a ConfigError: " << e.what();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("cannot create a DataWriter on /test/bad_qos"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -31,7 +31,9 @@ template <typename T>
 T make(size_t n);
 
 template <>
-Time make<Time>(size_t) { return stamp(); }
+Time make<Time>(size_t) {
+  return stamp();
+}
 
 template <>
 RobotState make<RobotState>(size_t n) {

@@ -47,7 +47,9 @@ struct Rate {
 // The env with random actions, resetting at the end of each episode.
 class EnvRunner {
  public:
-  explicit EnvRunner(qs::SimEnv& env) : env_(env), a_(env.spec().action_space.dim()) { env_.reset(episode_); }
+  explicit EnvRunner(qs::SimEnv& env) : env_(env), a_(env.spec().action_space.dim()) {
+    env_.reset(episode_);
+  }
   void operator()() {
     for (int i = 0; i < kChunk; ++i) {
       for (auto& x : a_) x = u_(rng_);
@@ -77,7 +79,9 @@ class PhysicsRunner {
     env.reset(0);
     for (int i = 0; i < 400; ++i) {
       const mjData* e = env.data();
-      states_.push_back({{e->qpos, e->qpos + m_->nq}, {e->qvel, e->qvel + m_->nv}, {e->ctrl, e->ctrl + m_->nu},
+      states_.push_back({{e->qpos, e->qpos + m_->nq},
+                         {e->qvel, e->qvel + m_->nv},
+                         {e->ctrl, e->ctrl + m_->nu},
                          {e->qacc_warmstart, e->qacc_warmstart + m_->nv}});
       for (auto& x : a) x = u(rng);
       const auto r = env.step(a);
@@ -116,10 +120,11 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
       if (arg == "--help" || arg == "-h") {
-        std::printf("usage: qavatar bench env_step [--seconds S]\n"
-                    "Env steps/s (random actions) for door/ur5e and wipe/panda, and the physics-only\n"
-                    "limit (25 x mj_step) on the same model, measured in alternating slices of one run.\n"
-                    "  --seconds S   time per measurement (default 3)\n");
+        std::printf(
+            "usage: qavatar bench env_step [--seconds S]\n"
+            "Env steps/s (random actions) for door/ur5e and wipe/panda, and the physics-only\n"
+            "limit (25 x mj_step) on the same model, measured in alternating slices of one run.\n"
+            "  --seconds S   time per measurement (default 3)\n");
         return 0;
       }
       if (arg == "--seconds" && i + 1 < argc) {
@@ -128,30 +133,35 @@ int main(int argc, char** argv) {
         } catch (const std::exception&) {
           budget_s = -1.0;
         }
-        if (!(budget_s > 0.0 && budget_s <= 600.0)) throw qavatar_msgs::ConfigError("--seconds must be in (0, 600]");
+        if (!(budget_s > 0.0 && budget_s <= 600.0))
+          throw qavatar_msgs::ConfigError("--seconds must be in (0, 600]");
       } else {
         throw qavatar_msgs::ConfigError("unknown argument '" + arg + "' (try --help)");
       }
     }
     constexpr int kSlices = 10;
-    for (const auto& [task, robot] : std::vector<std::pair<std::string, std::string>>{{"door", "ur5e"}, {"wipe", "panda"}}) {
+    for (const auto& [task, robot] :
+         std::vector<std::pair<std::string, std::string>>{{"door", "ur5e"}, {"wipe", "panda"}}) {
       auto env = qs::make_env(task, robot);
       auto baseline_env = qs::make_env(task, robot);  // same model, recorded states
       EnvRunner env_run(*env);
       PhysicsRunner physics_run(*baseline_env);
-      env_run();      // warm-up
+      env_run();  // warm-up
       physics_run();
       Rate env_rate, physics_rate;
       for (int s = 0; s < kSlices; ++s) {
         env_rate.measure(env_run, EnvRunner::kChunk, budget_s / kSlices);
         physics_rate.measure(physics_run, EnvRunner::kChunk, budget_s / kSlices);
       }
-      const double v = env_rate.steps / env_rate.wall_s, b = physics_rate.steps / physics_rate.wall_s;
-      const double vc = env_rate.steps / env_rate.cpu_s, bc = physics_rate.steps / physics_rate.cpu_s;
-      std::printf("{\"bench\":\"env_step\",\"metric\":\"%s_%s_steps_per_s\",\"value\":%.1f,"
-                  "\"baseline\":\"physics_only\",\"baseline_value\":%.1f,\"ratio\":%.3f,"
-                  "\"cpu_value\":%.1f,\"cpu_baseline_value\":%.1f,\"cpu_ratio\":%.3f}\n",
-                  task.c_str(), robot.c_str(), v, b, v / b, vc, bc, vc / bc);
+      const double v = env_rate.steps / env_rate.wall_s,
+                   b = physics_rate.steps / physics_rate.wall_s;
+      const double vc = env_rate.steps / env_rate.cpu_s,
+                   bc = physics_rate.steps / physics_rate.cpu_s;
+      std::printf(
+          "{\"bench\":\"env_step\",\"metric\":\"%s_%s_steps_per_s\",\"value\":%.1f,"
+          "\"baseline\":\"physics_only\",\"baseline_value\":%.1f,\"ratio\":%.3f,"
+          "\"cpu_value\":%.1f,\"cpu_baseline_value\":%.1f,\"cpu_ratio\":%.3f}\n",
+          task.c_str(), robot.c_str(), v, b, v / b, vc, bc, vc / bc);
       std::fflush(stdout);
     }
     return 0;

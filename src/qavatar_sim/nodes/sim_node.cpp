@@ -40,7 +40,7 @@ struct Counters {
   uint64_t rejected_actions = 0;  // wrong size or non-finite
   uint64_t stale_actions = 0;     // ids that do not match the pending observation
   uint64_t transition_retries = 0;
-  uint64_t overruns = 0;          // realtime: a step that took longer than the period
+  uint64_t overruns = 0;  // realtime: a step that took longer than the period
 };
 
 class SimNode {
@@ -61,27 +61,34 @@ class SimNode {
     for (const char* t : {"/robot_state", "/observation", "/transition", "/episode", "/action"}) {
       qm::dds_topic_name(prefix + t);  // ConfigError for a namespace ROS 2 would reject
     }
-    node_ = std::make_unique<qm::Node>("sim_node", qm::NodeOptions{-1, p.get<std::string>("qos_profiles_file")});
-    state_pub_ = node_->create_publisher<qm::msg::RobotState>(prefix + "/robot_state", qm::Qos::sensor_data());
-    obs_pub_ = node_->create_publisher<qm::msg::Observation>(prefix + "/observation", qm::Qos::reliable());
-    transition_pub_ = node_->create_publisher<qm::msg::Transition>(prefix + "/transition", qm::Qos::reliable_keep_all());
-    episode_pub_ = node_->create_publisher<qm::msg::EpisodeSummary>(prefix + "/episode", qm::Qos::reliable());
+    node_ = std::make_unique<qm::Node>(
+        "sim_node", qm::NodeOptions{-1, p.get<std::string>("qos_profiles_file")});
+    state_pub_ = node_->create_publisher<qm::msg::RobotState>(prefix + "/robot_state",
+                                                              qm::Qos::sensor_data());
+    obs_pub_ =
+        node_->create_publisher<qm::msg::Observation>(prefix + "/observation", qm::Qos::reliable());
+    transition_pub_ = node_->create_publisher<qm::msg::Transition>(prefix + "/transition",
+                                                                   qm::Qos::reliable_keep_all());
+    episode_pub_ =
+        node_->create_publisher<qm::msg::EpisodeSummary>(prefix + "/episode", qm::Qos::reliable());
     action_sub_ = node_->create_subscription<qm::msg::Action>(
-        prefix + "/action", qm::Qos::reliable(), [this](const qm::msg::Action& a) { on_action(a); });
+        prefix + "/action", qm::Qos::reliable(),
+        [this](const qm::msg::Action& a) { on_action(a); });
     const auto& s = env_->spec();
     joint_names_ = env_->arm().joint_names();
     if (env_->arm().has_gripper()) {
       for (const auto& j : env_->robot().gripper.joints) joint_names_.push_back(j);
     }
-    log().info("env ", env_id_, ": ", s.task, "/", s.robot, " obs ", s.observation_space.dim(), " act ",
-               s.action_space.dim(), ", ", lockstep_ ? "lockstep" : "realtime", ", topics under ", prefix,
-               ", domain ", node_->domain_id());
+    log().info("env ", env_id_, ": ", s.task, "/", s.robot, " obs ", s.observation_space.dim(),
+               " act ", s.action_space.dim(), ", ", lockstep_ ? "lockstep" : "realtime",
+               ", topics under ", prefix, ", domain ", node_->domain_id());
   }
 
   int run() {
     if (wait_for_subscribers_ > 0) {
       log().info("waiting for ", wait_for_subscribers_, " transition subscriber(s)");
-      while (!shutdown_.requested() && transition_pub_->matched() < wait_for_subscribers_) shutdown_.wait_for(20ms);
+      while (!shutdown_.requested() && transition_pub_->matched() < wait_for_subscribers_)
+        shutdown_.wait_for(20ms);
     }
     std::cout << "sim_node ready" << std::endl;
     start_episode();
@@ -94,9 +101,11 @@ class SimNode {
     transition_pub_->wait_for_acknowledgments(5s);
     episode_pub_->wait_for_acknowledgments(2s);
     std::cout << "sim_node stats steps=" << c_.steps << " episodes=" << c_.episodes
-              << " watchdog_holds=" << c_.watchdog_holds << " rejected_actions=" << c_.rejected_actions
-              << " stale_actions=" << c_.stale_actions << " transition_retries=" << c_.transition_retries
-              << " overruns=" << c_.overruns << std::endl;
+              << " watchdog_holds=" << c_.watchdog_holds
+              << " rejected_actions=" << c_.rejected_actions
+              << " stale_actions=" << c_.stale_actions
+              << " transition_retries=" << c_.transition_retries << " overruns=" << c_.overruns
+              << std::endl;
     log().info("stopped after ", c_.steps, " steps, ", c_.episodes, " episodes",
                shutdown_.signal_number() ? " (signal)" : "");
     return qm::kExitSuccess;
@@ -140,7 +149,8 @@ class SimNode {
       {
         std::unique_lock<std::mutex> lock(mutex_);
         const auto deadline = Clock::now() + std::chrono::duration<double>(resend_s_);
-        wake_.wait_until(lock, deadline, [this] { return pending_.has_value() || shutdown_.requested(); });
+        wake_.wait_until(lock, deadline,
+                         [this] { return pending_.has_value() || shutdown_.requested(); });
         collect_stale_locked();
         if (pending_) {
           action = std::move(pending_);
@@ -149,8 +159,8 @@ class SimNode {
       }
       if (shutdown_.requested()) break;
       if (!action) {
-        log().info_throttled(wait_throttle_, "waiting for the action of episode ", episode_, " step ", step_,
-                             "; re-sending the observation");
+        log().info_throttled(wait_throttle_, "waiting for the action of episode ", episode_,
+                             " step ", step_, "; re-sending the observation");
         publish_observation();
         continue;
       }
@@ -187,8 +197,9 @@ class SimNode {
   void collect_stale_locked() {
     if (stale_in_callback_ > 0) {
       c_.stale_actions += stale_in_callback_;
-      log().warn_throttled(stale_throttle_, "ignored ", stale_in_callback_, " action(s) with ids not matching env ",
-                           env_id_, " episode ", episode_, lockstep_ ? " step " + std::to_string(step_) : "");
+      log().warn_throttled(stale_throttle_, "ignored ", stale_in_callback_,
+                           " action(s) with ids not matching env ", env_id_, " episode ", episode_,
+                           lockstep_ ? " step " + std::to_string(step_) : "");
       stale_in_callback_ = 0;
     }
   }
@@ -199,16 +210,17 @@ class SimNode {
     qavatar_core::StepResult r;
     if (action == nullptr) {
       ++c_.watchdog_holds;
-      log().warn_throttled(watchdog_throttle_, "watchdog: no valid action for 2 control periods, holding (",
+      log().warn_throttled(watchdog_throttle_,
+                           "watchdog: no valid action for 2 control periods, holding (",
                            c_.watchdog_holds, " holds)");
       r = env_->hold();
     } else {
       const std::vector<double> values(action->values().begin(), action->values().end());
       if (!env_->valid_action(values)) {
         ++c_.rejected_actions;
-        log().warn_throttled(reject_throttle_, "rejected action of size ", values.size(), " (expected ",
-                             env_->spec().action_space.dim(), ", finite): holding (", c_.rejected_actions,
-                             " rejected)");
+        log().warn_throttled(reject_throttle_, "rejected action of size ", values.size(),
+                             " (expected ", env_->spec().action_space.dim(), ", finite): holding (",
+                             c_.rejected_actions, " rejected)");
         r = env_->hold();
       } else {
         r = env_->step(values);
@@ -251,7 +263,8 @@ class SimNode {
     if (!obs_pub_->publish(o)) log().warn_throttled(obs_throttle_, "observation publish timed out");
   }
 
-  void publish_transition(const std::vector<double>& obs, const qavatar_core::StepResult& r, uint32_t step) {
+  void publish_transition(const std::vector<double>& obs, const qavatar_core::StepResult& r,
+                          uint32_t step) {
     qm::msg::Transition t;
     t.stamp(qm::now_stamp());
     t.env_id(env_id_);
@@ -267,10 +280,11 @@ class SimNode {
     // Never dropped: retry while the keep-all history is full (back-pressure from the learner).
     while (!transition_pub_->publish(t)) {
       ++c_.transition_retries;
-      log().warn_throttled(transition_throttle_, "transition history full, retrying (", c_.transition_retries,
-                           " retries)");
+      log().warn_throttled(transition_throttle_, "transition history full, retrying (",
+                           c_.transition_retries, " retries)");
       if (shutdown_.requested()) {
-        log().warn("shutdown while a transition was pending: episode ", episode_, " step ", step, " not sent");
+        log().warn("shutdown while a transition was pending: episode ", episode_, " step ", step,
+                   " not sent");
         return;
       }
     }
@@ -291,7 +305,8 @@ class SimNode {
     m.velocity(vel);
     m.effort(eff);
     m.eef_position({s.eef_position[0], s.eef_position[1], s.eef_position[2]});
-    m.eef_orientation({s.eef_orientation[0], s.eef_orientation[1], s.eef_orientation[2], s.eef_orientation[3]});
+    m.eef_orientation(
+        {s.eef_orientation[0], s.eef_orientation[1], s.eef_orientation[2], s.eef_orientation[3]});
     m.gripper(s.gripper_position);
     state_pub_->publish(m);
   }
@@ -304,7 +319,8 @@ class SimNode {
     e.episode_return(episode_return_);
     e.length(step_);
     e.success(env_->success_seen() || last.info.success);
-    if (!episode_pub_->publish(e)) log().warn("episode summary publish timed out (episode ", episode_, ")");
+    if (!episode_pub_->publish(e))
+      log().warn("episode summary publish timed out (episode ", episode_, ")");
     log().info("episode ", episode_, ": return ", episode_return_, ", length ", step_,
                e.success() ? ", success" : "");
   }
@@ -336,8 +352,8 @@ class SimNode {
   std::vector<double> obs_;  // [obs_dim] the observation last published
   double episode_return_ = 0.0;
   Counters c_;
-  qm::Throttle wait_throttle_{2.0}, stale_throttle_{2.0}, watchdog_throttle_{2.0}, reject_throttle_{2.0},
-      obs_throttle_{2.0}, transition_throttle_{2.0};
+  qm::Throttle wait_throttle_{2.0}, stale_throttle_{2.0}, watchdog_throttle_{2.0},
+      reject_throttle_{2.0}, obs_throttle_{2.0}, transition_throttle_{2.0};
 };
 
 }  // namespace
@@ -351,11 +367,14 @@ int main(int argc, char** argv) {
     p.declare_choice("robot", "ur5e", qs::robot_names(), "robot arm");
     p.declare_choice("mode", "lockstep", {"lockstep", "realtime"},
                      "lockstep: wait for each step's action; realtime: step at the control rate");
-    p.declare("namespace", std::string(), "topic namespace (/<namespace>/observation ...); empty: the robot name");
-    p.declare_range("episodes", int64_t{0}, 0, 1e9, "stop after this many episodes (0: run until stopped)");
+    p.declare("namespace", std::string(),
+              "topic namespace (/<namespace>/observation ...); empty: the robot name");
+    p.declare_range("episodes", int64_t{0}, 0, 1e9,
+                    "stop after this many episodes (0: run until stopped)");
     p.declare_range("seed", int64_t{0}, 0, 1e15, "episode k is reset with seed + k");
     qs::declare_task_parameters(p, "");  // horizon, horizon_is_terminal, ..., models_dir
-    p.declare_range("observation_resend_s", 1.0, 0.01, 60.0, "lockstep: re-send the pending observation after this");
+    p.declare_range("observation_resend_s", 1.0, 0.01, 60.0,
+                    "lockstep: re-send the pending observation after this");
     p.declare_range("wait_for_subscribers", int64_t{0}, 0, 1000,
                     "wait for this many transition subscribers before the first step");
     p.declare("qos_profiles_file", std::string(), "Fast DDS XML profiles file");

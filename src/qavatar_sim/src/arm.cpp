@@ -7,7 +7,10 @@ namespace qavatar_sim {
 
 MujocoArm::MujocoArm(const mjModel* model, mjData* data, RobotSpec spec, bool with_gripper,
                      std::string eef_site)
-    : m_(model), d_(data), spec_(std::move(spec)), with_gripper_(with_gripper),
+    : m_(model),
+      d_(data),
+      spec_(std::move(spec)),
+      with_gripper_(with_gripper),
       eef_site_name_(std::move(eef_site)) {}
 
 ReturnType MujocoArm::fail(const std::string& message) {
@@ -22,18 +25,25 @@ ReturnType MujocoArm::on_configure() {
                 " actuators and rest angles, found " + std::to_string(spec_.actuators.size()) +
                 " and " + std::to_string(spec_.rest_pose.size()));
   }
-  joint_id_.clear(); qpos_adr_.clear(); dof_adr_.clear(); actuator_id_.clear();
+  joint_id_.clear();
+  qpos_adr_.clear();
+  dof_adr_.clear();
+  actuator_id_.clear();
   std::vector<double> tmin, tmax;
   for (size_t i = 0; i < n; ++i) {
     const int j = mj_name2id(m_, mjOBJ_JOINT, spec_.joints[i].c_str());
     if (j < 0) return fail("expected joint '" + spec_.joints[i] + "' in the model, found none");
-    if (m_->jnt_type[j] != mjJNT_HINGE) return fail("expected joint '" + spec_.joints[i] + "' to be a hinge");
+    if (m_->jnt_type[j] != mjJNT_HINGE)
+      return fail("expected joint '" + spec_.joints[i] + "' to be a hinge");
     const int a = mj_name2id(m_, mjOBJ_ACTUATOR, spec_.actuators[i].c_str());
-    if (a < 0) return fail("expected actuator '" + spec_.actuators[i] + "' in the model, found none");
+    if (a < 0)
+      return fail("expected actuator '" + spec_.actuators[i] + "' in the model, found none");
     if (m_->actuator_trnid[2 * a] != j) {
-      return fail("expected actuator '" + spec_.actuators[i] + "' to drive joint '" + spec_.joints[i] + "'");
+      return fail("expected actuator '" + spec_.actuators[i] + "' to drive joint '" +
+                  spec_.joints[i] + "'");
     }
-    if (!m_->actuator_ctrllimited[a]) return fail("expected actuator '" + spec_.actuators[i] + "' to be ctrllimited");
+    if (!m_->actuator_ctrllimited[a])
+      return fail("expected actuator '" + spec_.actuators[i] + "' to be ctrllimited");
     joint_id_.push_back(j);
     qpos_adr_.push_back(m_->jnt_qposadr[j]);
     dof_adr_.push_back(m_->jnt_dofadr[j]);
@@ -41,7 +51,9 @@ ReturnType MujocoArm::on_configure() {
     tmin.push_back(m_->actuator_ctrlrange[2 * a]);
     tmax.push_back(m_->actuator_ctrlrange[2 * a + 1]);
   }
-  gripper_qpos_adr_.clear(); gripper_dof_adr_.clear(); gripper_actuator_id_.clear();
+  gripper_qpos_adr_.clear();
+  gripper_dof_adr_.clear();
+  gripper_actuator_id_.clear();
   if (with_gripper_) {
     for (const auto& name : spec_.gripper.joints) {
       const int j = mj_name2id(m_, mjOBJ_JOINT, name.c_str());
@@ -62,9 +74,11 @@ ReturnType MujocoArm::on_configure() {
     gripper_ = std::make_unique<GripperController>();
   }
   hand_body_ = mj_name2id(m_, mjOBJ_BODY, spec_.hand_body.c_str());
-  if (hand_body_ < 0) return fail("expected body '" + spec_.hand_body + "' in the model, found none");
+  if (hand_body_ < 0)
+    return fail("expected body '" + spec_.hand_body + "' in the model, found none");
   eef_site_id_ = mj_name2id(m_, mjOBJ_SITE, eef_site_name_.c_str());
-  if (eef_site_id_ < 0) return fail("expected site '" + eef_site_name_ + "' in the model, found none");
+  if (eef_site_id_ < 0)
+    return fail("expected site '" + eef_site_name_ + "' in the model, found none");
   const int base = mj_name2id(m_, mjOBJ_BODY, spec_.base_body.c_str());
   if (base < 0) return fail("expected body '" + spec_.base_body + "' in the model, found none");
   // Arm bodies: the chain from the hand up to the base.
@@ -73,9 +87,13 @@ ReturnType MujocoArm::on_configure() {
     arm_bodies_.push_back(b);
     if (b == base) break;
   }
-  if (arm_bodies_.back() != base) return fail("expected body '" + spec_.hand_body + "' below '" + spec_.base_body + "'");
+  if (arm_bodies_.back() != base)
+    return fail("expected body '" + spec_.hand_body + "' below '" + spec_.base_body + "'");
   velocity_ = std::make_unique<JointVelocityController>(tmin, tmax, kMaxJointVelocity);
-  qvel_.assign(n, 0.0); bias_.assign(n, 0.0); torque_.assign(n, 0.0); target_.assign(n, 0.0);
+  qvel_.assign(n, 0.0);
+  bias_.assign(n, 0.0);
+  torque_.assign(n, 0.0);
+  target_.assign(n, 0.0);
   configured_ = true;
   return ReturnType::kOk;
 }
@@ -98,14 +116,17 @@ ReturnType MujocoArm::on_deactivate() {
 ReturnType MujocoArm::read(ArmState* s) {
   if (!configured_) return fail("read before configure");
   const size_t n = dof();
-  s->position.resize(n); s->velocity.resize(n); s->effort.resize(n);
+  s->position.resize(n);
+  s->velocity.resize(n);
+  s->effort.resize(n);
   for (size_t i = 0; i < n; ++i) {
     s->position[i] = d_->qpos[qpos_adr_[i]];
     s->velocity[i] = d_->qvel[dof_adr_[i]];
     s->effort[i] = d_->ctrl[actuator_id_[i]];
   }
   const size_t g = gripper_dof();
-  s->gripper_position.resize(g); s->gripper_velocity.resize(g);
+  s->gripper_position.resize(g);
+  s->gripper_velocity.resize(g);
   for (size_t i = 0; i < g; ++i) {
     s->gripper_position[i] = d_->qpos[gripper_qpos_adr_[i]];
     s->gripper_velocity[i] = d_->qvel[gripper_dof_adr_[i]];

@@ -22,7 +22,6 @@ std::string joined(const std::vector<std::string>& names) {
   return s;
 }
 
-
 }  // namespace
 
 const std::vector<EnvEntry>& env_table() {
@@ -37,8 +36,8 @@ const std::vector<EnvEntry>& env_table() {
 
 std::vector<std::string> task_names() { return {"door", "wipe"}; }
 
-std::unique_ptr<SimEnv> make_env(const std::string& task, const std::string& robot, const TaskConfig& config,
-                                 const std::string& models_dir) {
+std::unique_ptr<SimEnv> make_env(const std::string& task, const std::string& robot,
+                                 const TaskConfig& config, const std::string& models_dir) {
   const auto tasks = task_names();
   if (std::find(tasks.begin(), tasks.end(), task) == tasks.end()) {
     throw qavatar_msgs::ConfigError("unknown task '" + task + "' (known: " + joined(tasks) + ")");
@@ -50,7 +49,8 @@ std::unique_ptr<SimEnv> make_env(const std::string& task, const std::string& rob
   for (const auto& e : env_table()) {
     if (e.task == task && e.robot == robot) return e.make(c);
   }
-  throw qavatar_msgs::ConfigError("no environment for task '" + task + "' with robot '" + robot + "'");
+  throw qavatar_msgs::ConfigError("no environment for task '" + task + "' with robot '" + robot +
+                                  "'");
 }
 
 }  // namespace qavatar_sim

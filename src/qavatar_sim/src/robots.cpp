@@ -41,14 +41,14 @@ RobotSpec make_ur5e() {
   r.base_body = "ur5e_base";
   r.hand_body = "ur5e_flange";
   r.joints = {"ur5e_shoulder_pan", "ur5e_shoulder_lift", "ur5e_elbow",
-              "ur5e_wrist_1", "ur5e_wrist_2", "ur5e_wrist_3"};
+              "ur5e_wrist_1",      "ur5e_wrist_2",       "ur5e_wrist_3"};
   for (const auto& j : r.joints) r.actuators.push_back(j + "_motor");
   r.rest_pose = {-0.470, -1.735, 2.480, -2.275, -1.590, -1.991};
   r.mount_height_m = kMountHeight_m;
   r.gripper.bodies_file = "robotiq85.xml";
   r.gripper.extras_file = "robotiq85_actuators.xml";
-  r.gripper.joints = {"robotiq_left_outer_knuckle", "robotiq_left_inner_knuckle",
-                      "robotiq_left_inner_finger", "robotiq_right_outer_knuckle",
+  r.gripper.joints = {"robotiq_left_outer_knuckle",  "robotiq_left_inner_knuckle",
+                      "robotiq_left_inner_finger",   "robotiq_right_outer_knuckle",
                       "robotiq_right_inner_knuckle", "robotiq_right_inner_finger"};
   r.gripper.actuators = {"robotiq_servo"};
   r.gripper.open_ctrl = {0.0};

@@ -20,8 +20,9 @@ constexpr int kMaxIncludeDepth = 8;
 std::string read_file(const std::string& path, const std::string& included_from) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw qavatar_msgs::ConfigError("MJCF file '" + path + "' not found" +
-                                    (included_from.empty() ? "" : " (included from '" + included_from + "')"));
+    throw qavatar_msgs::ConfigError(
+        "MJCF file '" + path + "' not found" +
+        (included_from.empty() ? "" : " (included from '" + included_from + "')"));
   }
   std::ostringstream s;
   s << in.rdbuf();
@@ -75,7 +76,8 @@ std::string strip_root(const std::string& text, const std::string& file) {
   const size_t decl = s.find("<?xml");
   if (decl != std::string::npos) {
     const size_t end = s.find("?>", decl);
-    if (end == std::string::npos) throw qavatar_msgs::ConfigError("MJCF file '" + file + "': bad XML declaration");
+    if (end == std::string::npos)
+      throw qavatar_msgs::ConfigError("MJCF file '" + file + "': bad XML declaration");
     s.erase(decl, end + 2 - decl);
   }
   const size_t open = s.find("<mujoco");
@@ -104,12 +106,15 @@ std::string expand(const std::string& dir, const std::string& file,
     const size_t open = text.find("<include", pos);
     if (open == std::string::npos) break;
     const size_t close = text.find("/>", open);
-    if (close == std::string::npos) throw qavatar_msgs::ConfigError("MJCF file '" + path + "': unterminated <include");
+    if (close == std::string::npos)
+      throw qavatar_msgs::ConfigError("MJCF file '" + path + "': unterminated <include");
     const std::string tag = text.substr(open, close - open);
     const size_t attr = tag.find("file=\"");
-    if (attr == std::string::npos) throw qavatar_msgs::ConfigError("MJCF file '" + path + "': <include> without file=");
+    if (attr == std::string::npos)
+      throw qavatar_msgs::ConfigError("MJCF file '" + path + "': <include> without file=");
     const size_t end = tag.find('"', attr + 6);
-    if (end == std::string::npos) throw qavatar_msgs::ConfigError("MJCF file '" + path + "': bad <include> tag");
+    if (end == std::string::npos)
+      throw qavatar_msgs::ConfigError("MJCF file '" + path + "': bad <include> tag");
     const std::string child = tag.substr(attr + 6, end - attr - 6);
     out.append(text, pos, open - pos);
     out += expand(dir, child, vars, depth + 1, false, path);
@@ -122,7 +127,8 @@ std::string expand(const std::string& dir, const std::string& file,
 }  // namespace
 
 std::string default_models_dir() {
-  if (const char* env = std::getenv("QAVATAR_SIM_MODELS"); env != nullptr && *env != '\0') return env;
+  if (const char* env = std::getenv("QAVATAR_SIM_MODELS"); env != nullptr && *env != '\0')
+    return env;
   return QAVATAR_SIM_MODELS_DIR;
 }
 
@@ -147,7 +153,8 @@ ModelPtr load_scene(const std::string& models_dir, const std::string& file,
   mjModel* m = mj_loadXML(kVirtualName, vfs.get(), error, sizeof error);
   mj_deleteVFS(vfs.get());
   if (m == nullptr) {
-    throw qavatar_msgs::ConfigError("invalid MJCF in scene '" + models_dir + "/" + file + "': " + error);
+    throw qavatar_msgs::ConfigError("invalid MJCF in scene '" + models_dir + "/" + file +
+                                    "': " + error);
   }
   return ModelPtr(m);
 }

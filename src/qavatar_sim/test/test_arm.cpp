@@ -18,12 +18,14 @@ TEST(Arm, LifecycleReadWriteAndHold) {
   EXPECT_EQ(s.position.size(), 7u);
   EXPECT_EQ(s.gripper_position.size(), 2u);
   EXPECT_NEAR(std::hypot(std::hypot(s.eef_orientation[0], s.eef_orientation[1]),
-                         std::hypot(s.eef_orientation[2], s.eef_orientation[3])), 1.0, 1e-9);
+                         std::hypot(s.eef_orientation[2], s.eef_orientation[3])),
+              1.0, 1e-9);
   // Wrong size: error with an "expected X, found Y" message, and the arm holds.
   qs::ArmCommand bad;
   bad.joint_velocity = {0.1, 0.2};
   EXPECT_EQ(arm.write(bad), qs::ReturnType::kError);
-  EXPECT_NE(arm.last_error().find("expected 7 joint velocities, found 2"), std::string::npos) << arm.last_error();
+  EXPECT_NE(arm.last_error().find("expected 7 joint velocities, found 2"), std::string::npos)
+      << arm.last_error();
   for (double v : arm.velocity_controller().target()) EXPECT_EQ(v, 0.0);
   // A valid command is clipped to the controller's +-0.5 rad/s.
   qs::ArmCommand ok;
@@ -92,7 +94,8 @@ TEST(GripperController, CommandAfterKControlStepsOfAConstantAction) {
       for (int k = 1; k <= 6; ++k) {
         env->step(a);
         const double expected = std::clamp(0.25 * k * (g > 0 ? 1.0 : -1.0), -1.0, 1.0);
-        EXPECT_NEAR(env->arm().gripper_controller()->position(), expected, 1e-9) << robot << " g " << g << " k " << k;
+        EXPECT_NEAR(env->arm().gripper_controller()->position(), expected, 1e-9)
+            << robot << " g " << g << " k " << k;
       }
     }
   }

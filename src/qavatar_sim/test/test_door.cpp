@@ -25,16 +25,20 @@ std::unique_ptr<qs::DoorEnv> make_door(const std::string& robot) {
 }
 
 Vector3d site_pos(const qs::SimEnv& env, const char* name) {
-  return Eigen::Map<const Vector3d>(env.data()->site_xpos + 3 * mj_name2id(env.model(), mjOBJ_SITE, name));
+  return Eigen::Map<const Vector3d>(env.data()->site_xpos +
+                                    3 * mj_name2id(env.model(), mjOBJ_SITE, name));
 }
 Vector3d body_pos(const qs::SimEnv& env, const char* name) {
-  return Eigen::Map<const Vector3d>(env.data()->xpos + 3 * mj_name2id(env.model(), mjOBJ_BODY, name));
+  return Eigen::Map<const Vector3d>(env.data()->xpos +
+                                    3 * mj_name2id(env.model(), mjOBJ_BODY, name));
 }
 Vector3d joint_anchor(const qs::SimEnv& env, const char* name) {
-  return Eigen::Map<const Vector3d>(env.data()->xanchor + 3 * mj_name2id(env.model(), mjOBJ_JOINT, name));
+  return Eigen::Map<const Vector3d>(env.data()->xanchor +
+                                    3 * mj_name2id(env.model(), mjOBJ_JOINT, name));
 }
 Vector3d joint_axis(const qs::SimEnv& env, const char* name) {
-  return Eigen::Map<const Vector3d>(env.data()->xaxis + 3 * mj_name2id(env.model(), mjOBJ_JOINT, name));
+  return Eigen::Map<const Vector3d>(env.data()->xaxis +
+                                    3 * mj_name2id(env.model(), mjOBJ_JOINT, name));
 }
 
 // The frame's turn inside the door object: the angle of robosuite's quaternion (0.707388, 0, 0,
@@ -46,8 +50,8 @@ const double kFrameTurn = 2.0 * std::atan2(-0.706825, 0.707388);
 struct Placement {
   double dx, yaw;
 };
-const Placement kExtremes[] = {{0.07, -M_PI / 2}, {0.09, -M_PI / 2}, {0.07, -M_PI / 2 - 0.25},
-                               {0.09, -M_PI / 2 - 0.25}};
+const Placement kExtremes[] = {
+    {0.07, -M_PI / 2}, {0.09, -M_PI / 2}, {0.07, -M_PI / 2 - 0.25}, {0.09, -M_PI / 2 - 0.25}};
 
 void place(qs::DoorEnv& env, const Placement& p) {
   env.place_door(qs::DoorEnv::kRefX_m + p.dx, qs::DoorEnv::kRefY_m, p.yaw);
@@ -71,11 +75,15 @@ TEST(DoorScene, PartsStandWhereTheDerivationPutsThem) {
     const double t = p.yaw + kFrameTurn, c = std::cos(t), s = std::sin(t);
     SCOPED_TRACE("dx " + std::to_string(p.dx) + " yaw " + std::to_string(p.yaw));
     EXPECT_LT((body_pos(*env, "door") - Vector3d(x + 0.3 * c, y + 0.3 * s, 1.1)).norm(), 1e-6);
-    EXPECT_LT((site_pos(*env, "handle") - Vector3d(x + 0.3 * c + 0.15 * s, y + 0.3 * s - 0.15 * c, 1.075)).norm(), 1e-6);
+    EXPECT_LT(
+        (site_pos(*env, "handle") - Vector3d(x + 0.3 * c + 0.15 * s, y + 0.3 * s - 0.15 * c, 1.075))
+            .norm(),
+        1e-6);
     const Vector3d hinge = joint_anchor(*env, "door_hinge");
     EXPECT_LT((hinge.head<2>() - Eigen::Vector2d(x + 0.6 * c, y + 0.6 * s)).norm(), 1e-6);
     EXPECT_LT((joint_axis(*env, "door_hinge") - Vector3d(0, 0, 1)).norm(), 1e-6);
-    EXPECT_LT((joint_anchor(*env, "latch") - Vector3d(x + 0.15 * c, y + 0.15 * s, 1.075)).norm(), 1e-6);
+    EXPECT_LT((joint_anchor(*env, "latch") - Vector3d(x + 0.15 * c, y + 0.15 * s, 1.075)).norm(),
+              1e-6);
     EXPECT_LT((joint_axis(*env, "latch") - Vector3d(-s, c, 0)).norm(), 1e-6);
     // The object's bottom stands on the table top.
     EXPECT_NEAR(site_pos(*env, "door_bottom")[2], 0.8, 1e-9);
@@ -87,7 +95,8 @@ TEST(DoorScene, PartsStandWhereTheDerivationPutsThem) {
   // The table is to the arm's right: its top centre at (-0.2, -0.35, 0.8).
   const int top = mj_name2id(env->model(), mjOBJ_GEOM, "door_table_top");
   EXPECT_NEAR(env->data()->geom_xpos[3 * top + 1], -0.35, 1e-12);
-  EXPECT_NEAR(env->data()->geom_xpos[3 * top + 2] + env->model()->geom_size[3 * top + 2], 0.8, 1e-12);
+  EXPECT_NEAR(env->data()->geom_xpos[3 * top + 2] + env->model()->geom_size[3 * top + 2], 0.8,
+              1e-12);
 }
 
 class DoorTest : public ::testing::TestWithParam<std::string> {};
@@ -137,12 +146,14 @@ TEST_P(DoorTest, DoorPosIsTheDoorBodyAndMovesAsTheDoorSwings) {
   auto env = make_door(GetParam());
   env->reset(2);
   const auto closed = env->observation();
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(closed[k], env->data()->xpos[3 * env->door_body() + k], 1e-12);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(closed[k], env->data()->xpos[3 * env->door_body() + k], 1e-12);
   env->data()->qpos[env->hinge_qpos_address()] = 0.35;
   env->forward();
   const auto open = env->observation();
   // The door body's origin is 0.3 m from the hinge axis: it moves by the chord.
-  EXPECT_NEAR(std::hypot(open[0] - closed[0], open[1] - closed[1]), 2 * 0.3 * std::sin(0.35 / 2), 1e-6);
+  EXPECT_NEAR(std::hypot(open[0] - closed[0], open[1] - closed[1]), 2 * 0.3 * std::sin(0.35 / 2),
+              1e-6);
   // ... toward the arm's base line (y = 0): the door opens toward the robot.
   EXPECT_GT(open[1], closed[1]);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(open[6 + k] - closed[6 + k], open[k] - closed[k], 1e-9);
@@ -181,7 +192,8 @@ TEST_P(DoorTest, RestPoseIsFarFromTheHandleAndAMotionlessArmScoresLittle) {
   const double motionless_return = panda ? 2.61 : 7.58;
   env->reset(0);
   env->place_door(qs::DoorEnv::kRefX_m + 0.08, qs::DoorEnv::kRefY_m, -M_PI / 2);
-  for (size_t i = 0; i < env->arm().dof(); ++i) env->data()->qpos[env->arm().qpos_address()[i]] = env->robot().rest_pose[i];
+  for (size_t i = 0; i < env->arm().dof(); ++i)
+    env->data()->qpos[env->arm().qpos_address()[i]] = env->robot().rest_pose[i];
   env->forward();
   EXPECT_NEAR((site_pos(*env, "grip_site") - site_pos(*env, "handle")).norm(), distance_m, 0.01);
   env->reset(0);
@@ -208,11 +220,14 @@ Pose grip_pose(const qs::SimEnv& env) {
   const int s = env.arm().eef_site();
   Pose g;
   g.p = Eigen::Map<const Vector3d>(env.data()->site_xpos + 3 * s);
-  g.r = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(env.data()->site_xmat + 9 * s);
+  g.r =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(env.data()->site_xmat + 9 * s);
   return g;
 }
 
-Matrix3d rotation_about(const Vector3d& axis, double angle) { return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(); }
+Matrix3d rotation_about(const Vector3d& axis, double angle) {
+  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+}
 
 Vector3d rotation_vector(const Matrix3d& r) {
   const Eigen::AngleAxisd aa(r);
@@ -252,7 +267,6 @@ double servo(qs::SimEnv& env, const Pose& target, double grip, std::vector<doubl
   return position_only ? dp.norm() : dp.norm() + dr.norm();
 }
 
-
 struct OpeningResult {
   double reach_error = 1e9;  // pose error at the grasp, m + rad
   double latch_min = 0.0;    // most negative handle angle reached, rad
@@ -267,7 +281,8 @@ OpeningResult open_door(qs::DoorEnv& env, double grasp_x, double tilt) {
   OpeningResult out;
   const int latch_body = mj_name2id(env.model(), mjOBJ_BODY, "latch");
   auto latch_rotation = [&] {
-    return Matrix3d(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(env.data()->xmat + 9 * latch_body));
+    return Matrix3d(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+        env.data()->xmat + 9 * latch_body));
   };
   // Hand axes in the latch frame: z (approach) = -latch z (down), y (finger travel) = +-latch y,
   // the sign that is nearer the hand's orientation at the start (the fingers are symmetric).
@@ -367,7 +382,8 @@ TEST_P(DoorOpeningTest, PandaComesWithinFourCentimetresOfTheHandle) {
   EXPECT_LT(e.metrics.at("handle_distance"), 0.045);
   EXPECT_GT(e.metrics.at("reach_reward"), 0.15);
   const OpeningResult full = open_door(*env, 0.15, 0.0);
-  EXPECT_GT(full.reach_error, 0.02) << "the Panda top grasp became reachable: update the README and this test";
+  EXPECT_GT(full.reach_error, 0.02)
+      << "the Panda top grasp became reachable: update the README and this test";
 }
 
 INSTANTIATE_TEST_SUITE_P(ExtremePlacements, DoorOpeningTest, ::testing::Range(0, 4));

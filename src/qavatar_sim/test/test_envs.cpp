@@ -17,7 +17,8 @@ namespace qs = qavatar_sim;
 
 namespace {
 
-std::unique_ptr<qs::SimEnv> make(const std::string& task, const std::string& robot, qs::TaskConfig c = {}) {
+std::unique_ptr<qs::SimEnv> make(const std::string& task, const std::string& robot,
+                                 qs::TaskConfig c = {}) {
   return qs::make_env(task, robot, c, QAVATAR_SIM_SOURCE_MODELS);
 }
 
@@ -34,8 +35,10 @@ std::string config_error(const std::function<void()>& f) {
 
 TEST(Envs, SizesMatchThePaper) {
   const std::map<std::pair<std::string, std::string>, std::pair<size_t, size_t>> expected = {
-      {{"door", "panda"}, {46, 8}}, {{"door", "ur5e"}, {51, 7}},
-      {{"wipe", "panda"}, {37, 7}}, {{"wipe", "ur5e"}, {34, 6}}};
+      {{"door", "panda"}, {46, 8}},
+      {{"door", "ur5e"}, {51, 7}},
+      {{"wipe", "panda"}, {37, 7}},
+      {{"wipe", "ur5e"}, {34, 6}}};
   ASSERT_EQ(qs::env_table().size(), 4u);
   for (const auto& e : qs::env_table()) {
     auto env = make(e.task, e.robot);
@@ -50,7 +53,8 @@ TEST(Envs, SizesMatchThePaper) {
     EXPECT_EQ(s.horizon, 1000);
     EXPECT_DOUBLE_EQ(s.control_period_s, 0.05);
     EXPECT_DOUBLE_EQ(env->model()->opt.timestep, 0.002);
-    const std::set<std::string> unique(s.observation_space.names.begin(), s.observation_space.names.end());
+    const std::set<std::string> unique(s.observation_space.names.begin(),
+                                       s.observation_space.names.end());
     EXPECT_EQ(unique.size(), want.first) << "observation names must be unique";
     EXPECT_EQ(env->reset(0).size(), want.first);
   }
@@ -59,10 +63,11 @@ TEST(Envs, SizesMatchThePaper) {
 TEST(Envs, ElementNamesFollowTheReferenceLayout) {
   auto door = make("door", "ur5e");
   const auto& n = door->spec().observation_space.names;
-  const std::vector<std::string> head = {"door_pos_x", "door_pos_y", "door_pos_z", "handle_pos_x", "handle_pos_y",
-                                         "handle_pos_z", "door_to_eef_pos_x", "door_to_eef_pos_y", "door_to_eef_pos_z",
-                                         "handle_to_eef_pos_x", "handle_to_eef_pos_y", "handle_to_eef_pos_z",
-                                         "hinge_qpos", "handle_qpos", "joint_pos_cos_0"};
+  const std::vector<std::string> head = {
+      "door_pos_x",        "door_pos_y",          "door_pos_z",          "handle_pos_x",
+      "handle_pos_y",      "handle_pos_z",        "door_to_eef_pos_x",   "door_to_eef_pos_y",
+      "door_to_eef_pos_z", "handle_to_eef_pos_x", "handle_to_eef_pos_y", "handle_to_eef_pos_z",
+      "hinge_qpos",        "handle_qpos",         "joint_pos_cos_0"};
   for (size_t i = 0; i < head.size(); ++i) EXPECT_EQ(n[i], head[i]) << i;
   EXPECT_EQ(n[14 + 6], "joint_pos_sin_0");
   EXPECT_EQ(n[14 + 12], "joint_vel_0");
@@ -76,9 +81,14 @@ TEST(Envs, ElementNamesFollowTheReferenceLayout) {
 
   auto wipe = make("wipe", "panda");
   const auto& w = wipe->spec().observation_space.names;
-  const std::vector<std::string> whead = {"proportion_wiped", "wipe_radius", "wipe_centroid_x", "wipe_centroid_y",
-                                          "wipe_centroid_z", "gripper_to_wipe_centroid_x",
-                                          "gripper_to_wipe_centroid_y", "gripper_to_wipe_centroid_z"};
+  const std::vector<std::string> whead = {"proportion_wiped",
+                                          "wipe_radius",
+                                          "wipe_centroid_x",
+                                          "wipe_centroid_y",
+                                          "wipe_centroid_z",
+                                          "gripper_to_wipe_centroid_x",
+                                          "gripper_to_wipe_centroid_y",
+                                          "gripper_to_wipe_centroid_z"};
   for (size_t i = 0; i < whead.size(); ++i) EXPECT_EQ(w[i], whead[i]) << i;
   EXPECT_EQ(w[8], "joint_pos_cos_0");
   EXPECT_EQ(w[8 + 28], "contact");
@@ -203,14 +213,15 @@ TEST(Controller, TracksConstantVelocityOnEveryJoint) {
         door->place_door(3.0, 3.0, 0.0);
         env->forward();
         std::vector<double> a(env->spec().action_space.dim(), 0.0);
-        a[j] = 0.6 * sign;  // 0.3 rad/s
+        a[j] = 0.6 * sign;                          // 0.3 rad/s
         for (int t = 0; t < 10; ++t) env->step(a);  // 0.5 s
         const double v = env->data()->qvel[env->arm().dof_address()[j]];
         EXPECT_NEAR(v, 0.3 * sign, 0.03) << robot << " joint " << j;
         // The other joints hold still.
         for (size_t k = 0; k < n; ++k) {
           if (k != j) {
-            EXPECT_NEAR(env->data()->qvel[env->arm().dof_address()[k]], 0.0, 0.03) << robot << " " << k;
+            EXPECT_NEAR(env->data()->qvel[env->arm().dof_address()[k]], 0.0, 0.03)
+                << robot << " " << k;
           }
         }
       }
@@ -236,7 +247,7 @@ TEST(Controller, ClipsTorqueAndCompensatesGravity) {
   const double bias[2] = {0.0, 3.0};
   double tau[2];
   c.update(qvel, bias, tau);
-  EXPECT_EQ(tau[0], 10.0);  // 60 * 0.5 + ... clipped to the range
+  EXPECT_EQ(tau[0], 10.0);          // 60 * 0.5 + ... clipped to the range
   EXPECT_NEAR(tau[1], 3.0, 1e-12);  // zero error: pure bias compensation
 }
 
@@ -317,7 +328,8 @@ bool bit_identical(const Trajectory& a, const Trajectory& b) {
 }  // namespace
 
 TEST(Determinism, SameSeedGivesBitIdenticalTrajectories) {
-  for (const auto& [task, robot] : std::vector<std::pair<std::string, std::string>>{{"door", "ur5e"}, {"wipe", "panda"}}) {
+  for (const auto& [task, robot] :
+       std::vector<std::pair<std::string, std::string>>{{"door", "ur5e"}, {"wipe", "panda"}}) {
     auto e1 = make(task, robot);
     auto e2 = make(task, robot);
     const Trajectory a = rollout(*e1, 42, 200);

@@ -24,19 +24,25 @@ namespace {
 
 Matrix4d rot_x(double a) {
   Matrix4d t = Matrix4d::Identity();
-  t(1, 1) = std::cos(a); t(1, 2) = -std::sin(a);
-  t(2, 1) = std::sin(a); t(2, 2) = std::cos(a);
+  t(1, 1) = std::cos(a);
+  t(1, 2) = -std::sin(a);
+  t(2, 1) = std::sin(a);
+  t(2, 2) = std::cos(a);
   return t;
 }
 Matrix4d rot_z(double a) {
   Matrix4d t = Matrix4d::Identity();
-  t(0, 0) = std::cos(a); t(0, 1) = -std::sin(a);
-  t(1, 0) = std::sin(a); t(1, 1) = std::cos(a);
+  t(0, 0) = std::cos(a);
+  t(0, 1) = -std::sin(a);
+  t(1, 0) = std::sin(a);
+  t(1, 1) = std::cos(a);
   return t;
 }
 Matrix4d trans(double x, double y, double z) {
   Matrix4d t = Matrix4d::Identity();
-  t(0, 3) = x; t(1, 3) = y; t(2, 3) = z;
+  t(0, 3) = x;
+  t(1, 3) = y;
+  t(2, 3) = z;
   return t;
 }
 
@@ -46,7 +52,8 @@ Matrix4d ur5e_dh(const std::vector<double>& q) {
   const double a[6] = {0, -0.425, -0.3922, 0, 0, 0};
   const double alpha[6] = {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0};
   Matrix4d t = Matrix4d::Identity();
-  for (int i = 0; i < 6; ++i) t = t * rot_z(q[i]) * trans(0, 0, d[i]) * trans(a[i], 0, 0) * rot_x(alpha[i]);
+  for (int i = 0; i < 6; ++i)
+    t = t * rot_z(q[i]) * trans(0, 0, d[i]) * trans(a[i], 0, 0) * rot_x(alpha[i]);
   return t;
 }
 
@@ -56,7 +63,8 @@ Matrix4d panda_dh(const std::vector<double>& q) {
   const double d[7] = {0.333, 0, 0.316, 0, 0.384, 0, 0};
   const double alpha[7] = {0, -M_PI / 2, M_PI / 2, M_PI / 2, -M_PI / 2, M_PI / 2, M_PI / 2};
   Matrix4d t = Matrix4d::Identity();
-  for (int i = 0; i < 7; ++i) t = t * rot_x(alpha[i]) * trans(a[i], 0, 0) * rot_z(q[i]) * trans(0, 0, d[i]);
+  for (int i = 0; i < 7; ++i)
+    t = t * rot_x(alpha[i]) * trans(a[i], 0, 0) * rot_z(q[i]) * trans(0, 0, d[i]);
   return t * trans(0, 0, 0.107);
 }
 
@@ -104,7 +112,8 @@ void check_fk(const std::string& robot, const Matrix4d& base_dh_to_model,
     if (k == 0) first_offset = offset;
     EXPECT_LE((offset - first_offset).norm(), 1e-6) << robot << " configuration " << k;
   }
-  std::printf("%s: worst FK position error %.6f mm over 20 configurations\n", robot.c_str(), worst_mm);
+  std::printf("%s: worst FK position error %.6f mm over 20 configurations\n", robot.c_str(),
+              worst_mm);
 }
 
 }  // namespace
@@ -160,10 +169,12 @@ TEST(Models, RobotiqSixJointsOneActuator) {
   const double theta = d->qpos[adr[0]];
   EXPECT_GT(theta, 0.6);
   const double sign[6] = {1, 1, -1, 1, 1, -1};
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(d->qpos[adr[i]], sign[i] * theta, 0.02) << "gripper joint " << i;
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(d->qpos[adr[i]], sign[i] * theta, 0.02) << "gripper joint " << i;
   int robotiq_actuators = 0;
   for (int a_id = 0; a_id < ur->model()->nu; ++a_id) {
-    if (std::string(mj_id2name(ur->model(), mjOBJ_ACTUATOR, a_id)).rfind("robotiq", 0) == 0) ++robotiq_actuators;
+    if (std::string(mj_id2name(ur->model(), mjOBJ_ACTUATOR, a_id)).rfind("robotiq", 0) == 0)
+      ++robotiq_actuators;
   }
   EXPECT_EQ(robotiq_actuators, 1);
 }
@@ -173,17 +184,20 @@ TEST(Models, MissingModelFileIsAConfigError) {
     qs::make_env("door", "ur5e", {}, "/nonexistent/models");
     FAIL() << "expected ConfigError";
   } catch (const qavatar_msgs::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/models/door_scene.xml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/models/door_scene.xml"), std::string::npos)
+        << e.what();
   }
 }
 
 TEST(Models, InvalidMjcfIsAConfigError) {
-  const fs::path dir = fs::temp_directory_path() / ("qavatar_sim_bad_models_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("qavatar_sim_bad_models_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::copy(QAVATAR_SIM_SOURCE_MODELS, dir);
   {
     std::ofstream out(dir / "ur5e.xml");
-    out << "<mujoco><worldbody><body name=\"ur5e_base\"><geom type=\"sphere\" size=\"oops\"/></body></worldbody></mujoco>";
+    out << "<mujoco><worldbody><body name=\"ur5e_base\"><geom type=\"sphere\" "
+           "size=\"oops\"/></body></worldbody></mujoco>";
   }
   try {
     qs::make_env("door", "ur5e", {}, dir.string());
@@ -194,7 +208,8 @@ TEST(Models, InvalidMjcfIsAConfigError) {
   // A well-formed model that lacks a joint the arm needs: "expected ... found none".
   {
     std::ofstream out(dir / "ur5e.xml");
-    out << "<mujoco><worldbody><geom name=\"pedestal\" type=\"sphere\" size=\"0.1\" pos=\"${pedestal_pos}\"/>"
+    out << "<mujoco><worldbody><geom name=\"pedestal\" type=\"sphere\" size=\"0.1\" "
+           "pos=\"${pedestal_pos}\"/>"
            "<body name=\"ur5e_base\" pos=\"${base_pos}\"><body name=\"ur5e_flange\">${eef_bodies}"
            "</body></body></worldbody></mujoco>";
   }
@@ -202,7 +217,8 @@ TEST(Models, InvalidMjcfIsAConfigError) {
     qs::make_env("door", "ur5e", {}, dir.string());
     FAIL() << "expected ConfigError";
   } catch (const qavatar_msgs::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("expected joint 'ur5e_shoulder_pan'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected joint 'ur5e_shoulder_pan'"), std::string::npos)
+        << e.what();
     std::printf("%s\n", e.what());
   }
   fs::remove_all(dir);

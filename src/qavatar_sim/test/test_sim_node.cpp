@@ -9,9 +9,9 @@
 #include <mutex>
 #include <set>
 
-#include "qavatar_msgs/testing/child_process.hpp"
 #include "qavatar_msgs/messages.hpp"
 #include "qavatar_msgs/node.hpp"
+#include "qavatar_msgs/testing/child_process.hpp"
 #include "qavatar_sim/registry.hpp"
 
 namespace qm = qavatar_msgs;
@@ -24,7 +24,8 @@ namespace {
 // values that the sim must clip.
 std::vector<float> scripted_action(uint32_t episode, uint32_t step, size_t dim) {
   std::vector<float> a(dim);
-  for (size_t i = 0; i < dim; ++i) a[i] = static_cast<float>(1.3 * std::sin(0.1 * step + 0.7 * i + episode));
+  for (size_t i = 0; i < dim; ++i)
+    a[i] = static_cast<float>(1.3 * std::sin(0.1 * step + 0.7 * i + episode));
   return a;
 }
 
@@ -86,8 +87,25 @@ TEST(SimNode, LockstepTwoEpisodesWithAScriptedPolicy) {
   auto act_pub = node.create_publisher<qm::msg::Action>("/ur5e/action", qm::Qos::reliable());
 
   Child sim(QAVATAR_SIM_NODE,
-            {"--params-file", QAVATAR_SIM_CONFIG "/sim_node.yaml", "-p", "env_id:=3", "-p", "task:=door", "-p", "robot:=ur5e", "-p", "mode:=lockstep", "-p",
-             "episodes:=2", "-p", "horizon:=50", "-p", "seed:=5", "-p", "wait_for_subscribers:=1", "-p",
+            {"--params-file",
+             QAVATAR_SIM_CONFIG "/sim_node.yaml",
+             "-p",
+             "env_id:=3",
+             "-p",
+             "task:=door",
+             "-p",
+             "robot:=ur5e",
+             "-p",
+             "mode:=lockstep",
+             "-p",
+             "episodes:=2",
+             "-p",
+             "horizon:=50",
+             "-p",
+             "seed:=5",
+             "-p",
+             "wait_for_subscribers:=1",
+             "-p",
              "models_dir:=" QAVATAR_SIM_SOURCE_MODELS},
             domain);
   ASSERT_EQ(sim.read_line(), "sim_node ready");
@@ -123,10 +141,12 @@ TEST(SimNode, LockstepTwoEpisodesWithAScriptedPolicy) {
   std::map<std::pair<uint32_t, uint32_t>, qm::msg::Transition> by_id;
   for (const auto& t : transitions) {
     EXPECT_EQ(t.env_id(), kEnv);
-    EXPECT_TRUE(by_id.emplace(std::make_pair(t.episode(), t.step()), t).second) << "duplicate transition";
+    EXPECT_TRUE(by_id.emplace(std::make_pair(t.episode(), t.step()), t).second)
+        << "duplicate transition";
   }
   ASSERT_EQ(by_id.size(), 2u * kHorizon);
-  // The same episodes re-run in-process give the same rewards: the node applied exactly our actions.
+  // The same episodes re-run in-process give the same rewards: the node applied exactly our
+  // actions.
   qavatar_sim::TaskConfig config;
   config.horizon = kHorizon;
   auto env = qavatar_sim::make_env("door", "ur5e", config, QAVATAR_SIM_SOURCE_MODELS);
@@ -139,17 +159,20 @@ TEST(SimNode, LockstepTwoEpisodesWithAScriptedPolicy) {
       const auto& t = it->second;
       const auto a = scripted_action(ep, s, kActDim);
       ASSERT_EQ(t.action().size(), kActDim);
-      for (size_t i = 0; i < kActDim; ++i) EXPECT_FLOAT_EQ(t.action()[i], std::clamp(a[i], -1.0f, 1.0f));
+      for (size_t i = 0; i < kActDim; ++i)
+        EXPECT_FLOAT_EQ(t.action()[i], std::clamp(a[i], -1.0f, 1.0f));
       EXPECT_EQ(t.truncated(), s == kHorizon - 1);
       EXPECT_FALSE(t.terminated());
       if (s + 1 < kHorizon) {
         EXPECT_EQ(t.next_obs(), by_id.at({ep, s + 1}).obs());
       }
       const auto r = env->step(std::vector<double>(a.begin(), a.end()));
-      EXPECT_FLOAT_EQ(t.reward(), static_cast<float>(r.reward)) << "episode " << ep << " step " << s;
+      EXPECT_FLOAT_EQ(t.reward(), static_cast<float>(r.reward))
+          << "episode " << ep << " step " << s;
       sum += t.reward();
     }
-    const auto e = std::find_if(episodes.begin(), episodes.end(), [&](const auto& x) { return x.episode() == ep; });
+    const auto e = std::find_if(episodes.begin(), episodes.end(),
+                                [&](const auto& x) { return x.episode() == ep; });
     ASSERT_NE(e, episodes.end());
     EXPECT_EQ(e->env_id(), kEnv);
     EXPECT_EQ(e->length(), kHorizon);
@@ -166,8 +189,8 @@ TEST(SimNode, RealtimeHoldsOnSilenceAndRejectsBadActions) {
   qm::Node node("bad_policy");
   auto act_pub = node.create_publisher<qm::msg::Action>("/arm0/action", qm::Qos::reliable());
   Child sim(QAVATAR_SIM_NODE,
-            {"-p", "task:=wipe", "-p", "robot:=panda", "-p", "mode:=realtime", "-p", "namespace:=arm0", "-p",
-             "models_dir:=" QAVATAR_SIM_SOURCE_MODELS},
+            {"-p", "task:=wipe", "-p", "robot:=panda", "-p", "mode:=realtime", "-p",
+             "namespace:=arm0", "-p", "models_dir:=" QAVATAR_SIM_SOURCE_MODELS},
             domain);
   ASSERT_EQ(sim.read_line(), "sim_node ready");
   ASSERT_TRUE(act_pub->wait_for_matched(1, 20s));
@@ -198,8 +221,8 @@ TEST(SimNode, RealtimeFollowsAStreamOfValidActions) {
   qm::Node node("streaming_policy");
   auto act_pub = node.create_publisher<qm::msg::Action>("/ur5e/action", qm::Qos::reliable());
   Child sim(QAVATAR_SIM_NODE,
-            {"-p", "task:=door", "-p", "robot:=ur5e", "-p", "mode:=realtime", "-p", "env_id:=1", "-p",
-             "models_dir:=" QAVATAR_SIM_SOURCE_MODELS},
+            {"-p", "task:=door", "-p", "robot:=ur5e", "-p", "mode:=realtime", "-p", "env_id:=1",
+             "-p", "models_dir:=" QAVATAR_SIM_SOURCE_MODELS},
             domain);
   ASSERT_EQ(sim.read_line(), "sim_node ready");
   ASSERT_TRUE(act_pub->wait_for_matched(1, 20s));
@@ -219,7 +242,8 @@ TEST(SimNode, RealtimeFollowsAStreamOfValidActions) {
   EXPECT_EQ(s.at("rejected_actions"), 0u);
   EXPECT_GE(s.at("steps"), 20u);
   // Only the steps before the first action arrived may hold.
-  EXPECT_LT(s.at("watchdog_holds"), s.at("steps") / 3) << "holds " << s.at("watchdog_holds") << " of " << s.at("steps");
+  EXPECT_LT(s.at("watchdog_holds"), s.at("steps") / 3)
+      << "holds " << s.at("watchdog_holds") << " of " << s.at("steps");
 }
 
 TEST(SimNode, BadParametersExitTwo) {

@@ -21,7 +21,6 @@ std::unique_ptr<T> make(const std::string& task, const std::string& robot) {
   return std::unique_ptr<T>(typed);
 }
 
-
 }  // namespace
 
 class WipeTest : public ::testing::TestWithParam<std::string> {
@@ -37,7 +36,8 @@ class WipeTest : public ::testing::TestWithParam<std::string> {
     const double hx = m->geom_size[3 * pad], hy = m->geom_size[3 * pad + 1];
     double lowest = 1e9;
     for (double sx : {-1.0, 1.0}) {
-      for (double sy : {-1.0, 1.0}) lowest = std::min(lowest, face[2] + sx * hx * r[6] + sy * hy * r[7]);
+      for (double sy : {-1.0, 1.0})
+        lowest = std::min(lowest, face[2] + sx * hx * r[6] + sy * hy * r[7]);
     }
     const int table = mj_name2id(m, mjOBJ_BODY, "wipe_table");
     env.model()->body_pos[3 * table + 2] = lowest + 0.001;  // table body origin = top surface
@@ -65,7 +65,8 @@ TEST_P(WipeTest, MarkerUnderThePressedPadIsWipedExactlyOnce) {
   env->pad_face(face, n);
   // Marker 0 right under the pad centre (1 mm inside the face); marker 1 just outside the pad.
   env->set_marker(0, {face[0] - 0.001 * n[0], face[1] - 0.001 * n[1], face[2] - 0.001 * n[2]});
-  const double* xm = env->data()->geom_xmat + 9 * mj_name2id(env->model(), mjOBJ_GEOM, "wipe_pad_geom");
+  const double* xm =
+      env->data()->geom_xmat + 9 * mj_name2id(env->model(), mjOBJ_GEOM, "wipe_pad_geom");
   env->set_marker(1, {face[0] + 0.07 * xm[0], face[1] + 0.07 * xm[3], face[2] + 0.07 * xm[6]});
   env->forward();
   const auto first = env->evaluate();
@@ -77,7 +78,8 @@ TEST_P(WipeTest, MarkerUnderThePressedPadIsWipedExactlyOnce) {
   EXPECT_EQ(second.metrics.at("new_wiped"), 0.0);
   EXPECT_EQ(env->wiped_count(), 1);
   // Same state otherwise, so the difference is the +50 (before scaling).
-  EXPECT_NEAR(first.metrics.at("reward_unscaled") - second.metrics.at("reward_unscaled"), 50.0, 1e-9);
+  EXPECT_NEAR(first.metrics.at("reward_unscaled") - second.metrics.at("reward_unscaled"), 50.0,
+              1e-9);
   EXPECT_NEAR(first.reward - second.reward, 50.0 * env->reward_factor(), 1e-9);
   EXPECT_NEAR(env->reward_factor(), 1000.0 / (5000.0 + 1000.0 * 25.51), 1e-15);
   EXPECT_DOUBLE_EQ(env->observation()[0], 0.01);  // proportion_wiped
@@ -140,7 +142,8 @@ TEST_P(WipeTest, ArmCollisionPenalisesAndTerminates) {
   // Put the table where the arm's wrist is.
   const int table = mj_name2id(env->model(), mjOBJ_BODY, "wipe_table");
   const int link = env->arm().arm_bodies()[1];  // the body above the hand/flange
-  for (int k = 0; k < 3; ++k) env->model()->body_pos[3 * table + k] = env->data()->xpos[3 * link + k] + (k == 2 ? 0.02 : 0.0);
+  for (int k = 0; k < 3; ++k)
+    env->model()->body_pos[3 * table + k] = env->data()->xpos[3 * link + k] + (k == 2 ? 0.02 : 0.0);
   env->forward();
   auto e = env->evaluate();
   EXPECT_EQ(e.metrics.at("arm_contact"), 1.0);
@@ -160,7 +163,8 @@ TEST_P(WipeTest, AllMarkersWipedIsSuccessAndTerminates) {
   EXPECT_TRUE(e.success);
   EXPECT_TRUE(e.terminated);
   // No markers remain, so no distance term: 100 x 50 + 25.5 + the contact-force terms.
-  EXPECT_NEAR(e.metrics.at("reward_unscaled"), 100 * 50.0 + 25.5 + e.metrics.at("force_reward"), 1e-9);
+  EXPECT_NEAR(e.metrics.at("reward_unscaled"), 100 * 50.0 + 25.5 + e.metrics.at("force_reward"),
+              1e-9);
   EXPECT_DOUBLE_EQ(env->observation()[0], 1.0);
 }
 
@@ -192,7 +196,8 @@ TEST_P(WipeTest, PressingThePadThroughTheControllerWipesTheMarkerUnderIt) {
   const double* pad = env->data()->site_xpos + 3 * env->arm().eef_site();
   // Marker 0 on the table right under the pad centre; the rest far away in a corner.
   env->set_marker(0, {pad[0], pad[1], qs::WipeEnv::kTableTop_m + qs::WipeEnv::kMarkerHalfHeight_m});
-  for (int i = 1; i < qs::WipeEnv::kMarkers; ++i) env->set_marker(i, {0.35, 0.3, env->marker(0)[2]});
+  for (int i = 1; i < qs::WipeEnv::kMarkers; ++i)
+    env->set_marker(i, {0.35, 0.3, env->marker(0)[2]});
   env->forward();
   const size_t n = env->arm().dof();
   std::vector<double> jac(3 * m->nv);
@@ -206,22 +211,25 @@ TEST_P(WipeTest, PressingThePadThroughTheControllerWipesTheMarkerUnderIt) {
       for (int r = 0; r < 3; ++r) j(r, c) = jac[r * m->nv + env->arm().dof_address()[c]];
     }
     // 6 cm/s down (the pad starts ~13 cm above the table), holding x, y over the marker.
-    const Eigen::Vector3d v(2.0 * (env->marker(0)[0] - pad[0]), 2.0 * (env->marker(0)[1] - pad[1]), -0.06);
-    const Eigen::VectorXd dq = j.transpose() * (j * j.transpose() + 1e-4 * Eigen::Matrix3d::Identity()).ldlt().solve(v);
+    const Eigen::Vector3d v(2.0 * (env->marker(0)[0] - pad[0]), 2.0 * (env->marker(0)[1] - pad[1]),
+                            -0.06);
+    const Eigen::VectorXd dq =
+        j.transpose() * (j * j.transpose() + 1e-4 * Eigen::Matrix3d::Identity()).ldlt().solve(v);
     std::vector<double> a(n);
     for (size_t i = 0; i < n; ++i) a[i] = std::clamp(dq[i] / 0.5, -1.0, 1.0);
     const auto r = env->step(a);
-    ASSERT_FALSE(r.terminated) << "step " << t << ": arm contact " << r.info.metrics.at("arm_contact")
-                               << " joint limit " << r.info.metrics.at("joint_limit");
+    ASSERT_FALSE(r.terminated) << "step " << t << ": arm contact "
+                               << r.info.metrics.at("arm_contact") << " joint limit "
+                               << r.info.metrics.at("joint_limit");
     wiped_total += r.info.metrics.at("new_wiped");
     if (r.info.metrics.at("new_wiped") > 0) ++wiped_steps;
     pressed = env->wiped(0);
   }
   double face[3], normal[3];
   env->pad_face(face, normal);
-  EXPECT_TRUE(pressed) << "the pad reached the table and wiped the marker; pad face at z " << face[2]
-                       << ", marker at " << env->marker(0)[0] - face[0] << ", " << env->marker(0)[1] - face[1]
-                       << " from it, normal z " << normal[2];
+  EXPECT_TRUE(pressed) << "the pad reached the table and wiped the marker; pad face at z "
+                       << face[2] << ", marker at " << env->marker(0)[0] - face[0] << ", "
+                       << env->marker(0)[1] - face[1] << " from it, normal z " << normal[2];
   EXPECT_TRUE(env->tool_in_contact());
   EXPECT_EQ(wiped_total, 1.0);
   EXPECT_EQ(wiped_steps, 1);

@@ -50,10 +50,12 @@ TEST(Tools, RenderUsageErrorsExitTwo) {
 
 TEST(Tools, RenderWritesPngFiles) {
   if (!std::filesystem::exists("/usr/bin/xvfb-run")) GTEST_SKIP() << "xvfb-run not installed";
-  const auto dir = std::filesystem::temp_directory_path() / ("qavatar_render_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("qavatar_render_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
-  Child c("/usr/bin/xvfb-run", {"-a", QAVATAR_SIM_RENDER, "--task", "wipe", "--robot", "ur5e", "--out", dir.string(),
-                                "--steps", "2", "--width", "160", "--height", "120"},
+  Child c("/usr/bin/xvfb-run",
+          {"-a", QAVATAR_SIM_RENDER, "--task", "wipe", "--robot", "ur5e", "--out", dir.string(),
+           "--steps", "2", "--width", "160", "--height", "120"},
           qavatar_msgs::testing::private_domain(3));
   const std::string out = all_output(c);
   ASSERT_EQ(c.wait(60s), 0) << out;
@@ -73,7 +75,8 @@ TEST(PngWriter, DecodesBackToExactlyThePixelsWritten) {
   std::vector<uint8_t> rgb(3 * width * height);
   std::mt19937 rng(7);
   for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = i < rgb.size() / 2 ? rng() & 0xFF : i % 3 * 100;
-  const auto path = std::filesystem::temp_directory_path() / ("qavatar_png_" + std::to_string(getpid()) + ".png");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("qavatar_png_" + std::to_string(getpid()) + ".png");
   qavatar_sim::write_png(path.string(), width, height, rgb);
 
   png_image image{};
@@ -81,7 +84,8 @@ TEST(PngWriter, DecodesBackToExactlyThePixelsWritten) {
   ASSERT_TRUE(png_image_begin_read_from_file(&image, path.c_str())) << image.message;
   EXPECT_EQ(image.width, static_cast<png_uint_32>(width));
   EXPECT_EQ(image.height, static_cast<png_uint_32>(height));
-  EXPECT_EQ(image.format, static_cast<png_uint_32>(PNG_FORMAT_RGB));  // the file itself: 8-bit RGB, no alpha
+  EXPECT_EQ(image.format,
+            static_cast<png_uint_32>(PNG_FORMAT_RGB));  // the file itself: 8-bit RGB, no alpha
   image.format = PNG_FORMAT_RGB;
   std::vector<uint8_t> decoded(PNG_IMAGE_SIZE(image));
   ASSERT_TRUE(png_image_finish_read(&image, nullptr, decoded.data(), 0, nullptr)) << image.message;
@@ -90,7 +94,8 @@ TEST(PngWriter, DecodesBackToExactlyThePixelsWritten) {
 }
 
 TEST(PngWriter, RejectsAWrongBufferAndNamesAnUnwritablePath) {
-  EXPECT_THROW(qavatar_sim::write_png("/tmp/never.png", 4, 4, std::vector<uint8_t>(47)), std::invalid_argument);
+  EXPECT_THROW(qavatar_sim::write_png("/tmp/never.png", 4, 4, std::vector<uint8_t>(47)),
+               std::invalid_argument);
   try {
     qavatar_sim::write_png("/nonexistent_dir/x.png", 2, 2, std::vector<uint8_t>(12));
     FAIL() << "wrote into a missing directory";

@@ -40,8 +40,8 @@ int parse_int(const std::string& flag, const std::string& v, int lo, int hi) {
     if (used == v.size() && x >= lo && x <= hi) return static_cast<int>(x);
   } catch (const std::exception&) {
   }
-  throw qavatar_msgs::ConfigError(flag + " '" + v + "' must be an integer in " + std::to_string(lo) + ".." +
-                                  std::to_string(hi));
+  throw qavatar_msgs::ConfigError(flag + " '" + v + "' must be an integer in " +
+                                  std::to_string(lo) + ".." + std::to_string(hi));
 }
 
 Options parse(int argc, char** argv) {
@@ -52,14 +52,22 @@ Options parse(int argc, char** argv) {
       if (i + 1 >= argc) throw qavatar_msgs::ConfigError(a + " needs a value");
       return argv[++i];
     };
-    if (a == "--task") o.task = value();
-    else if (a == "--robot") o.robot = value();
-    else if (a == "--out") o.out = value();
-    else if (a == "--steps") o.steps = parse_int(a, value(), 0, 10000);
-    else if (a == "--seed") o.seed = static_cast<uint64_t>(parse_int(a, value(), 0, 1 << 30));
-    else if (a == "--width") o.width = parse_int(a, value(), 16, 1280);
-    else if (a == "--height") o.height = parse_int(a, value(), 16, 960);
-    else throw qavatar_msgs::ConfigError("unknown argument '" + a + "' (try --help)");
+    if (a == "--task")
+      o.task = value();
+    else if (a == "--robot")
+      o.robot = value();
+    else if (a == "--out")
+      o.out = value();
+    else if (a == "--steps")
+      o.steps = parse_int(a, value(), 0, 10000);
+    else if (a == "--seed")
+      o.seed = static_cast<uint64_t>(parse_int(a, value(), 0, 1 << 30));
+    else if (a == "--width")
+      o.width = parse_int(a, value(), 16, 1280);
+    else if (a == "--height")
+      o.height = parse_int(a, value(), 16, 960);
+    else
+      throw qavatar_msgs::ConfigError("unknown argument '" + a + "' (try --help)");
   }
   if (o.task.empty() || o.robot.empty() || o.out.empty()) {
     throw qavatar_msgs::ConfigError("--task, --robot and --out are required (try --help)");
@@ -71,11 +79,19 @@ void set_camera(const std::string& task, mjvCamera* cam) {
   mjv_defaultCamera(cam);
   cam->type = mjCAMERA_FREE;
   if (task == "door") {
-    cam->lookat[0] = -0.25; cam->lookat[1] = -0.2; cam->lookat[2] = 0.9;
-    cam->distance = 2.1; cam->azimuth = 295; cam->elevation = -22;
+    cam->lookat[0] = -0.25;
+    cam->lookat[1] = -0.2;
+    cam->lookat[2] = 0.9;
+    cam->distance = 2.1;
+    cam->azimuth = 295;
+    cam->elevation = -22;
   } else {
-    cam->lookat[0] = -0.05; cam->lookat[1] = 0.0; cam->lookat[2] = 0.9;
-    cam->distance = 2.0; cam->azimuth = 210; cam->elevation = -28;
+    cam->lookat[0] = -0.05;
+    cam->lookat[1] = 0.0;
+    cam->lookat[2] = 0.9;
+    cam->distance = 2.0;
+    cam->azimuth = 210;
+    cam->elevation = -28;
   }
 }
 

@@ -34,9 +34,9 @@ void reexec_with_faster_blas_kernel(char** argv);
 int set_compute_threads(int threads);
 
 // Makes glibc malloc keep freed memory instead of returning it to the kernel (raises
-// M_MMAP_THRESHOLD to 32 MiB, glibc's maximum, and M_TRIM_THRESHOLD to 1 GiB). LibTorch on CPU has no caching
-// allocator: every activation of a 256-wide batch is a fresh 0.25-0.5 MiB block, which glibc
-// otherwise mmaps/trims each time, so each SAC update page-faults its whole working set
+// M_MMAP_THRESHOLD to 32 MiB, glibc's maximum, and M_TRIM_THRESHOLD to 1 GiB). LibTorch on CPU has
+// no caching allocator: every activation of a 256-wide batch is a fresh 0.25-0.5 MiB block, which
+// glibc otherwise mmaps/trims each time, so each SAC update page-faults its whole working set
 // (measured: 1.5 ms instead of 13 us for one ReLU over [2, 256, 256] in this VM). Process-wide;
 // idempotent; Sac's constructor calls it. Returns whether glibc accepted both settings.
 bool tune_memory_allocator();

@@ -12,9 +12,9 @@ namespace qavatar_core {
 
 // A continuous box with one name per element (e.g. "joint_pos_cos_0", "eef_pos_x").
 struct Box {
-  std::vector<double> low;           // [dim]
-  std::vector<double> high;          // [dim]
-  std::vector<std::string> names;    // [dim]
+  std::vector<double> low;         // [dim]
+  std::vector<double> high;        // [dim]
+  std::vector<std::string> names;  // [dim]
 
   size_t dim() const { return names.size(); }
   bool contains(const std::vector<double>& x) const {
@@ -27,28 +27,28 @@ struct Box {
 };
 
 struct EnvSpec {
-  std::string task;                  // "door", "wipe", or a test env's name
-  std::string robot;                 // "panda", "ur5e", ...
+  std::string task;   // "door", "wipe", or a test env's name
+  std::string robot;  // "panda", "ur5e", ...
   Box observation_space;
-  Box action_space;                  // normalised actions, [-1, 1] for the arm tasks
-  int horizon = 1000;                // control steps before truncation
-  double control_period_s = 0.05;    // 20 Hz
-  double gamma = 0.9;                // discount the task is meant to be learned with
+  Box action_space;                // normalised actions, [-1, 1] for the arm tasks
+  int horizon = 1000;              // control steps before truncation
+  double control_period_s = 0.05;  // 20 Hz
+  double gamma = 0.9;              // discount the task is meant to be learned with
   // Bumped whenever the task's scene, dynamics, observation or reward change, so a model
   // trained on another version is refused by name. 0: unversioned (test environments).
   int task_version = 0;
 };
 
 struct StepInfo {
-  bool success = false;                      // task success at this step
-  std::map<std::string, double> metrics;     // task-specific extras (e.g. "wiped", "force_n")
+  bool success = false;                   // task success at this step
+  std::map<std::string, double> metrics;  // task-specific extras (e.g. "wiped", "force_n")
 };
 
 struct StepResult {
-  std::vector<double> observation;   // [obs_dim] after the step
+  std::vector<double> observation;  // [obs_dim] after the step
   double reward = 0.0;
-  bool terminated = false;           // terminal state: do not bootstrap from it
-  bool truncated = false;            // horizon reached: bootstrap from `observation`
+  bool terminated = false;  // terminal state: do not bootstrap from it
+  bool truncated = false;   // horizon reached: bootstrap from `observation`
   StepInfo info;
 };
 

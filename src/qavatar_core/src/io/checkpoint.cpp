@@ -82,14 +82,16 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
   const uint32_t crc = crc32(data.data(), data.size() - sizeof(uint32_t));
   if (crc != stored_crc) {
     char text[96];
-    std::snprintf(text, sizeof(text), "CRC-32 mismatch (stored %08x, computed %08x)", stored_crc, crc);
+    std::snprintf(text, sizeof(text), "CRC-32 mismatch (stored %08x, computed %08x)", stored_crc,
+                  crc);
     throw CheckpointError(bad + text);
   }
   uint32_t format_version = 0;
   std::memcpy(&format_version, data.data() + sizeof(kMagic), sizeof(format_version));
   if (format_version != kCheckpointFormatVersion) {
-    throw CheckpointError("checkpoint " + path + " has format version " + std::to_string(format_version) +
-                          ", this build reads version " + std::to_string(kCheckpointFormatVersion));
+    throw CheckpointError("checkpoint " + path + " has format version " +
+                          std::to_string(format_version) + ", this build reads version " +
+                          std::to_string(kCheckpointFormatVersion));
   }
   size_t pos = sizeof(kMagic) + sizeof(uint32_t);
   const size_t body_end = data.size() - kTrailer;
@@ -117,7 +119,8 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
 
 const std::string& CheckpointReader::section(const std::string& name) const {
   auto it = sections_.find(name);
-  if (it == sections_.end()) throw CheckpointError("checkpoint " + path_ + " has no section '" + name + "'");
+  if (it == sections_.end())
+    throw CheckpointError("checkpoint " + path_ + " has no section '" + name + "'");
   return it->second;
 }
 
@@ -131,7 +134,8 @@ void ByteReader::get_bytes(void* out, size_t n) {
 
 std::string ByteReader::get_string() {
   const auto n = get<uint64_t>();
-  if (n > remaining()) throw CheckpointError("checkpoint section '" + what_ + "' has a bad string length");
+  if (n > remaining())
+    throw CheckpointError("checkpoint section '" + what_ + "' has a bad string length");
   std::string s = bytes_.substr(pos_, n);
   pos_ += n;
   return s;

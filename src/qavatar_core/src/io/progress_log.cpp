@@ -27,8 +27,8 @@ ProgressLog::ProgressLog(std::string path, std::vector<std::string> columns,
       if (first) {
         first = false;
         if (line != header) {
-          throw qavatar_msgs::ConfigError(path_ + ": columns differ from this run's (file: " +
-                                          line + "; run: " + header + ")");
+          throw qavatar_msgs::ConfigError(
+              path_ + ": columns differ from this run's (file: " + line + "; run: " + header + ")");
         }
         continue;
       }

@@ -64,8 +64,8 @@ void put_tensor(ByteWriter& w, const torch::Tensor& t) {
 torch::Tensor get_tensor(ByteReader& r, int64_t expected_numel, const std::string& what) {
   const auto n = r.get<int64_t>();
   if (n != expected_numel) {
-    throw CheckpointError("checkpoint tensor " + what + " has " + std::to_string(n) + " values, expected " +
-                          std::to_string(expected_numel));
+    throw CheckpointError("checkpoint tensor " + what + " has " + std::to_string(n) +
+                          " values, expected " + std::to_string(expected_numel));
   }
   torch::Tensor t = torch::empty({n}, torch::kFloat32);
   r.get_bytes(t.data_ptr<float>(), sizeof(float) * static_cast<size_t>(n));

@@ -24,17 +24,24 @@ torch::Tensor tanh_correction(const torch::Tensor& u, TanhCorrection correction)
 torch::Tensor tanh_gaussian_log_prob(const torch::Tensor& u, const torch::Tensor& mean,
                                      const torch::Tensor& log_std, TanhCorrection correction) {
   const torch::Tensor z = (u - mean) * torch::exp(-log_std);
-  const torch::Tensor per_dim = -0.5 * z * z - log_std - kHalfLog2Pi - tanh_correction(u, correction);
+  const torch::Tensor per_dim =
+      -0.5 * z * z - log_std - kHalfLog2Pi - tanh_correction(u, correction);
   return per_dim.sum(1);
 }
 
-TanhGaussianActor::TanhGaussianActor(int64_t obs_dim, int64_t act_dim, const std::vector<int64_t>& hidden,
+TanhGaussianActor::TanhGaussianActor(int64_t obs_dim, int64_t act_dim,
+                                     const std::vector<int64_t>& hidden,
                                      torch::Generator& init_generator, TanhCorrection correction)
-    : obs_dim_(obs_dim), act_dim_(act_dim), correction_(correction), net_(MlpSizes{obs_dim, hidden, 2 * act_dim}, 0, init_generator) {}
+    : obs_dim_(obs_dim),
+      act_dim_(act_dim),
+      correction_(correction),
+      net_(MlpSizes{obs_dim, hidden, 2 * act_dim}, 0, init_generator) {}
 
-std::pair<torch::Tensor, torch::Tensor> TanhGaussianActor::distribution(const torch::Tensor& obs) const {
+std::pair<torch::Tensor, torch::Tensor> TanhGaussianActor::distribution(
+    const torch::Tensor& obs) const {
   const torch::Tensor out = net_.forward(obs);  // [batch, 2 * act_dim]
-  return {out.narrow(1, 0, act_dim_), out.narrow(1, act_dim_, act_dim_).clamp(kLogStdMin, kLogStdMax)};
+  return {out.narrow(1, 0, act_dim_),
+          out.narrow(1, act_dim_, act_dim_).clamp(kLogStdMin, kLogStdMax)};
 }
 
 ActorSample TanhGaussianActor::sample(const torch::Tensor& obs, torch::Generator& generator) const {
@@ -43,7 +50,8 @@ ActorSample TanhGaussianActor::sample(const torch::Tensor& obs, torch::Generator
   const torch::Tensor u = torch::addcmul(mean, torch::exp(log_std), eps);
   // (u - mean) / std == eps exactly in the reparameterisation, so the Gaussian term needs
   // neither a division nor a gradient path through u.
-  const torch::Tensor per_dim = (-0.5 * eps * eps - kHalfLog2Pi) - log_std - tanh_correction(u, correction_);
+  const torch::Tensor per_dim =
+      (-0.5 * eps * eps - kHalfLog2Pi) - log_std - tanh_correction(u, correction_);
   return {torch::tanh(u), per_dim.sum(1)};
 }
 

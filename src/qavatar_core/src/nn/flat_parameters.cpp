@@ -49,7 +49,8 @@ FlatParameters::FlatParameters(const std::vector<std::vector<int64_t>>& shapes) 
 void FlatParameters::zero_grad() { flat_grad_.zero_(); }
 
 void FlatParameters::copy_from(const FlatParameters& other) {
-  if (other.shapes_ != shapes_) throw std::invalid_argument("FlatParameters::copy_from: shapes differ");
+  if (other.shapes_ != shapes_)
+    throw std::invalid_argument("FlatParameters::copy_from: shapes differ");
   torch::NoGradGuard no_grad;
   flat_.copy_(other.flat_);
 }
@@ -75,7 +76,8 @@ void FlatAdam::step() {
   values.addcdiv_(exp_avg_, denom_, -options_.lr / bias_correction1);
 }
 
-void FlatAdam::set_state(const torch::Tensor& exp_avg, const torch::Tensor& exp_avg_sq, int64_t step) {
+void FlatAdam::set_state(const torch::Tensor& exp_avg, const torch::Tensor& exp_avg_sq,
+                         int64_t step) {
   torch::NoGradGuard no_grad;
   exp_avg_.copy_(exp_avg);
   exp_avg_sq_.copy_(exp_avg_sq);

@@ -24,7 +24,8 @@ std::vector<std::vector<int64_t>> mlp_parameter_shapes(const MlpSizes& sizes, in
   return shapes;
 }
 
-void init_mlp_uniform(const FlatParameters& params, const MlpSizes& sizes, torch::Generator& generator) {
+void init_mlp_uniform(const FlatParameters& params, const MlpSizes& sizes,
+                      torch::Generator& generator) {
   torch::NoGradGuard no_grad;
   const auto& p = params.frozen();
   for (int64_t l = 0; l < sizes.layers(); ++l) {
@@ -45,7 +46,8 @@ torch::Tensor mlp_forward(const torch::Tensor& x, const std::vector<torch::Tenso
   return h;
 }
 
-torch::Tensor stacked_mlp_forward(const torch::Tensor& x, const std::vector<torch::Tensor>& params) {
+torch::Tensor stacked_mlp_forward(const torch::Tensor& x,
+                                  const std::vector<torch::Tensor>& params) {
   const size_t layers = params.size() / 2;
   const int64_t members = params[0].size(0);
   torch::Tensor h = x.dim() == 2 ? x.unsqueeze(0).expand({members, x.size(0), x.size(1)}) : x;
@@ -62,11 +64,13 @@ Mlp::Mlp(MlpSizes sizes, int64_t members, torch::Generator& generator)
 }
 
 torch::Tensor Mlp::forward(const torch::Tensor& x) const {
-  return members_ == 0 ? mlp_forward(x, params_.trainable()) : stacked_mlp_forward(x, params_.trainable());
+  return members_ == 0 ? mlp_forward(x, params_.trainable())
+                       : stacked_mlp_forward(x, params_.trainable());
 }
 
 torch::Tensor Mlp::forward_frozen(const torch::Tensor& x) const {
-  return members_ == 0 ? mlp_forward(x, params_.frozen()) : stacked_mlp_forward(x, params_.frozen());
+  return members_ == 0 ? mlp_forward(x, params_.frozen())
+                       : stacked_mlp_forward(x, params_.frozen());
 }
 
 }  // namespace qavatar_core

@@ -9,15 +9,20 @@
 
 namespace qavatar_core {
 
-ReplayBuffer::ReplayBuffer(int64_t capacity, int64_t obs_dim, int64_t act_dim, bool truncation_is_terminal)
-    : capacity_(capacity), layout_{obs_dim, act_dim}, truncation_is_terminal_(truncation_is_terminal) {
+ReplayBuffer::ReplayBuffer(int64_t capacity, int64_t obs_dim, int64_t act_dim,
+                           bool truncation_is_terminal)
+    : capacity_(capacity),
+      layout_{obs_dim, act_dim},
+      truncation_is_terminal_(truncation_is_terminal) {
   if (capacity <= 0) throw std::invalid_argument("replay buffer capacity must be positive");
-  if (obs_dim <= 0 || act_dim <= 0) throw std::invalid_argument("replay buffer dims must be positive");
+  if (obs_dim <= 0 || act_dim <= 0)
+    throw std::invalid_argument("replay buffer dims must be positive");
 }
 
 void ReplayBuffer::ensure_rows(int64_t rows) {
   if (rows <= allocated_rows_) return;
-  const int64_t grown = std::min(capacity_, std::max<int64_t>(rows, std::max<int64_t>(1024, 2 * allocated_rows_)));
+  const int64_t grown =
+      std::min(capacity_, std::max<int64_t>(rows, std::max<int64_t>(1024, 2 * allocated_rows_)));
   obs_.resize(static_cast<size_t>(grown * layout_.obs_dim));
   next_obs_.resize(static_cast<size_t>(grown * layout_.obs_dim));
   action_.resize(static_cast<size_t>(grown * layout_.act_dim));
@@ -48,13 +53,14 @@ void ReplayBuffer::add(const Transition& t) {
   if (static_cast<int64_t>(t.observation.size()) != layout_.obs_dim ||
       static_cast<int64_t>(t.next_observation.size()) != layout_.obs_dim ||
       static_cast<int64_t>(t.action.size()) != layout_.act_dim) {
-    throw std::invalid_argument("transition sizes (obs " + std::to_string(t.observation.size()) + ", action " +
-                                std::to_string(t.action.size()) + ", next_obs " +
-                                std::to_string(t.next_observation.size()) + ") do not match the buffer (obs " +
-                                std::to_string(layout_.obs_dim) + ", action " + std::to_string(layout_.act_dim) +
-                                ")");
+    throw std::invalid_argument(
+        "transition sizes (obs " + std::to_string(t.observation.size()) + ", action " +
+        std::to_string(t.action.size()) + ", next_obs " +
+        std::to_string(t.next_observation.size()) + ") do not match the buffer (obs " +
+        std::to_string(layout_.obs_dim) + ", action " + std::to_string(layout_.act_dim) + ")");
   }
-  add(t.observation.data(), t.action.data(), t.reward, t.next_observation.data(), t.terminated, t.truncated);
+  add(t.observation.data(), t.action.data(), t.reward, t.next_observation.data(), t.terminated,
+      t.truncated);
 }
 
 int64_t ReplayBuffer::newest_index() const {
@@ -79,7 +85,8 @@ bool ReplayBuffer::sample(int64_t batch_size, std::mt19937_64& rng, float* out) 
   if (size_ == 0) throw std::logic_error("ReplayBuffer::sample on an empty buffer");
   std::uniform_int_distribution<int64_t> pick(0, size_ - 1);
   bool finite = true;
-  for (int64_t b = 0; b < batch_size; ++b) finite &= write_row(pick(rng), out + b * layout_.width());
+  for (int64_t b = 0; b < batch_size; ++b)
+    finite &= write_row(pick(rng), out + b * layout_.width());
   return finite;
 }
 
@@ -91,7 +98,8 @@ bool ReplayBuffer::sample_with_newest(int64_t batch_size, std::mt19937_64& rng, 
 }
 
 bool ReplayBuffer::copy_rows(int64_t begin, int64_t count, float* out) const {
-  if (begin < 0 || count < 0 || begin + count > size_) throw std::out_of_range("ReplayBuffer::copy_rows range");
+  if (begin < 0 || count < 0 || begin + count > size_)
+    throw std::out_of_range("ReplayBuffer::copy_rows range");
   const int64_t oldest = size_ < capacity_ ? 0 : next_;
   bool finite = true;
   for (int64_t i = 0; i < count; ++i) {
@@ -132,14 +140,15 @@ void ReplayBuffer::read_sections(const CheckpointReader& reader) {
   std::string mismatch;
   auto compare = [&](const char* name, int64_t found, int64_t expected) {
     if (found != expected) {
-      mismatch += std::string(mismatch.empty() ? "" : "; ") + name + ": checkpoint " + std::to_string(found) +
-                  ", expected " + std::to_string(expected);
+      mismatch += std::string(mismatch.empty() ? "" : "; ") + name + ": checkpoint " +
+                  std::to_string(found) + ", expected " + std::to_string(expected);
     }
   };
   compare("replay.obs_dim", obs_dim, layout_.obs_dim);
   compare("replay.act_dim", act_dim, layout_.act_dim);
   compare("replay.capacity", capacity, capacity_);
-  if (!mismatch.empty()) throw CheckpointError("replay buffer in " + reader.path() + " does not match: " + mismatch);
+  if (!mismatch.empty())
+    throw CheckpointError("replay buffer in " + reader.path() + " does not match: " + mismatch);
   if (size < 0 || size > capacity || next < 0 || next >= capacity) {
     throw CheckpointError("replay buffer in " + reader.path() + " has inconsistent counters");
   }
@@ -149,7 +158,8 @@ void ReplayBuffer::read_sections(const CheckpointReader& reader) {
   const size_t expected = n * (2 * od + ad + 1) * sizeof(float) + 2 * n;
   if (data.size() != expected) {
     throw CheckpointError("replay buffer in " + reader.path() + ": section replay.data has " +
-                          std::to_string(data.size()) + " bytes, expected " + std::to_string(expected));
+                          std::to_string(data.size()) + " bytes, expected " +
+                          std::to_string(expected));
   }
   allocated_rows_ = 0;
   obs_.clear();

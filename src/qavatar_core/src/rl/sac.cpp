@@ -100,7 +100,8 @@ struct Sac::Impl {
     {
       torch::NoGradGuard no_grad;
       ActorSample next = actor.sample(batch.next_obs, generator);
-      torch::Tensor next_q = std::get<0>(critic.q_target(torch::cat({batch.next_obs, next.action}, 1)).min(0));
+      torch::Tensor next_q =
+          std::get<0>(critic.q_target(torch::cat({batch.next_obs, next.action}, 1)).min(0));
       next_q.sub_(next.log_prob, ent_coef);
       target = torch::addcmul(batch.reward, batch.mask, next_q, dims.gamma);  // [batch]
     }
@@ -114,7 +115,8 @@ struct Sac::Impl {
     }
     critic.parameters().zero_grad();
     critic_loss.backward();
-    if (!finite_sum(critic.parameters().flat_grad())) return skipped_metrics("skipped_nonfinite_grad");
+    if (!finite_sum(critic.parameters().flat_grad()))
+      return skipped_metrics("skipped_nonfinite_grad");
 
     // Entropy coefficient (SB3 steps it first; it does not affect the losses above).
     if (config.learn_ent_coef) ent_optim.apply(log_ent_coef, -(log_prob_mean + target_entropy));
@@ -124,7 +126,8 @@ struct Sac::Impl {
     if (hook) hook->after_critic_step(batch, metrics);
 
     // Actor: gradients flow through the (updated) critic into the actions, not into it.
-    torch::Tensor q_pi = std::get<0>(critic.q_frozen(torch::cat({batch.obs, pi.action}, 1)).min(0));  // [batch]
+    torch::Tensor q_pi =
+        std::get<0>(critic.q_frozen(torch::cat({batch.obs, pi.action}, 1)).min(0));  // [batch]
     torch::Tensor q_term = hook ? hook->actor_q(batch, pi.action, q_pi) : q_pi;
     torch::Tensor actor_loss = (ent_coef * pi.log_prob - q_term).mean();
     const double actor_loss_value = actor_loss.item<double>();
@@ -181,7 +184,8 @@ struct Sac::Impl {
         },
         [this](ByteReader& r) -> std::function<void()> {
           const auto size = r.get<int64_t>();
-          if (size != generator.get_state().numel()) throw CheckpointError("rng: torch generator state has another size");
+          if (size != generator.get_state().numel())
+            throw CheckpointError("rng: torch generator state has another size");
           torch::Tensor g = torch::empty({size}, torch::kUInt8);
           r.get_bytes(g.data_ptr<uint8_t>(), static_cast<size_t>(size));
           std::mt19937_64 staged;
@@ -241,8 +245,10 @@ struct Sac::Impl {
 
 Sac::Sac(const SacConfig& config, const SacDims& dims) {
   validate(config);
-  if (dims.obs_dim <= 0 || dims.act_dim <= 0) throw qavatar_msgs::ConfigError("SAC: obs_dim and act_dim must be positive");
-  if (!(dims.gamma > 0 && dims.gamma < 1)) throw qavatar_msgs::ConfigError("SAC: gamma " + exact(dims.gamma) + " is not in (0, 1)");
+  if (dims.obs_dim <= 0 || dims.act_dim <= 0)
+    throw qavatar_msgs::ConfigError("SAC: obs_dim and act_dim must be positive");
+  if (!(dims.gamma > 0 && dims.gamma < 1))
+    throw qavatar_msgs::ConfigError("SAC: gamma " + exact(dims.gamma) + " is not in (0, 1)");
   tune_memory_allocator();
   impl_ = std::make_unique<Impl>(config, dims);
 }
@@ -264,7 +270,8 @@ std::vector<double> Sac::act(const std::vector<double>& observation, bool determ
   torch::NoGradGuard no_grad;
   float* o = s.act_obs.data_ptr<float>();
   for (size_t i = 0; i < observation.size(); ++i) o[i] = static_cast<float>(observation[i]);
-  const torch::Tensor a = deterministic ? s.actor.deterministic(s.act_obs) : s.actor.sample(s.act_obs, s.generator).action;
+  const torch::Tensor a = deterministic ? s.actor.deterministic(s.act_obs)
+                                        : s.actor.sample(s.act_obs, s.generator).action;
   const torch::Tensor c = a.contiguous();
   const float* p = c.data_ptr<float>();
   for (size_t i = 0; i < action.size(); ++i) action[i] = p[i];
@@ -309,8 +316,8 @@ void Sac::load_checkpoint(const std::string& path) {
     auto it = found.find(key);
     const std::string have = it == found.end() ? "(missing)" : it->second;
     if (have != expected.at(key)) {
-      mismatch += std::string(mismatch.empty() ? "" : "; ") + key + ": checkpoint " + have + ", expected " +
-                  expected.at(key);
+      mismatch += std::string(mismatch.empty() ? "" : "; ") + key + ": checkpoint " + have +
+                  ", expected " + expected.at(key);
     }
   }
   if (!mismatch.empty()) {
@@ -319,7 +326,8 @@ void Sac::load_checkpoint(const std::string& path) {
   // Decode everything (state list and buffer) before changing anything.
   std::optional<ReplayBuffer> buffer;
   if (reader.has("replay.meta")) {
-    buffer.emplace(s.config.buffer_size, s.dims.obs_dim, s.dims.act_dim, s.config.truncation_is_terminal);
+    buffer.emplace(s.config.buffer_size, s.dims.obs_dim, s.dims.act_dim,
+                   s.config.truncation_is_terminal);
     buffer->read_sections(reader);
   }
   s.state().load(reader);
@@ -361,11 +369,14 @@ std::unique_ptr<Sac> load_sac(const std::string& path, SacConfig config) {
   const Manifest m = read_checkpoint_manifest(path);
   auto field = [&](const char* key) {
     auto it = m.find(key);
-    if (it == m.end()) throw CheckpointError("checkpoint " + path + ": manifest lacks '" + key + "'");
+    if (it == m.end())
+      throw CheckpointError("checkpoint " + path + ": manifest lacks '" + key + "'");
     return it->second;
   };
-  if (field("algorithm") != "sac") throw qavatar_msgs::ConfigError("checkpoint " + path + " is not a SAC checkpoint");
-  SacDims dims{std::stoll(field("obs_dim")), std::stoll(field("act_dim")), std::stod(field("gamma"))};
+  if (field("algorithm") != "sac")
+    throw qavatar_msgs::ConfigError("checkpoint " + path + " is not a SAC checkpoint");
+  SacDims dims{std::stoll(field("obs_dim")), std::stoll(field("act_dim")),
+               std::stod(field("gamma"))};
   // Checkpoints written before tasks had versions carry none of these: they are version 1.
   auto optional = [&](const char* key, const std::string& fallback) {
     auto it = m.find(key);

@@ -34,11 +34,11 @@ std::string checkpoint_name(int64_t steps) {
 
 const std::vector<std::string>& log_columns() {
   static const std::vector<std::string> kColumns = {
-      "time/total_timesteps", "time/time_elapsed",  "time/fps",
+      "time/total_timesteps", "time/time_elapsed",   "time/fps",
       "time/episodes",        "rollout/ep_rew_mean", "rollout/ep_len_mean",
-      "rollout/success_rate", "eval/mean_reward",   "eval/std_reward",
-      "eval/mean_ep_length",  "eval/success_rate",  "train/n_updates",
-      "train/n_skipped",      "train/critic_loss",  "train/actor_loss",
+      "rollout/success_rate", "eval/mean_reward",    "eval/std_reward",
+      "eval/mean_ep_length",  "eval/success_rate",   "train/n_updates",
+      "train/n_skipped",      "train/critic_loss",   "train/actor_loss",
       "train/ent_coef",       "train/ent_coef_loss", "train/entropy",
       "train/q_mean"};
   return kColumns;
@@ -53,7 +53,8 @@ void declare_trainer_parameters(qavatar_msgs::Parameters& p, const std::string& 
                   "steps between evaluations (0: never)");
   p.declare_range(prefix + "eval_episodes", d.eval_episodes, 1, 1000,
                   "deterministic episodes per evaluation");
-  p.declare_range(prefix + "log_interval", d.log_interval, 1, 1e9, "steps between progress.csv rows");
+  p.declare_range(prefix + "log_interval", d.log_interval, 1, 1e9,
+                  "steps between progress.csv rows");
   p.declare_range(prefix + "checkpoint_interval", d.checkpoint_interval, 0, 1e9,
                   "steps between checkpoints (0: only at the end)");
   p.declare(prefix + "checkpoint_replay_buffer", d.checkpoint_replay_buffer,
@@ -151,7 +152,8 @@ void Trainer::save_checkpoint() {
   out.put<double>(progress_.last_eval_mean);
   out.put<double>(progress_.last_eval_std);
   CheckpointWriter state(base + ".state");
-  state.add("manifest", format_manifest({{"kind", "trainer_state"}, {"steps", std::to_string(steps)}}));
+  state.add("manifest",
+            format_manifest({{"kind", "trainer_state"}, {"steps", std::to_string(steps)}}));
   state.add("trainer_state", out.bytes());
   state.commit();
   // Only now does `latest` move: a crash before this line leaves the previous one in force.
@@ -191,15 +193,13 @@ void Trainer::evaluate_now() {
     // The emitter quotes and escapes the env's names as YAML needs (they are free text).
     YAML::Emitter yaml;
     yaml.SetDoublePrecision(10);
-    yaml << YAML::BeginMap
-         << YAML::Key << "task" << YAML::Value << eval_env_.spec().task
-         << YAML::Key << "robot" << YAML::Value << eval_env_.spec().robot
-         << YAML::Key << "steps" << YAML::Value << agent_.env_steps()
-         << YAML::Key << "eval_episodes" << YAML::Value << config_.eval_episodes
-         << YAML::Key << "eval_mean_return" << YAML::Value << last_eval_.mean_return()
-         << YAML::Key << "eval_std_return" << YAML::Value << last_eval_.std_return()
-         << YAML::Key << "eval_success_rate" << YAML::Value << last_eval_.success_rate()
-         << YAML::EndMap;
+    yaml << YAML::BeginMap << YAML::Key << "task" << YAML::Value << eval_env_.spec().task
+         << YAML::Key << "robot" << YAML::Value << eval_env_.spec().robot << YAML::Key << "steps"
+         << YAML::Value << agent_.env_steps() << YAML::Key << "eval_episodes" << YAML::Value
+         << config_.eval_episodes << YAML::Key << "eval_mean_return" << YAML::Value
+         << last_eval_.mean_return() << YAML::Key << "eval_std_return" << YAML::Value
+         << last_eval_.std_return() << YAML::Key << "eval_success_rate" << YAML::Value
+         << last_eval_.success_rate() << YAML::EndMap;
     write_file_atomically(run_dir_ + "/best/eval.yaml", std::string(yaml.c_str()) + "\n");
   }
   progress_.best_eval_mean = best_eval_mean_;
@@ -237,8 +237,9 @@ void Trainer::write_log_row() {
   if (metric_count_ > 0) {
     // Means over the interval's gradient steps (SB3 logs the last one; a mean is steadier).
     for (const auto& [key, sum] : metric_sums_) {
-      row["train/" + (key == "entropy_coef" ? std::string("ent_coef")
-                     : key == "entropy_coef_loss" ? std::string("ent_coef_loss") : key)] =
+      row["train/" + (key == "entropy_coef"        ? std::string("ent_coef")
+                      : key == "entropy_coef_loss" ? std::string("ent_coef_loss")
+                                                   : key)] =
           sum / static_cast<double>(metric_count_);
     }
   }
@@ -286,8 +287,8 @@ void Trainer::run(const std::function<bool()>& stop,
     ep_success = ep_success || step.info.success;
 
     const Metrics metrics = agent_.update();
-    static const char* const kLogged[] = {"critic_loss", "actor_loss", "entropy_coef",
-                                          "entropy_coef_loss", "entropy", "q_mean"};
+    static const char* const kLogged[] = {"critic_loss",       "actor_loss", "entropy_coef",
+                                          "entropy_coef_loss", "entropy",    "q_mean"};
     if (!metrics.empty() && metrics.count("skipped") && metrics.at("skipped") == 0.0) {
       for (const char* key : kLogged) {
         auto it = metrics.find(key);

@@ -41,13 +41,21 @@ class Logger {
   void write(LogLevel level, const std::string& text) const;
 
   template <typename... Args>
-  void debug(const Args&... args) const { emit(LogLevel::kDebug, args...); }
+  void debug(const Args&... args) const {
+    emit(LogLevel::kDebug, args...);
+  }
   template <typename... Args>
-  void info(const Args&... args) const { emit(LogLevel::kInfo, args...); }
+  void info(const Args&... args) const {
+    emit(LogLevel::kInfo, args...);
+  }
   template <typename... Args>
-  void warn(const Args&... args) const { emit(LogLevel::kWarn, args...); }
+  void warn(const Args&... args) const {
+    emit(LogLevel::kWarn, args...);
+  }
   template <typename... Args>
-  void error(const Args&... args) const { emit(LogLevel::kError, args...); }
+  void error(const Args&... args) const {
+    emit(LogLevel::kError, args...);
+  }
 
   // For loops and callbacks: at most one line per throttle period.
   template <typename... Args>

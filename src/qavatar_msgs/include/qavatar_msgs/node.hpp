@@ -63,7 +63,8 @@ class Node {
                                                        std::function<void(const T&)> callback) {
     return std::unique_ptr<Subscription<T>>(new Subscription<T>(make_reader(
         topic, TypeSupportOf<T>::kName, [] { return new typename TypeSupportOf<T>::PubSubType(); },
-        qos, [cb = std::move(callback)](const void* sample) { cb(*static_cast<const T*>(sample)); })));
+        qos,
+        [cb = std::move(callback)](const void* sample) { cb(*static_cast<const T*>(sample)); })));
   }
 
  private:

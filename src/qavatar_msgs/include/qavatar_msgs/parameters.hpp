@@ -9,9 +9,9 @@
 
 namespace qavatar_msgs {
 
-using ParameterValue = std::variant<bool, int64_t, double, std::string, std::vector<bool>,
-                                    std::vector<int64_t>, std::vector<double>,
-                                    std::vector<std::string>>;
+using ParameterValue =
+    std::variant<bool, int64_t, double, std::string, std::vector<bool>, std::vector<int64_t>,
+                 std::vector<double>, std::vector<std::string>>;
 
 // "bool", "integer", "double", "string", "bool[]", ...
 std::string type_name(const ParameterValue& value);

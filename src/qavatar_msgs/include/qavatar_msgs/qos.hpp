@@ -16,7 +16,7 @@ struct Qos {
   Reliability reliability = Reliability::kReliable;
   Durability durability = Durability::kVolatile;
   History history = History::kKeepLast;
-  int32_t depth = 10;               // keep-last depth
+  int32_t depth = 10;                // keep-last depth
   double max_blocking_time_s = 0.1;  // how long a reliable publish may wait for room
   // When non-empty, the writer/reader QoS come from this profile of the loaded Fast DDS XML
   // file instead of the fields above.

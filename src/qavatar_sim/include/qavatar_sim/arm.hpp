@@ -20,11 +20,11 @@ namespace qavatar_sim {
 enum class ReturnType { kOk, kError };
 
 struct ArmState {
-  std::vector<double> position;          // [n] rad
-  std::vector<double> velocity;          // [n] rad/s
-  std::vector<double> effort;            // [n] N m, last commanded torque
-  std::vector<double> gripper_position;  // [g] rad or m (empty without a gripper)
-  std::vector<double> gripper_velocity;  // [g]
+  std::vector<double> position;             // [n] rad
+  std::vector<double> velocity;             // [n] rad/s
+  std::vector<double> effort;               // [n] N m, last commanded torque
+  std::vector<double> gripper_position;     // [g] rad or m (empty without a gripper)
+  std::vector<double> gripper_velocity;     // [g]
   std::array<double, 3> eef_position{};     // world, m (grip site or wiping pad centre)
   std::array<double, 4> eef_orientation{};  // world quaternion (w, x, y, z) of the hand/flange
 };
@@ -57,7 +57,8 @@ class MujocoArm : public ArmInterface {
   static constexpr double kMaxJointVelocity = 0.5;  // rad/s, the scale of a normalised action
 
   // eef_site: the site reported as eef_position ("grip_site" or "wipe_site").
-  MujocoArm(const mjModel* model, mjData* data, RobotSpec spec, bool with_gripper, std::string eef_site);
+  MujocoArm(const mjModel* model, mjData* data, RobotSpec spec, bool with_gripper,
+            std::string eef_site);
 
   ReturnType on_configure() override;
   ReturnType on_activate() override;
@@ -79,11 +80,11 @@ class MujocoArm : public ArmInterface {
   const JointVelocityController& velocity_controller() const { return *velocity_; }
   const GripperController* gripper_controller() const { return gripper_.get(); }
   // Model indices, valid after on_configure.
-  const std::vector<int>& qpos_address() const { return qpos_adr_; }  // [n]
-  const std::vector<int>& dof_address() const { return dof_adr_; }    // [n]
+  const std::vector<int>& qpos_address() const { return qpos_adr_; }                  // [n]
+  const std::vector<int>& dof_address() const { return dof_adr_; }                    // [n]
   const std::vector<int>& gripper_qpos_address() const { return gripper_qpos_adr_; }  // [g]
   const std::vector<int>& gripper_dof_address() const { return gripper_dof_adr_; }    // [g]
-  const std::vector<int>& joint_ids() const { return joint_id_; }     // [n]
+  const std::vector<int>& joint_ids() const { return joint_id_; }                     // [n]
   int hand_body() const { return hand_body_; }
   int eef_site() const { return eef_site_id_; }
   // Bodies of the arm proper (base to hand/flange), not the gripper or tool.

@@ -11,7 +11,6 @@
 
 namespace qavatar_sim {
 
-
 struct EnvEntry {
   std::string task;
   std::string robot;

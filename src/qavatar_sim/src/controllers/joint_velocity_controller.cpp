@@ -8,10 +8,12 @@ namespace qavatar_sim {
 JointVelocityController::JointVelocityController(std::vector<double> torque_min,
                                                  std::vector<double> torque_max,
                                                  double velocity_limit)
-    : torque_min_(std::move(torque_min)), torque_max_(std::move(torque_max)),
+    : torque_min_(std::move(torque_min)),
+      torque_max_(std::move(torque_max)),
       velocity_limit_(velocity_limit) {
   if (torque_min_.size() != torque_max_.size() || torque_min_.empty()) {
-    throw std::invalid_argument("JointVelocityController: torque ranges must be non-empty and equal in size");
+    throw std::invalid_argument(
+        "JointVelocityController: torque ranges must be non-empty and equal in size");
   }
   const size_t n = torque_min_.size();
   kp_.resize(n);

@@ -48,7 +48,8 @@ void DoorEnv::place_door(double x, double y, double yaw) {
 }
 
 void DoorEnv::randomize(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> dx(0.07, 0.09), dy(-0.01, 0.01), yaw(-M_PI / 2 - 0.25, -M_PI / 2);
+  std::uniform_real_distribution<double> dx(0.07, 0.09), dy(-0.01, 0.01),
+      yaw(-M_PI / 2 - 0.25, -M_PI / 2);
   const double x = kRefX_m + dx(rng);
   const double y = kRefY_m + dy(rng);
   place_door(x, y, yaw(rng));
@@ -61,8 +62,9 @@ Evaluation DoorEnv::evaluate() {
   const double handle = d->qpos[latch_qpos_address()];
   const double* hs = d->site_xpos + 3 * handle_site_;
   const double* gs = d->site_xpos + 3 * arm_->eef_site();
-  const double dist = std::sqrt((hs[0] - gs[0]) * (hs[0] - gs[0]) + (hs[1] - gs[1]) * (hs[1] - gs[1]) +
-                                (hs[2] - gs[2]) * (hs[2] - gs[2]));
+  const double dist =
+      std::sqrt((hs[0] - gs[0]) * (hs[0] - gs[0]) + (hs[1] - gs[1]) * (hs[1] - gs[1]) +
+                (hs[2] - gs[2]) * (hs[2] - gs[2]));
   const double reach = 0.25 * (1.0 - std::tanh(10.0 * dist));
   const double turn = std::clamp(0.25 * std::abs(handle) / (M_PI / 2), -0.25, 0.25);
   e.success = hinge > kSuccessHinge_rad;

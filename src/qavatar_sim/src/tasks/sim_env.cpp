@@ -34,7 +34,9 @@ SimEnv::SimEnv(const std::string& task, const RobotSpec& robot, const TaskConfig
   const std::map<std::string, std::string> vars = {
       {"robot", robot.name},
       {"arm_file", robot.arm_file},
-      {"eef_bodies", "<include file=\"" + std::string(with_gripper ? robot.gripper.bodies_file : "wipe_pad.xml") + "\"/>"},
+      {"eef_bodies", "<include file=\"" +
+                         std::string(with_gripper ? robot.gripper.bodies_file : "wipe_pad.xml") +
+                         "\"/>"},
       {"eef_extras", with_gripper ? robot.gripper.extras_file : "wipe_pad_sensors.xml"},
       {"base_pos", vec3(base_x_m, 0.0, mount_height_m)},
       {"pedestal_pos", vec3(base_x_m, 0.0, 0.5 * mount_height_m)},
@@ -42,12 +44,14 @@ SimEnv::SimEnv(const std::string& task, const RobotSpec& robot, const TaskConfig
   };
   model_ = load_scene(dir, scene, vars);
   if (std::abs(model_->opt.timestep - kTimestep_s) > 1e-12) {
-    throw qavatar_msgs::ConfigError("scene '" + scene + "': expected timestep " + std::to_string(kTimestep_s));
+    throw qavatar_msgs::ConfigError("scene '" + scene + "': expected timestep " +
+                                    std::to_string(kTimestep_s));
   }
   data_.reset(mj_makeData(model_.get()));
   arm_ = std::make_unique<MujocoArm>(model_.get(), data_.get(), robot, with_gripper, eef_site);
   if (arm_->on_configure() != ReturnType::kOk) {
-    throw qavatar_msgs::ConfigError("scene '" + scene + "' for robot '" + robot.name + "': " + arm_->last_error());
+    throw qavatar_msgs::ConfigError("scene '" + scene + "' for robot '" + robot.name +
+                                    "': " + arm_->last_error());
   }
 }
 
@@ -56,8 +60,8 @@ SimEnv::~SimEnv() = default;
 int SimEnv::id(int type, const std::string& name) const {
   const int i = mj_name2id(model_.get(), type, name.c_str());
   if (i < 0) {
-    throw qavatar_msgs::ConfigError("scene for " + spec_.task + "/" + spec_.robot + ": expected '" + name +
-                                    "' in the model, found none");
+    throw qavatar_msgs::ConfigError("scene for " + spec_.task + "/" + spec_.robot + ": expected '" +
+                                    name + "' in the model, found none");
   }
   return i;
 }
@@ -149,7 +153,8 @@ qavatar_core::StepResult SimEnv::step(const std::vector<double>& action) {
   for (size_t i = 0; i < action.size(); ++i) applied_action_[i] = std::clamp(action[i], -1.0, 1.0);
   ArmCommand cmd;
   cmd.joint_velocity.resize(n);
-  for (size_t i = 0; i < n; ++i) cmd.joint_velocity[i] = MujocoArm::kMaxJointVelocity * applied_action_[i];
+  for (size_t i = 0; i < n; ++i)
+    cmd.joint_velocity[i] = MujocoArm::kMaxJointVelocity * applied_action_[i];
   if (arm_->has_gripper()) cmd.gripper = applied_action_[n];
   arm_->write(cmd);
   physics_step();

@@ -15,9 +15,12 @@ constexpr double kMinRewardScale = 1e-9, kMaxRewardScale = 1e6;
 }  // namespace
 
 void validate(const TaskConfig& c) {
-  auto fail = [](const std::string& what) { throw qavatar_msgs::ConfigError("task config: " + what); };
+  auto fail = [](const std::string& what) {
+    throw qavatar_msgs::ConfigError("task config: " + what);
+  };
   if (c.horizon < 1 || c.horizon > kMaxHorizon) {
-    fail("horizon = " + std::to_string(c.horizon) + " is not in [1, " + std::to_string(kMaxHorizon) + "]");
+    fail("horizon = " + std::to_string(c.horizon) + " is not in [1, " +
+         std::to_string(kMaxHorizon) + "]");
   }
   if (!(c.initial_noise_rad >= 0 && c.initial_noise_rad <= kMaxNoise_rad)) {
     fail("initial_noise = " + std::to_string(c.initial_noise_rad) + " is not in [0, 0.5] rad");
@@ -29,16 +32,22 @@ void validate(const TaskConfig& c) {
 
 void declare_task_parameters(qavatar_msgs::Parameters& p, const std::string& prefix) {
   const TaskConfig d;
-  p.declare_range(prefix + "horizon", int64_t{d.horizon}, 1, kMaxHorizon, "control steps per episode");
+  p.declare_range(prefix + "horizon", int64_t{d.horizon}, 1, kMaxHorizon,
+                  "control steps per episode");
   p.declare(prefix + "horizon_is_terminal", d.horizon_is_terminal,
             "also mark the horizon step terminated (what the paper's code did)");
-  p.declare_range(prefix + "initial_noise", d.initial_noise_rad, 0.0, kMaxNoise_rad, "rest-pose noise sigma, rad");
-  p.declare(prefix + "reward_shaping", d.reward_shaping, "dense shaped reward (false: sparse task reward)");
-  p.declare_range(prefix + "reward_scale", d.reward_scale, kMinRewardScale, kMaxRewardScale, "reward multiplier");
-  p.declare(prefix + "models_dir", d.models_dir, "MJCF directory (empty: the installed share/qavatar_sim/models)");
+  p.declare_range(prefix + "initial_noise", d.initial_noise_rad, 0.0, kMaxNoise_rad,
+                  "rest-pose noise sigma, rad");
+  p.declare(prefix + "reward_shaping", d.reward_shaping,
+            "dense shaped reward (false: sparse task reward)");
+  p.declare_range(prefix + "reward_scale", d.reward_scale, kMinRewardScale, kMaxRewardScale,
+                  "reward multiplier");
+  p.declare(prefix + "models_dir", d.models_dir,
+            "MJCF directory (empty: the installed share/qavatar_sim/models)");
 }
 
-TaskConfig task_config_from_parameters(const qavatar_msgs::Parameters& p, const std::string& prefix) {
+TaskConfig task_config_from_parameters(const qavatar_msgs::Parameters& p,
+                                       const std::string& prefix) {
   TaskConfig c;
   c.horizon = static_cast<int>(p.get<int64_t>(prefix + "horizon"));
   c.horizon_is_terminal = p.get<bool>(prefix + "horizon_is_terminal");

@@ -10,8 +10,14 @@ namespace qavatar_sim {
 namespace {
 
 std::vector<std::string> wipe_object_names() {
-  return {"proportion_wiped", "wipe_radius", "wipe_centroid_x", "wipe_centroid_y", "wipe_centroid_z",
-          "gripper_to_wipe_centroid_x", "gripper_to_wipe_centroid_y", "gripper_to_wipe_centroid_z"};
+  return {"proportion_wiped",
+          "wipe_radius",
+          "wipe_centroid_x",
+          "wipe_centroid_y",
+          "wipe_centroid_z",
+          "gripper_to_wipe_centroid_x",
+          "gripper_to_wipe_centroid_y",
+          "gripper_to_wipe_centroid_z"};
 }
 
 double norm3(const double* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
@@ -30,7 +36,8 @@ WipeEnv::WipeEnv(const RobotSpec& robot, const TaskConfig& config)
     std::snprintf(name, sizeof name, "dirt_%02d", i);
     const int body = id(mjOBJ_BODY, name);
     if (id(mjOBJ_GEOM, name) != first_marker_geom_ + i || model_->body_mocapid[body] < 0) {
-      throw qavatar_msgs::ConfigError(std::string("wipe scene: expected mocap body and geom '") + name + "' in order");
+      throw qavatar_msgs::ConfigError(std::string("wipe scene: expected mocap body and geom '") +
+                                      name + "' in order");
     }
     marker_mocap_[i] = model_->body_mocapid[body];
   }
@@ -41,7 +48,8 @@ WipeEnv::WipeEnv(const RobotSpec& robot, const TaskConfig& config)
   const auto& arm_bodies = arm_->arm_bodies();
   for (int g = 0; g < m->ngeom; ++g) {
     const int b = m->geom_bodyid[g];
-    if (std::find(arm_bodies.begin(), arm_bodies.end(), b) != arm_bodies.end()) geom_role_[g] = kArm;
+    if (std::find(arm_bodies.begin(), arm_bodies.end(), b) != arm_bodies.end())
+      geom_role_[g] = kArm;
     for (int a = b; a > 0; a = m->body_parentid[a]) {
       if (a == tool_body) geom_role_[g] = kTool;
     }
@@ -51,12 +59,17 @@ WipeEnv::WipeEnv(const RobotSpec& robot, const TaskConfig& config)
 
 double WipeEnv::reward_factor() const {
   const double h = spec_.horizon;
-  return config_.reward_scale * h / (kMarkers * kUnitWipedReward + h * (0.01 + kTaskCompleteReward));
+  return config_.reward_scale * h /
+         (kMarkers * kUnitWipedReward + h * (0.01 + kTaskCompleteReward));
 }
 
-int WipeEnv::wiped_count() const { return static_cast<int>(std::count(wiped_.begin(), wiped_.end(), true)); }
+int WipeEnv::wiped_count() const {
+  return static_cast<int>(std::count(wiped_.begin(), wiped_.end(), true));
+}
 
-void WipeEnv::show_marker(int i, bool visible) { model_->geom_rgba[4 * (first_marker_geom_ + i) + 3] = visible ? 1.0f : 0.0f; }
+void WipeEnv::show_marker(int i, bool visible) {
+  model_->geom_rgba[4 * (first_marker_geom_ + i) + 3] = visible ? 1.0f : 0.0f;
+}
 
 void WipeEnv::set_marker(int i, const std::array<double, 3>& world) {
   markers_[i] = world;
@@ -69,7 +82,8 @@ void WipeEnv::set_marker(int i, const std::array<double, 3>& world) {
 void WipeEnv::randomize(std::mt19937_64& rng) {
   const double hx = kTableHalfX_m * 0.6 - 0.02;  // sampling area half-sizes (m)
   const double hy = kTableHalfY_m * 0.6 - 0.02;
-  std::uniform_real_distribution<double> ux(-hx, hx), uy(-hy, hy), heading_u(-M_PI, M_PI), unit(0.0, 1.0);
+  std::uniform_real_distribution<double> ux(-hx, hx), uy(-hy, hy), heading_u(-M_PI, M_PI),
+      unit(0.0, 1.0);
   std::normal_distribution<double> turn(0.0, 0.5);
   double x = ux(rng), y = uy(rng), heading = heading_u(rng);
   const double z = kTableTop_m + kMarkerHalfHeight_m;
@@ -133,7 +147,8 @@ bool WipeEnv::unwiped_stats(double centroid[3], double* radius) const {
   for (int k = 0; k < 3; ++k) centroid[k] /= count;
   for (int i = 0; i < kMarkers; ++i) {
     if (wiped_[i]) continue;
-    const double v[3] = {markers_[i][0] - centroid[0], markers_[i][1] - centroid[1], markers_[i][2] - centroid[2]};
+    const double v[3] = {markers_[i][0] - centroid[0], markers_[i][1] - centroid[1],
+                         markers_[i][2] - centroid[2]};
     *radius = std::max(*radius, norm3(v));
   }
   return true;
@@ -147,7 +162,8 @@ Evaluation WipeEnv::evaluate() {
   bool near_limit = false;
   for (int j : arm_->joint_ids()) {
     const double q = d->qpos[m->jnt_qposadr[j]];
-    if (q - m->jnt_range[2 * j] < kJointLimitMargin_rad || m->jnt_range[2 * j + 1] - q < kJointLimitMargin_rad) {
+    if (q - m->jnt_range[2 * j] < kJointLimitMargin_rad ||
+        m->jnt_range[2 * j + 1] - q < kJointLimitMargin_rad) {
       near_limit = true;
     }
   }
@@ -172,7 +188,8 @@ Evaluation WipeEnv::evaluate() {
       const double hx = m->geom_size[3 * pad_geom_], hy = m->geom_size[3 * pad_geom_ + 1];
       for (int i = 0; i < kMarkers; ++i) {
         if (wiped_[i]) continue;
-        const double v[3] = {markers_[i][0] - face[0], markers_[i][1] - face[1], markers_[i][2] - face[2]};
+        const double v[3] = {markers_[i][0] - face[0], markers_[i][1] - face[1],
+                             markers_[i][2] - face[2]};
         const double height = -(v[0] * n[0] + v[1] * n[1] + v[2] * n[2]);  // into the pad
         const double u = v[0] * ax[0] + v[1] * ax[1] + v[2] * ax[2];
         const double w = v[0] * ay[0] + v[1] * ay[1] + v[2] * ay[2];

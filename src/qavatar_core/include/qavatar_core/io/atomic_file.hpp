@@ -88,7 +88,9 @@ class AtomicFile {
     }
     std::error_code ec;
     std::filesystem::rename(temp_path_, path_, ec);
-    if (ec) throw std::runtime_error("cannot rename " + temp_path_ + " to " + path_ + ": " + ec.message());
+    if (ec)
+      throw std::runtime_error("cannot rename " + temp_path_ + " to " + path_ + ": " +
+                               ec.message());
     committed_ = true;
     std::filesystem::path dir = std::filesystem::path(path_).parent_path();
     if (dir.empty()) dir = ".";

@@ -39,9 +39,12 @@ class CheckpointWriter {
   // destroying the writer without commit() removes the temp file.
   explicit CheckpointWriter(std::string path);
 
-  void add(const std::string& name, const std::string& bytes) { add_pieces(name, {{bytes.data(), bytes.size()}}); }
+  void add(const std::string& name, const std::string& bytes) {
+    add_pieces(name, {{bytes.data(), bytes.size()}});
+  }
   // A section given as several pieces (avoids copying large arrays into one buffer).
-  void add_pieces(const std::string& name, const std::vector<std::pair<const void*, size_t>>& pieces);
+  void add_pieces(const std::string& name,
+                  const std::vector<std::pair<const void*, size_t>>& pieces);
   // Writes the trailer, fsyncs, renames over `path`, fsyncs the directory.
   void commit();
 

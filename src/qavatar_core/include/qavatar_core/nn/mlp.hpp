@@ -27,7 +27,8 @@ struct MlpSizes {
 std::vector<std::vector<int64_t>> mlp_parameter_shapes(const MlpSizes& sizes, int64_t members);
 
 // torch.nn.Linear's default initialisation: weight and bias ~ U(-1/sqrt(in), 1/sqrt(in)).
-void init_mlp_uniform(const FlatParameters& params, const MlpSizes& sizes, torch::Generator& generator);
+void init_mlp_uniform(const FlatParameters& params, const MlpSizes& sizes,
+                      torch::Generator& generator);
 
 // x [batch, in] -> [batch, out] float32.
 torch::Tensor mlp_forward(const torch::Tensor& x, const std::vector<torch::Tensor>& params);

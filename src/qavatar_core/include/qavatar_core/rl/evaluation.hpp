@@ -17,7 +17,7 @@ struct EvaluationResult {
   std::vector<int> lengths;     // [episodes] control steps
   std::vector<bool> successes;  // [episodes] success reached at any step
   double mean_return() const;
-  double std_return() const;    // population std (numpy's default, as SB3 reports)
+  double std_return() const;  // population std (numpy's default, as SB3 reports)
   double success_rate() const;
 };
 

@@ -14,8 +14,8 @@ class CheckpointWriter;
 class CheckpointReader;
 
 struct Transition {
-  std::vector<double> observation;       // [obs_dim]
-  std::vector<double> action;            // [act_dim], as applied (normalised, [-1, 1])
+  std::vector<double> observation;  // [obs_dim]
+  std::vector<double> action;       // [act_dim], as applied (normalised, [-1, 1])
   double reward = 0.0;
   std::vector<double> next_observation;  // [obs_dim]
   bool terminated = false;               // terminal state: no bootstrap
@@ -41,11 +41,12 @@ class ReplayBuffer {
   static constexpr int64_t kDefaultCapacity = 1000000;
 
   // Memory grows with use up to `capacity` transitions; then the oldest is overwritten.
-  ReplayBuffer(int64_t capacity, int64_t obs_dim, int64_t act_dim, bool truncation_is_terminal = false);
+  ReplayBuffer(int64_t capacity, int64_t obs_dim, int64_t act_dim,
+               bool truncation_is_terminal = false);
 
   // Stores one transition (values cast to float32). Sizes are checked (std::invalid_argument).
-  void add(const double* observation, const double* action, double reward, const double* next_observation,
-           bool terminated, bool truncated);
+  void add(const double* observation, const double* action, double reward,
+           const double* next_observation, bool terminated, bool truncated);
   void add(const Transition& t);
 
   // Writes `batch_size` rows drawn uniformly with replacement into out [batch_size, width].
@@ -85,10 +86,10 @@ class ReplayBuffer {
   int64_t next_ = 0;         // storage index the next add writes
   int64_t total_added_ = 0;  // all adds, including overwritten ones
   int64_t allocated_rows_ = 0;
-  std::vector<float> obs_;       // [allocated, obs_dim]
-  std::vector<float> action_;    // [allocated, act_dim]
-  std::vector<float> reward_;    // [allocated]
-  std::vector<float> next_obs_;  // [allocated, obs_dim]
+  std::vector<float> obs_;           // [allocated, obs_dim]
+  std::vector<float> action_;        // [allocated, act_dim]
+  std::vector<float> reward_;        // [allocated]
+  std::vector<float> next_obs_;      // [allocated, obs_dim]
   std::vector<uint8_t> terminated_;  // [allocated]
   std::vector<uint8_t> truncated_;   // [allocated]
 };

@@ -15,19 +15,19 @@ class Parameters;
 namespace qavatar_core {
 
 struct SacConfig {
-  double learning_rate = 3e-4;            // Adam, actor, critic and entropy coefficient
+  double learning_rate = 3e-4;  // Adam, actor, critic and entropy coefficient
   int64_t batch_size = 256;
-  int64_t buffer_size = 1000000;          // replay capacity, transitions
-  int64_t learning_starts = 100;          // uniform random actions and no updates before
-  double tau = 0.005;                     // Polyak coefficient of the target critics
+  int64_t buffer_size = 1000000;                // replay capacity, transitions
+  int64_t learning_starts = 100;                // uniform random actions and no updates before
+  double tau = 0.005;                           // Polyak coefficient of the target critics
   std::vector<int64_t> hidden_sizes{256, 256};  // actor and each critic
-  double ent_coef_init = 1.0;             // initial entropy coefficient (log of it is optimised)
-  bool learn_ent_coef = true;             // false: fixed at ent_coef_init
-  int64_t train_freq = 1;                 // env steps between update rounds
-  int64_t gradient_steps = 1;             // gradient steps per round
-  bool truncation_is_terminal = false;    // the authors' code bootstrapped neither; SB3 does
-  std::string tanh_log_prob = "sb3";      // "sb3": log(1 - tanh^2 + 1e-6); "exact": softplus form
-  uint64_t seed = 0;                      // not a parameter: set by the caller (--seed)
+  double ent_coef_init = 1.0;           // initial entropy coefficient (log of it is optimised)
+  bool learn_ent_coef = true;           // false: fixed at ent_coef_init
+  int64_t train_freq = 1;               // env steps between update rounds
+  int64_t gradient_steps = 1;           // gradient steps per round
+  bool truncation_is_terminal = false;  // the authors' code bootstrapped neither; SB3 does
+  std::string tanh_log_prob = "sb3";    // "sb3": log(1 - tanh^2 + 1e-6); "exact": softplus form
+  uint64_t seed = 0;                    // not a parameter: set by the caller (--seed)
 };
 
 // Throws qavatar_msgs::ConfigError naming the first bad field.
@@ -38,7 +38,8 @@ void validate(const SacConfig& config);
 // (unknown key, wrong type or out of range -> ConfigError, exit 2).
 void declare_sac_parameters(qavatar_msgs::Parameters& params, const std::string& prefix = "sac.");
 // Reads them back and validates (ConfigError).
-SacConfig sac_config_from_parameters(const qavatar_msgs::Parameters& params, const std::string& prefix = "sac.");
+SacConfig sac_config_from_parameters(const qavatar_msgs::Parameters& params,
+                                     const std::string& prefix = "sac.");
 
 // Problem dimensions and discount: from the task, not from the algorithm's config.
 struct SacDims {

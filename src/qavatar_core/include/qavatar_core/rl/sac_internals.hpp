@@ -31,7 +31,8 @@ class ActorQHook {
   // The Q term the actor maximises, [batch] float32, keeping the graph through `actions`
   // [batch, act_dim]; `q_min` [batch] is min_j Q_j(s, a) of SAC's own critic (its parameters
   // receive no gradient). Plain SAC returns q_min.
-  virtual torch::Tensor actor_q(const SacBatch& batch, const torch::Tensor& actions, const torch::Tensor& q_min) = 0;
+  virtual torch::Tensor actor_q(const SacBatch& batch, const torch::Tensor& actions,
+                                const torch::Tensor& q_min) = 0;
 };
 
 }  // namespace qavatar_core

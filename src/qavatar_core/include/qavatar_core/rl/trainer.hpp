@@ -32,24 +32,25 @@ class Sac;
 class ProgressLog;
 
 struct TrainerConfig {
-  int64_t total_steps = 500000;        // environment steps
-  int64_t eval_interval = 2000;        // steps between evaluations (0: never)
-  int64_t eval_episodes = 5;           // deterministic episodes per evaluation
-  int64_t log_interval = 2000;         // steps between progress.csv rows
-  int64_t checkpoint_interval = 20000; // steps between checkpoints (0: only at the end)
+  int64_t total_steps = 500000;          // environment steps
+  int64_t eval_interval = 2000;          // steps between evaluations (0: never)
+  int64_t eval_episodes = 5;             // deterministic episodes per evaluation
+  int64_t log_interval = 2000;           // steps between progress.csv rows
+  int64_t checkpoint_interval = 20000;   // steps between checkpoints (0: only at the end)
   bool checkpoint_replay_buffer = true;  // exact resume needs it; costs disk
-  int64_t keep_checkpoints = 2;        // older ones are deleted
-  uint64_t seed = 0;                   // env episode seeds; the agent has its own
+  int64_t keep_checkpoints = 2;          // older ones are deleted
+  uint64_t seed = 0;                     // env episode seeds; the agent has its own
 };
 
-void declare_trainer_parameters(qavatar_msgs::Parameters& params, const std::string& prefix = "train.");
+void declare_trainer_parameters(qavatar_msgs::Parameters& params,
+                                const std::string& prefix = "train.");
 TrainerConfig trainer_config_from_parameters(const qavatar_msgs::Parameters& params,
                                              const std::string& prefix = "train.");
 
 struct TrainingProgress {
   int64_t steps = 0;
   int64_t total_steps = 0;
-  double steps_per_s = 0.0;        // over the recent window
+  double steps_per_s = 0.0;  // over the recent window
   double eta_s = 0.0;
   int64_t episodes = 0;
   bool has_eval = false;
@@ -100,10 +101,10 @@ class Trainer {
   std::unique_ptr<ProgressLog> log_;
 
   // loop state (checkpointed)
-  int64_t episodes_ = 0;             // episodes started
+  int64_t episodes_ = 0;  // episodes started
   int64_t evaluations_ = 0;
   double best_eval_mean_ = -std::numeric_limits<double>::infinity();
-  double elapsed_s_ = 0.0;           // training wall time before this process
+  double elapsed_s_ = 0.0;            // training wall time before this process
   std::deque<EpisodeRecord> recent_;  // last 100 finished training episodes
   int64_t resumed_at_ = -1;
 

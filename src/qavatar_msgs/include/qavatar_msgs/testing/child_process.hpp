@@ -19,7 +19,9 @@ extern char** environ;
 namespace qavatar_msgs::testing {
 
 // A domain id private to this test process, so concurrent test runs do not see each other.
-inline int private_domain(int offset = 0) { return 10 + static_cast<int>((getpid() + offset) % 200); }
+inline int private_domain(int offset = 0) {
+  return 10 + static_cast<int>((getpid() + offset) % 200);
+}
 
 class Child {
  public:

@@ -35,11 +35,11 @@ class JointVelocityController {
   void update(const double* qvel, const double* bias, double* torque);
 
  private:
-  std::vector<double> kp_, ki_, kd_;           // [n]
-  std::vector<double> torque_min_, torque_max_;  // [n] N m
-  std::vector<double> target_;                 // [n] rad/s
-  std::vector<double> summed_error_;           // [n] rad/s * steps
-  std::vector<double> last_error_;             // [n] rad/s
+  std::vector<double> kp_, ki_, kd_;                                 // [n]
+  std::vector<double> torque_min_, torque_max_;                      // [n] N m
+  std::vector<double> target_;                                       // [n] rad/s
+  std::vector<double> summed_error_;                                 // [n] rad/s * steps
+  std::vector<double> last_error_;                                   // [n] rad/s
   std::vector<std::array<double, kDerivativeWindow>> error_deltas_;  // [n][5] ring buffer
   double velocity_limit_;
   size_t delta_head_ = 0;

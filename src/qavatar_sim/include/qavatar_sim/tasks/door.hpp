@@ -8,7 +8,7 @@ namespace qavatar_sim {
 
 class DoorEnv : public SimEnv {
  public:
-  static constexpr double kBaseX_m = -0.56;       // arm base, facing +x
+  static constexpr double kBaseX_m = -0.56;  // arm base, facing +x
   static constexpr double kSuccessHinge_rad = 0.3;
   // Door placement (robosuite's sampler): the table's top centre (-0.2, -0.35, 0.8) plus
   // x U[0.07, 0.09], y U[-0.01, 0.01], yaw U[-pi/2 - 0.25, -pi/2], applied to the object's

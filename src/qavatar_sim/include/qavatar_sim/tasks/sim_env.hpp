@@ -18,7 +18,6 @@
 
 namespace qavatar_sim {
 
-
 // What a task's evaluation of the current state yields.
 struct Evaluation {
   double reward = 0.0;
@@ -29,8 +28,8 @@ struct Evaluation {
 
 class SimEnv : public qavatar_core::Env {
  public:
-  static constexpr int kSubsteps = 25;            // physics steps per control period
-  static constexpr double kTimestep_s = 0.002;    // physics step
+  static constexpr int kSubsteps = 25;              // physics steps per control period
+  static constexpr double kTimestep_s = 0.002;      // physics step
   static constexpr double kControlPeriod_s = 0.05;  // 20 Hz
   // Version of the Door and Wipe tasks (EnvSpec::task_version). 1: the first re-creation
   // (door head-on in front of the arm); 2: Door composed as robosuite composes it, robosuite's
@@ -75,8 +74,7 @@ class SimEnv : public qavatar_core::Env {
   // scene: "door_scene.xml" or "wipe_scene.xml"; eef_site: the site reported as eef_pos.
   SimEnv(const std::string& task, const RobotSpec& robot, const TaskConfig& config,
          const std::string& scene, bool with_gripper, const std::string& eef_site,
-         double mount_height_m, double base_x_m,
-         std::vector<std::string> object_names);
+         double mount_height_m, double base_x_m, std::vector<std::string> object_names);
 
   // Task objects at reset (after the arm state is set, before mj_forward).
   virtual void randomize(std::mt19937_64& rng) = 0;

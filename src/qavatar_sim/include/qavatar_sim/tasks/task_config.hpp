@@ -18,7 +18,7 @@ struct TaskConfig {
   double initial_noise_rad = 0.02;   // sigma of the rest-pose noise
   bool reward_shaping = true;        // false: sparse task reward only
   double reward_scale = 1.0;
-  std::string models_dir;            // empty: default_models_dir()
+  std::string models_dir;  // empty: default_models_dir()
 };
 
 // ConfigError naming the first field out of range.
@@ -28,6 +28,7 @@ void validate(const TaskConfig& config);
 // `<prefix>reward_shaping`, `<prefix>reward_scale` and `<prefix>models_dir` with the defaults
 // above and their ranges.
 void declare_task_parameters(qavatar_msgs::Parameters& params, const std::string& prefix);
-TaskConfig task_config_from_parameters(const qavatar_msgs::Parameters& params, const std::string& prefix);
+TaskConfig task_config_from_parameters(const qavatar_msgs::Parameters& params,
+                                       const std::string& prefix);
 
 }  // namespace qavatar_sim

@@ -51,8 +51,8 @@ class WipeEnv : public SimEnv {
  private:
   enum GeomRole : unsigned char { kOther = 0, kArm = 1, kTool = 2 };
   struct ContactSummary {
-    int tool = 0;          // contacts involving the tool
-    bool arm = false;      // any arm-link contact
+    int tool = 0;      // contacts involving the tool
+    bool arm = false;  // any arm-link contact
   };
   ContactSummary contacts() const;
   void show_marker(int i, bool visible);
@@ -65,8 +65,8 @@ class WipeEnv : public SimEnv {
   std::vector<unsigned char> geom_role_;  // [ngeom]
   std::array<std::array<double, 3>, kMarkers> markers_{};
   std::array<bool, kMarkers> wiped_{};
-  std::array<double, 3> force_bias_{};   // N, sensor reading after the first controlled step
-  bool force_bias_pending_ = true;       // set at reset; the first evaluate() takes the bias
+  std::array<double, 3> force_bias_{};  // N, sensor reading after the first controlled step
+  bool force_bias_pending_ = true;      // set at reset; the first evaluate() takes the bias
 };
 
 }  // namespace qavatar_sim
