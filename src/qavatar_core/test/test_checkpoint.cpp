@@ -7,6 +7,7 @@
 
 #include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/io/checkpoint.hpp"
+#include "qavatar_core/io/state_list.hpp"
 #include "qavatar_core/rl/sac.hpp"
 #include "qavatar_core/rl/sac_internals.hpp"
 #include "qavatar_msgs/errors.hpp"
@@ -67,6 +68,48 @@ TEST(Crc32, ContinuesAnEarlierValue) {  // CheckpointWriter streams the CRC piec
 std::string file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// One list serves save and load; loading decodes every entry before applying any, so an entry
+// that does not fit (here a tensor of another size) leaves every field as it was.
+TEST_F(CheckpointTest, StateListRoundTripsAndAppliesNothingWhenAnEntryFails) {
+  int64_t count = 7;
+  double value = 0.25;
+  torch::Tensor weights = torch::arange(6, torch::kFloat32);
+  qc::StateList saved;
+  saved.values("scalars", &count, &value);
+  saved.tensor("weights", weights);
+  const std::string path = (dir_ / "state.ckpt").string();
+  {
+    qc::CheckpointWriter w(path);
+    saved.save(w);
+    w.commit();
+  }
+  int64_t count2 = 0;
+  double value2 = 0.0;
+  torch::Tensor weights2 = torch::zeros({6});
+  qc::StateList loaded;
+  loaded.values("scalars", &count2, &value2);
+  loaded.tensor("weights", weights2);
+  loaded.load(qc::CheckpointReader(path));
+  EXPECT_EQ(count2, 7);
+  EXPECT_EQ(value2, 0.25);
+  EXPECT_TRUE(torch::equal(weights2, weights));
+
+  int64_t count3 = -1;
+  double value3 = -1.0;
+  torch::Tensor wrong_size = torch::zeros({5});
+  qc::StateList mismatched;
+  mismatched.values("scalars", &count3, &value3);  // decodes fine ...
+  mismatched.tensor("weights", wrong_size);        // ... this one does not
+  EXPECT_THROW(mismatched.load(qc::CheckpointReader(path)), qc::CheckpointError);
+  EXPECT_EQ(count3, -1) << "nothing is applied when any entry fails";
+  EXPECT_EQ(value3, -1.0);
+  qc::StateList missing;
+  missing.values("scalars", &count3, &value3);
+  missing.values("absent", &count3);
+  EXPECT_THROW(missing.load(qc::CheckpointReader(path)), qc::CheckpointError);
+  EXPECT_EQ(count3, -1);
 }
 
 TEST_F(CheckpointTest, OnDiskLayoutIsUnchanged) {

@@ -12,6 +12,7 @@
 #include "qavatar_core/io/atomic_file.hpp"
 #include "qavatar_core/io/checkpoint.hpp"
 #include "qavatar_core/io/progress_log.hpp"
+#include "qavatar_core/io/state_list.hpp"
 #include "qavatar_core/rl/sac.hpp"
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/parameters.hpp"
@@ -100,34 +101,46 @@ bool Trainer::resume() {
   if (!latest || !std::getline(latest, name) || name.empty()) return false;
   const std::string base = checkpoint_dir() + "/" + name;
   agent_.load_checkpoint(base + ".sac");
-  CheckpointReader state(base + ".state");
-  ByteReader in(state.section("trainer_state"), base + ".state");
-  const auto steps = in.get<int64_t>();
+  int64_t steps = -1;
+  loop_state(&steps).load(CheckpointReader(base + ".state"));
   if (steps != agent_.env_steps()) {
     throw CheckpointError(base + ".state: loop state is at step " + std::to_string(steps) +
                           " but the agent checkpoint at step " +
                           std::to_string(agent_.env_steps()));
   }
-  episodes_ = in.get<int64_t>();
-  evaluations_ = in.get<int64_t>();
-  best_eval_mean_ = in.get<double>();
-  elapsed_s_ = in.get<double>();
-  const auto n = in.get<uint64_t>();
-  recent_.clear();
-  for (uint64_t i = 0; i < n; ++i) {
-    EpisodeRecord r{};
-    r.ret = in.get<double>();
-    r.length = in.get<int64_t>();
-    r.success = in.get<uint8_t>() != 0;
-    recent_.push_back(r);
-  }
-  progress_.has_eval = in.get<uint8_t>() != 0;
-  progress_.last_eval_step = in.get<int64_t>();
-  progress_.last_eval_mean = in.get<double>();
-  progress_.last_eval_std = in.get<double>();
   progress_.best_eval_mean = best_eval_mean_;
   resumed_at_ = steps;
   return true;
+}
+
+StateList Trainer::loop_state(int64_t* steps) {
+  StateList l;
+  l.values("trainer.counters", steps, &episodes_, &evaluations_, &best_eval_mean_, &elapsed_s_);
+  l.add(
+      "trainer.recent",
+      [this](ByteWriter& w) {
+        w.put<uint64_t>(recent_.size());
+        for (const auto& r : recent_) {  // field by field: the struct has padding
+          w.put<double>(r.ret);
+          w.put<int64_t>(r.length);
+          w.put<uint8_t>(r.success ? 1 : 0);
+        }
+      },
+      [this](ByteReader& r) -> std::function<void()> {
+        const auto n = r.get<uint64_t>();
+        if (n > 1000000)
+          throw CheckpointError("trainer.recent: " + std::to_string(n) + " episodes");
+        std::deque<EpisodeRecord> staged(n);
+        for (auto& e : staged) {
+          e.ret = r.get<double>();
+          e.length = r.get<int64_t>();
+          e.success = r.get<uint8_t>() != 0;
+        }
+        return [this, staged] { recent_ = staged; };
+      });
+  l.values("trainer.eval", &progress_.has_eval, &progress_.last_eval_step,
+           &progress_.last_eval_mean, &progress_.last_eval_std);
+  return l;
 }
 
 void Trainer::save_checkpoint() {
@@ -135,26 +148,11 @@ void Trainer::save_checkpoint() {
   const std::string name = checkpoint_name(steps);
   const std::string base = checkpoint_dir() + "/" + name;
   agent_.save_checkpoint(base + ".sac", config_.checkpoint_replay_buffer);
-  ByteWriter out;
-  out.put<int64_t>(steps);
-  out.put<int64_t>(episodes_);
-  out.put<int64_t>(evaluations_);
-  out.put<double>(best_eval_mean_);
-  out.put<double>(elapsed_s_);
-  out.put<uint64_t>(recent_.size());
-  for (const auto& r : recent_) {
-    out.put<double>(r.ret);
-    out.put<int64_t>(r.length);
-    out.put<uint8_t>(r.success ? 1 : 0);
-  }
-  out.put<uint8_t>(progress_.has_eval ? 1 : 0);
-  out.put<int64_t>(progress_.last_eval_step);
-  out.put<double>(progress_.last_eval_mean);
-  out.put<double>(progress_.last_eval_std);
+  int64_t saved_steps = steps;
   CheckpointWriter state(base + ".state");
   state.add("manifest",
             format_manifest({{"kind", "trainer_state"}, {"steps", std::to_string(steps)}}));
-  state.add("trainer_state", out.bytes());
+  loop_state(&saved_steps).save(state);
   state.commit();
   // Only now does `latest` move: a crash before this line leaves the previous one in force.
   write_file_atomically(checkpoint_dir() + "/latest", name + "\n");

@@ -28,6 +28,8 @@ class Parameters;
 
 namespace qavatar_core {
 
+class StateList;
+
 class Sac;
 class ProgressLog;
 
@@ -91,6 +93,9 @@ class Trainer {
   void evaluate_now();
   void write_log_row();
   void save_checkpoint();
+  // The checkpointed loop state as one list; `steps` is the loop's step count (checked against
+  // the agent's on resume).
+  StateList loop_state(int64_t* steps);
   std::string checkpoint_dir() const;
 
   TrainerConfig config_;
