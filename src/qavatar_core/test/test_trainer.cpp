@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "point_mass_env.hpp"
+#include "qavatar_core/io/checkpoint.hpp"
 #include "qavatar_core/io/progress_log.hpp"
 #include "qavatar_core/rl/evaluation.hpp"
 #include "qavatar_core/rl/sac.hpp"
@@ -208,10 +209,38 @@ TEST(Trainer, BestEvalYamlReadsBackToTheSameValues) {
   fs::remove_all(dir);
 }
 
-TEST(Trainer, InterruptedAndResumedRunEqualsAnUninterruptedOne) {
-  // Stops at step 200, a checkpoint and an episode boundary (horizon 20), so the resumed run
-  // must reproduce the uninterrupted one row for row.
-  const std::string a = temp_dir("straight"), b = temp_dir("resumed");
+// Rewrites a loop-state file in the layout of builds before the state list: one
+// "trainer_state" section holding the same fields in order.
+void rewrite_as_legacy_loop_state(const std::string& path) {
+  const qc::CheckpointReader r(path);
+  qc::ByteReader counters(r.section("trainer.counters"), "counters");
+  qc::ByteReader recent(r.section("trainer.recent"), "recent");
+  qc::ByteReader eval(r.section("trainer.eval"), "eval");
+  qc::ByteWriter w;
+  for (int i = 0; i < 3; ++i) w.put<int64_t>(counters.get<int64_t>());  // steps, episodes, evals
+  for (int i = 0; i < 2; ++i) w.put<double>(counters.get<double>());    // best, elapsed
+  const auto n = recent.get<uint64_t>();
+  w.put<uint64_t>(n);
+  for (uint64_t i = 0; i < n; ++i) {
+    w.put<double>(recent.get<double>());
+    w.put<int64_t>(recent.get<int64_t>());
+    w.put<uint8_t>(recent.get<uint8_t>());
+  }
+  w.put<uint8_t>(eval.get<bool>() ? 1 : 0);
+  w.put<int64_t>(eval.get<int64_t>());
+  w.put<double>(eval.get<double>());
+  w.put<double>(eval.get<double>());
+  qc::CheckpointWriter out(path);
+  out.add("manifest", r.section("manifest"));
+  out.add("trainer_state", w.bytes());
+  out.commit();
+}
+
+// Stops at step 200, a checkpoint and an episode boundary (horizon 20), so the resumed run must
+// reproduce the uninterrupted one row for row; `legacy`: the checkpoint's loop state is first
+// rewritten in the older layout.
+void expect_resumed_run_equals_uninterrupted(bool legacy) {
+  const std::string a = temp_dir("straight"), b = temp_dir(legacy ? "resumed_legacy" : "resumed");
   {
     qc::test::PointMassEnv train_env, eval_env;
     qc::Sac sac(small_sac(3), qc::sac_dims_from_spec(train_env.spec()));
@@ -225,6 +254,7 @@ TEST(Trainer, InterruptedAndResumedRunEqualsAnUninterruptedOne) {
     trainer.run([&] { return sac.env_steps() >= 200; }, nullptr);
     EXPECT_EQ(trainer.steps(), 200);
   }
+  if (legacy) rewrite_as_legacy_loop_state(b + "/checkpoints/ckpt_00000200.state");
   {
     qc::test::PointMassEnv train_env, eval_env;
     qc::Sac sac(small_sac(99),
@@ -240,6 +270,15 @@ TEST(Trainer, InterruptedAndResumedRunEqualsAnUninterruptedOne) {
   for (size_t i = 0; i < la.size(); ++i) {
     EXPECT_EQ(without_time_columns(la[i]), without_time_columns(lb[i])) << "row " << i;
   }
+}
+
+TEST(Trainer, InterruptedAndResumedRunEqualsAnUninterruptedOne) {
+  expect_resumed_run_equals_uninterrupted(false);
+}
+
+// Runs checkpointed by builds before the state list still resume exactly.
+TEST(Trainer, ResumesALoopStateWrittenInTheOlderLayout) {
+  expect_resumed_run_equals_uninterrupted(true);
 }
 
 TEST(Trainer, ResumeWithoutCheckpointReportsFalse) {

@@ -102,7 +102,12 @@ bool Trainer::resume() {
   const std::string base = checkpoint_dir() + "/" + name;
   agent_.load_checkpoint(base + ".sac");
   int64_t steps = -1;
-  loop_state(&steps).load(CheckpointReader(base + ".state"));
+  const CheckpointReader state(base + ".state");
+  if (state.has("trainer_state")) {
+    load_legacy_loop_state(state, &steps);
+  } else {
+    loop_state(&steps).load(state);
+  }
   if (steps != agent_.env_steps()) {
     throw CheckpointError(base + ".state: loop state is at step " + std::to_string(steps) +
                           " but the agent checkpoint at step " +
@@ -141,6 +146,34 @@ StateList Trainer::loop_state(int64_t* steps) {
   l.values("trainer.eval", &progress_.has_eval, &progress_.last_eval_step,
            &progress_.last_eval_mean, &progress_.last_eval_std);
   return l;
+}
+
+// Checkpoints written before the state list (one "trainer_state" section, the same fields in
+// order), so that runs started by earlier builds still resume.
+void Trainer::load_legacy_loop_state(const CheckpointReader& state, int64_t* steps) {
+  ByteReader in(state.section("trainer_state"), state.path());
+  *steps = in.get<int64_t>();
+  const auto episodes = in.get<int64_t>();
+  const auto evaluations = in.get<int64_t>();
+  const auto best = in.get<double>();
+  const auto elapsed = in.get<double>();
+  std::deque<EpisodeRecord> recent(in.get<uint64_t>());
+  for (auto& e : recent) {
+    e.ret = in.get<double>();
+    e.length = in.get<int64_t>();
+    e.success = in.get<uint8_t>() != 0;
+  }
+  TrainingProgress p = progress_;
+  p.has_eval = in.get<uint8_t>() != 0;
+  p.last_eval_step = in.get<int64_t>();
+  p.last_eval_mean = in.get<double>();
+  p.last_eval_std = in.get<double>();
+  episodes_ = episodes;
+  evaluations_ = evaluations;
+  best_eval_mean_ = best;
+  elapsed_s_ = elapsed;
+  recent_ = std::move(recent);
+  progress_ = p;
 }
 
 void Trainer::save_checkpoint() {

@@ -29,6 +29,7 @@ class Parameters;
 namespace qavatar_core {
 
 class StateList;
+class CheckpointReader;
 
 class Sac;
 class ProgressLog;
@@ -96,6 +97,7 @@ class Trainer {
   // The checkpointed loop state as one list; `steps` is the loop's step count (checked against
   // the agent's on resume).
   StateList loop_state(int64_t* steps);
+  void load_legacy_loop_state(const CheckpointReader& state, int64_t* steps);
   std::string checkpoint_dir() const;
 
   TrainerConfig config_;
