@@ -9,11 +9,11 @@ hidden_sizes: [256, 256]
 gamma: 0.9
 checkpoint: sac.ckpt
 model_at_steps: 254000    # the training step of the shipped checkpoint
-steps_trained: 284000            # the run's length when it was shipped (paper: 500000)
-train_command: "qavatar train --config config/train_door_panda.yaml --seed 0 --out runs/source_door_panda_s0"
+steps_trained: 332000            # the run's length when it was shipped (paper: 500000)
+train_command: "qavatar train --config config/train_door_panda.yaml --seed 0 --out runs/source_door_panda_s0 --resume"
 train_seed: 0
 train_commit: 57362d8   # the build that trained it
-ship_commit: 3de08e1
+ship_commit: a3361c3
 evaluation:
   command: "qavatar eval --policy src/qavatar_bringup/sources/door_panda/sac.ckpt --task door --robot panda --episodes 20 --seed 0 --json"
   episodes: 20
