@@ -118,6 +118,19 @@ bool Trainer::resume() {
   return true;
 }
 
+// The recent-episode list as both checkpoint layouts store it: a count, then the records.
+std::deque<Trainer::EpisodeRecord> Trainer::read_recent(ByteReader& r) {
+  const auto n = r.get<uint64_t>();
+  if (n > 1000000) throw CheckpointError("trainer.recent: " + std::to_string(n) + " episodes");
+  std::deque<EpisodeRecord> recent(n);
+  for (auto& e : recent) {
+    e.ret = r.get<double>();
+    e.length = r.get<int64_t>();
+    e.success = r.get<uint8_t>() != 0;
+  }
+  return recent;
+}
+
 StateList Trainer::loop_state(int64_t* steps) {
   StateList l;
   l.values("trainer.counters", steps, &episodes_, &evaluations_, &best_eval_mean_, &elapsed_s_);
@@ -132,15 +145,7 @@ StateList Trainer::loop_state(int64_t* steps) {
         }
       },
       [this](ByteReader& r) -> std::function<void()> {
-        const auto n = r.get<uint64_t>();
-        if (n > 1000000)
-          throw CheckpointError("trainer.recent: " + std::to_string(n) + " episodes");
-        std::deque<EpisodeRecord> staged(n);
-        for (auto& e : staged) {
-          e.ret = r.get<double>();
-          e.length = r.get<int64_t>();
-          e.success = r.get<uint8_t>() != 0;
-        }
+        std::deque<EpisodeRecord> staged = read_recent(r);
         return [this, staged] { recent_ = staged; };
       });
   l.values("trainer.eval", &progress_.has_eval, &progress_.last_eval_step,
@@ -157,12 +162,7 @@ void Trainer::load_legacy_loop_state(const CheckpointReader& state, int64_t* ste
   const auto evaluations = in.get<int64_t>();
   const auto best = in.get<double>();
   const auto elapsed = in.get<double>();
-  std::deque<EpisodeRecord> recent(in.get<uint64_t>());
-  for (auto& e : recent) {
-    e.ret = in.get<double>();
-    e.length = in.get<int64_t>();
-    e.success = in.get<uint8_t>() != 0;
-  }
+  std::deque<EpisodeRecord> recent = read_recent(in);
   TrainingProgress p = progress_;
   p.has_eval = in.get<uint8_t>() != 0;
   p.last_eval_step = in.get<int64_t>();

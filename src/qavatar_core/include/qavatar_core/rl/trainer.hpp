@@ -30,6 +30,7 @@ namespace qavatar_core {
 
 class StateList;
 class CheckpointReader;
+class ByteReader;
 
 class Sac;
 class ProgressLog;
@@ -98,6 +99,7 @@ class Trainer {
   // the agent's on resume).
   StateList loop_state(int64_t* steps);
   void load_legacy_loop_state(const CheckpointReader& state, int64_t* steps);
+  static std::deque<EpisodeRecord> read_recent(ByteReader& r);
   std::string checkpoint_dir() const;
 
   TrainerConfig config_;
