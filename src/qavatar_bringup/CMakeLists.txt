@@ -11,13 +11,14 @@ find_package(qavatar_sim REQUIRED)
 
 # --- verbs: `qavatar train`, `qavatar eval` (in-process; no DDS) ---------------------------
 add_library(qavatar_verb_support STATIC verbs/verb_support.cpp)
-target_link_libraries(qavatar_verb_support PUBLIC qavatar_core::core qavatar_msgs::base)
+target_link_libraries(qavatar_verb_support PUBLIC qavatar_core::core qavatar_sim::sim qavatar_msgs::base)
 target_compile_options(qavatar_verb_support PRIVATE ${QAVATAR_WARNINGS})
-foreach(verb train eval)
+foreach(verb train eval transfer fit_flow)
   add_executable(qavatar_verb_${verb} verbs/${verb}.cpp)
   target_link_libraries(qavatar_verb_${verb} PRIVATE qavatar_verb_support qavatar_sim::sim)
   target_compile_options(qavatar_verb_${verb} PRIVATE ${QAVATAR_WARNINGS})
-  set_target_properties(qavatar_verb_${verb} PROPERTIES OUTPUT_NAME ${verb})
+  string(REPLACE "_" "-" verb_name ${verb})  # fit_flow -> `qavatar fit-flow`
+  set_target_properties(qavatar_verb_${verb} PROPERTIES OUTPUT_NAME ${verb_name})
   install(TARGETS qavatar_verb_${verb} DESTINATION lib/qavatar/verbs)
 endforeach()
 

@@ -24,43 +24,14 @@ using qavatar_bringup::Flag;
 
 namespace {
 
-const std::vector<Flag> kFlags = {
-    {"--steps", "train.total_steps", true, "environment steps to train"},
-    {"--seed", "seed", true, "seed of the agent and the env episodes"},
-    {"--out", "out", true, "run directory (default runs/<task>_<robot>_s<seed>)"},
-    {"--resume", "resume", false, "continue from the run directory's newest checkpoint"},
-    {"--threads", "threads", true, "LibTorch and BLAS threads"},
-    {"--task", "task", true, "task name"},
-    {"--robot", "robot", true, "robot name"},
-};
-
-std::string format_duration(double s) {
-  if (!std::isfinite(s) || s <= 0) return "-";
-  const long total = static_cast<long>(s);
-  char buf[32];
-  if (total >= 3600) {
-    std::snprintf(buf, sizeof buf, "%ldh%02ldm", total / 3600, (total % 3600) / 60);
-  } else {
-    std::snprintf(buf, sizeof buf, "%ldm%02lds", total / 60, total % 60);
-  }
-  return buf;
-}
+const std::vector<Flag> kFlags = qavatar_bringup::training_flags();
 
 }  // namespace
 
 int main(int argc, char** argv) {
   return qm::guarded_main("qavatar train", [&] {
-    qm::ShutdownSignal shutdown;
     qm::Parameters params("train");
-    params.declare("task", std::string("door"), "task: door | wipe");
-    params.declare("robot", std::string("panda"), "robot: panda | ur5e");
-    params.declare_range("seed", int64_t{0}, 0, 1e15, "seed of the agent and the env episodes");
-    params.declare("out", std::string(), "run directory (default runs/<task>_<robot>_s<seed>)");
-    params.declare("resume", false, "continue from the newest checkpoint in the run directory");
-    params.declare_range("threads", int64_t{1}, 1, 64, "LibTorch and BLAS threads");
-    qavatar_sim::declare_task_parameters(params, "env.");
-    qc::declare_sac_parameters(params, "sac.");
-    qc::declare_trainer_parameters(params, "train.");
+    qavatar_bringup::declare_training_parameters(params, "door", "panda");
     if (qavatar_bringup::parse_verb_args(params, kFlags, argc, argv)) {
       std::cout
           << "usage: qavatar train --config F [--steps N] [--seed S] [--out DIR] [--resume]\n\n"
@@ -83,11 +54,7 @@ int main(int argc, char** argv) {
     sac_config.seed = seed;
     qc::TrainerConfig trainer_config = qc::trainer_config_from_parameters(params, "train.");
     trainer_config.seed = seed;
-    if (!resume && std::filesystem::exists(out + "/checkpoints/latest")) {
-      throw qm::ConfigError("run directory '" + out +
-                            "' already has checkpoints: pass --resume to continue it, or --out "
-                            "for a new run");
-    }
+    qavatar_bringup::require_fresh_or_resumed(out, resume);
 
     const int threads = static_cast<int>(params.get<int64_t>("threads"));
     qc::set_compute_threads(threads);
@@ -99,51 +66,13 @@ int main(int argc, char** argv) {
       if (!trainer.resume()) throw qm::ConfigError("--resume: no checkpoint in '" + out + "'");
       std::cerr << "qavatar train: resumed " << out << " at step " << trainer.steps() << "\n";
     }
-    qc::write_file_atomically(
-        out + "/config.yaml",
-        "# resolved parameters of this run (source after '#')\n" + params.to_yaml());
-    std::string command;  // one line per invocation (a resumed run adds one)
-    for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
-    qc::AppendFile(out + "/command.txt").append(command + "\n");
+    qavatar_bringup::record_run(out, params, argc, argv);
     std::cerr << "qavatar train: " << task << "/" << robot << " obs "
               << train_env->spec().observation_space.dim() << " act "
               << train_env->spec().action_space.dim() << ", " << trainer_config.total_steps
               << " steps, seed " << seed << ", run directory " << out << "\n";
 
-    const bool tty = ::isatty(STDERR_FILENO);
-    auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
-    auto progress = [&](const qc::TrainingProgress& p) {
-      char buf[256];
-      std::string eval = "-";
-      if (p.has_eval) {
-        char e[96];
-        std::snprintf(e, sizeof e, "%.1f ± %.1f @%lld (best %.1f)", p.last_eval_mean,
-                      p.last_eval_std, static_cast<long long>(p.last_eval_step), p.best_eval_mean);
-        eval = e;
-      }
-      std::snprintf(buf, sizeof buf, "step %lld/%lld (%.1f%%)  %.1f steps/s  ETA %s  eval %s",
-                    static_cast<long long>(p.steps), static_cast<long long>(p.total_steps),
-                    100.0 * p.steps / std::max<int64_t>(p.total_steps, 1), p.steps_per_s,
-                    format_duration(p.eta_s).c_str(), eval.c_str());
-      if (tty) {
-        std::fprintf(stderr, "\r\033[K%s", buf);
-      } else {
-        // Log files get a line every 30 s instead of a redrawn one.
-        const auto now = std::chrono::steady_clock::now();
-        if (now - last_line < std::chrono::seconds(30) && p.steps < p.total_steps) return;
-        last_line = now;
-        std::fprintf(stderr, "%s\n", buf);
-      }
-    };
-    trainer.run([&] { return shutdown.requested(); }, progress);
-    if (tty) std::fprintf(stderr, "\n");
-    if (shutdown.requested()) {
-      std::cerr << "qavatar train: stopped at step " << trainer.steps()
-                << "; checkpoint written, continue with --resume --out " << out << "\n";
-    } else {
-      std::cerr << "qavatar train: done, " << trainer.steps() << " steps; best model in " << out
-                << "/best\n";
-    }
+    qavatar_bringup::run_with_progress("qavatar train", trainer, out);
     return 0;
   });
 }

@@ -1,10 +1,20 @@
 #include "verb_support.hpp"
 
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "qavatar_core/blas_backend.hpp"
+#include "qavatar_core/io/atomic_file.hpp"
+#include "qavatar_core/rl/sac_config.hpp"
 #include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/shutdown.hpp"
+#include "qavatar_sim/tasks/task_config.hpp"
 
 namespace qavatar_bringup {
 
@@ -60,6 +70,106 @@ void report_blas(const std::string& program) {
   if (backend == "reference" || backend == "none") {
     std::cerr << program << ": warning: LibTorch is using the reference BLAS: training will be "
               << "~15x slower. Install libopenblas0-pthread (scripts/install-deps).\n";
+  }
+}
+
+namespace {
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s) || s <= 0) return "-";
+  const long total = static_cast<long>(s);
+  char buf[32];
+  if (total >= 3600) {
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", total / 3600, (total % 3600) / 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", total / 60, total % 60);
+  }
+  return buf;
+}
+
+}  // namespace
+
+std::vector<Flag> training_flags() {
+  return {
+      {"--task", "task", true, "task name"},
+      {"--robot", "robot", true, "robot name"},
+      {"--steps", "train.total_steps", true, "environment steps to train"},
+      {"--seed", "seed", true, "seed of the agent and the env episodes"},
+      {"--out", "out", true, "run directory"},
+      {"--resume", "resume", false, "continue from the run directory's newest checkpoint"},
+      {"--threads", "threads", true, "LibTorch and BLAS threads"},
+  };
+}
+
+void declare_training_parameters(qavatar_msgs::Parameters& params, const std::string& task,
+                                 const std::string& robot) {
+  params.declare("task", task, "task: door | wipe");
+  params.declare("robot", robot, "robot: panda | ur5e");
+  params.declare_range("seed", int64_t{0}, 0, 1e15, "seed of the agent and the env episodes");
+  params.declare("out", std::string(), "run directory (a default under runs/ when empty)");
+  params.declare("resume", false, "continue from the newest checkpoint in the run directory");
+  params.declare_range("threads", int64_t{1}, 1, 64, "LibTorch and BLAS threads");
+  qavatar_sim::declare_task_parameters(params, "env.");
+  qavatar_core::declare_sac_parameters(params, "sac.");
+  qavatar_core::declare_trainer_parameters(params, "train.");
+}
+
+void require_fresh_or_resumed(const std::string& out, bool resume) {
+  if (!resume && std::filesystem::exists(out + "/checkpoints/latest")) {
+    throw qavatar_msgs::ConfigError("run directory '" + out +
+                                    "' already has checkpoints: pass --resume to continue it, or "
+                                    "--out for a new run");
+  }
+}
+
+void record_run(const std::string& out, const qavatar_msgs::Parameters& params, int argc,
+                const char* const* argv) {
+  qavatar_core::write_file_atomically(
+      out + "/config.yaml",
+      "# resolved parameters of this run (source after '#')\n" + params.to_yaml());
+  std::string command;  // one line per invocation (a resumed run adds one)
+  for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
+  qavatar_core::AppendFile(out + "/command.txt").append(command + "\n");
+}
+
+void run_with_progress(
+    const std::string& program, qavatar_core::Trainer& trainer, const std::string& out,
+    const std::function<std::string(const qavatar_core::TrainingProgress&)>& extra) {
+  qavatar_msgs::ShutdownSignal shutdown;
+  const bool tty = ::isatty(STDERR_FILENO);
+  auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  auto progress = [&](const qavatar_core::TrainingProgress& p) {
+    char buf[256];
+    std::string eval = "-";
+    if (p.has_eval) {
+      char e[96];
+      std::snprintf(e, sizeof e, "%.1f ± %.1f @%lld (best %.1f)", p.last_eval_mean, p.last_eval_std,
+                    static_cast<long long>(p.last_eval_step), p.best_eval_mean);
+      eval = e;
+    }
+    std::snprintf(buf, sizeof buf, "step %lld/%lld (%.1f%%)  %.1f steps/s  ETA %s  eval %s",
+                  static_cast<long long>(p.steps), static_cast<long long>(p.total_steps),
+                  100.0 * p.steps / std::max<int64_t>(p.total_steps, 1), p.steps_per_s,
+                  format_duration(p.eta_s).c_str(), eval.c_str());
+    const std::string line = buf + (extra ? extra(p) : std::string());
+    if (tty) {
+      std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    } else {
+      // Log files get a line every 30 s instead of a redrawn one.
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_line < std::chrono::seconds(30) && p.steps < p.total_steps) return;
+      last_line = now;
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+  };
+  trainer.run([&] { return shutdown.requested(); }, progress);
+  if (tty) std::fprintf(stderr, "\n");
+  if (shutdown.requested()) {
+    std::cerr << program << ": stopped at step " << trainer.steps()
+              << "; checkpoint written, continue with --resume --out " << out << "\n";
+  } else {
+    std::cerr << program << ": done, " << trainer.steps() << " steps; best model in " << out
+              << "/best\n";
   }
 }
 

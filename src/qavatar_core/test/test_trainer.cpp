@@ -15,6 +15,7 @@
 #include "qavatar_core/rl/sac.hpp"
 #include "qavatar_core/rl/trainer.hpp"
 #include "qavatar_msgs/errors.hpp"
+#include "run_files.hpp"
 
 namespace qc = qavatar_core;
 namespace fs = std::filesystem;
@@ -51,32 +52,9 @@ class CountingEnv : public qc::Env {
   int t_ = 0;
 };
 
-std::string temp_dir(const std::string& name) {
-  const std::string dir =
-      ::testing::TempDir() + "/qavatar_trainer_" + name + "_" + std::to_string(::getpid());
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::vector<std::string> lines_of(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::string> lines;
-  std::string line;
-  while (std::getline(in, line)) lines.push_back(line);
-  return lines;
-}
-
-// Drops the wall-clock columns (time_elapsed, fps), which differ between runs.
-std::string without_time_columns(const std::string& row) {
-  std::stringstream ss(row);
-  std::string cell, out;
-  int i = 0;
-  while (std::getline(ss, cell, ',')) {
-    if (i != 1 && i != 2) out += cell + ",";
-    ++i;
-  }
-  return out;
-}
+using qc::test::lines_of;
+using qc::test::temp_dir;
+using qc::test::without_time_columns;
 
 TEST(Evaluation, ReturnsLengthsAndSuccessAreCountedPerEpisode) {
   CountingEnv env(4);

@@ -1,5 +1,7 @@
 #include "qavatar_core/io/state_list.hpp"
 
+#include <sstream>
+
 namespace qavatar_core {
 
 void StateList::add(std::string section, Encode encode, Decode decode) {
@@ -53,6 +55,34 @@ void StateList::load(const CheckpointReader& reader) const {
     apply.push_back(e.decode(r));
   }
   for (auto& a : apply) a();
+}
+
+void StateList::random(std::string section, torch::Generator* generator, std::mt19937_64* engine) {
+  add(
+      std::move(section),
+      [=](ByteWriter& w) {
+        const torch::Tensor g = generator->get_state();
+        w.put<int64_t>(g.numel());
+        w.put_bytes(g.data_ptr<uint8_t>(), static_cast<size_t>(g.numel()));
+        std::ostringstream text;
+        text << *engine;
+        w.put_string(text.str());
+      },
+      [=](ByteReader& r) -> std::function<void()> {
+        const auto size = r.get<int64_t>();
+        if (size != generator->get_state().numel())
+          throw CheckpointError("rng: torch generator state has another size");
+        torch::Tensor g = torch::empty({size}, torch::kUInt8);
+        r.get_bytes(g.data_ptr<uint8_t>(), static_cast<size_t>(size));
+        std::mt19937_64 staged;
+        std::istringstream text(r.get_string());
+        text >> staged;
+        if (text.fail()) throw CheckpointError("rng: bad sampling RNG state");
+        return [=] {
+          generator->set_state(g);
+          *engine = staged;
+        };
+      });
 }
 
 void put_tensor(ByteWriter& w, const torch::Tensor& t) {

@@ -30,11 +30,12 @@ torch::Tensor alias(const torch::Tensor& flat, int64_t offset, const std::vector
 
 }  // namespace
 
-FlatParameters::FlatParameters(const std::vector<std::vector<int64_t>>& shapes) : shapes_(shapes) {
+FlatParameters::FlatParameters(const std::vector<std::vector<int64_t>>& shapes, torch::Dtype dtype)
+    : shapes_(shapes) {
   int64_t total = 0;
   for (const auto& s : shapes_) total += product(s);
-  flat_ = torch::zeros({total}, torch::kFloat32);
-  flat_grad_ = torch::zeros({total}, torch::kFloat32);
+  flat_ = torch::zeros({total}, dtype);
+  flat_grad_ = torch::zeros({total}, dtype);
   int64_t offset = 0;
   for (const auto& s : shapes_) {
     torch::Tensor p = alias(flat_, offset, s);
@@ -73,6 +74,7 @@ void FlatAdam::step() {
   denom_.div_(std::sqrt(bias_correction2)).add_(options_.eps);
   // flat() is shared storage with the trainable leaves; update it through a plain alias.
   torch::Tensor values = params_->flat();
+  if (options_.weight_decay > 0) values.mul_(1.0 - options_.lr * options_.weight_decay);
   values.addcdiv_(exp_avg_, denom_, -options_.lr / bias_correction1);
 }
 

@@ -24,38 +24,57 @@ std::vector<std::vector<int64_t>> mlp_parameter_shapes(const MlpSizes& sizes, in
   return shapes;
 }
 
-void init_mlp_uniform(const FlatParameters& params, const MlpSizes& sizes,
-                      torch::Generator& generator) {
+void init_linear_uniform(torch::Tensor weight, torch::Tensor bias, torch::Generator& generator) {
   torch::NoGradGuard no_grad;
-  const auto& p = params.frozen();
-  for (int64_t l = 0; l < sizes.layers(); ++l) {
-    const double bound = 1.0 / std::sqrt(static_cast<double>(sizes.in_of(l)));
-    torch::Tensor w = p[2 * l], b = p[2 * l + 1];
-    w.uniform_(-bound, bound, generator);
-    b.uniform_(-bound, bound, generator);
-  }
+  const double bound = 1.0 / std::sqrt(static_cast<double>(weight.size(-2)));
+  weight.uniform_(-bound, bound, generator);
+  bias.uniform_(-bound, bound, generator);
 }
 
-torch::Tensor mlp_forward(const torch::Tensor& x, const std::vector<torch::Tensor>& params) {
+void init_mlp_uniform(const FlatParameters& params, const MlpSizes& sizes,
+                      torch::Generator& generator) {
+  const auto& p = params.frozen();
+  for (int64_t l = 0; l < sizes.layers(); ++l)
+    init_linear_uniform(p[2 * l], p[2 * l + 1], generator);
+}
+
+namespace {
+
+torch::Tensor activate(const torch::Tensor& h, double negative_slope) {
+  return negative_slope > 0 ? torch::leaky_relu(h, negative_slope) : torch::relu(h);
+}
+
+}  // namespace
+
+torch::Tensor mlp_forward(const torch::Tensor& x, const std::vector<torch::Tensor>& params,
+                          double negative_slope) {
   const size_t layers = params.size() / 2;
   torch::Tensor h = x;
   for (size_t l = 0; l < layers; ++l) {
     h = torch::addmm(params[2 * l + 1], h, params[2 * l]);
-    if (l + 1 < layers) h = torch::relu(h);
+    if (l + 1 < layers) h = activate(h, negative_slope);
   }
   return h;
 }
 
-torch::Tensor stacked_mlp_forward(const torch::Tensor& x,
-                                  const std::vector<torch::Tensor>& params) {
+torch::Tensor stacked_mlp_forward(const torch::Tensor& x, const std::vector<torch::Tensor>& params,
+                                  double negative_slope) {
   const size_t layers = params.size() / 2;
   const int64_t members = params[0].size(0);
   torch::Tensor h = x.dim() == 2 ? x.unsqueeze(0).expand({members, x.size(0), x.size(1)}) : x;
   for (size_t l = 0; l < layers; ++l) {
     h = torch::baddbmm(params[2 * l + 1], h, params[2 * l]);
-    if (l + 1 < layers) h = torch::relu(h);
+    if (l + 1 < layers) h = activate(h, negative_slope);
   }
   return h;
+}
+
+std::vector<torch::Tensor> layer_slice(const std::vector<torch::Tensor>& params, size_t first,
+                                       size_t count) {
+  if (2 * (first + count) > params.size())
+    throw std::out_of_range("layer_slice: not that many layers");
+  return {params.begin() + static_cast<std::ptrdiff_t>(2 * first),
+          params.begin() + static_cast<std::ptrdiff_t>(2 * (first + count))};
 }
 
 Mlp::Mlp(MlpSizes sizes, int64_t members, torch::Generator& generator)

@@ -108,6 +108,16 @@ bool ReplayBuffer::copy_rows(int64_t begin, int64_t count, float* out) const {
   return finite;
 }
 
+bool ReplayBuffer::copy_rows_at(const int64_t* indices, int64_t count, float* out) const {
+  bool finite = true;
+  for (int64_t i = 0; i < count; ++i) {
+    if (indices[i] < 0 || indices[i] >= size_)
+      throw std::out_of_range("ReplayBuffer::copy_rows_at index");
+    finite &= write_row(indices[i], out + i * layout_.width());
+  }
+  return finite;
+}
+
 void ReplayBuffer::write_sections(CheckpointWriter& writer) const {
   ByteWriter meta;
   meta.put<int64_t>(capacity_);

@@ -172,53 +172,32 @@ struct Sac::Impl {
     l.tensor("critic.target", critic.target_parameters().flat());
     l.adam("critic.adam", &critic_optim);
     l.values("entropy", &log_ent_coef, &ent_optim.exp_avg, &ent_optim.exp_avg_sq, &ent_optim.step);
-    l.add(
-        "rng",
-        [this](ByteWriter& w) {
-          const torch::Tensor g = generator.get_state();
-          w.put<int64_t>(g.numel());
-          w.put_bytes(g.data_ptr<uint8_t>(), static_cast<size_t>(g.numel()));
-          std::ostringstream text;
-          text << rng;
-          w.put_string(text.str());
-        },
-        [this](ByteReader& r) -> std::function<void()> {
-          const auto size = r.get<int64_t>();
-          if (size != generator.get_state().numel())
-            throw CheckpointError("rng: torch generator state has another size");
-          torch::Tensor g = torch::empty({size}, torch::kUInt8);
-          r.get_bytes(g.data_ptr<uint8_t>(), static_cast<size_t>(size));
-          std::mt19937_64 staged;
-          std::istringstream text(r.get_string());
-          text >> staged;
-          if (text.fail()) throw CheckpointError("rng: bad sampling RNG state");
-          return [this, g, staged] {
-            generator.set_state(g);
-            rng = staged;
-          };
-        });
+    l.random("rng", &generator, &rng);
     l.values("counters", &env_steps, &n_updates, &n_skipped);
+    if (hook) hook->add_state(l);
     return l;
   }
 
   Manifest manifest() const {
-    return {{"format_version", std::to_string(kCheckpointFormatVersion)},
-            {"algorithm", "sac"},
-            {"obs_dim", std::to_string(dims.obs_dim)},
-            {"act_dim", std::to_string(dims.act_dim)},
-            {"hidden_sizes", list_text(config.hidden_sizes)},
-            {"gamma", exact(dims.gamma)},
-            {"task", dims.task},
-            {"robot", dims.robot},
-            {"task_version", std::to_string(dims.task_version)},
-            {"env_steps", std::to_string(env_steps)},
-            {"n_updates", std::to_string(n_updates)},
-            {"n_skipped", std::to_string(n_skipped)},
-            {"batch_size", std::to_string(config.batch_size)},
-            {"learning_rate", exact(config.learning_rate)},
-            {"tau", exact(config.tau)},
-            {"seed", std::to_string(config.seed)},
-            {"replay_buffer_size", std::to_string(buffer.size())}};
+    Manifest m{{"format_version", std::to_string(kCheckpointFormatVersion)},
+               {"algorithm", "sac"},
+               {"obs_dim", std::to_string(dims.obs_dim)},
+               {"act_dim", std::to_string(dims.act_dim)},
+               {"hidden_sizes", list_text(config.hidden_sizes)},
+               {"gamma", exact(dims.gamma)},
+               {"task", dims.task},
+               {"robot", dims.robot},
+               {"task_version", std::to_string(dims.task_version)},
+               {"env_steps", std::to_string(env_steps)},
+               {"n_updates", std::to_string(n_updates)},
+               {"n_skipped", std::to_string(n_skipped)},
+               {"batch_size", std::to_string(config.batch_size)},
+               {"learning_rate", exact(config.learning_rate)},
+               {"tau", exact(config.tau)},
+               {"seed", std::to_string(config.seed)},
+               {"replay_buffer_size", std::to_string(buffer.size())}};
+    if (hook) hook->add_manifest(m);
+    return m;
   }
 
   SacConfig config;

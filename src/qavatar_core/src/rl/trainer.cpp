@@ -33,8 +33,8 @@ std::string checkpoint_name(int64_t steps) {
   return buf;
 }
 
-const std::vector<std::string>& log_columns() {
-  static const std::vector<std::string> kColumns = {
+std::vector<std::string> log_columns(const std::vector<std::string>& extra_metrics) {
+  std::vector<std::string> columns = {
       "time/total_timesteps", "time/time_elapsed",   "time/fps",
       "time/episodes",        "rollout/ep_rew_mean", "rollout/ep_len_mean",
       "rollout/success_rate", "eval/mean_reward",    "eval/std_reward",
@@ -42,7 +42,8 @@ const std::vector<std::string>& log_columns() {
       "train/n_skipped",      "train/critic_loss",   "train/actor_loss",
       "train/ent_coef",       "train/ent_coef_loss", "train/entropy",
       "train/q_mean"};
-  return kColumns;
+  for (const std::string& key : extra_metrics) columns.push_back("train/" + key);
+  return columns;
 }
 
 }  // namespace
@@ -283,7 +284,8 @@ void Trainer::run(const std::function<bool()>& stop,
                   const std::function<void(const TrainingProgress&)>& progress,
                   double progress_period_s) {
   using clock = std::chrono::steady_clock;
-  log_ = std::make_unique<ProgressLog>(run_dir_ + "/progress.csv", log_columns(), resumed_at_);
+  log_ = std::make_unique<ProgressLog>(run_dir_ + "/progress.csv",
+                                       log_columns(config_.extra_metrics), resumed_at_);
   progress_.total_steps = config_.total_steps;
 
   // An episode starts at the top of the loop, so a checkpoint taken at an episode boundary
@@ -324,6 +326,12 @@ void Trainer::run(const std::function<bool()>& stop,
       for (const char* key : kLogged) {
         auto it = metrics.find(key);
         if (it != metrics.end()) metric_sums_[key] += it->second;
+      }
+      for (const std::string& key : config_.extra_metrics) {
+        auto it = metrics.find(key);
+        if (it == metrics.end()) continue;
+        metric_sums_[key] += it->second;
+        progress_.metrics[key] = it->second;
       }
       ++metric_count_;
     }

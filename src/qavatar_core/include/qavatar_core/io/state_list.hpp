@@ -5,6 +5,7 @@
 // Loading decodes every entry into staging first and applies them only when all decoded: a
 // truncated, corrupt or mismatched file leaves the object as it was.
 #include <functional>
+#include <random>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -32,6 +33,8 @@ class StateList {
   void tensor(std::string section, torch::Tensor target);
   // A FlatAdam's step count and moment estimates.
   void adam(std::string section, FlatAdam* optimiser);
+  // Random number generators: a torch generator's state and a std engine's.
+  void random(std::string section, torch::Generator* generator, std::mt19937_64* engine);
 
   void save(CheckpointWriter& writer) const;
   // Throws CheckpointError (naming the section) and changes nothing when any entry fails.

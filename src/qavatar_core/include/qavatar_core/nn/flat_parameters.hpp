@@ -13,10 +13,13 @@ namespace qavatar_core {
 class FlatParameters {
  public:
   FlatParameters() = default;
-  // One parameter per shape, laid out in order in the flat buffer; zero-initialised.
-  explicit FlatParameters(const std::vector<std::vector<int64_t>>& shapes);
+  // One parameter per shape, laid out in order in the flat buffer; zero-initialised. float32
+  // unless asked (the flow fit's float64 comparison).
+  explicit FlatParameters(const std::vector<std::vector<int64_t>>& shapes,
+                          torch::Dtype dtype = torch::kFloat32);
 
-  // [numel] float32: the values; parameters alias it. Mutate only under NoGradGuard.
+  // [numel] (float32 unless constructed otherwise): the values; parameters alias it. Mutate
+  // only under NoGradGuard.
   const torch::Tensor& flat() const { return flat_; }
   // [numel] float32: gradients; every trainable parameter's .grad() aliases it, so autograd
   // accumulates into it in place.
@@ -46,8 +49,9 @@ class FlatParameters {
   std::vector<torch::Tensor> frozen_;
 };
 
-// Adam (Kingma & Ba; torch.optim.Adam without weight decay/amsgrad, same arithmetic) on a
-// FlatParameters: three fused passes over the flat buffers per step.
+// Adam (Kingma & Ba; torch.optim.Adam without amsgrad, same arithmetic) on a FlatParameters:
+// three fused passes over the flat buffers per step. weight_decay > 0 makes it AdamW
+// (torch.optim.AdamW: decoupled decay, p *= 1 - lr * weight_decay before the Adam step).
 class FlatAdam {
  public:
   struct Options {
@@ -55,6 +59,7 @@ class FlatAdam {
     double beta1 = 0.9;
     double beta2 = 0.999;
     double eps = 1e-8;
+    double weight_decay = 0.0;  // decoupled (AdamW)
   };
   FlatAdam() = default;
   FlatAdam(FlatParameters* params, Options options);

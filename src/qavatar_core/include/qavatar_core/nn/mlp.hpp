@@ -1,6 +1,7 @@
 #pragma once
 
-// Multi-layer perceptrons on FlatParameters: ReLU after every hidden layer, linear output.
+// Multi-layer perceptrons on FlatParameters: ReLU (or a leaky ReLU) after every hidden layer,
+// linear output.
 // Weights are stored [in, out] so a layer is one addmm (x @ W + b) with no transpose.
 // An ensemble of K same-shaped MLPs ("stacked") stores weights [K, in, out] and biases
 // [K, 1, out] and evaluates all members with one batched matmul (baddbmm) per layer.
@@ -27,13 +28,20 @@ struct MlpSizes {
 std::vector<std::vector<int64_t>> mlp_parameter_shapes(const MlpSizes& sizes, int64_t members);
 
 // torch.nn.Linear's default initialisation: weight and bias ~ U(-1/sqrt(in), 1/sqrt(in)).
+// One layer: weight [in, out] or [K, in, out] (in = weight.size(-2)).
+void init_linear_uniform(torch::Tensor weight, torch::Tensor bias, torch::Generator& generator);
 void init_mlp_uniform(const FlatParameters& params, const MlpSizes& sizes,
                       torch::Generator& generator);
 
-// x [batch, in] -> [batch, out] float32.
-torch::Tensor mlp_forward(const torch::Tensor& x, const std::vector<torch::Tensor>& params);
-// x [batch, in] (shared by all members) or [K, batch, in] -> [K, batch, out] float32.
-torch::Tensor stacked_mlp_forward(const torch::Tensor& x, const std::vector<torch::Tensor>& params);
+// x [batch, in] -> [batch, out]. negative_slope 0: ReLU; > 0: LeakyReLU with that slope.
+torch::Tensor mlp_forward(const torch::Tensor& x, const std::vector<torch::Tensor>& params,
+                          double negative_slope = 0.0);
+// x [batch, in] (shared by all members) or [K, batch, in] -> [K, batch, out].
+torch::Tensor stacked_mlp_forward(const torch::Tensor& x, const std::vector<torch::Tensor>& params,
+                                  double negative_slope = 0.0);
+// The parameters of layers [first, first + count) of a parameter list (W, b pairs).
+std::vector<torch::Tensor> layer_slice(const std::vector<torch::Tensor>& params, size_t first,
+                                       size_t count);
 
 // An MLP (or a stack of `members` MLPs) that owns its parameters.
 class Mlp {

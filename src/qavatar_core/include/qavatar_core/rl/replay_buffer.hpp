@@ -56,6 +56,8 @@ class ReplayBuffer {
   bool sample_with_newest(int64_t batch_size, std::mt19937_64& rng, float* out) const;
   // Writes rows [begin, begin + count) in storage order (oldest first) into out.
   bool copy_rows(int64_t begin, int64_t count, float* out) const;
+  // Writes the rows at the given storage indices (each in [0, size())) into out.
+  bool copy_rows_at(const int64_t* indices, int64_t count, float* out) const;
 
   int64_t size() const { return size_; }
   int64_t capacity() const { return capacity_; }

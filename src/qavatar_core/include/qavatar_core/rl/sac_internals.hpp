@@ -3,6 +3,7 @@
 // Torch-level pieces of SAC for algorithms built on it (QAvatar's hybrid critic).
 #include <torch/torch.h>
 
+#include "qavatar_core/io/state_list.hpp"
 #include "qavatar_core/nn/tanh_gaussian_actor.hpp"
 #include "qavatar_core/nn/twin_critic.hpp"
 #include "qavatar_core/rl/sac.hpp"
@@ -33,6 +34,10 @@ class ActorQHook {
   // receive no gradient). Plain SAC returns q_min.
   virtual torch::Tensor actor_q(const SacBatch& batch, const torch::Tensor& actions,
                                 const torch::Tensor& q_min) = 0;
+  // The hook's own state in the agent's checkpoints (e.g. the mapping and its optimiser), and
+  // what it adds to their manifest. A checkpoint is then resumable only with the same hook.
+  virtual void add_state(StateList& list) { (void)list; }
+  virtual void add_manifest(Manifest& manifest) const { (void)manifest; }
 };
 
 }  // namespace qavatar_core

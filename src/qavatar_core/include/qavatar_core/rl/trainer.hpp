@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "qavatar_core/env.hpp"
 #include "qavatar_core/rl/evaluation.hpp"
@@ -44,6 +45,9 @@ struct TrainerConfig {
   bool checkpoint_replay_buffer = true;  // exact resume needs it; costs disk
   int64_t keep_checkpoints = 2;          // older ones are deleted
   uint64_t seed = 0;                     // env episode seeds; the agent has its own
+  // Further keys of the agent's update metrics (e.g. QAvatar's alpha) logged as train/<key>
+  // columns and reported in TrainingProgress::metrics. Not a parameter: set by the caller.
+  std::vector<std::string> extra_metrics = {};
 };
 
 void declare_trainer_parameters(qavatar_msgs::Parameters& params,
@@ -62,6 +66,7 @@ struct TrainingProgress {
   double last_eval_mean = 0.0;
   double last_eval_std = 0.0;
   double best_eval_mean = 0.0;
+  std::map<std::string, double> metrics;  // latest values of TrainerConfig::extra_metrics
 };
 
 class Trainer {

@@ -1,0 +1,36 @@
+# Door: the UR5e learns with the frozen Panda source (QAvatar by default); the cpu profile: 64-wide flow nets (fit-flow --profile cpu), alpha from up to 2e4 samples.
+#   qavatar transfer --config <this file> --source src/qavatar_bringup/sources/door_panda \
+#       [--method sac|qavatar|dqt|fixed_alpha|identity_mapping|ft] [--steps N] [--seed S] [--out DIR] [--resume]
+# The source directory needs flows of this profile: qavatar fit-flow --source DIR --profile cpu
+transfer:
+  ros__parameters:
+    task: door
+    robot: ur5e
+    seed: 0
+    env:
+      horizon: 1000
+      horizon_is_terminal: false
+      reward_shaping: true
+    sac:
+      learning_rate: 0.0003
+      batch_size: 256
+      buffer_size: 1000000
+      learning_starts: 100
+      tau: 0.005
+      hidden_sizes: [256, 256]
+      ent_coef_init: 1.0
+    qavatar:
+      method: qavatar
+      alpha_interval: 1000
+      alpha_samples: 20000
+      mapping_batch_size: 256
+      mapping_learning_rate: 0.0001
+      mapping_weight_decay: 0.01
+      flow_profile: cpu
+    train:
+      total_steps: 100000
+      eval_interval: 2000
+      eval_episodes: 5
+      log_interval: 2000
+      checkpoint_interval: 20000
+      checkpoint_replay_buffer: true

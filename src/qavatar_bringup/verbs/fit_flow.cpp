@@ -1,0 +1,82 @@
+// qavatar fit-flow: fits a source directory's normalizing flows (state and action, or one joint
+// (s, a) flow) to stochastic rollouts of its actor in its own task, and records them, their fit
+// curves and validation figures in the directory and its manifest.yaml.
+#include <iostream>
+
+#include "qavatar_core/blas_backend.hpp"
+#include "qavatar_core/rl/qavatar.hpp"
+#include "qavatar_core/rl/source_flows.hpp"
+#include "qavatar_msgs/errors.hpp"
+#include "qavatar_sim/registry.hpp"
+#include "verb_support.hpp"
+
+namespace qm = qavatar_msgs;
+namespace qc = qavatar_core;
+using qavatar_bringup::Flag;
+
+namespace {
+
+const std::vector<Flag> kFlags = {
+    {"--source", "source", true, "source directory (manifest.yaml, sac.ckpt)"},
+    {"--profile", "profile", true, "flow profile: paper (256-wide nets) | cpu (64-wide)"},
+    {"--samples", "samples", true, "(s, a) pairs from stochastic rollouts"},
+    {"--max-epochs", "max_epochs", true, "upper bound on epochs"},
+    {"--patience", "patience", true, "epochs without validation improvement before stopping"},
+    {"--learning-rate", "learning_rate", true, "Adam learning rate"},
+    {"--joint", "joint", false, "one (s, a) flow instead of separate state and action flows"},
+    {"--float64", "float64", false, "fit in float64 (the authors' precision)"},
+    {"--seed", "seed", true, "seed of the rollouts, split and initialisation"},
+    {"--threads", "threads", true, "LibTorch and BLAS threads"},
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return qm::guarded_main("qavatar fit-flow", [&] {
+    const qc::FlowProfile d;
+    qm::Parameters params("fit_flow");
+    params.declare("source", std::string(), "source directory (manifest.yaml, sac.ckpt)");
+    params.declare_choice("profile", d.name, {"paper", "cpu"},
+                          "flow widths: paper = 6 couplings of 256-wide nets, cpu = 64-wide");
+    params.declare_range("samples", d.samples, 100, 1e8, "(s, a) pairs collected");
+    params.declare_range("max_epochs", d.max_epochs, 1, 1e6, "upper bound on epochs");
+    params.declare_range("patience", d.patience, 1, 1e6,
+                         "epochs without validation improvement before stopping");
+    params.declare_range("learning_rate", d.learning_rate, 1e-9, 1.0, "Adam learning rate");
+    params.declare_range("batch_size", d.batch_size, 1, 1e6, "minibatch size");
+    params.declare("joint", false, "one (s, a) flow instead of separate state and action flows");
+    params.declare("float64", false, "fit in float64 (the authors' precision)");
+    params.declare_range("seed", int64_t{0}, 0, 1e15, "seed");
+    params.declare_range("threads", int64_t{1}, 1, 64, "LibTorch and BLAS threads");
+    qavatar_sim::declare_task_parameters(params, "env.");
+    if (qavatar_bringup::parse_verb_args(params, kFlags, argc, argv)) {
+      std::cout << "usage: qavatar fit-flow --source DIR [--profile paper|cpu] [--samples N] "
+                   "[--max-epochs N] [--patience N] [--joint] [--float64]\n\n"
+                << qavatar_bringup::flags_help(kFlags) << "\n"
+                << params.help();
+      return 0;
+    }
+    const std::string dir = params.get<std::string>("source");
+    if (dir.empty()) throw qm::ConfigError("--source DIR is required");
+    qc::FlowProfile profile = qc::builtin_flow_profile(params.get<std::string>("profile"));
+    profile.samples = params.get<int64_t>("samples");
+    profile.max_epochs = params.get<int64_t>("max_epochs");
+    profile.patience = params.get<int64_t>("patience");
+    profile.learning_rate = params.get<double>("learning_rate");
+    profile.batch_size = params.get<int64_t>("batch_size");
+    profile.joint = params.get<bool>("joint");
+    profile.float64 = params.get<bool>("float64");
+    profile.seed = static_cast<uint64_t>(params.get<int64_t>("seed"));
+    const qc::SourceManifest m = qc::read_source_manifest(dir);
+    auto env = qavatar_sim::make_env(m.task, m.robot,
+                                     qavatar_sim::task_config_from_parameters(params, "env."));
+    qc::set_compute_threads(static_cast<int>(params.get<int64_t>("threads")));
+    qavatar_bringup::report_blas("qavatar fit-flow");
+    qc::fit_source_flows(dir, *env, profile, [](const std::string& line) {
+      std::cerr << "qavatar fit-flow: " << line << "\n";
+    });
+    std::cerr << "qavatar fit-flow: flows of profile '" << profile.name << "' written to " << dir
+              << " and " << m.manifest_path << "\n";
+    return 0;
+  });
+}

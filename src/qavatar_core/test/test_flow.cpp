@@ -1,0 +1,166 @@
+// RealNVP flow, its prior and fit, the mapping network and the source decoder.
+#include <ATen/CPUGeneratorImpl.h>
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "qavatar_core/io/checkpoint.hpp"
+#include "qavatar_core/nn/flow.hpp"
+#include "qavatar_core/nn/mapping.hpp"
+#include "qavatar_msgs/errors.hpp"
+
+namespace qc = qavatar_core;
+
+namespace {
+
+torch::Generator gen(uint64_t seed) { return at::detail::createCPUGenerator(seed); }
+
+// A flow at its initialisation (torch.nn.Linear's): already far from the identity.
+qc::RealNvp perturbed_flow(int64_t dim, torch::Dtype dtype, uint64_t seed) {
+  torch::Generator g = gen(seed);
+  return qc::RealNvp({dim, 6, 32}, g, dtype);
+}
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("qavatar_test_flow_" + name)).string();
+}
+
+}  // namespace
+
+TEST(Flow, InverseUndoesForwardForStateActionAndJointSizes) {
+  for (int64_t dim : {8, 46, 54}) {
+    qc::RealNvp flow = perturbed_flow(dim, torch::kFloat32, 1);
+    torch::Generator g = gen(2);
+    const torch::Tensor x = torch::randn({64, dim}, g, torch::TensorOptions());
+    torch::NoGradGuard no_grad;
+    const torch::Tensor z = flow.forward(x).first;
+    ASSERT_GT((z - x).abs().max().item<double>(), 1e-2) << "the flow must not be the identity";
+    const torch::Tensor back = flow.inverse(z);
+    EXPECT_LT((back - x).abs().max().item<double>(), 1e-4) << "dim " << dim;
+  }
+}
+
+TEST(Flow, LogDetEqualsFiniteDifferenceJacobian) {
+  const int64_t d = 4;
+  qc::RealNvp flow = perturbed_flow(d, torch::kFloat64, 3);
+  torch::Generator g = gen(4);
+  const torch::Tensor x = torch::randn({1, d}, g, torch::TensorOptions().dtype(torch::kFloat64));
+  torch::NoGradGuard no_grad;
+  const double log_det = flow.forward(x).second.item<double>();
+  torch::Tensor jac = torch::empty({d, d}, torch::kFloat64);
+  const double h = 1e-6;
+  for (int64_t j = 0; j < d; ++j) {
+    torch::Tensor e = torch::zeros({1, d}, torch::kFloat64);
+    e[0][j] = h;
+    const torch::Tensor col = (flow.forward(x + e).first - flow.forward(x - e).first) / (2 * h);
+    jac.select(1, j).copy_(col[0]);
+  }
+  const double fd = std::log(std::abs(torch::det(jac).item<double>()));
+  EXPECT_NEAR(log_det, fd, 1e-5);
+  EXPECT_GT(std::abs(log_det), 0.1) << "a trivial log-det would pass vacuously";
+}
+
+TEST(Flow, MollifiedUniformPriorIsFlatInsideTheBoxAndSteepOutside) {
+  const torch::Tensor z =
+      torch::tensor({{0.0, 0.99}, {-1.0, 1.0}, {1.0 + 1e-4, 0.0}}, torch::kFloat64);
+  const torch::Tensor lp = qc::mollified_uniform_log_prob(z, 1e-4);
+  const double inside = -0.5 * std::log(2 * M_PI);
+  EXPECT_NEAR(lp[0].item<double>(), inside, 1e-12);
+  EXPECT_NEAR(lp[1].item<double>(), inside, 1e-12);
+  EXPECT_NEAR(lp[2].item<double>(), inside - 0.5, 1e-6);  // violation of one sigma
+}
+
+TEST(Flow, FitToABoxUniformSampleMapsTheLatentBoxInsideTheData) {
+  // Data: uniform on the box [-0.5, 1.5] x [0, 2]. (In 3-D the same short fit reaches only
+  // 0.96-0.98: the stiff prior makes the flow approach the box from inside, slowly; see
+  // docs/benchmarks.md, flows.)
+  torch::Generator g = gen(5);
+  const torch::Tensor u = torch::rand({4000, 2}, g, torch::TensorOptions());
+  const torch::Tensor lo = torch::tensor({-0.5, 0.0}).to(torch::kFloat32);
+  const torch::Tensor data = lo + 2.0 * u;
+  torch::Generator init = gen(6);
+  qc::RealNvp flow({2, 6, 32}, init);
+  qc::FlowFitConfig config;
+  config.learning_rate = 1e-3;
+  config.batch_size = 256;
+  config.max_epochs = 300;
+  config.patience = 300;
+  const qc::FlowFitResult r = qc::fit_flow(flow, data, config);
+  ASSERT_EQ(r.curve.size(), 300u);
+  EXPECT_LT(r.curve[r.best_epoch - 1].val_nll, r.curve.front().val_nll) << "the fit did not learn";
+  EXPECT_GE(r.validity.accuracy, 0.99) << "latent box samples outside the data's bounding box";
+  EXPECT_GE(r.validity.recall, 0.95);
+  EXPECT_EQ(r.val_size + r.train_size, 4000);
+  EXPECT_EQ(r.val_size, 200);  // the 95/5 split
+}
+
+TEST(Flow, SavedFlowLoadsBackWithItsNormalisation) {
+  qc::RealNvp flow = perturbed_flow(5, torch::kFloat32, 7);
+  torch::Generator g = gen(8);
+  const torch::Tensor raw = torch::randn({100, 5}, g, torch::TensorOptions()) * 3.0 + 1.0;
+  const qc::FlowNormalisation norm = qc::FlowNormalisation::of_data(raw);
+  const std::string path = temp_path("roundtrip.ckpt");
+  qc::save_flow(path, flow, norm);
+  const qc::FittedFlow loaded = qc::load_flow(path);
+  torch::NoGradGuard no_grad;
+  const torch::Tensor z = torch::rand({10, 5}, g, torch::TensorOptions()) * 2 - 1;
+  EXPECT_LT((loaded.flow.inverse(z) - flow.inverse(z)).abs().max().item<double>(), 1e-6);
+  ASSERT_EQ(loaded.normalisation.mean.size(), 5u);
+  EXPECT_DOUBLE_EQ(loaded.normalisation.mean[2], norm.mean[2]);
+  EXPECT_NEAR(norm.normalise(raw).std(0, false).mean().item<double>(), 1.0, 1e-5);
+  std::filesystem::remove(path);
+}
+
+TEST(Flow, AFileThatIsNotAFlowIsRefusedByName) {
+  const std::string path = temp_path("not_a_flow.ckpt");
+  qc::CheckpointWriter w(path);
+  w.add("manifest", qc::format_manifest({{"kind", "something_else"}}));
+  w.commit();
+  try {
+    qc::load_flow(path);
+    FAIL() << "expected ConfigError";
+  } catch (const qavatar_msgs::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("something_else"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+  EXPECT_THROW(qc::load_flow(temp_path("missing.ckpt")), qc::CheckpointError);
+}
+
+TEST(Mapping, OutputIsALatentInsideTheOpenBoxAndGradientsReachTheAction) {
+  torch::Generator g = gen(9);
+  qc::MappingNetwork m(51, 7, 54, g);
+  const torch::Tensor obs = torch::randn({16, 51}, g, torch::TensorOptions()) * 10;
+  const torch::Tensor act = torch::rand({16, 7}, g, torch::TensorOptions()).requires_grad_(true);
+  const torch::Tensor z = m.forward(obs, act, /*frozen=*/true);
+  EXPECT_EQ(z.size(1), 54);
+  EXPECT_LT(z.abs().max().item<double>(), 1.0);
+  z.sum().backward();
+  EXPECT_GT(act.grad().abs().sum().item<double>(), 0.0);
+  EXPECT_EQ(m.parameters().flat_grad().abs().sum().item<double>(), 0.0)
+      << "a frozen forward must not train the mapping";
+}
+
+TEST(Mapping, DecoderGivesSourceStatesDenormalisedAndActionsClipped) {
+  torch::Generator g = gen(10);
+  qc::FlowNormalisation sn;
+  sn.mean = {10.0, -5.0, 0.0};
+  sn.std = {2.0, 1.0, 0.5};
+  qc::FittedFlow state{qc::RealNvp({3, 2, 8}, g), sn};
+  qc::FittedFlow action{qc::RealNvp({2, 2, 8}, g), qc::FlowNormalisation::identity(2)};
+  {
+    torch::NoGradGuard no_grad;
+    torch::Tensor p = action.flow.parameters().flat();
+    p.mul_(20.0);  // an action flow that overshoots the action box
+  }
+  const qc::SourceDecoder decoder =
+      qc::SourceDecoder::separate(std::move(state), std::move(action));
+  torch::NoGradGuard no_grad;
+  const torch::Tensor z = torch::rand({200, 5}, g, torch::TensorOptions()) * 2 - 1;
+  const torch::Tensor x = decoder.decode(z);
+  ASSERT_EQ(x.size(1), 5);
+  EXPECT_LE(x.narrow(1, 3, 2).abs().max().item<double>(), 1.0);
+  EXPECT_GT(x.select(1, 0).mean().item<double>(), 5.0) << "state not de-normalised";
+}
