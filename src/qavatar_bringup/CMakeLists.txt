@@ -27,6 +27,14 @@ target_compile_options(qavatar_verb_export_policy PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_verb_export_policy PROPERTIES OUTPUT_NAME export-policy)
 install(TARGETS qavatar_verb_export_policy DESTINATION lib/qavatar/verbs)
 
+# `qavatar tabular`: the finite-MDP prototype (Eigen; only the flag parsing comes from the
+# verb support library).
+add_executable(qavatar_verb_tabular verbs/tabular.cpp)
+target_link_libraries(qavatar_verb_tabular PRIVATE qavatar_verb_support qavatar_core::tabular)
+target_compile_options(qavatar_verb_tabular PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_verb_tabular PROPERTIES OUTPUT_NAME tabular)
+install(TARGETS qavatar_verb_tabular DESTINATION lib/qavatar/verbs)
+
 install(PROGRAMS scripts/qavatar DESTINATION bin)
 install(DIRECTORY sources/ DESTINATION share/qavatar_bringup/sources)
 install(FILES package.xml DESTINATION share/qavatar_bringup)
@@ -41,4 +49,7 @@ if(BUILD_TESTING)
            $<TARGET_FILE:qavatar_verb_train> $<TARGET_FILE:qavatar_verb_eval>
            ${CMAKE_CURRENT_SOURCE_DIR}/../../config)
   set_tests_properties(test_train_eval PROPERTIES TIMEOUT 600)
+  # `qavatar tabular`: exit codes, the toy's figures, --json parses.
+  add_test(NAME test_tabular_verb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_tabular_verb.sh
+           $<TARGET_FILE:qavatar_verb_tabular>)
 endif()

@@ -44,6 +44,23 @@ target_precompile_headers(qavatar_core_core PRIVATE <torch/torch.h>)
 set_target_properties(qavatar_core_core PROPERTIES EXPORT_NAME core)
 add_library(qavatar_core::core ALIAS qavatar_core_core)
 
+# --- tabular: the finite-MDP prototype of QAvatar (Eigen only: no LibTorch, no PCH) ---------
+add_library(qavatar_core_tabular
+  src/tabular/finite_mdp.cpp
+  src/tabular/grid_toy.cpp
+  src/tabular/lspe.cpp
+  src/tabular/mapping.cpp
+  src/tabular/mdp_generator.cpp
+  src/tabular/policy_evaluation.cpp
+  src/tabular/qavatar.cpp)
+target_include_directories(qavatar_core_tabular PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(qavatar_core_tabular PUBLIC Eigen3::Eigen)
+target_compile_options(qavatar_core_tabular PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_core_tabular PROPERTIES EXPORT_NAME tabular)
+add_library(qavatar_core::tabular ALIAS qavatar_core_tabular)
+
 # --- benchmark: `qavatar bench sac_update` ---------------------------------------------------
 add_executable(bench_sac_update bench/sac_update.cpp)
 target_link_libraries(bench_sac_update PRIVATE qavatar_core_core)
@@ -62,7 +79,7 @@ install(DIRECTORY include/ DESTINATION include)
 # One export set per component (see cmake/qavatar_coreConfig.cmake.in): a project that asks for
 # `env` never looks for LibTorch.
 install(TARGETS qavatar_core_env EXPORT qavatar_core_envTargets)
-install(TARGETS qavatar_core_core EXPORT qavatar_core_coreTargets
+install(TARGETS qavatar_core_core qavatar_core_tabular EXPORT qavatar_core_coreTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
 install(TARGETS bench_sac_update DESTINATION lib/qavatar/bench)
 install(EXPORT qavatar_core_envTargets NAMESPACE qavatar_core:: DESTINATION share/qavatar_core/cmake)
@@ -79,6 +96,10 @@ if(BUILD_TESTING)
   target_link_libraries(test_env PRIVATE qavatar_core_env GTest::gtest_main)
   target_compile_options(test_env PRIVATE ${QAVATAR_WARNINGS})
   add_test(NAME test_env COMMAND test_env --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_env.gtest.xml)
+  add_executable(test_tabular test/test_tabular.cpp)
+  target_link_libraries(test_tabular PRIVATE qavatar_core_tabular GTest::gtest_main)
+  target_compile_options(test_tabular PRIVATE ${QAVATAR_WARNINGS})
+  add_test(NAME test_tabular COMMAND test_tabular --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_tabular.gtest.xml)
   foreach(t test_nn test_replay_buffer test_sac test_checkpoint test_trainer)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE qavatar_core_core GTest::gtest_main)

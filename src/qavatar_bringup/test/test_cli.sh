@@ -11,17 +11,7 @@ printf '#!/bin/sh\necho "{\\"bench\\":\\"fake\\"}"\nexit 0\n' > "$tmp/lib/qavata
 chmod +x "$tmp/lib/qavatar/verbs/greet" "$tmp/lib/qavatar/bench/bench_fake"
 q="$tmp/bin/qavatar"
 export AMENT_PREFIX_PATH="" CMAKE_PREFIX_PATH=""
-pass=0 fail=0
-check() {  # check NAME EXPECTED_CODE EXPECTED_SUBSTRING cmd...
-  local name=$1 code=$2 want=$3; shift 3
-  local out rc
-  out=$("$@" 2>&1); rc=$?
-  if [ "$rc" -eq "$code" ] && [[ "$out" == *"$want"* ]]; then
-    pass=$((pass + 1))
-  else
-    fail=$((fail + 1)); echo "FAIL $name: rc=$rc out=$out"
-  fi
-}
+. "$(dirname "$0")/check.sh"
 check "verb dispatch passes args" 0 "hello a b" "$q" greet a b
 check "help lists installed verbs" 0 "greet" "$q" --help
 check "no verb is a usage error" 2 "usage: qavatar" "$q"

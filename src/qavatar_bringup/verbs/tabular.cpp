@@ -1,0 +1,313 @@
+// qavatar tabular toy [--json] | qavatar tabular run [...]: the finite-MDP prototype of QAvatar
+// (qavatar_core::tabular). `toy` prints the appendix grid's two candidate mappings with their
+// dynamics-cycle-consistency and cross-domain Bellman losses; `run` runs Q-NPG / DQT / QAvatar
+// on a generated MDP pair and prints the sub-optimality per iteration beside the bound.
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "qavatar_core/tabular/grid_toy.hpp"
+#include "qavatar_core/tabular/mdp_generator.hpp"
+#include "qavatar_core/tabular/policy_evaluation.hpp"
+#include "qavatar_core/tabular/qavatar.hpp"
+#include "qavatar_msgs/errors.hpp"
+#include "verb_support.hpp"
+
+namespace qm = qavatar_msgs;
+namespace tab = qavatar_core::tabular;
+using qavatar_bringup::Flag;
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: qavatar tabular toy [--json]\n"
+    "       qavatar tabular run [--method qnpg|dqt|qavatar|all] [--sources KINDS] [--alpha "
+    "smooth|indicator]\n"
+    "                           [--states S] [--actions A] [--branching B] [--gamma G]\n"
+    "                           [--iterations T] [--samples N] [--seed S] [--json]\n";
+
+std::string json_list(const std::vector<double>& v) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "[";
+  for (size_t i = 0; i < v.size(); ++i) out << (i ? "," : "") << v[i];
+  out << "]";
+  return out.str();
+}
+
+std::string json_strings(const std::vector<std::string>& v) {
+  std::string out = "[";
+  for (size_t i = 0; i < v.size(); ++i) out += (i ? ",\"" : "\"") + v[i] + "\"";
+  return out + "]";
+}
+
+// ---- toy ---------------------------------------------------------------------------------
+
+int toy(int argc, const char* const* argv) {
+  const std::vector<Flag> flags = {{"--json", "json", false, "print one JSON object"}};
+  qm::Parameters params("tabular");
+  params.declare("json", false, "print one JSON object instead of a table");
+  if (qavatar_bringup::parse_verb_args(params, flags, argc, argv)) {
+    std::cout << kUsage << "\n" << qavatar_bringup::flags_help(flags);
+    return 0;
+  }
+  const auto g = tab::make_grid_toy();
+  struct Row {
+    const char* key;
+    const char* name;
+    const tab::DomainMapping* m;
+  };
+  const std::vector<Row> rows = {{"traj_a", "onto Traj-A", &g.onto_traj_a},
+                                 {"traj_b", "onto Traj-B", &g.onto_traj_b}};
+  std::vector<std::string> path;  // the target's optimal trajectory, binary labels
+  for (const auto& x : g.target_trajectory) path.push_back(g.target_labels[x.state]);
+  path.push_back(g.target_labels[g.target_trajectory.back().next_state]);
+  auto image = [&](const tab::DomainMapping& m) {
+    std::vector<std::string> out;
+    for (const auto& x : g.target_trajectory) out.push_back(g.source_labels[m.state[x.state]]);
+    out.push_back(g.source_labels[m.state[g.target_trajectory.back().next_state]]);
+    return out;
+  };
+  if (params.get<bool>("json")) {
+    std::printf(
+        "{\"gamma\":%.4g,\"source_free_cells\":%s,\"target_free_cells\":%s,"
+        "\"start\":\"(0,0)\",\"end\":\"(0,2)\",\"end_reward\":1,\"treasure\":\"(2,2)\","
+        "\"treasure_reward\":0.5,\"target_optimal_trajectory\":%s,\"mappings\":{",
+        g.target.gamma, json_strings(g.source_labels).c_str(),
+        json_strings(g.target_labels).c_str(), json_strings(path).c_str());
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const auto l = tab::evaluate_mapping(g, *rows[i].m);
+      std::printf(
+          "%s\"%s\":{\"source_trajectory\":%s,\"cycle_loss\":%.10g,\"bellman_loss\":%.10g,"
+          "\"max_abs_residual\":%.10g,\"residuals\":%s}",
+          i ? "," : "", rows[i].key, json_strings(image(*rows[i].m)).c_str(), l.cycle_loss,
+          l.bellman_loss, l.max_abs_residual(), json_list(l.residuals).c_str());
+    }
+    std::printf("}}\n");
+    return 0;
+  }
+  std::printf("appendix toy: 3x3 grid, actions up/right, gamma %.2f\n", g.target.gamma);
+  std::printf("  source free cells (decimal): %s\n", json_strings(g.source_labels).c_str());
+  std::printf("  target free cells (binary):  %s\n", json_strings(g.target_labels).c_str());
+  std::printf(
+      "  start (0,0); end (0,2): +1 on arrival; treasure (2,2): +0.5 on first arrival, "
+      "no move leaves it\n");
+  std::printf("  (target: start (0,0,0,0), end (0,0,1,1), treasure (1,1,1,1))\n");
+  std::printf("  target optimal trajectory: %s\n\n", json_strings(path).c_str());
+  std::printf("%-12s %-40s %11s %13s %14s  residuals\n", "mapping", "source trajectory",
+              "cycle loss", "Bellman loss", "max|residual|");
+  for (const auto& row : rows) {
+    const auto l = tab::evaluate_mapping(g, *row.m);
+    std::string res;
+    char buf[32];
+    for (double r : l.residuals) {
+      std::snprintf(buf, sizeof buf, " %+.4f", r);
+      res += buf;
+    }
+    std::printf("%-12s %-40s %11.6f %13.6f %14.6f %s\n", row.name,
+                json_strings(image(*row.m)).c_str(), l.cycle_loss, l.bellman_loss,
+                l.max_abs_residual(), res.c_str());
+  }
+  std::printf(
+      "\nBellman loss: mean squared cross-domain residual over the 4 transitions; cycle "
+      "loss: total variation between mapped target and source next states.\n");
+  return 0;
+}
+
+// ---- run ---------------------------------------------------------------------------------
+
+const std::vector<Flag> kRunFlags = {
+    {"--method", "method", true, "qnpg | dqt | qavatar | all"},
+    {"--sources", "sources", true,
+     "source kinds, comma-separated: same,negated,permuted,unrelated"},
+    {"--alpha", "alpha", true, "QAvatar's weight rule: smooth | indicator"},
+    {"--states", "states", true, "target states S"},
+    {"--actions", "actions", true, "target actions A"},
+    {"--branching", "branching", true, "successor states per (s, a)"},
+    {"--gamma", "gamma", true, "discount factor"},
+    {"--iterations", "iterations", true, "NPG iterations T"},
+    {"--samples", "samples", true, "on-policy samples per iteration N"},
+    {"--reward-noise", "reward_noise", true, "std of Gaussian noise on sampled rewards"},
+    {"--sweeps", "sweeps", true, "coordinate-descent sweeps of the mapping fit"},
+    {"--seed", "seed", true, "seed of the sampling"},
+    {"--mdp-seed", "mdp_seed", true, "seed of the generated MDPs"},
+    {"--every", "every", true, "print every k-th iteration"},
+    {"--json", "json", false, "print one JSON object"},
+};
+
+void declare_run(qm::Parameters& p) {
+  p.declare_choice("method", "all", {"qnpg", "dqt", "qavatar", "all"}, "method(s) to run");
+  p.declare("sources", std::string("same"), "source MDP kinds derived from the target");
+  p.declare_choice("alpha", "smooth", {"smooth", "indicator"}, "QAvatar's weight rule");
+  p.declare_range("states", int64_t{4}, 1, 200, "target states");
+  p.declare_range("actions", int64_t{2}, 1, 20, "target actions");
+  p.declare_range("branching", int64_t{2}, 1, 200, "successor states per pair (<= states)");
+  p.declare_range("gamma", 0.5, 0.0, 0.999, "discount factor");
+  p.declare_range("iterations", int64_t{100}, 1, 100000, "NPG iterations T");
+  p.declare_range("samples", int64_t{8}, 2, 10000000, "samples per iteration N");
+  p.declare_range("reward_noise", 0.0, 0.0, 100.0, "reward noise std");
+  p.declare_range("sweeps", int64_t{0}, 0, 1000, "coordinate-descent sweeps (0: identity only)");
+  p.declare_range("seed", int64_t{0}, 0, 1e15, "sampling seed");
+  p.declare_range("mdp_seed", int64_t{100}, 0, 1e15, "MDP generator seed");
+  p.declare_range("every", int64_t{10}, 1, 100000, "print every k-th iteration");
+  p.declare("json", false, "print one JSON object instead of tables");
+}
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream in(list);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+void print_table(const tab::RunResult& r, int every) {
+  std::printf("%6s %10s %10s %-16s %9s %-18s %10s\n", "iter", "subopt", "avg", "alpha", "eps_td^",
+              "eps_cd^", "E|f-Q^pi|");
+  double sum = 0.0;
+  for (size_t t = 0; t < r.iterations.size(); ++t) {
+    const auto& it = r.iterations[t];
+    sum += it.suboptimality;
+    if ((t + 1) % every != 0 && t != 0 && t + 1 != r.iterations.size()) continue;
+    std::string alpha, cd;
+    char buf[32];
+    for (double a : it.alpha) {
+      std::snprintf(buf, sizeof buf, "%s%.3f", alpha.empty() ? "" : ",", a);
+      alpha += buf;
+    }
+    for (double e : it.cd_error_estimate) {
+      std::snprintf(buf, sizeof buf, "%s%.4f", cd.empty() ? "" : ",", e);
+      cd += buf;
+    }
+    std::printf("%6zu %10.5f %10.5f %-16s %9.4f %-18s %10.4f\n", t + 1, it.suboptimality,
+                sum / (t + 1), alpha.empty() ? "-" : alpha.c_str(), it.td_error_estimate,
+                cd.empty() ? "-" : cd.c_str(), it.hybrid_error);
+  }
+  const auto& b = r.bound;
+  std::printf(
+      "average sub-optimality %.5f | bound (a)+(b) %.4f (%.1fx), (a)+(c) %.4f (%.1fx) | "
+      "(a) %.4f, C %.3f, mu_min %.4f\n\n",
+      r.average_suboptimality, b.via_value(), b.via_value() / r.average_suboptimality,
+      b.via_bellman(), b.via_bellman() / r.average_suboptimality, b.learning_term, b.coverage,
+      b.mu_min);
+}
+
+std::string run_json(const std::string& method, const tab::RunResult& r) {
+  std::ostringstream out;
+  out.precision(10);
+  const auto& b = r.bound;
+  out << "{\"method\":\"" << method << "\",\"average_suboptimality\":" << r.average_suboptimality
+      << ",\"bound\":{\"learning_term\":" << b.learning_term << ",\"value_term\":" << b.value_term
+      << ",\"bellman_term\":" << b.bellman_term << ",\"coverage\":" << b.coverage
+      << ",\"mu_min\":" << b.mu_min << "},\"iterations\":[";
+  for (size_t t = 0; t < r.iterations.size(); ++t) {
+    const auto& it = r.iterations[t];
+    out << (t ? "," : "") << "{\"suboptimality\":" << it.suboptimality
+        << ",\"alpha\":" << json_list(it.alpha) << ",\"td_error_estimate\":" << it.td_error_estimate
+        << ",\"cd_error_estimate\":" << json_list(it.cd_error_estimate)
+        << ",\"td_error\":" << it.td_error << ",\"cd_error\":" << json_list(it.cd_error)
+        << ",\"hybrid_error\":" << it.hybrid_error << "}";
+  }
+  out << "]}";
+  return out.str();
+}
+
+int run(int argc, const char* const* argv) {
+  qm::Parameters params("tabular");
+  declare_run(params);
+  if (qavatar_bringup::parse_verb_args(params, kRunFlags, argc, argv)) {
+    std::cout << kUsage << "\n" << qavatar_bringup::flags_help(kRunFlags) << "\n" << params.help();
+    return 0;
+  }
+  const int S = static_cast<int>(params.get<int64_t>("states"));
+  const int A = static_cast<int>(params.get<int64_t>("actions"));
+  const auto kinds = split(params.get<std::string>("sources"));
+  tab::FiniteMdp target;
+  std::vector<tab::SourceCritic> sources;
+  try {
+    target = tab::random_mdp(S, A, static_cast<int>(params.get<int64_t>("branching")),
+                             params.get<double>("gamma"), params.get<int64_t>("mdp_seed"));
+    for (size_t i = 0; i < kinds.size(); ++i) {
+      const auto pair =
+          tab::make_mdp_pair(target, kinds[i], params.get<int64_t>("mdp_seed") + 1 + i);
+      tab::SourceCritic src;
+      src.q = tab::optimal_q(pair.source);
+      src.num_states = S;
+      src.num_actions = A;
+      src.candidates = {tab::DomainMapping::identity(S, A)};
+      src.sweeps = static_cast<int>(params.get<int64_t>("sweeps"));
+      sources.push_back(std::move(src));
+    }
+  } catch (const std::invalid_argument& e) {
+    throw qm::ConfigError(e.what());
+  }
+  const std::string method = params.get<std::string>("method");
+  std::vector<tab::Method> methods;
+  for (const char* m : {"qnpg", "dqt", "qavatar"}) {
+    if (method != "all" && method != m) continue;
+    if (method == "all" && std::string(m) == "dqt" && sources.size() != 1) continue;
+    if (method == "all" && std::string(m) != "qnpg" && sources.empty()) continue;
+    methods.push_back(tab::parse_method(m));
+  }
+  tab::RunConfig config;
+  config.alpha_rule = tab::parse_alpha_rule(params.get<std::string>("alpha"));
+  config.iterations = static_cast<int>(params.get<int64_t>("iterations"));
+  config.samples_per_iteration = static_cast<int>(params.get<int64_t>("samples"));
+  config.reward_noise = params.get<double>("reward_noise");
+  config.seed = static_cast<uint64_t>(params.get<int64_t>("seed"));
+  const bool json = params.get<bool>("json");
+  if (!json) {
+    std::printf(
+        "target: random MDP, S %d, A %d, %lld successors per pair (flat Dirichlet), "
+        "r ~ U[0,1], mu uniform, gamma %.3f, seed %lld; sources: %s (Q* of each); "
+        "T %d, N %d (half held out for the errors), reward noise %.3g\n\n",
+        S, A, static_cast<long long>(params.get<int64_t>("branching")), target.gamma,
+        static_cast<long long>(params.get<int64_t>("mdp_seed")),
+        params.get<std::string>("sources").c_str(), config.iterations, config.samples_per_iteration,
+        config.reward_noise);
+  }
+  std::string out = "{\"methods\":[";
+  for (size_t i = 0; i < methods.size(); ++i) {
+    config.method = methods[i];
+    tab::RunResult r;
+    try {
+      r = tab::run_npg(
+          target, config.method == tab::Method::kQNpg ? std::vector<tab::SourceCritic>{} : sources,
+          config);
+    } catch (const std::invalid_argument& e) {
+      throw qm::ConfigError(e.what());
+    }
+    const std::string name = tab::to_string(config.method);
+    if (json) {
+      out += (i ? "," : "") + run_json(name, r);
+    } else {
+      const std::string rule = config.method == tab::Method::kQAvatar
+                                   ? " (" + params.get<std::string>("alpha") + " alpha)"
+                                   : "";
+      std::printf("== %s%s\n", name.c_str(), rule.c_str());
+      print_table(r, static_cast<int>(params.get<int64_t>("every")));
+    }
+  }
+  if (json) std::printf("%s]}\n", out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return qm::guarded_main("qavatar tabular", [&] {
+    const std::string sub = argc > 1 ? argv[1] : "";
+    if (sub == "-h" || sub == "--help") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (sub == "toy") return toy(argc - 1, argv + 1);
+    if (sub == "run") return run(argc - 1, argv + 1);
+    throw qm::ConfigError(sub.empty() ? "a subcommand is required: toy | run"
+                                      : "unknown subcommand '" + sub + "' (known: toy, run)");
+  });
+}
