@@ -27,7 +27,7 @@ constexpr const char* kUsage =
     "       qavatar tabular run [--method qnpg|dqt|qavatar|all] [--sources KINDS] [--alpha "
     "smooth|indicator]\n"
     "                           [--states S] [--actions A] [--branching B] [--gamma G]\n"
-    "                           [--iterations T] [--samples N] [--seed S] [--json]\n";
+    "                           [--iterations T] [--samples N] [--seed S] [--seeds K] [--json]\n";
 
 std::string json_list(const std::vector<double>& v) {
   std::ostringstream out;
@@ -133,7 +133,8 @@ const std::vector<Flag> kRunFlags = {
     {"--reward-noise", "reward_noise", true, "std of Gaussian noise on sampled rewards"},
     {"--sweeps", "sweeps", true, "coordinate-descent sweeps of the mapping fit"},
     {"--seed", "seed", true, "seed of the sampling"},
-    {"--mdp-seed", "mdp_seed", true, "seed of the generated MDPs"},
+    {"--mdp-seed", "mdp_seed", true, "seed of the (first) generated MDP"},
+    {"--seeds", "seeds", true, "MDPs to run (seeds mdp_seed.., sampling seeds seed..): means"},
     {"--every", "every", true, "print every k-th iteration"},
     {"--json", "json", false, "print one JSON object"},
 };
@@ -152,6 +153,7 @@ void declare_run(qm::Parameters& p) {
   p.declare_range("sweeps", int64_t{0}, 0, 1000, "coordinate-descent sweeps (0: identity only)");
   p.declare_range("seed", int64_t{0}, 0, 1e15, "sampling seed");
   p.declare_range("mdp_seed", int64_t{100}, 0, 1e15, "MDP generator seed");
+  p.declare_range("seeds", int64_t{1}, 1, 1000, "MDP seeds to average over (> 1: means only)");
   p.declare_range("every", int64_t{10}, 1, 100000, "print every k-th iteration");
   p.declare("json", false, "print one JSON object instead of tables");
 }
@@ -165,6 +167,17 @@ std::vector<std::string> split(const std::string& list) {
   return out;
 }
 
+// "0.123,0.456" with `format` per value; "-" when empty.
+std::string text_list(const std::vector<double>& v, const char* format) {
+  std::string out;
+  char buf[32];
+  for (double x : v) {
+    std::snprintf(buf, sizeof buf, format, x);
+    out += (out.empty() ? "" : ",") + std::string(buf);
+  }
+  return out.empty() ? "-" : out;
+}
+
 void print_table(const tab::RunResult& r, int every) {
   std::printf("%6s %10s %10s %-16s %9s %-18s %10s\n", "iter", "subopt", "avg", "alpha", "eps_td^",
               "eps_cd^", "E|f-Q^pi|");
@@ -173,19 +186,9 @@ void print_table(const tab::RunResult& r, int every) {
     const auto& it = r.iterations[t];
     sum += it.suboptimality;
     if ((t + 1) % every != 0 && t != 0 && t + 1 != r.iterations.size()) continue;
-    std::string alpha, cd;
-    char buf[32];
-    for (double a : it.alpha) {
-      std::snprintf(buf, sizeof buf, "%s%.3f", alpha.empty() ? "" : ",", a);
-      alpha += buf;
-    }
-    for (double e : it.cd_error_estimate) {
-      std::snprintf(buf, sizeof buf, "%s%.4f", cd.empty() ? "" : ",", e);
-      cd += buf;
-    }
     std::printf("%6zu %10.5f %10.5f %-16s %9.4f %-18s %10.4f\n", t + 1, it.suboptimality,
-                sum / (t + 1), alpha.empty() ? "-" : alpha.c_str(), it.td_error_estimate,
-                cd.empty() ? "-" : cd.c_str(), it.hybrid_error);
+                sum / (t + 1), text_list(it.alpha, "%.3f").c_str(), it.td_error_estimate,
+                text_list(it.cd_error_estimate, "%.4f").c_str(), it.hybrid_error);
   }
   const auto& b = r.bound;
   std::printf(
@@ -196,11 +199,12 @@ void print_table(const tab::RunResult& r, int every) {
       b.mu_min);
 }
 
-std::string run_json(const std::string& method, const tab::RunResult& r) {
+std::string run_json(const std::string& method, int64_t mdp_seed, const tab::RunResult& r) {
   std::ostringstream out;
   out.precision(10);
   const auto& b = r.bound;
-  out << "{\"method\":\"" << method << "\",\"average_suboptimality\":" << r.average_suboptimality
+  out << "{\"method\":\"" << method << "\",\"mdp_seed\":" << mdp_seed
+      << ",\"average_suboptimality\":" << r.average_suboptimality
       << ",\"bound\":{\"learning_term\":" << b.learning_term << ",\"value_term\":" << b.value_term
       << ",\"bellman_term\":" << b.bellman_term << ",\"coverage\":" << b.coverage
       << ",\"mu_min\":" << b.mu_min << "},\"iterations\":[";
@@ -216,6 +220,61 @@ std::string run_json(const std::string& method, const tab::RunResult& r) {
   return out.str();
 }
 
+// The target of MDP seed `mdp_seed` and a source critic of each kind derived from it.
+std::pair<tab::FiniteMdp, std::vector<tab::SourceCritic>> make_problem(
+    const qm::Parameters& params, const std::vector<std::string>& kinds, int64_t mdp_seed) {
+  const int S = static_cast<int>(params.get<int64_t>("states"));
+  const int A = static_cast<int>(params.get<int64_t>("actions"));
+  try {
+    auto target = tab::random_mdp(S, A, static_cast<int>(params.get<int64_t>("branching")),
+                                  params.get<double>("gamma"), mdp_seed);
+    std::vector<tab::SourceCritic> sources;
+    for (size_t i = 0; i < kinds.size(); ++i) {
+      tab::SourceCritic src;
+      src.q = tab::optimal_q(tab::make_mdp_pair(target, kinds[i], mdp_seed + 1 + i).source);
+      src.num_states = S;
+      src.num_actions = A;
+      src.candidates = {tab::DomainMapping::identity(S, A)};
+      src.sweeps = static_cast<int>(params.get<int64_t>("sweeps"));
+      sources.push_back(std::move(src));
+    }
+    return {std::move(target), std::move(sources)};
+  } catch (const std::invalid_argument& e) {
+    throw qm::ConfigError(e.what());
+  }
+}
+
+std::vector<tab::Method> selected_methods(const std::string& method, size_t num_sources) {
+  std::vector<tab::Method> methods;
+  for (const std::string m : {"qnpg", "dqt", "qavatar"}) {
+    if (method != "all" && method != m) continue;
+    if (method == "all" && m == "dqt" && num_sources != 1) continue;
+    if (method == "all" && m != "qnpg" && num_sources == 0) continue;
+    methods.push_back(tab::parse_method(m));
+  }
+  return methods;
+}
+
+void print_mean(const std::string& name, const std::vector<tab::RunResult>& runs) {
+  double sub = 0.0, value = 0.0, bellman = 0.0;
+  std::vector<double> alpha;
+  for (const auto& r : runs) {
+    sub += r.average_suboptimality / runs.size();
+    value += r.bound.via_value() / runs.size();
+    bellman += r.bound.via_bellman() / runs.size();
+    alpha.resize(r.iterations.front().alpha.size(), 0.0);
+    for (const auto& it : r.iterations) {
+      for (size_t i = 0; i < alpha.size(); ++i) {
+        alpha[i] += it.alpha[i] / (runs.size() * r.iterations.size());
+      }
+    }
+  }
+  std::printf(
+      "%-26s avg sub-optimality %.4f | mean alpha %s | bound (a)+(b) %.3f (%.1fx), "
+      "(a)+(c) %.1f\n",
+      name.c_str(), sub, text_list(alpha, "%.3f").c_str(), value, value / sub, bellman);
+}
+
 int run(int argc, const char* const* argv) {
   qm::Parameters params("tabular");
   declare_run(params);
@@ -223,76 +282,56 @@ int run(int argc, const char* const* argv) {
     std::cout << kUsage << "\n" << qavatar_bringup::flags_help(kRunFlags) << "\n" << params.help();
     return 0;
   }
-  const int S = static_cast<int>(params.get<int64_t>("states"));
-  const int A = static_cast<int>(params.get<int64_t>("actions"));
   const auto kinds = split(params.get<std::string>("sources"));
-  tab::FiniteMdp target;
-  std::vector<tab::SourceCritic> sources;
-  try {
-    target = tab::random_mdp(S, A, static_cast<int>(params.get<int64_t>("branching")),
-                             params.get<double>("gamma"), params.get<int64_t>("mdp_seed"));
-    for (size_t i = 0; i < kinds.size(); ++i) {
-      const auto pair =
-          tab::make_mdp_pair(target, kinds[i], params.get<int64_t>("mdp_seed") + 1 + i);
-      tab::SourceCritic src;
-      src.q = tab::optimal_q(pair.source);
-      src.num_states = S;
-      src.num_actions = A;
-      src.candidates = {tab::DomainMapping::identity(S, A)};
-      src.sweeps = static_cast<int>(params.get<int64_t>("sweeps"));
-      sources.push_back(std::move(src));
-    }
-  } catch (const std::invalid_argument& e) {
-    throw qm::ConfigError(e.what());
-  }
-  const std::string method = params.get<std::string>("method");
-  std::vector<tab::Method> methods;
-  for (const char* m : {"qnpg", "dqt", "qavatar"}) {
-    if (method != "all" && method != m) continue;
-    if (method == "all" && std::string(m) == "dqt" && sources.size() != 1) continue;
-    if (method == "all" && std::string(m) != "qnpg" && sources.empty()) continue;
-    methods.push_back(tab::parse_method(m));
-  }
+  const int seeds = static_cast<int>(params.get<int64_t>("seeds"));
+  const int64_t mdp_seed = params.get<int64_t>("mdp_seed");
+  const auto methods = selected_methods(params.get<std::string>("method"), kinds.size());
   tab::RunConfig config;
   config.alpha_rule = tab::parse_alpha_rule(params.get<std::string>("alpha"));
   config.iterations = static_cast<int>(params.get<int64_t>("iterations"));
   config.samples_per_iteration = static_cast<int>(params.get<int64_t>("samples"));
   config.reward_noise = params.get<double>("reward_noise");
-  config.seed = static_cast<uint64_t>(params.get<int64_t>("seed"));
   const bool json = params.get<bool>("json");
   if (!json) {
     std::printf(
-        "target: random MDP, S %d, A %d, %lld successors per pair (flat Dirichlet), "
-        "r ~ U[0,1], mu uniform, gamma %.3f, seed %lld; sources: %s (Q* of each); "
+        "target: random MDP, S %lld, A %lld, %lld successors per pair (flat Dirichlet), "
+        "r ~ U[0,1], mu uniform, gamma %.3f, MDP seeds %lld..%lld; sources: %s (Q* of each); "
         "T %d, N %d (half held out for the errors), reward noise %.3g\n\n",
-        S, A, static_cast<long long>(params.get<int64_t>("branching")), target.gamma,
-        static_cast<long long>(params.get<int64_t>("mdp_seed")),
+        static_cast<long long>(params.get<int64_t>("states")),
+        static_cast<long long>(params.get<int64_t>("actions")),
+        static_cast<long long>(params.get<int64_t>("branching")), params.get<double>("gamma"),
+        static_cast<long long>(mdp_seed), static_cast<long long>(mdp_seed + seeds - 1),
         params.get<std::string>("sources").c_str(), config.iterations, config.samples_per_iteration,
         config.reward_noise);
   }
-  std::string out = "{\"methods\":[";
-  for (size_t i = 0; i < methods.size(); ++i) {
-    config.method = methods[i];
-    tab::RunResult r;
-    try {
-      r = tab::run_npg(
-          target, config.method == tab::Method::kQNpg ? std::vector<tab::SourceCritic>{} : sources,
-          config);
-    } catch (const std::invalid_argument& e) {
-      throw qm::ConfigError(e.what());
+  std::string out;
+  for (const auto method : methods) {
+    config.method = method;
+    std::string name = tab::to_string(method);
+    if (method == tab::Method::kQAvatar)
+      name += " (" + params.get<std::string>("alpha") + " alpha)";
+    std::vector<tab::RunResult> runs;
+    for (int k = 0; k < seeds; ++k) {
+      const auto [target, sources] = make_problem(params, kinds, mdp_seed + k);
+      config.seed = static_cast<uint64_t>(params.get<int64_t>("seed") + k);
+      try {
+        runs.push_back(tab::run_npg(
+            target, method == tab::Method::kQNpg ? std::vector<tab::SourceCritic>{} : sources,
+            config));
+      } catch (const std::invalid_argument& e) {
+        throw qm::ConfigError(e.what());
+      }
+      if (json) {
+        out +=
+            (out.empty() ? "" : ",") + run_json(tab::to_string(method), mdp_seed + k, runs.back());
+      } else if (seeds == 1) {
+        std::printf("== %s\n", name.c_str());
+        print_table(runs.back(), static_cast<int>(params.get<int64_t>("every")));
+      }
     }
-    const std::string name = tab::to_string(config.method);
-    if (json) {
-      out += (i ? "," : "") + run_json(name, r);
-    } else {
-      const std::string rule = config.method == tab::Method::kQAvatar
-                                   ? " (" + params.get<std::string>("alpha") + " alpha)"
-                                   : "";
-      std::printf("== %s%s\n", name.c_str(), rule.c_str());
-      print_table(r, static_cast<int>(params.get<int64_t>("every")));
-    }
+    if (!json && seeds > 1) print_mean(name, runs);
   }
-  if (json) std::printf("%s]}\n", out.c_str());
+  if (json) std::printf("{\"methods\":[%s]}\n", out.c_str());
   return 0;
 }
 
