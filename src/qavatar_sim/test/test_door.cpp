@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "arm_ik.hpp"
 #include "qavatar_sim/registry.hpp"
 #include "qavatar_sim/tasks/door.hpp"
 
@@ -234,10 +235,8 @@ Vector3d rotation_vector(const Matrix3d& r) {
   return aa.angle() * aa.axis();
 }
 
-// One control step toward `target`; returns the pose error (m + rad). position_only: the
-// orientation is left free (3-D task) and the error is the distance alone.
-double servo(qs::SimEnv& env, const Pose& target, double grip, std::vector<double>* action,
-             bool position_only = false) {
+// One control step toward `target`; returns the pose error (m + rad).
+double servo(qs::SimEnv& env, const Pose& target, double grip, std::vector<double>* action) {
   const mjModel* m = env.model();
   const size_t n = env.arm().dof();
   std::vector<double> jp(3 * m->nv), jr(3 * m->nv);
@@ -257,14 +256,12 @@ double servo(qs::SimEnv& env, const Pose& target, double grip, std::vector<doubl
   twist.tail<3>() = 2.0 * dr;
   if (twist.head<3>().norm() > 0.12) twist.head<3>() *= 0.12 / twist.head<3>().norm();
   if (twist.tail<3>().norm() > 0.6) twist.tail<3>() *= 0.6 / twist.tail<3>().norm();
-  const int rows = position_only ? 3 : 6;
-  const Eigen::MatrixXd jt = j.topRows(rows);
-  const Eigen::MatrixXd jjt = jt * jt.transpose() + 1e-3 * Eigen::MatrixXd::Identity(rows, rows);
-  const Eigen::VectorXd dq = jt.transpose() * jjt.ldlt().solve(twist.head(rows));
+  const Eigen::MatrixXd jjt = j * j.transpose() + 1e-3 * Eigen::MatrixXd::Identity(6, 6);
+  const Eigen::VectorXd dq = j.transpose() * jjt.ldlt().solve(twist);
   action->assign(env.spec().action_space.dim(), 0.0);
   for (size_t i = 0; i < n; ++i) (*action)[i] = std::clamp(dq[i] / 0.5, -1.0, 1.0);
   (*action)[n] = grip;
-  return position_only ? dp.norm() : dp.norm() + dr.norm();
+  return dp.norm() + dr.norm();
 }
 
 struct OpeningResult {
@@ -362,28 +359,138 @@ TEST_P(DoorOpeningTest, Ur5eOpensTheDoorThroughTheController) {
   EXPECT_TRUE(r.success);
 }
 
-// Panda: the script brings the grip site within 3.3-3.9 cm of the handle site at every extreme
-// placement (most of the reach term), but not onto it, and the top grasp is not reached: the
-// handle stands 0.24 m from the base axis and 0.17 m below the shoulder, the hand's 0.19 m-wide
-// palm meets the door panel, and joint 4 folds to its -3.07 rad limit (README of qavatar_sim,
-// "Reachability"). These are the measured figures, asserted so that a change shows.
-TEST_P(DoorOpeningTest, PandaComesWithinFourCentimetresOfTheHandle) {
+namespace {
+
+// Panda: open_door's grasp from above reaches the bar (0.1 mm) but cannot turn it: the bar is
+// pinched along the latch axis, so lifting it rests on the fingers' friction, and the Panda's
+// finger servos (kp 200 N/m) press a 4 cm bar with about 3.3 N each; the bar slips out of the grip
+// at -0.6 to -1.1 rad of the -1.25 the bolt needs (README, "Reachability"). From below, the bar
+// rests on the palm, which lifts it by contact; the door itself needs little force to swing.
+OpeningResult open_door_from_below(qs::DoorEnv& env) {
+  constexpr double kGraspX = 0.10;  // latch-local x of the grasp on the bar's axis
+  constexpr double kTilt = 0.6;     // hand turned about the latch axis (joint range below the bar)
+  constexpr double kBelow = 0.03;   // the approach starts this far below the grasp
+  OpeningResult out;
+  door_test::ArmIk ik(env);
+  const int latch_body = mj_name2id(env.model(), mjOBJ_BODY, "latch");
+  const int latch_q = env.latch_qpos_address(), hinge_q = env.hinge_qpos_address();
+  // Hand z up (+latch z), fingers along the latch axis, turned by kTilt about it.
+  auto grasp = [&](const mjData* d, double below) {
+    const Matrix3d l =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * latch_body);
+    door_test::GripPose g;
+    g.r.col(0) = -l.col(0);
+    g.r.col(1) = -l.col(1);
+    g.r.col(2) = l.col(2);
+    g.r = rotation_about(l.col(1), kTilt) * g.r;
+    g.p = Eigen::Map<const Vector3d>(d->xpos + 3 * latch_body) + l * Vector3d(kGraspX, -0.15, 0.0) -
+          below * g.r.col(2);
+    return g;
+  };
+  // Joints for the grasp with the door state set by `pose_door` in the scratch copy.
+  auto joints_for = [&](auto pose_door) {
+    ik.load(env.data());
+    pose_door(ik.scratch());
+    ik.update();
+    const door_test::GripPose t = grasp(ik.scratch(), 0.0);
+    ik.load(env.data());
+    ik.solve(t, 50);
+    return ik.q();
+  };
+  std::vector<double> a(env.spec().action_space.dim(), 0.0);
+  const size_t n = env.arm().dof();
+  auto step = [&](const Eigen::VectorXd& goal, double grip, double gain) {
+    ik.load(env.data());
+    const Eigen::VectorXd e = goal - ik.q();
+    for (size_t i = 0; i < n; ++i) a[i] = std::clamp(gain * e[i] / 0.5, -1.0, 1.0);
+    a[n] = grip;
+    const auto r = env.step(a);
+    out.latch_min = std::min(out.latch_min, env.data()->qpos[latch_q]);
+    out.hinge_max = std::max(out.hinge_max, env.data()->qpos[hinge_q]);
+    out.success = out.success || r.info.success;
+    return e.cwiseAbs().maxCoeff();
+  };
+  // From the scratch state's joints (at the approach start), the grasp followed kinematically
+  // through the turn to -1.35 rad and the swing to 0.34 rad stays exact and free of contact: the
+  // joints' branch that the approach starts on can carry the whole opening. The scratch joints are
+  // restored afterwards.
+  auto path_is_feasible = [&] {
+    const Eigen::VectorXd q0 = ik.q();
+    bool ok = true;
+    for (int k = 0; k <= 27 + 17 && ok; ++k) {
+      ik.scratch()->qpos[latch_q] = k <= 27 ? -0.05 * k : -1.35;
+      ik.scratch()->qpos[hinge_q] = k <= 27 ? 0.0 : 0.02 * (k - 27);
+      ik.update();
+      const door_test::GripPose t = grasp(ik.scratch(), 0.0);
+      ik.solve(t, 200);
+      ok = ik.position_error(t) < 3e-3 && ik.rotation_error(t) < 0.03 && !ik.collides();
+    }
+    ik.scratch()->qpos[latch_q] = 0.0;
+    ik.scratch()->qpos[hinge_q] = 0.0;
+    ik.set_q(q0);
+    return ok;
+  };
+  // 1. Plan the start of the approach (fingers open, no contact), from the current joints or a
+  // deterministic restart, and move there in joint space.
+  Eigen::VectorXd start;
+  for (int k = 0; k < 30 && start.size() == 0; ++k) {
+    ik.load(env.data());
+    const auto& gs = env.robot().gripper;
+    for (size_t i = 0; i < gs.joints.size(); ++i) {
+      const int j = mj_name2id(env.model(), mjOBJ_JOINT, gs.joints[i].c_str());
+      ik.scratch()->qpos[env.model()->jnt_qposadr[j]] = gs.open_qpos[i];
+    }
+    ik.set_q(ik.seed(k, ik.q()));
+    const door_test::GripPose t = grasp(ik.scratch(), kBelow);
+    ik.solve(t, 600);
+    if (ik.position_error(t) < 2e-3 && ik.rotation_error(t) < 0.02 && !ik.collides() &&
+        path_is_feasible())
+      start = ik.q();
+  }
+  if (start.size() == 0) return out;
+  for (int t = 0; t < 400 && step(start, -1.0, 4.0) > 0.01; ++t) {
+  }
+  // 2. Up onto the bar, gripper opening; 3. close on it.
+  for (int t = 0; t < 60; ++t) {
+    ik.load(env.data());
+    const door_test::GripPose g = grasp(env.data(), std::max(0.0, kBelow * (1.0 - t / 40.0)));
+    ik.solve(g, 50);
+    step(ik.q(), -1.0, 5.0);
+  }
+  const door_test::GripPose at = grasp(env.data(), 0.0);
+  const Pose now = grip_pose(env);
+  out.reach_error = (at.p - now.p).norm() + rotation_vector(at.r * now.r.transpose()).norm();
+  for (int t = 0; t < 12; ++t) step(joints_for([](mjData*) {}), 1.0, 5.0);
+  // 4. Turn: the hand leads the handle by up to 0.3 rad (the grip gives a little), to -1.5 rad.
+  double turn = 0.0;
+  for (int t = 0; t < 160 && env.data()->qpos[latch_q] > -1.32; ++t) {
+    turn = std::max({turn - 0.04, env.data()->qpos[latch_q] - 0.3, -1.5});
+    step(joints_for([&](mjData* d) { d->qpos[latch_q] = turn; }), 1.0, 5.0);
+  }
+  // 5. Pull: the grasp swung about the hinge toward 0.35 rad, the handle held turned.
+  for (int t = 0; t < 200 && env.data()->qpos[hinge_q] < 0.32; ++t) {
+    const double goal = std::min(env.data()->qpos[hinge_q] + 0.05, 0.35);
+    step(joints_for([&](mjData* d) {
+           d->qpos[latch_q] = turn;
+           d->qpos[hinge_q] = goal;
+         }),
+         1.0, 5.0);
+  }
+  return out;
+}
+
+}  // namespace
+
+// Panda: grasp from below, turn and pull open at every extreme placement.
+TEST_P(DoorOpeningTest, PandaOpensTheDoorThroughTheController) {
   auto env = make_door("panda");
   env->reset(1);
   place(*env, kExtremes[GetParam()]);
-  std::vector<double> a;
-  Pose target{site_pos(*env, "handle"), Matrix3d::Identity()};
-  double error = 1e9;
-  for (int t = 0; t < 200 && error > 0.005; ++t) {
-    error = servo(*env, target, -1.0, &a, true);
-    env->step(a);
-  }
-  const auto e = env->evaluate();
-  EXPECT_LT(e.metrics.at("handle_distance"), 0.045);
-  EXPECT_GT(e.metrics.at("reach_reward"), 0.15);
-  const OpeningResult full = open_door(*env, 0.15, 0.0);
-  EXPECT_GT(full.reach_error, 0.02)
-      << "the Panda top grasp became reachable: update the README and this test";
+  const OpeningResult r = open_door_from_below(*env);
+  EXPECT_LT(r.reach_error, 0.01) << "grasp pose reached";
+  EXPECT_LT(r.latch_min, -1.25) << "handle turned past the latch";
+  EXPECT_GT(r.hinge_max, 0.3) << "door opened";
+  EXPECT_TRUE(r.success);
 }
 
 INSTANTIATE_TEST_SUITE_P(ExtremePlacements, DoorOpeningTest, ::testing::Range(0, 4));
