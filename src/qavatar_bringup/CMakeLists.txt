@@ -50,6 +50,11 @@ if(BUILD_TESTING)
            $<TARGET_FILE:qavatar_verb_train> $<TARGET_FILE:qavatar_verb_eval>
            ${CMAKE_CURRENT_SOURCE_DIR}/../../config)
   set_tests_properties(test_train_eval PROPERTIES TIMEOUT 600)
+  # `qavatar fit-flow` and `qavatar transfer` end to end on a copy of the shipped Door source.
+  add_test(NAME test_transfer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_transfer.sh
+           $<TARGET_FILE:qavatar_verb_fit_flow> $<TARGET_FILE:qavatar_verb_transfer>
+           ${CMAKE_CURRENT_SOURCE_DIR}/../../config ${CMAKE_CURRENT_SOURCE_DIR}/sources)
+  set_tests_properties(test_transfer PROPERTIES TIMEOUT 600)
   # `qavatar tabular`: exit codes, the toy's figures, --json parses.
   add_test(NAME test_tabular_verb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_tabular_verb.sh
            $<TARGET_FILE:qavatar_verb_tabular>)

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# `qavatar fit-flow` and `qavatar transfer` end to end on the shipped Door source (a copy): a tiny
+# flow fit, a short QAvatar run on Door/UR5e with alpha in progress.csv, resume, other methods,
+# and the exit codes of bad sources.
+set -u
+fit=$1 transfer=$2 config=$3 sources=$4
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/check.sh"
+src="$tmp/door_panda"
+mkdir -p "$src"
+cp "$sources/door_panda/sac.ckpt" "$src/"
+# The manifest without any fitted flows (the shipped one may carry some).
+sed '/^flows:/,$d' "$sources/door_panda/manifest.yaml" > "$src/manifest.yaml"
+small=(-p env.horizon:=50 -p sac.batch_size:=32 -p qavatar.mapping_batch_size:=32
+       -p qavatar.alpha_interval:=50 -p qavatar.alpha_samples:=500 -p train.eval_interval:=100
+       -p train.eval_episodes:=1 -p train.log_interval:=100 -p train.checkpoint_interval:=100)
+
+check "transfer before the flows are fitted" 2 "run qavatar fit-flow --source $src --profile cpu" \
+  "$transfer" --config "$config/transfer_door_ur5e_cpu.yaml" --source "$src" --steps 10 \
+  --out "$tmp/nofit"
+check "tiny flow fit" 0 "flows of profile 'cpu' written" \
+  "$fit" --source "$src" --profile cpu --samples 600 --max-epochs 2 -p env.horizon:=100
+grep -q "^flows:" "$src/manifest.yaml" && grep -q "accuracy:" "$src/manifest.yaml" \
+  && grep -q "^task: door" "$src/manifest.yaml" && pass=$((pass + 1)) \
+  || { fail=$((fail + 1)); echo "FAIL manifest flows block: $(cat "$src/manifest.yaml")"; }
+[ -f "$src/flow_cpu_state.ckpt" ] && [ "$(wc -l < "$src/flow_cpu_action_fit.csv")" -eq 3 ] \
+  && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL flow files"; ls "$src"; }
+
+run="$tmp/qa"
+check "short QAvatar run" 0 "alpha" \
+  "$transfer" --config "$config/transfer_door_ur5e_cpu.yaml" --source "$src" --steps 200 \
+  --out "$run" "${small[@]}"
+head -1 "$run/progress.csv" | grep -q "train/alpha,train/eps_td,train/eps_cd,train/mapping_loss" \
+  && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL progress.csv header: $(head -1 "$run/progress.csv")"; }
+check "resume to 300 steps" 0 "resumed $run at step 200" \
+  "$transfer" --config "$config/transfer_door_ur5e_cpu.yaml" --source "$src" --steps 300 \
+  --out "$run" --resume "${small[@]}"
+check "fine-tuning" 0 "ft on door/ur5e" \
+  "$transfer" --config "$config/transfer_door_ur5e_cpu.yaml" --source "$src" --method ft \
+  --steps 120 --out "$tmp/ft" "${small[@]}"
+check "identity mapping needs no flow" 0 "identity_mapping on door/ur5e" \
+  "$transfer" --config "$config/transfer_door_ur5e.yaml" --source "$src" \
+  --method identity_mapping --steps 120 --out "$tmp/id" "${small[@]}"
+
+check "no source" 2 "needs --source" "$transfer" --config "$config/transfer_door_ur5e.yaml" --steps 10 --out "$tmp/a"
+sed -i 's/^task_version: .*/task_version: 1/' "$src/manifest.yaml"
+check "source of another task version" 2 "task version" \
+  "$transfer" --config "$config/transfer_door_ur5e_cpu.yaml" --source "$src" --steps 10 --out "$tmp/b"
+sed -i 's/^task_version: .*/task_version: 2/; s/^obs_dim: .*/obs_dim: 45/' "$src/manifest.yaml"
+check "source whose dims disagree" 2 "manifest.yaml says obs/act 45/8" \
+  "$transfer" --config "$config/transfer_door_ur5e_cpu.yaml" --source "$src" --steps 10 --out "$tmp/c"
+check "unknown method" 2 "method" "$transfer" --method magic --source "$src" --out "$tmp/d"
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
