@@ -76,6 +76,10 @@ function(qavatar_core_reuse_pch target)
   target_precompile_headers(${target} REUSE_FROM qavatar_core_core)
 endfunction()
 qavatar_core_reuse_pch(bench_sac_update)
+add_executable(bench_qavatar_update bench/qavatar_update.cpp)
+target_link_libraries(bench_qavatar_update PRIVATE qavatar_core_core)
+target_compile_options(bench_qavatar_update PRIVATE ${QAVATAR_WARNINGS})
+qavatar_core_reuse_pch(bench_qavatar_update)
 
 # --- install and export -------------------------------------------------------------------
 include(CMakePackageConfigHelpers)
@@ -85,7 +89,7 @@ install(DIRECTORY include/ DESTINATION include)
 install(TARGETS qavatar_core_env EXPORT qavatar_core_envTargets)
 install(TARGETS qavatar_core_core qavatar_core_tabular EXPORT qavatar_core_coreTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
-install(TARGETS bench_sac_update DESTINATION lib/qavatar/bench)
+install(TARGETS bench_sac_update bench_qavatar_update DESTINATION lib/qavatar/bench)
 install(EXPORT qavatar_core_envTargets NAMESPACE qavatar_core:: DESTINATION share/qavatar_core/cmake)
 install(EXPORT qavatar_core_coreTargets NAMESPACE qavatar_core:: DESTINATION share/qavatar_core/cmake)
 configure_package_config_file(cmake/qavatar_coreConfig.cmake.in

@@ -24,34 +24,23 @@
 
 #include <torch/torch.h>
 
+#include "bench_support.hpp"
 #include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/rl/sac.hpp"
 #include "qavatar_core/rl/sac_internals.hpp"
 
 namespace qc = qavatar_core;
+using qavatar_core::bench::cpu_s;
+using qavatar_core::bench::fmt;
+using qavatar_core::bench::median;
+using qavatar_core::bench::mlp_macs;
+using qavatar_core::bench::now_s;
+using qavatar_core::bench::sgemm_gflops;
 
 namespace {
 
 constexpr int64_t kObs = 51, kAct = 7, kBatch = 256, kHidden = 256;
 constexpr int64_t kFill = 20000;  // transitions in the replay buffer
-
-// Thread CPU time: on a shared machine it excludes time this thread waited for a core.
-double cpu_s() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-// Multiply-accumulates per sample of a dense MLP.
-int64_t mlp_macs(const std::vector<int64_t>& widths) {
-  int64_t macs = 0;
-  for (size_t i = 0; i + 1 < widths.size(); ++i) macs += widths[i] * widths[i + 1];
-  return macs;
-}
 
 // FLOPs of the matmuls of one update (2 per multiply-accumulate). Forward: actor on s and s',
 // target critics on s', critics on (s, a) and (s, a_pi). Backward: critic loss (weight and
@@ -66,21 +55,6 @@ double update_flops(bool critic_weight_grads_in_actor_pass) {
   macs += 2 * c + (critic_weight_grads_in_actor_pass ? 2 * c : 0.0);  // actor loss through critic
   macs += 2 * a - kObs * kHidden;                                     // actor backward
   return 2.0 * macs * kBatch;
-}
-
-double sgemm_gflops(double seconds) {
-  const torch::Tensor a = torch::randn({256, 256}), b = torch::randn({256, 256});
-  torch::Tensor c = torch::empty({256, 256});
-  for (int i = 0; i < 50; ++i) torch::mm_out(c, a, b);
-  int64_t iters = 0;
-  const double start = now_s();
-  double elapsed = 0;
-  while (elapsed < seconds) {
-    for (int i = 0; i < 100; ++i) torch::mm_out(c, a, b);
-    iters += 100;
-    elapsed = now_s() - start;
-  }
-  return 2.0 * 256 * 256 * 256 * iters / elapsed / 1e9;
 }
 
 // --- the naive baseline: what a straightforward LibTorch port of SB3's SAC looks like -------
@@ -195,26 +169,13 @@ struct NaiveSac {
   double sink = 0;
 };
 
-std::string fmt(double v) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.4g", v);
-  return text;
-}
-
 void emit(const std::string& metric, double value, const std::string& extra = "") {
-  std::printf("{\"bench\":\"sac_update\",\"metric\":\"%s\",\"value\":%s%s}\n", metric.c_str(),
-              fmt(value).c_str(), extra.c_str());
-  std::fflush(stdout);
+  qavatar_core::bench::emit("sac_update", metric, value, extra);
 }
 
 std::string vs_baseline(double baseline_value, double value) {
   return ",\"baseline\":\"naive_libtorch\",\"baseline_value\":" + fmt(baseline_value) +
          ",\"ratio\":" + fmt(value / baseline_value);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 // Runs `body` in a forked child and returns the double it reports (NaN on failure).

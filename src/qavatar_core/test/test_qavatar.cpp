@@ -151,7 +151,7 @@ TEST_F(QAvatarTest, APermutedTargetFindsTheSourceConsistentAndAlphaRises) {
     eps_td.push_back(qavatar.eps_td());
     eps_cd.push_back(qavatar.eps_cd()[0]);
   });
-  ASSERT_GE(alpha.size(), 15u);
+  ASSERT_GE(alpha.size(), 14u);  // one estimate every 200 updates after the first 100 steps
   bool crossed = false;
   for (size_t i = 0; i < alpha.size(); ++i) {
     std::printf("estimate %zu: eps_td %.4f eps_cd %.4f alpha %.3f\n", i, eps_td[i], eps_cd[i],

@@ -175,6 +175,8 @@ class QAvatarHook : public ActorQHook {
   int64_t alpha_estimates() const { return alpha_estimates_; }
   int64_t mapping_skipped() const { return mapping_skipped_; }
   std::vector<Source>& sources() { return sources_; }
+  // One α estimate now (benchmarks time it on its own).
+  void estimate_alpha_now() { estimate_alpha(); }
 
  private:
   void set_fixed_alphas(double total) {
