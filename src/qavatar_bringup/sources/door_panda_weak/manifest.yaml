@@ -22,3 +22,36 @@ evaluation:
   std_return: 51.0674
   success_rate: 0.0000
 
+flows:
+  cpu:
+    kind: separate
+    couplings: 6
+    hidden: 64
+    fit_dtype: float32
+    samples: 60000
+    rollout_episodes: 60
+    rollout_mean_return: 38.6253
+    learning_rate: 0.0001
+    batch_size: 512
+    patience: 30
+    seed: 0
+    state:
+      file: flow_cpu_state.ckpt
+      dim: 46
+      epochs: 57
+      best_epoch: 27
+      val_nll: 78.2654
+      recall: 0.993667
+      accuracy: 0
+      fit_seconds: 74.6739
+      skipped_steps: 0
+    action:
+      file: flow_cpu_action.ckpt
+      dim: 8
+      epochs: 39
+      best_epoch: 9
+      val_nll: 6.37459
+      recall: 0.998333
+      accuracy: 0.8294
+      fit_seconds: 29.8333
+      skipped_steps: 0

@@ -22,3 +22,36 @@ evaluation:
   std_return: 66.5037
   success_rate: 0.1000
   in_training_eval_of_best: "190.2814359 over 5 episodes"
+flows:
+  cpu:
+    kind: separate
+    couplings: 6
+    hidden: 64
+    fit_dtype: float32
+    samples: 60000
+    rollout_episodes: 71
+    rollout_mean_return: 148.708
+    learning_rate: 0.0001
+    batch_size: 512
+    patience: 30
+    seed: 0
+    state:
+      file: flow_cpu_state.ckpt
+      dim: 37
+      epochs: 33
+      best_epoch: 3
+      val_nll: 691.782
+      recall: 0.998333
+      accuracy: 0
+      fit_seconds: 32.8127
+      skipped_steps: 0
+    action:
+      file: flow_cpu_action.ckpt
+      dim: 7
+      epochs: 37
+      best_epoch: 7
+      val_nll: 2.53305
+      recall: 0.998667
+      accuracy: 0.8889
+      fit_seconds: 38.1533
+      skipped_steps: 0
