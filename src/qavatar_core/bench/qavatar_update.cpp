@@ -8,12 +8,12 @@
 // Usage: bench_qavatar_update [--updates N] [--rounds R] [--default-blas-kernel]
 #include <ATen/CPUGeneratorImpl.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
-#include <unistd.h>
 
 #include "bench_support.hpp"
 #include "qavatar_core/blas_backend.hpp"
@@ -26,7 +26,7 @@ namespace qb = qavatar_core::bench;
 namespace {
 
 constexpr int64_t kObs = 51, kAct = 7, kSrcObs = 46, kSrcAct = 8, kBatch = 256, kHidden = 256;
-constexpr int64_t kFill = 100000;     // replay transitions: α's full sample
+constexpr int64_t kFill = 100000;  // replay transitions: α's full sample
 constexpr int64_t kAlphaInterval = 1000;
 
 struct Profile {
@@ -105,11 +105,12 @@ std::string make_source(const std::vector<Profile>& profiles) {
   qc::Sac source(config, {kSrcObs, kSrcAct, 0.9, "door", "panda", 0});
   source.save_checkpoint(dir + "/sac.ckpt", false);
   std::ofstream m(dir + "/manifest.yaml");
-  m << "task: door\nrobot: panda\ntask_version: 0\nobs_dim: " << kSrcObs
-    << "\nact_dim: " << kSrcAct << "\ncheckpoint: sac.ckpt\nflows:\n";
+  m << "task: door\nrobot: panda\ntask_version: 0\nobs_dim: " << kSrcObs << "\nact_dim: " << kSrcAct
+    << "\ncheckpoint: sac.ckpt\nflows:\n";
   for (const Profile& p : profiles) {
     torch::Generator g = at::detail::createCPUGenerator(3);
-    for (auto [part, d] : {std::pair<const char*, int64_t>{"state", kSrcObs}, {"action", kSrcAct}}) {
+    for (auto [part, d] :
+         {std::pair<const char*, int64_t>{"state", kSrcObs}, {"action", kSrcAct}}) {
       const std::string file = "flow_" + p.name + "_" + part + ".ckpt";
       qc::save_flow(dir + "/" + file, qc::RealNvp({d, 6, p.flow_hidden}, g),
                     qc::FlowNormalisation::identity(d));
@@ -134,8 +135,9 @@ int main(int argc, char** argv) {
     } else if (arg == "--rounds" && i + 1 < argc) {
       rounds = std::stoi(argv[++i]);
     } else {
-      std::fprintf(stderr,
-                   "usage: bench_qavatar_update [--updates N] [--rounds R] [--default-blas-kernel]\n");
+      std::fprintf(
+          stderr,
+          "usage: bench_qavatar_update [--updates N] [--rounds R] [--default-blas-kernel]\n");
       return arg == "--help" || arg == "-h" ? 0 : 2;
     }
   }
@@ -162,7 +164,7 @@ int main(int argc, char** argv) {
     a.sac = std::make_unique<qc::Sac>(config, qc::SacDims{kObs, kAct, 0.9});
     fill(*a.sac, kFill, 1);
     qc::QAvatarConfig q;
-    q.method = "fixed_alpha";  // the hybrid critic from the first step
+    q.method = "fixed_alpha";       // the hybrid critic from the first step
     q.alpha_interval = 1000000000;  // timed separately below
     q.alpha_samples = p.alpha_samples;
     q.flow_profile = p.name;
@@ -192,9 +194,8 @@ int main(int argc, char** argv) {
   const double sac_step = qb::median(sac_ms), sac_fl = sac_flops();
   qb::emit("qavatar_update", "sgemm_peak_gflops", peak, context);
   qb::emit("qavatar_update", "sac_ms_per_update", sac_step,
-           ",\"gflop\":" + qb::fmt(sac_fl / 1e9) + ",\"floor_ms\":" +
-               qb::fmt(sac_fl / peak / 1e6) + ",\"fraction_of_peak\":" +
-               qb::fmt(sac_fl / (sac_step * 1e-3) / 1e9 / peak));
+           ",\"gflop\":" + qb::fmt(sac_fl / 1e9) + ",\"floor_ms\":" + qb::fmt(sac_fl / peak / 1e6) +
+               ",\"fraction_of_peak\":" + qb::fmt(sac_fl / (sac_step * 1e-3) / 1e9 / peak));
   for (size_t k = 0; k < agents.size(); ++k) {
     const Profile& p = *agents[k].profile;
     std::vector<double> alpha_ms;
@@ -212,8 +213,8 @@ int main(int argc, char** argv) {
              ",\"profile\":\"" + p.name + "\",\"flow_hidden\":" + std::to_string(p.flow_hidden) +
                  ",\"alpha_samples\":" + std::to_string(p.alpha_samples) +
                  ",\"step_ms_without_alpha\":" + qb::fmt(qb::median(qa_ms[k])) +
-                 ",\"alpha_estimate_ms\":" + qb::fmt(alpha_once) + ",\"gflop\":" +
-                 qb::fmt(fl / 1e9) + ",\"floor_ms\":" + qb::fmt(floor_ms) +
+                 ",\"alpha_estimate_ms\":" + qb::fmt(alpha_once) +
+                 ",\"gflop\":" + qb::fmt(fl / 1e9) + ",\"floor_ms\":" + qb::fmt(floor_ms) +
                  ",\"ratio_to_floor\":" + qb::fmt(step / floor_ms) + ",\"fraction_of_peak\":" +
                  qb::fmt(floor_ms / step) + ",\"ratio_to_sac\":" + qb::fmt(step / sac_step) +
                  ",\"flop_ratio_to_sac\":" + qb::fmt(fl / sac_fl) + context);
