@@ -21,14 +21,32 @@ set(gen_sources)
 set(gen_headers)
 set(includes "")
 set(traits "")
+# Layout hash of a type: SHA-256 of its IDL and of the IDL files it includes, comments and
+# whitespace removed (a comment edit keeps the hash, any change of layout changes it).
+function(qavatar_idl_text file out)
+  file(READ ${file} text)
+  string(REGEX REPLACE "//[^\n]*" "" text "${text}")
+  string(REGEX REPLACE "[ \t\r\n]+" "" text "${text}")
+  set(${out} "${text}" PARENT_SCOPE)
+endfunction()
 foreach(type ${QAVATAR_MSG_TYPES})
+  qavatar_idl_text(${CMAKE_CURRENT_SOURCE_DIR}/msg/${type}.idl layout)
+  string(REGEX MATCHALL "#include\"[A-Za-z0-9_]+\\.idl\"" incs "${layout}")
+  foreach(inc ${incs})
+    string(REGEX REPLACE "#include\"([A-Za-z0-9_]+\\.idl)\"" "\\1" inc_file "${inc}")
+    qavatar_idl_text(${CMAKE_CURRENT_SOURCE_DIR}/msg/${inc_file} inc_layout)
+    string(APPEND layout "${inc_layout}")
+  endforeach()
+  string(SHA256 hash "${layout}")
+  string(SUBSTRING "${hash}" 0 32 hash)
   list(APPEND idl_files ${CMAKE_CURRENT_SOURCE_DIR}/msg/${type}.idl)
   list(APPEND gen_sources ${gen_dir}/${type}.cxx ${gen_dir}/${type}PubSubTypes.cxx)
   list(APPEND gen_headers ${gen_dir}/${type}.h ${gen_dir}/${type}PubSubTypes.h)
   string(APPEND includes "#include \"qavatar_msgs/msg/${type}PubSubTypes.h\"\n")
   string(APPEND traits "template <>\nstruct TypeSupportOf<msg::${type}> {\n"
          "  using PubSubType = msg::${type}PubSubType;\n"
-         "  static constexpr const char* kName = \"qavatar_msgs::msg::dds_::${type}_\";\n};\n")
+         "  static constexpr const char* kName = \"qavatar_msgs::msg::dds_::${type}_\";\n"
+         "  static constexpr const char* kTypeHash = \"${hash}\";\n};\n")
 endforeach()
 add_custom_command(
   OUTPUT ${gen_sources} ${gen_headers}
@@ -69,7 +87,8 @@ set_target_properties(qavatar_msgs_base PROPERTIES EXPORT_NAME base)
 # --- node runtime: participant, typed pub/sub, QoS, topic names ----------------------------
 add_library(qavatar_msgs_runtime
   src/node.cpp
-  src/qos.cpp)
+  src/qos.cpp
+  src/wire.cpp)
 target_link_libraries(qavatar_msgs_runtime PUBLIC qavatar_msgs_base qavatar_msgs_types)
 target_compile_options(qavatar_msgs_runtime PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_msgs_runtime PROPERTIES EXPORT_NAME runtime)
@@ -81,6 +100,16 @@ add_library(qavatar_msgs::runtime ALIAS qavatar_msgs_runtime)
 add_executable(bench_dds_roundtrip bench/dds_roundtrip.cpp)
 target_link_libraries(bench_dds_roundtrip PRIVATE qavatar_msgs_runtime)
 target_compile_options(bench_dds_roundtrip PRIVATE ${QAVATAR_WARNINGS})
+
+# --- fuzz targets (scripts/fuzz): libFuzzer, clang only, in a build directory of their own ----
+option(QAVATAR_FUZZ "build the libFuzzer targets (needs clang; see scripts/fuzz)" OFF)
+if(QAVATAR_FUZZ)
+  foreach(f fuzz_decode fuzz_parameters)
+    add_executable(${f} fuzz/${f}.cpp)
+    target_link_libraries(${f} PRIVATE qavatar_msgs_base qavatar_msgs_types)
+    target_link_options(${f} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
 
 # --- install and export -------------------------------------------------------------------
 include(GNUInstallDirs)

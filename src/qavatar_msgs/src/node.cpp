@@ -1,15 +1,20 @@
 #include "qavatar_msgs/node.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -21,6 +26,7 @@
 #include "qavatar_msgs/errors.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
 
 namespace qavatar_msgs {
 
@@ -54,6 +60,36 @@ eprosima::fastrtps::Duration_t to_dds_duration(double seconds) {
   return eprosima::fastrtps::Duration_t(sec, static_cast<uint32_t>((seconds - sec) * 1e9));
 }
 
+const char* policy_name(fdds::QosPolicyId_t id) {
+  switch (id) {
+    case fdds::DURABILITY_QOS_POLICY_ID:
+      return "durability";
+    case fdds::PRESENTATION_QOS_POLICY_ID:
+      return "presentation";
+    case fdds::DEADLINE_QOS_POLICY_ID:
+      return "deadline";
+    case fdds::LATENCYBUDGET_QOS_POLICY_ID:
+      return "latency budget";
+    case fdds::OWNERSHIP_QOS_POLICY_ID:
+      return "ownership";
+    case fdds::LIVELINESS_QOS_POLICY_ID:
+      return "liveliness";
+    case fdds::RELIABILITY_QOS_POLICY_ID:
+      return "reliability";
+    case fdds::DESTINATIONORDER_QOS_POLICY_ID:
+      return "destination order";
+    case fdds::DATAREPRESENTATION_QOS_POLICY_ID:
+      return "data representation";
+    default:
+      return "another policy";
+  }
+}
+
+std::vector<uint8_t> user_data_bytes(const char* type_hash) {
+  const std::string text = type_hash_user_data(type_hash);
+  return std::vector<uint8_t>(text.begin(), text.end());
+}
+
 template <typename EntityQos>
 void apply(const Qos& q, EntityQos* qos) {
   qos->reliability().kind = q.reliability == Qos::Reliability::kReliable
@@ -78,10 +114,35 @@ void apply(const Qos& q, EntityQos* qos) {
 
 // Owns the participant and its one publisher and subscriber; entities hold a shared_ptr to it,
 // so it is deleted after the last of them.
+struct NodeImpl;
+
+// Discovery of other participants' writers: their announced layout hash (readers take samples
+// only from writers announcing theirs) and who else publishes on the topics this node writes.
+class Discovery final : public fdds::DomainParticipantListener {
+ public:
+  explicit Discovery(NodeImpl* node) : node_(node) {}
+  void on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override;
+
+ private:
+  NodeImpl* node_;
+};
+
+struct RemoteWriter {
+  std::string topic;  // DDS topic name
+  std::string hash;   // announced layout hash ("" when none)
+};
+
 struct NodeImpl {
   std::string name;
   int domain_id = 0;
   Logger logger;
+  Discovery discovery{this};
+  rtps::GuidPrefix_t own_prefix;
+  // Discovery state, written by the discovery thread, read by listener threads.
+  std::mutex discovery_mutex;
+  std::map<rtps::GUID_t, RemoteWriter> remote_writers;
+  std::map<std::string, int> local_writer_topics;  // DDS topic -> writers of this node
+  Throttle foreign_writer_throttle{5.0};
   fdds::DomainParticipant* participant = nullptr;
   fdds::Publisher* publisher = nullptr;
   fdds::Subscriber* subscriber = nullptr;
@@ -132,19 +193,82 @@ struct NodeImpl {
     participant->delete_topic(topic);
     topics.erase(it);
   }
+
+  // Whether samples of the writer behind `publication` may be decoded as a type whose layout
+  // hash is `hash`. Writers of this participant are ours; any other must have announced the
+  // same hash (an unannounced one is refused: its layout is unknown). `*announced` receives
+  // what it announced.
+  bool writer_has_layout(const rtps::InstanceHandle_t& publication, const char* hash,
+                         std::string* announced) {
+    const rtps::GUID_t guid = rtps::iHandle2GUID(publication);
+    if (guid.guidPrefix == own_prefix) return true;
+    std::lock_guard<std::mutex> lock(discovery_mutex);
+    auto it = remote_writers.find(guid);
+    if (it == remote_writers.end()) {
+      *announced = "(writer not discovered)";
+      return false;
+    }
+    *announced = it->second.hash.empty() ? "(none)" : it->second.hash;
+    return it->second.hash == hash;
+  }
+
+  size_t other_writers(const std::string& dds_topic) {
+    std::lock_guard<std::mutex> lock(discovery_mutex);
+    size_t n = 0;
+    for (const auto& w : remote_writers) n += w.second.topic == dds_topic ? 1 : 0;
+    return n;
+  }
+
+  void add_local_writer(const std::string& dds_topic, int delta) {
+    std::lock_guard<std::mutex> lock(discovery_mutex);
+    local_writer_topics[dds_topic] += delta;
+  }
 };
+
+void Discovery::on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) {
+  const rtps::GUID_t guid = info.info.guid();
+  if (guid.guidPrefix == node_->own_prefix) return;
+  const std::string topic = info.info.topicName().to_string();
+  std::lock_guard<std::mutex> lock(node_->discovery_mutex);
+  switch (info.status) {
+    case rtps::WriterDiscoveryInfo::DISCOVERED_WRITER:
+    case rtps::WriterDiscoveryInfo::CHANGED_QOS_WRITER: {
+      const bool is_new = node_->remote_writers.count(guid) == 0;
+      node_->remote_writers[guid] = {
+          topic, type_hash_from_user_data(info.info.m_qos.m_userData.data_vec())};
+      auto own = node_->local_writer_topics.find(topic);
+      if (is_new && own != node_->local_writer_topics.end() && own->second > 0) {
+        std::ostringstream who;
+        who << guid.guidPrefix;
+        node_->logger.warn_throttled(node_->foreign_writer_throttle, "another participant (",
+                                     who.str(), ") publishes on ", topic,
+                                     ", which this node publishes: two nodes on one namespace?");
+      }
+      break;
+    }
+    default:  // removed, dropped or ignored
+      node_->remote_writers.erase(guid);
+      break;
+  }
+}
 
 namespace {
 
-class DdsWriter final : public Writer {
+class DdsWriter final : public Writer, public fdds::DataWriterListener {
  public:
-  DdsWriter(std::shared_ptr<NodeImpl> node, std::string ros_topic, fdds::Topic* topic,
-            fdds::DataWriter* writer)
-      : node_(std::move(node)), ros_topic_(std::move(ros_topic)), topic_(topic), writer_(writer) {}
+  DdsWriter(std::shared_ptr<NodeImpl> node, std::string ros_topic, fdds::Topic* topic)
+      : node_(std::move(node)), ros_topic_(std::move(ros_topic)), topic_(topic) {
+    node_->add_local_writer(topic_->get_name(), +1);
+  }
   ~DdsWriter() override {
-    node_->publisher->delete_datawriter(writer_);
+    if (writer_ != nullptr) {
+      writer_->set_listener(nullptr);
+      node_->publisher->delete_datawriter(writer_);
+    }
+    node_->add_local_writer(topic_->get_name(), -1);
     node_->release_topic(topic_);
   }
+  void attach(fdds::DataWriter* writer) { writer_ = writer; }
   bool write(const void* sample) override {
     // Fast DDS's write takes void*, but does not modify the sample.
     return writer_->write(const_cast<void*>(sample));
@@ -158,32 +282,49 @@ class DdsWriter final : public Writer {
     return writer_->wait_for_acknowledgments(to_dds_duration(timeout.count())) ==
            ReturnCode_t::RETCODE_OK;
   }
+  WriterStats stats() const override {
+    WriterStats s;
+    fdds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    s.readers_lost = static_cast<uint64_t>(std::max(0, status.total_count - status.current_count));
+    s.incompatible_qos = incompatible_qos_;
+    s.other_writers = node_->other_writers(topic_->get_name());
+    return s;
+  }
   const std::string& topic() const override { return ros_topic_; }
+
+  void on_offered_incompatible_qos(fdds::DataWriter*,
+                                   const fdds::OfferedIncompatibleQosStatus& status) override {
+    incompatible_qos_ = static_cast<uint64_t>(status.total_count);
+    node_->logger.warn_throttled(
+        throttle_, "a reader of ", ros_topic_, " requested QoS this writer does not offer (",
+        policy_name(status.last_policy_id), "); not matched (", status.total_count, " so far)");
+  }
 
  private:
   std::shared_ptr<NodeImpl> node_;
   std::string ros_topic_;
   fdds::Topic* topic_;
-  fdds::DataWriter* writer_;
+  fdds::DataWriter* writer_ = nullptr;
+  std::atomic<uint64_t> incompatible_qos_{0};
+  Throttle throttle_{5.0};
 };
 
 class DdsReader final : public Reader, public fdds::DataReaderListener {
  public:
   DdsReader(std::shared_ptr<NodeImpl> node, std::string ros_topic, fdds::Topic* topic,
-            const TypeFactory& factory, std::function<void(const void*)> on_sample)
+            const char* type_hash, SampleHandler on_sample)
       : node_(std::move(node)),
         ros_topic_(std::move(ros_topic)),
         topic_(topic),
-        type_(factory()),
-        on_sample_(std::move(on_sample)),
-        sample_(type_->createData()) {}
+        type_hash_(type_hash),
+        on_sample_(std::move(on_sample)) {}
 
   ~DdsReader() override {
     if (reader_ != nullptr) {
       reader_->set_listener(nullptr);
       node_->subscriber->delete_datareader(reader_);
     }
-    type_->deleteData(sample_);
     node_->release_topic(topic_);
   }
 
@@ -191,16 +332,21 @@ class DdsReader final : public Reader, public fdds::DataReaderListener {
 
   void on_data_available(fdds::DataReader* reader) override {
     fdds::SampleInfo info;
-    while (reader->take_next_sample(sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      ++received_;
+    while (true) {
+      // The registered type only copies bytes (wire.hpp), so take cannot throw on a hostile
+      // payload; the guard is for anything else inside Fast DDS.
+      ReturnCode_t rc;
       try {
-        on_sample_(sample_);
+        rc = reader->take_next_sample(&raw_, &info);
       } catch (const std::exception& e) {
-        ++callback_errors_;
-        node_->logger.warn_throttled(throttle_, "callback on ", ros_topic_, " failed: ", e.what(),
-                                     " (", callback_errors_.load(), " so far)");
+        ++decode_failures_;
+        node_->logger.warn_throttled(decode_throttle_, "taking a sample on ", ros_topic_,
+                                     " failed: ", e.what());
+        return;
       }
+      if (rc != ReturnCode_t::RETCODE_OK) return;
+      if (!info.valid_data) continue;
+      handle(info);
     }
   }
 
@@ -209,23 +355,78 @@ class DdsReader final : public Reader, public fdds::DataReaderListener {
     matched_ = static_cast<size_t>(status.current_count);
   }
 
+  void on_requested_incompatible_qos(fdds::DataReader*,
+                                     const fdds::RequestedIncompatibleQosStatus& status) override {
+    incompatible_qos_ = static_cast<uint64_t>(status.total_count);
+    node_->logger.warn_throttled(
+        qos_throttle_, "a writer of ", ros_topic_, " offers QoS this reader cannot accept (",
+        policy_name(status.last_policy_id), "); not matched (", status.total_count, " so far)");
+  }
+
   size_t matched() const override { return matched_; }
-  uint64_t received() const override { return received_; }
-  uint64_t callback_errors() const override { return callback_errors_; }
+  ReaderStats stats() const override {
+    ReaderStats s;
+    s.received = received_;
+    s.decode_failures = decode_failures_;
+    s.type_mismatches = type_mismatches_;
+    s.callback_errors = callback_errors_;
+    s.incompatible_qos = incompatible_qos_;
+    return s;
+  }
   const std::string& topic() const override { return ros_topic_; }
 
  private:
+  void handle(const fdds::SampleInfo& info) {
+    std::string announced;
+    if (!node_->writer_has_layout(info.publication_handle, type_hash_, &announced)) {
+      ++type_mismatches_;
+      node_->logger.warn_throttled(type_throttle_, "rejected a sample on ", ros_topic_,
+                                   ": its writer announces layout hash ", announced,
+                                   ", this reader expects ", type_hash_, " (",
+                                   type_mismatches_.load(), " so far)");
+      return;
+    }
+    DecodeStatus status = DecodeStatus::kOk;
+    try {
+      status = on_sample_(raw_.bytes.data(), raw_.bytes.size());
+    } catch (const std::exception& e) {
+      callback_failed(e.what());
+      return;
+    } catch (...) {
+      callback_failed("unknown exception");
+      return;
+    }
+    if (status != DecodeStatus::kOk) {
+      ++decode_failures_;
+      node_->logger.warn_throttled(decode_throttle_, "rejected a sample on ", ros_topic_, " (",
+                                   raw_.bytes.size(), " bytes): ", decode_status_name(status), " (",
+                                   decode_failures_.load(), " so far)");
+      return;
+    }
+    ++received_;
+  }
+
+  void callback_failed(const char* what) {
+    ++received_;  // it decoded; the callback is what failed
+    ++callback_errors_;
+    node_->logger.warn_throttled(callback_throttle_, "callback on ", ros_topic_, " failed: ", what,
+                                 " (", callback_errors_.load(), " so far)");
+  }
+
   std::shared_ptr<NodeImpl> node_;
   std::string ros_topic_;
   fdds::Topic* topic_;
-  std::unique_ptr<fdds::TopicDataType> type_;
-  std::function<void(const void*)> on_sample_;
-  void* sample_;  // reused by every take (the listener thread is the only user)
+  const char* type_hash_;
+  SampleHandler on_sample_;
+  RawSample raw_;  // reused by every take (the listener thread is the only user)
   fdds::DataReader* reader_ = nullptr;
   std::atomic<size_t> matched_{0};
   std::atomic<uint64_t> received_{0};
+  std::atomic<uint64_t> decode_failures_{0};
+  std::atomic<uint64_t> type_mismatches_{0};
   std::atomic<uint64_t> callback_errors_{0};
-  Throttle throttle_{5.0};
+  std::atomic<uint64_t> incompatible_qos_{0};
+  Throttle callback_throttle_{5.0}, decode_throttle_{5.0}, type_throttle_{5.0}, qos_throttle_{5.0};
 };
 
 }  // namespace
@@ -244,11 +445,26 @@ Node::Node(const std::string& name, const NodeOptions& options)
   }
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
-  impl_->participant = factory->create_participant(impl_->domain_id, qos);
+  std::string transport = options.transport;
+  if (transport.empty()) {
+    const char* env = std::getenv("QAVATAR_DDS_TRANSPORT");
+    transport = env != nullptr && *env != '\0' ? env : "udp";
+  }
+  if (transport == "udp") {
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  } else if (transport != "builtin") {
+    throw ConfigError("unknown DDS transport '" + transport + "' (known: udp, builtin)");
+  }
+  // Discovery callbacks only; data statuses stay with each reader's and writer's listener.
+  impl_->participant = factory->create_participant(impl_->domain_id, qos, &impl_->discovery,
+                                                   fdds::StatusMask::none());
   if (impl_->participant == nullptr) {
     throw std::runtime_error("node '" + name + "': cannot create a DDS participant on domain " +
                              std::to_string(impl_->domain_id));
   }
+  impl_->own_prefix = impl_->participant->guid().guidPrefix;
   impl_->publisher = impl_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   impl_->subscriber = impl_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (impl_->publisher == nullptr || impl_->subscriber == nullptr) {
@@ -262,8 +478,7 @@ const std::string& Node::name() const { return impl_->name; }
 int Node::domain_id() const { return impl_->domain_id; }
 const Logger& Node::logger() const { return impl_->logger; }
 
-std::unique_ptr<detail::Writer> Node::make_writer(const std::string& topic, const char* type_name,
-                                                  const detail::TypeFactory& factory,
+std::unique_ptr<detail::Writer> Node::make_writer(const std::string& topic, const TypeInfo& type,
                                                   const Qos& qos) {
   fdds::DataWriterQos wqos = impl_->publisher->get_default_datawriter_qos();
   if (!qos.xml_profile.empty()) {
@@ -275,20 +490,20 @@ std::unique_ptr<detail::Writer> Node::make_writer(const std::string& topic, cons
   } else {
     detail::apply(qos, &wqos);
   }
-  fdds::Topic* t = impl_->acquire_topic(topic, type_name, factory);
-  fdds::DataWriter* writer = impl_->publisher->create_datawriter(t, wqos);
-  if (writer == nullptr) {
-    impl_->release_topic(t);
+  wqos.user_data().data_vec(detail::user_data_bytes(type.hash));
+  fdds::Topic* t = impl_->acquire_topic(topic, type.name, type.factory);
+  auto writer = std::make_unique<detail::DdsWriter>(impl_, topic, t);
+  fdds::DataWriter* w = impl_->publisher->create_datawriter(t, wqos, writer.get());
+  if (w == nullptr) {
     throw std::runtime_error("node '" + impl_->name + "': cannot create a DataWriter on " + topic +
                              " (inconsistent QoS?)");
   }
-  return std::make_unique<detail::DdsWriter>(impl_, topic, t, writer);
+  writer->attach(w);
+  return writer;
 }
 
-std::unique_ptr<detail::Reader> Node::make_reader(const std::string& topic, const char* type_name,
-                                                  const detail::TypeFactory& factory,
-                                                  const Qos& qos,
-                                                  std::function<void(const void*)> on_sample) {
+std::unique_ptr<detail::Reader> Node::make_reader(const std::string& topic, const TypeInfo& type,
+                                                  const Qos& qos, detail::SampleHandler on_sample) {
   fdds::DataReaderQos rqos = impl_->subscriber->get_default_datareader_qos();
   if (!qos.xml_profile.empty()) {
     if (impl_->subscriber->get_datareader_qos_from_profile(qos.xml_profile, rqos) !=
@@ -299,8 +514,10 @@ std::unique_ptr<detail::Reader> Node::make_reader(const std::string& topic, cons
   } else {
     detail::apply(qos, &rqos);
   }
-  fdds::Topic* t = impl_->acquire_topic(topic, type_name, factory);
-  auto reader = std::make_unique<detail::DdsReader>(impl_, topic, t, factory, std::move(on_sample));
+  rqos.user_data().data_vec(detail::user_data_bytes(type.hash));
+  fdds::Topic* t = impl_->acquire_topic(topic, type.name, type.factory);
+  auto reader =
+      std::make_unique<detail::DdsReader>(impl_, topic, t, type.hash, std::move(on_sample));
   fdds::DataReader* r = impl_->subscriber->create_datareader(t, rqos, reader.get());
   if (r == nullptr) {
     throw std::runtime_error("node '" + impl_->name + "': cannot create a DataReader on " + topic +

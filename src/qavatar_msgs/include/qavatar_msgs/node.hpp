@@ -6,18 +6,46 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "qavatar_msgs/logging.hpp"
 #include "qavatar_msgs/qos.hpp"
 #include "qavatar_msgs/type_support.hpp"
+#include "qavatar_msgs/wire.hpp"
 
 namespace qavatar_msgs {
 
 struct NodeOptions {
+  NodeOptions() = default;
+  NodeOptions(int domain, std::string profiles_file = "", std::string transport_name = "")
+      : domain_id(domain),
+        qos_profiles_file(std::move(profiles_file)),
+        transport(std::move(transport_name)) {}
+
   // DDS domain; -1 reads ROS_DOMAIN_ID (default 0). Valid range 0..232.
   int domain_id = -1;
   // Fast DDS XML profiles file to load before creating entities (empty: none).
   std::string qos_profiles_file;
+  // "udp" (default): UDPv4 only, also on one host. "builtin": Fast DDS's own default (shared
+  // memory + UDPv4). Empty: QAVATAR_DDS_TRANSPORT, else "udp". Shared-memory segments left by
+  // a process killed with -9 can leave a restarted peer matched but deaf (Fast DDS 2.9), so
+  // the default does not use them (src/qavatar_msgs/README.md, "Transport").
+  std::string transport;
+};
+
+// What a subscription accepted and rejected, each drop class on its own (all since creation).
+struct ReaderStats {
+  uint64_t received = 0;          // decoded and handed to the callback
+  uint64_t decode_failures = 0;   // payloads that are not a valid T (see DecodeStatus)
+  uint64_t type_mismatches = 0;   // samples of writers announcing another layout (or none)
+  uint64_t callback_errors = 0;   // the callback threw
+  uint64_t incompatible_qos = 0;  // writers on the topic whose QoS cannot match ours (requested)
+};
+
+struct WriterStats {
+  uint64_t incompatible_qos = 0;  // readers on the topic whose QoS cannot match ours (offered)
+  uint64_t readers_lost = 0;      // matched readers that went away (unmatched) since creation
+  size_t other_writers = 0;       // writers of other participants on this topic right now
 };
 
 namespace detail {
@@ -25,6 +53,8 @@ struct NodeImpl;
 class Writer;
 class Reader;
 using TypeFactory = std::function<eprosima::fastdds::dds::TopicDataType*()>;
+// Decodes one payload and, when it is valid, runs the callback on it.
+using SampleHandler = std::function<DecodeStatus(const uint8_t* data, size_t size)>;
 }  // namespace detail
 
 // Domain id from ROS_DOMAIN_ID (0 when unset); throws ConfigError when it is not 0..232.
@@ -49,30 +79,44 @@ class Node {
   int domain_id() const;
   const Logger& logger() const;
 
+  // Every endpoint announces its type's layout hash in USER_DATA (see wire.hpp); readers take
+  // samples only from writers announcing the same hash.
   template <typename T>
   std::unique_ptr<Publisher<T>> create_publisher(const std::string& topic, const Qos& qos) {
-    return std::unique_ptr<Publisher<T>>(new Publisher<T>(make_writer(
-        topic, TypeSupportOf<T>::kName, [] { return new typename TypeSupportOf<T>::PubSubType(); },
-        qos)));
+    return std::unique_ptr<Publisher<T>>(new Publisher<T>(make_writer(topic, type_info<T>(), qos)));
   }
 
   // `callback` runs on a DDS listener thread, once per valid sample, in arrival order.
-  // An exception it throws is caught, counted and logged (throttled); the node keeps running.
+  // Nothing a peer sends can stop the node: a payload that does not decode, a writer with
+  // another layout or incompatible QoS, and an exception the callback throws are each counted
+  // (Subscription::stats()) and logged (throttled); the node keeps running.
   template <typename T>
   std::unique_ptr<Subscription<T>> create_subscription(const std::string& topic, const Qos& qos,
                                                        std::function<void(const T&)> callback) {
     return std::unique_ptr<Subscription<T>>(new Subscription<T>(make_reader(
-        topic, TypeSupportOf<T>::kName, [] { return new typename TypeSupportOf<T>::PubSubType(); },
-        qos,
-        [cb = std::move(callback)](const void* sample) { cb(*static_cast<const T*>(sample)); })));
+        topic, type_info<T>(), qos, [cb = std::move(callback)](const uint8_t* data, size_t size) {
+          T msg;
+          const DecodeStatus s = decode(data, size, &msg);
+          if (s == DecodeStatus::kOk) cb(msg);
+          return s;
+        })));
   }
 
  private:
-  std::unique_ptr<detail::Writer> make_writer(const std::string& topic, const char* type_name,
-                                              const detail::TypeFactory& factory, const Qos& qos);
-  std::unique_ptr<detail::Reader> make_reader(const std::string& topic, const char* type_name,
-                                              const detail::TypeFactory& factory, const Qos& qos,
-                                              std::function<void(const void*)> on_sample);
+  struct TypeInfo {
+    const char* name;
+    const char* hash;
+    detail::TypeFactory factory;
+  };
+  template <typename T>
+  static TypeInfo type_info() {
+    return {TypeSupportOf<T>::kName, TypeSupportOf<T>::kTypeHash,
+            [] { return new detail::WireType<T>(); }};
+  }
+  std::unique_ptr<detail::Writer> make_writer(const std::string& topic, const TypeInfo& type,
+                                              const Qos& qos);
+  std::unique_ptr<detail::Reader> make_reader(const std::string& topic, const TypeInfo& type,
+                                              const Qos& qos, detail::SampleHandler on_sample);
   std::shared_ptr<detail::NodeImpl> impl_;
 };
 
@@ -85,6 +129,7 @@ class Writer {
   virtual bool write(const void* sample) = 0;
   virtual size_t matched() const = 0;
   virtual bool wait_for_acknowledgments(std::chrono::duration<double> timeout) = 0;
+  virtual WriterStats stats() const = 0;
   virtual const std::string& topic() const = 0;
 };
 
@@ -92,8 +137,7 @@ class Reader {
  public:
   virtual ~Reader() = default;
   virtual size_t matched() const = 0;
-  virtual uint64_t received() const = 0;
-  virtual uint64_t callback_errors() const = 0;
+  virtual ReaderStats stats() const = 0;
   virtual const std::string& topic() const = 0;
 };
 
@@ -118,6 +162,7 @@ class Publisher {
   bool wait_for_acknowledgments(std::chrono::duration<double> timeout) {
     return writer_->wait_for_acknowledgments(timeout);
   }
+  WriterStats stats() const { return writer_->stats(); }
   const std::string& topic() const { return writer_->topic(); }
 
  private:
@@ -133,8 +178,9 @@ class Subscription {
   bool wait_for_matched(size_t n, std::chrono::duration<double> timeout) const {
     return detail::wait_until_count([this] { return matched(); }, n, timeout);
   }
-  uint64_t received() const { return reader_->received(); }
-  uint64_t callback_errors() const { return reader_->callback_errors(); }
+  ReaderStats stats() const { return reader_->stats(); }
+  uint64_t received() const { return reader_->stats().received; }
+  uint64_t callback_errors() const { return reader_->stats().callback_errors; }
   const std::string& topic() const { return reader_->topic(); }
 
  private:

@@ -2,11 +2,13 @@
 
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "qavatar_msgs/type_support.hpp"
+#include "qavatar_msgs/wire.hpp"
 
 namespace qavatar_msgs {
 
@@ -20,14 +22,14 @@ std::vector<uint8_t> serialize(const T& msg) {
   return std::vector<uint8_t>(payload.data, payload.data + payload.length);
 }
 
+// Strict decoding (wire.hpp): throws std::runtime_error naming why the bytes are not a T.
 template <typename T>
 T deserialize(const std::vector<uint8_t>& bytes) {
-  typename TypeSupportOf<T>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
-  std::copy(bytes.begin(), bytes.end(), payload.data);
-  payload.length = static_cast<uint32_t>(bytes.size());
   T msg;
-  if (!type.deserialize(&payload, &msg)) throw std::runtime_error("CDR deserialization failed");
+  const DecodeStatus s = decode(bytes.data(), bytes.size(), &msg);
+  if (s != DecodeStatus::kOk) {
+    throw std::runtime_error(std::string("CDR deserialization failed: ") + decode_status_name(s));
+  }
   return msg;
 }
 
