@@ -4,16 +4,29 @@
 //            Watchdog (realtime): no valid action for 2 control periods -> zero-velocity hold.
 //            An action with the wrong size or a NaN/Inf -> rejected, the step holds.
 //            Finite actions are clipped to [-1, 1] by the env.
-// Task face: /<ns>/observation (reliable), /<ns>/transition (reliable, keep all: a publish is
-//            retried until accepted, never dropped), /<ns>/episode (reliable) summaries.
+//            The reason of every rejection is logged (throttled) and each class is counted.
+// Task face: /<ns>/observation (reliable), /<ns>/episode (reliable) summaries, and
+//            /<ns>/transition (reliable, keep all), never dropped and never waited for: the
+//            control loop pushes each transition into a bounded queue (transition_queue_mib)
+//            that a sender thread publishes; an entry leaves the queue once every matched
+//            reader acknowledged it, and is re-sent when a reader goes away first. With no
+//            reader, transitions wait in the queue. When the queue is full the task pauses
+//            (lockstep: the episode waits; realtime: the arm holds) while robot_state goes on
+//            at the control rate, until readers drain it.
+// Hostile peers: samples that do not decode, writers announcing another layout, incompatible
+//            QoS, actions for another env_id or with stale ids, and another publisher on this
+//            namespace are each counted and warned about; exclusive:=true refuses to start
+//            (exit 1) when another node already publishes on the namespace.
 // Modes:     lockstep  waits for the action answering (env_id, episode, step) of the last
 //                      observation (re-sent every observation_resend_s while waiting);
 //            realtime  steps every control period whatever arrives, like hardware.
 // Stops on SIGINT/SIGTERM (exit 0), after `episodes` episodes when > 0 (exit 0), and exits 2 on
 // bad parameters. Prints "sim_node ready" and, at the end, one "sim_node stats ..." line on stdout.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <condition_variable>
+#include <deque>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -25,6 +38,7 @@
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_msgs/shutdown.hpp"
 #include "qavatar_sim/registry.hpp"
+#include "transition_queue.hpp"
 
 namespace qm = qavatar_msgs;
 namespace qs = qavatar_sim;
@@ -36,12 +50,31 @@ namespace {
 struct Counters {
   uint64_t steps = 0;
   uint64_t episodes = 0;
-  uint64_t watchdog_holds = 0;    // realtime: steps held because no valid action came in time
-  uint64_t rejected_actions = 0;  // wrong size or non-finite
-  uint64_t stale_actions = 0;     // ids that do not match the pending observation
-  uint64_t transition_retries = 0;
-  uint64_t overruns = 0;  // realtime: a step that took longer than the period
+  uint64_t watchdog_holds = 0;     // realtime: steps held because no valid action came in time
+  uint64_t rejected_actions = 0;   // wrong size or non-finite
+  uint64_t stale_actions = 0;      // ids that do not match the pending observation
+  uint64_t wrong_env_actions = 0;  // env_id of another environment
+  uint64_t queue_full_pauses = 0;  // control periods paused/held because the queue was full
+  uint64_t overruns = 0;           // realtime: a step that took longer than the period
 };
+
+size_t transition_bytes(const qm::msg::Transition& t) {
+  return sizeof(t) +
+         sizeof(float) * (t.obs().capacity() + t.action().capacity() + t.next_obs().capacity());
+}
+
+// Why `values` is not a valid action for an env with `dim` dimensions ("" when it is one).
+std::string action_problem(const std::vector<double>& values, size_t dim) {
+  if (values.size() != dim) {
+    return "size " + std::to_string(values.size()) + ", expected " + std::to_string(dim);
+  }
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(values[i])) {
+      return "non-finite value " + std::to_string(values[i]) + " at index " + std::to_string(i);
+    }
+  }
+  return "";
+}
 
 class SimNode {
  public:
@@ -52,7 +85,10 @@ class SimNode {
         episodes_limit_(p.get<int64_t>("episodes")),
         seed_(static_cast<uint64_t>(p.get<int64_t>("seed"))),
         resend_s_(p.get<double>("observation_resend_s")),
-        wait_for_subscribers_(static_cast<size_t>(p.get<int64_t>("wait_for_subscribers"))) {
+        wait_for_subscribers_(static_cast<size_t>(p.get<int64_t>("wait_for_subscribers"))),
+        exclusive_(p.get<bool>("exclusive")),
+        queue_(static_cast<size_t>(p.get<double>("transition_queue_mib") * 1024 * 1024),
+               &transition_bytes) {
     env_ = qs::make_env(p.get<std::string>("task"), p.get<std::string>("robot"),
                         qs::task_config_from_parameters(p, ""));
     std::string ns = p.get<std::string>("namespace");
@@ -79,10 +115,22 @@ class SimNode {
     if (env_->arm().has_gripper()) {
       for (const auto& j : env_->robot().gripper.joints) joint_names_.push_back(j);
     }
+    // What one transition of this env holds (the queue's unit when deciding to pause).
+    qm::msg::Transition sample;
+    sample.obs(std::vector<float>(s.observation_space.dim()));
+    sample.next_obs(std::vector<float>(s.observation_space.dim()));
+    sample.action(std::vector<float>(s.action_space.dim()));
+    transition_size_ = transition_bytes(sample);
     log().info("env ", env_id_, ": ", s.task, "/", s.robot, " obs ", s.observation_space.dim(),
                " act ", s.action_space.dim(), ", ", lockstep_ ? "lockstep" : "realtime",
-               ", topics under ", prefix, ", domain ", node_->domain_id());
+               ", topics under ", prefix, ", domain ", node_->domain_id(), ", transition queue ",
+               queue_.capacity_bytes() / 1024, " KiB (about ",
+               queue_.capacity_bytes() / (transition_size_ + queue_.kEntryOverhead),
+               " transitions)");
+    if (exclusive_) check_exclusive(prefix);
   }
+
+  ~SimNode() { stop_sender(); }
 
   int run() {
     if (wait_for_subscribers_ > 0) {
@@ -91,20 +139,46 @@ class SimNode {
         shutdown_.wait_for(20ms);
     }
     std::cout << "sim_node ready" << std::endl;
+    sender_ = std::thread([this] { send_transitions(); });
     start_episode();
     if (lockstep_) {
       run_lockstep();
     } else {
       run_realtime();
     }
-    // Let the learner acknowledge what was sent before the process goes away.
-    transition_pub_->wait_for_acknowledgments(5s);
+    // Let the readers take what is queued before the process goes away (bounded).
+    const auto drain_deadline = Clock::now() + 5s;
+    while (queue_.size() > 0 && transition_pub_->matched() > 0 && Clock::now() < drain_deadline)
+      std::this_thread::sleep_for(10ms);
+    stop_sender();
     episode_pub_->wait_for_acknowledgments(2s);
+    const qm::ReaderStats a = action_sub_->stats();
+    uint64_t offered_incompatible = 0;
+    size_t other_publishers = other_publishers_seen_;
+    for (const qm::WriterStats& w : writer_stats()) {
+      offered_incompatible += w.incompatible_qos;
+      other_publishers = std::max(other_publishers, w.other_writers);
+    }
+    if (queue_.size() > 0) {
+      log().warn(queue_.size(), " transition(s) still queued at exit (no reader took them)");
+    }
     std::cout << "sim_node stats steps=" << c_.steps << " episodes=" << c_.episodes
               << " watchdog_holds=" << c_.watchdog_holds
               << " rejected_actions=" << c_.rejected_actions
               << " stale_actions=" << c_.stale_actions
-              << " transition_retries=" << c_.transition_retries << " overruns=" << c_.overruns
+              << " wrong_env_actions=" << c_.wrong_env_actions
+              << " decode_failures=" << a.decode_failures
+              << " type_mismatches=" << a.type_mismatches
+              << " incompatible_qos_requested=" << a.incompatible_qos
+              << " incompatible_qos_offered=" << offered_incompatible
+              << " other_publishers=" << other_publishers
+              << " queue_full_pauses=" << c_.queue_full_pauses
+              << " queue_peak_bytes=" << queue_.peak_bytes()
+              << " queue_capacity_bytes=" << queue_.capacity_bytes()
+              << " transitions_sent=" << transitions_sent_.load()
+              << " transitions_resent=" << transitions_resent_.load()
+              << " transition_retries=" << transition_retries_.load()
+              << " transitions_unsent=" << queue_.size() << " overruns=" << c_.overruns
               << std::endl;
     log().info("stopped after ", c_.steps, " steps, ", c_.episodes, " episodes",
                shutdown_.signal_number() ? " (signal)" : "");
@@ -114,10 +188,126 @@ class SimNode {
  private:
   const qm::Logger& log() const { return node_->logger(); }
 
+  std::vector<qm::WriterStats> writer_stats() const {
+    return {state_pub_->stats(), obs_pub_->stats(), transition_pub_->stats(),
+            episode_pub_->stats()};
+  }
+
+  // exclusive:=true: discovery gets a moment to find a node already publishing here.
+  void check_exclusive(const std::string& prefix) {
+    const auto deadline = Clock::now() + 2s;
+    while (Clock::now() < deadline && !shutdown_.requested()) {
+      for (const qm::WriterStats& w : writer_stats()) {
+        if (w.other_writers > 0) {
+          throw std::runtime_error("exclusive: another participant already publishes under " +
+                                   prefix + "; refusing to start");
+        }
+      }
+      std::this_thread::sleep_for(50ms);
+    }
+  }
+
+  // Sender thread: publishes queued transitions, releases them once every matched reader
+  // acknowledged them, re-queues them when a reader went away first. It alone may block on DDS.
+  // An acknowledgement is trusted only after kConfirmGrace without a reader leaving: Fast DDS
+  // drops a departing reader from the acknowledgement wait slightly before its matched status
+  // counts it as lost, so a sample that reader never confirmed could otherwise be released.
+  void send_transitions() {
+    constexpr auto kConfirmGrace = 250ms;
+    struct Confirmed {
+      uint64_t seq;           // everything up to here was acknowledged...
+      uint64_t readers_lost;  // ...with this many readers lost so far...
+      Clock::time_point at;   // ...at this time
+    };
+    std::deque<Confirmed> confirmed;
+    auto last_poll = Clock::now();
+    while (!sender_stop_) {
+      if (Clock::now() - last_poll > 1s) {  // who else publishes on our topics
+        last_poll = Clock::now();
+        for (const qm::WriterStats& w : writer_stats())
+          other_publishers_seen_ = std::max<size_t>(other_publishers_seen_, w.other_writers);
+      }
+      const uint64_t lost = transition_pub_->stats().readers_lost;
+      if (!confirmed.empty() && confirmed.back().readers_lost != lost) {
+        requeue_unconfirmed();
+        confirmed.clear();
+      }
+      while (!confirmed.empty() && Clock::now() - confirmed.front().at >= kConfirmGrace) {
+        queue_.release_through(confirmed.front().seq);
+        confirmed.pop_front();
+      }
+      if (transition_pub_->matched() == 0) {  // nobody to deliver to: keep them queued
+        std::this_thread::sleep_for(20ms);
+        continue;
+      }
+      auto batch = queue_.take_for_sending(256, 50ms);
+      if (batch.empty()) continue;
+      bool interrupted = false;
+      for (const auto& entry : batch) {
+        while (!transition_pub_->publish(entry.second)) {  // history full: the readers are slow
+          ++transition_retries_;
+          log().warn_throttled(
+              transition_throttle_, "transition history full, the sender waits (queue ",
+              queue_.bytes() / 1024, " KiB of ", queue_.capacity_bytes() / 1024, " KiB)");
+          if (sender_stop_ || transition_pub_->stats().readers_lost != lost) {
+            interrupted = true;
+            break;
+          }
+        }
+        if (interrupted) break;
+        ++transitions_sent_;
+      }
+      // Delivered when every matched reader acknowledged, and none of them left meanwhile.
+      while (!interrupted && !sender_stop_) {
+        if (transition_pub_->wait_for_acknowledgments(100ms)) break;
+        if (transition_pub_->stats().readers_lost != lost) interrupted = true;
+      }
+      if (!interrupted && !sender_stop_ && transition_pub_->stats().readers_lost == lost &&
+          transition_pub_->matched() > 0) {
+        confirmed.push_back({batch.back().first, lost, Clock::now()});
+      } else if (!sender_stop_) {
+        requeue_unconfirmed();
+        confirmed.clear();
+      }
+    }
+  }
+
+  void requeue_unconfirmed() {
+    const size_t n = queue_.requeue_in_flight();
+    transitions_resent_ += n;
+    if (n > 0) {
+      log().warn_throttled(requeue_throttle_, "a transition reader went away: ", n,
+                           " unconfirmed transition(s) will be re-sent");
+    }
+  }
+
+  void stop_sender() {
+    sender_stop_ = true;
+    if (sender_.joinable()) sender_.join();
+  }
+
+  // Whether the queue has room for the next transition; when not, robot_state goes on, the
+  // pause is counted and reported, and the caller does not step.
+  bool queue_has_room() {
+    if (!queue_.full_for(transition_size_)) return true;
+    ++c_.queue_full_pauses;
+    log().warn_throttled(queue_throttle_, "transition queue full (", queue_.size(),
+                         " transitions, ", queue_.bytes() / 1024, " of ",
+                         queue_.capacity_bytes() / 1024,
+                         " KiB): ", lockstep_ ? "episode paused" : "arm held",
+                         " until a reader drains it (", c_.queue_full_pauses, " periods)");
+    publish_robot_state();
+    return false;
+  }
+
   // DDS listener thread.
   void on_action(const qm::msg::Action& a) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (a.env_id() != env_id_) return;  // another env's action on a shared namespace
+    if (a.env_id() != env_id_) {  // another env's action on a shared namespace
+      ++wrong_env_in_callback_;
+      last_wrong_env_ = a.env_id();
+      return;
+    }
     if (lockstep_ && (a.episode() != episode_ || a.step() != step_)) {
       ++stale_in_callback_;
       return;
@@ -144,7 +334,14 @@ class SimNode {
   }
 
   void run_lockstep() {
+    const auto period = std::chrono::duration<double>(env_->spec().control_period_s);
     while (!shutdown_.requested()) {
+      if (!queue_has_room()) {  // paused: the pending action stays pending
+        shutdown_.wait_for(std::chrono::duration_cast<Clock::duration>(period));
+        std::lock_guard<std::mutex> lock(mutex_);
+        collect_stale_locked();
+        continue;
+      }
       std::optional<qm::msg::Action> action;
       {
         std::unique_lock<std::mutex> lock(mutex_);
@@ -173,6 +370,15 @@ class SimNode {
         std::chrono::duration<double>(env_->spec().control_period_s));
     auto next = Clock::now() + period;
     while (!shutdown_.requested()) {
+      if (!queue_has_room()) {  // held: the sim does not advance, robot_state goes on
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          collect_stale_locked();
+        }
+        shutdown_.wait_for(next - Clock::now());
+        next += period;
+        continue;
+      }
       std::optional<qm::msg::Action> action;
       {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -195,6 +401,13 @@ class SimNode {
   }
 
   void collect_stale_locked() {
+    if (wrong_env_in_callback_ > 0) {
+      c_.wrong_env_actions += wrong_env_in_callback_;
+      log().warn_throttled(wrong_env_throttle_, "ignored ", wrong_env_in_callback_,
+                           " action(s) for env_id ", last_wrong_env_, " (this node is env ",
+                           env_id_, "; ", c_.wrong_env_actions, " so far)");
+      wrong_env_in_callback_ = 0;
+    }
     if (stale_in_callback_ > 0) {
       c_.stale_actions += stale_in_callback_;
       log().warn_throttled(stale_throttle_, "ignored ", stale_in_callback_,
@@ -218,9 +431,9 @@ class SimNode {
       const std::vector<double> values(action->values().begin(), action->values().end());
       if (!env_->valid_action(values)) {
         ++c_.rejected_actions;
-        log().warn_throttled(reject_throttle_, "rejected action of size ", values.size(),
-                             " (expected ", env_->spec().action_space.dim(), ", finite): holding (",
-                             c_.rejected_actions, " rejected)");
+        log().warn_throttled(reject_throttle_, "rejected action (",
+                             action_problem(values, env_->spec().action_space.dim()),
+                             "): holding (", c_.rejected_actions, " rejected)");
         r = env_->hold();
       } else {
         r = env_->step(values);
@@ -277,17 +490,8 @@ class SimNode {
     t.next_obs(std::vector<float>(r.observation.begin(), r.observation.end()));
     t.terminated(r.terminated);
     t.truncated(r.truncated);
-    // Never dropped: retry while the keep-all history is full (back-pressure from the learner).
-    while (!transition_pub_->publish(t)) {
-      ++c_.transition_retries;
-      log().warn_throttled(transition_throttle_, "transition history full, retrying (",
-                           c_.transition_retries, " retries)");
-      if (shutdown_.requested()) {
-        log().warn("shutdown while a transition was pending: episode ", episode_, " step ", step,
-                   " not sent");
-        return;
-      }
-    }
+    // Never dropped, never waited for: queue_has_room() was checked before this step.
+    while (queue_.push(std::move(t)) == 0) std::this_thread::sleep_for(1ms);
   }
 
   void publish_robot_state() {
@@ -332,6 +536,13 @@ class SimNode {
   const uint64_t seed_;
   const double resend_s_;
   const size_t wait_for_subscribers_;
+  const bool exclusive_;
+  qs::TransitionQueue<qm::msg::Transition> queue_;
+  size_t transition_size_ = 0;  // bytes one transition of this env holds
+  std::thread sender_;
+  std::atomic<bool> sender_stop_{false};
+  std::atomic<uint64_t> transitions_sent_{0}, transitions_resent_{0}, transition_retries_{0};
+  std::atomic<size_t> other_publishers_seen_{0};
   std::unique_ptr<qs::SimEnv> env_;
   std::unique_ptr<qm::Node> node_;
   std::unique_ptr<qm::Publisher<qm::msg::RobotState>> state_pub_;
@@ -341,19 +552,24 @@ class SimNode {
   std::unique_ptr<qm::Subscription<qm::msg::Action>> action_sub_;
   std::vector<std::string> joint_names_;
 
-  std::mutex mutex_;  // guards episode_, step_, pending_, received_at_, stale_in_callback_
+  // guards episode_, step_, pending_, received_at_, stale_in_callback_, wrong_env_in_callback_,
+  // last_wrong_env_
+  std::mutex mutex_;
   std::condition_variable wake_;
   uint32_t episode_ = 0;
   uint32_t step_ = 0;
   std::optional<qm::msg::Action> pending_;
   Clock::time_point received_at_{};
   uint64_t stale_in_callback_ = 0;
+  uint64_t wrong_env_in_callback_ = 0;
+  uint32_t last_wrong_env_ = 0;
 
   std::vector<double> obs_;  // [obs_dim] the observation last published
   double episode_return_ = 0.0;
   Counters c_;
   qm::Throttle wait_throttle_{2.0}, stale_throttle_{2.0}, watchdog_throttle_{2.0},
-      reject_throttle_{2.0}, obs_throttle_{2.0}, transition_throttle_{2.0};
+      reject_throttle_{2.0}, obs_throttle_{2.0}, transition_throttle_{2.0}, queue_throttle_{2.0},
+      requeue_throttle_{2.0}, wrong_env_throttle_{2.0};
 };
 
 }  // namespace
@@ -378,6 +594,11 @@ int main(int argc, char** argv) {
     p.declare_range("wait_for_subscribers", int64_t{0}, 0, 1000,
                     "wait for this many transition subscribers before the first step");
     p.declare("qos_profiles_file", std::string(), "Fast DDS XML profiles file");
+    p.declare_range("transition_queue_mib", 64.0, 0.01, 65536.0,
+                    "memory bound of the transitions not yet acknowledged by the readers (MiB); "
+                    "when full, the task pauses until they drain");
+    p.declare("exclusive", false,
+              "refuse to start when another node already publishes under this namespace");
     if (p.parse_command_line(argc, argv)) {
       std::cout << p.help();
       return 0;
