@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.16)
-project(qavatar_system_tests NONE)
+project(qavatar_system_tests LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 # System tests across packages and processes. They use the installed workspace (colcon puts
 # every package's prefix on CMAKE_PREFIX_PATH), as a user's project would.
@@ -21,4 +24,28 @@ if(BUILD_TESTING)
                    ${CMAKE_CURRENT_SOURCE_DIR}/../src/qavatar_sim ${CMAKE_BINARY_DIR}/sim_package)
   set_tests_properties(boundary_sim_without_torch boundary_core_without_dds boundary_sim_package_without_torch
                        PROPERTIES TIMEOUT 300)
+
+  # Hostile peers: a test-only client on plain Fast DDS (hostile/hostile_client.hpp) against
+  # our runtime's subscriptions and against sim_node as a separate process.
+  find_package(qavatar_msgs REQUIRED COMPONENTS runtime)
+  find_package(GTest REQUIRED)
+  # colcon passes the workspace's prefixes in the environment, a plain cmake call as a variable.
+  string(REPLACE ":" ";" env_prefixes "$ENV{CMAKE_PREFIX_PATH}")
+  set(sim_hints)
+  foreach(prefix ${CMAKE_PREFIX_PATH} ${env_prefixes})
+    list(APPEND sim_hints ${prefix}/lib/qavatar_sim)
+  endforeach()
+  find_program(QAVATAR_SIM_NODE sim_node HINTS ${sim_hints} NO_DEFAULT_PATH REQUIRED)
+  add_library(hostile_client STATIC hostile/hostile_client.cpp)
+  target_link_libraries(hostile_client PUBLIC qavatar_msgs::runtime)
+  target_compile_options(hostile_client PRIVATE -Wall -Wextra -Wpedantic)
+  foreach(t test_hostile_runtime test_hostile_sim_node)
+    add_executable(${t} hostile/${t}.cpp)
+    target_link_libraries(${t} PRIVATE hostile_client GTest::gtest_main)
+    target_compile_options(${t} PRIVATE -Wall -Wextra -Wpedantic)
+    target_compile_definitions(${t} PRIVATE QAVATAR_SIM_NODE="${QAVATAR_SIM_NODE}")
+    add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${results}/${t}.gtest.xml)
+  endforeach()
+  set_tests_properties(test_hostile_runtime PROPERTIES TIMEOUT 120)
+  set_tests_properties(test_hostile_sim_node PROPERTIES TIMEOUT 600)
 endif()

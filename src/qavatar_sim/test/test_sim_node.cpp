@@ -16,6 +16,7 @@
 
 namespace qm = qavatar_msgs;
 using qavatar_msgs::testing::Child;
+using qavatar_msgs::testing::parse_stats;
 using namespace std::chrono_literals;
 
 namespace {
@@ -27,23 +28,6 @@ std::vector<float> scripted_action(uint32_t episode, uint32_t step, size_t dim) 
   for (size_t i = 0; i < dim; ++i)
     a[i] = static_cast<float>(1.3 * std::sin(0.1 * step + 0.7 * i + episode));
   return a;
-}
-
-std::map<std::string, uint64_t> parse_stats(const std::string& line) {
-  std::map<std::string, uint64_t> out;
-  size_t pos = line.find("stats ");
-  if (pos == std::string::npos) return out;
-  std::string rest = line.substr(pos + 6);
-  size_t start = 0;
-  while (start < rest.size()) {
-    size_t end = rest.find(' ', start);
-    if (end == std::string::npos) end = rest.size();
-    const std::string kv = rest.substr(start, end - start);
-    const size_t eq = kv.find('=');
-    if (eq != std::string::npos) out[kv.substr(0, eq)] = std::stoull(kv.substr(eq + 1));
-    start = end + 1;
-  }
-  return out;
 }
 
 // The first stdout line of `c` starting with `prefix` ("" at end of file).

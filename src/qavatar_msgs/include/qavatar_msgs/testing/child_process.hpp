@@ -8,7 +8,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -23,9 +25,29 @@ inline int private_domain(int offset = 0) {
   return 10 + static_cast<int>((getpid() + offset) % 200);
 }
 
+// "name stats a=1 b=2 ..." -> {a: 1, b: 2}: the one stats line a node prints at exit.
+inline std::map<std::string, uint64_t> parse_stats(const std::string& line) {
+  std::map<std::string, uint64_t> out;
+  size_t pos = line.find("stats ");
+  if (pos == std::string::npos) return out;
+  const std::string rest = line.substr(pos + 6);
+  size_t start = 0;
+  while (start < rest.size()) {
+    size_t end = rest.find(' ', start);
+    if (end == std::string::npos) end = rest.size();
+    const std::string kv = rest.substr(start, end - start);
+    const size_t eq = kv.find('=');
+    if (eq != std::string::npos) out[kv.substr(0, eq)] = std::stoull(kv.substr(eq + 1));
+    start = end + 1;
+  }
+  return out;
+}
+
 class Child {
  public:
-  Child(const std::string& exe, const std::vector<std::string>& args, int domain) {
+  // merge_stderr: the child's stderr goes to the same pipe (to assert on its log lines).
+  Child(const std::string& exe, const std::vector<std::string>& args, int domain,
+        bool merge_stderr = false) {
     std::vector<std::string> argv_s = {exe};
     argv_s.insert(argv_s.end(), args.begin(), args.end());
     std::vector<char*> argv;
@@ -44,6 +66,7 @@ class Child {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+    if (merge_stderr) posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
     posix_spawn_file_actions_addclose(&actions, fds[0]);
     if (posix_spawn(&pid_, exe.c_str(), &actions, nullptr, argv.data(), envp.data()) != 0) {
       throw std::runtime_error("cannot start " + exe);

@@ -1,0 +1,352 @@
+// sim_node (a separate process) against the hostile client: malformed samples, other layouts
+// under our type names, ids of other envs and episodes, incompatible QoS, a second publisher
+// on its namespace, a transition reader that never takes, floods, and kill -9 restarts. Each
+// asserts on the node's counters (its "sim_node stats" line) and on robot_state going on.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "hostile_client.hpp"
+#include "qavatar_msgs/messages.hpp"
+#include "qavatar_msgs/node.hpp"
+#include "qavatar_msgs/serialization.hpp"
+#include "qavatar_msgs/testing/child_process.hpp"
+
+namespace qm = qavatar_msgs;
+namespace qst = qavatar_system_tests;
+using qm::testing::Child;
+using qm::testing::parse_stats;
+using namespace std::chrono_literals;
+
+namespace {
+
+const char* kActionType = qm::TypeSupportOf<qm::msg::Action>::kName;
+const char* kActionHash = qm::TypeSupportOf<qm::msg::Action>::kTypeHash;
+
+bool eventually(const std::function<bool()>& ok, std::chrono::duration<double> timeout = 20s) {
+  return qst::eventually(ok, timeout);
+}
+
+std::unique_ptr<Child> start_sim(int domain, std::vector<std::string> params,
+                                 bool merge_stderr = false) {
+  std::vector<std::string> args = {"-p", "task:=door", "-p", "robot:=ur5e"};
+  for (const auto& p : params) {
+    args.push_back("-p");
+    args.push_back(p);
+  }
+  return std::make_unique<Child>(QAVATAR_SIM_NODE, args, domain, merge_stderr);
+}
+
+// Reads lines until one starts with `prefix` (returned; "" at end of output). Other lines
+// (log lines when stderr is merged) are appended to `*seen` when given.
+std::string read_until(Child& c, const std::string& prefix, std::string* seen = nullptr) {
+  for (std::string line = c.read_line(); !line.empty(); line = c.read_line()) {
+    if (line.rfind(prefix, 0) == 0) return line;
+    if (seen != nullptr) *seen += line + "\n";
+  }
+  return "";
+}
+
+// SIGINT, then the stats line; fails the test when the node does not exit 0.
+std::map<std::string, uint64_t> stop(Child& sim, std::string* log = nullptr) {
+  sim.signal(SIGINT);
+  const std::string line = read_until(sim, "sim_node stats", log);
+  EXPECT_EQ(sim.wait(30s), 0) << line;
+  return parse_stats(line);
+}
+
+// Counts robot_state samples: the arm face is alive while this grows.
+struct StateWatch {
+  explicit StateWatch(qm::Node& node)
+      : sub(node.create_subscription<qm::msg::RobotState>(
+            "/ur5e/robot_state", qm::Qos::sensor_data(),
+            [this](const qm::msg::RobotState&) { ++count; })) {}
+  bool grows_by(uint64_t n, std::chrono::duration<double> timeout = 20s) {
+    const uint64_t start = count;
+    return eventually([&] { return count >= start + n; }, timeout);
+  }
+  std::atomic<uint64_t> count{0};
+  std::unique_ptr<qm::Subscription<qm::msg::RobotState>> sub;
+};
+
+qm::msg::Action action(uint32_t env, uint32_t episode, uint32_t step, std::vector<float> v) {
+  qm::msg::Action a;
+  a.env_id(env);
+  a.episode(episode);
+  a.step(step);
+  a.values(v);
+  return a;
+}
+
+// Answers every observation with a small action (a scripted policy), from the listener thread.
+struct Responder {
+  explicit Responder(qm::Node& node)
+      : pub(node.create_publisher<qm::msg::Action>("/ur5e/action", qm::Qos::reliable())),
+        sub(node.create_subscription<qm::msg::Observation>(
+            "/ur5e/observation", qm::Qos::reliable(), [this](const qm::msg::Observation& o) {
+              uint64_t s = o.step();
+              uint64_t prev = max_step.load();
+              while (s > prev && !max_step.compare_exchange_weak(prev, s)) {
+              }
+              pub->publish(action(o.env_id(), o.episode(), o.step(), std::vector<float>(7, 0.1f)));
+            })) {}
+  std::atomic<uint64_t> max_step{0};
+  std::unique_ptr<qm::Publisher<qm::msg::Action>> pub;
+  std::unique_ptr<qm::Subscription<qm::msg::Observation>> sub;
+};
+
+}  // namespace
+
+TEST(HostileSimNode, MalformedActionSamplesAreCountedAndTheNodeKeepsRunning) {
+  const int domain = qm::testing::private_domain(1);
+  qm::Node observer("observer", {domain});
+  StateWatch state(observer);
+  auto sim = start_sim(domain, {"mode:=realtime"});
+  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  qst::HostileParticipant hostile(domain);
+  qst::EndpointOptions ours;
+  ours.user_data = qm::type_hash_user_data(kActionHash);
+  auto writer = hostile.raw_writer("rt/ur5e/action", kActionType, ours);
+  ASSERT_TRUE(writer->wait_for_matched(1, 20));
+  ASSERT_TRUE(state.grows_by(3));
+
+  const auto valid = qm::serialize(action(0, 0, 0, std::vector<float>(7, 0.0f)));
+  auto trailing = valid;
+  trailing.insert(trailing.end(), {9, 9, 9, 9, 9, 9, 9, 9});  // an extra field
+  // The first one is the sample that made the old node abort (exit 134).
+  for (const auto& bytes :
+       std::vector<std::vector<uint8_t>>{{0xde, 0xad, 0xbe, 0xef, 0, 0, 0, 0},
+                                         {0x00, 0x01, 0x00},
+                                         std::vector<uint8_t>(valid.begin(), valid.begin() + 20),
+                                         trailing}) {
+    ASSERT_TRUE(writer->send(bytes));
+  }
+  EXPECT_TRUE(state.grows_by(20)) << "robot_state stopped after the malformed samples";
+  const auto stats = stop(*sim);
+  EXPECT_EQ(stats.at("decode_failures"), 4u);
+  EXPECT_EQ(stats.at("rejected_actions"), 0u);
+}
+
+TEST(HostileSimNode, AnotherLayoutUnderOurTypeNameIsNotDecodedAsAnAction) {
+  const int domain = qm::testing::private_domain(2);
+  qm::Node observer("observer", {domain});
+  StateWatch state(observer);
+  auto sim = start_sim(domain, {"mode:=realtime"});
+  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  qst::HostileParticipant hostile(domain);
+  // Action with `values` as doubles: what drove the joints at full speed before.
+  const auto doubles = qst::cdr_payload([](eprosima::fastcdr::Cdr& c) {
+    c << int32_t{0} << uint32_t{0} << uint32_t{0} << uint32_t{0} << uint32_t{0};
+    c << std::vector<double>(7, 1.0) << uint64_t{0};
+  });
+  qst::EndpointOptions other_hash, liar;
+  other_hash.user_data = qm::type_hash_user_data("0123456789abcdef0123456789abcdef");
+  liar.user_data = qm::type_hash_user_data(kActionHash);
+  auto plain = hostile.raw_writer("rt/ur5e/action", kActionType);  // no hash (plain Fast DDS)
+  auto other = hostile.raw_writer("rt/ur5e/action", kActionType, other_hash);
+  auto lying = hostile.raw_writer("rt/ur5e/action", kActionType, liar);
+  for (auto* w : {plain.get(), other.get(), lying.get()}) ASSERT_TRUE(w->wait_for_matched(1, 20));
+  ASSERT_TRUE(plain->send(doubles));
+  ASSERT_TRUE(other->send(doubles));
+  ASSERT_TRUE(lying->send(doubles));  // announces our hash: the strict decoder rejects it
+  EXPECT_TRUE(state.grows_by(20));
+  const auto stats = stop(*sim);
+  EXPECT_EQ(stats.at("type_mismatches"), 2u);
+  EXPECT_EQ(stats.at("decode_failures"), 1u);
+  EXPECT_EQ(stats.at("rejected_actions"), 0u);
+}
+
+TEST(HostileSimNode, ActionsOfOtherEnvsStaleIdsAndNanAreCountedWithTheirReason) {
+  const int domain = qm::testing::private_domain(3);
+  qm::Node peer("peer", {domain});
+  StateWatch state(peer);
+  auto pub = peer.create_publisher<qm::msg::Action>("/ur5e/action", qm::Qos::reliable());
+  auto sim = start_sim(domain, {"mode:=realtime"}, /*merge_stderr=*/true);
+  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  ASSERT_TRUE(pub->wait_for_matched(1, 20s));
+  ASSERT_TRUE(state.grows_by(3));
+  for (int i = 0; i < 3; ++i) pub->publish(action(99, 0, 0, std::vector<float>(7, 0.0f)));
+  for (int i = 0; i < 2; ++i) pub->publish(action(0, 5, 0, std::vector<float>(7, 0.0f)));
+  pub->publish(action(0, 0, 0, {0.f, 0.f, NAN, 0.f, 0.f, 0.f, 0.f}));
+  ASSERT_TRUE(pub->wait_for_acknowledgments(10s));
+  EXPECT_TRUE(state.grows_by(10));
+  std::string log;
+  const auto stats = stop(*sim, &log);
+  EXPECT_EQ(stats.at("wrong_env_actions"), 3u);
+  EXPECT_EQ(stats.at("stale_actions"), 2u);
+  EXPECT_EQ(stats.at("rejected_actions"), 1u);
+  EXPECT_NE(log.find("for env_id 99"), std::string::npos) << log;
+  EXPECT_NE(log.find("non-finite value nan at index 2"), std::string::npos) << log;
+}
+
+TEST(HostileSimNode, IncompatibleQosIsCountedRequestedAndOffered) {
+  const int domain = qm::testing::private_domain(4);
+  auto sim = start_sim(domain, {"mode:=realtime"});
+  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  qst::HostileParticipant hostile(domain);
+  qst::EndpointOptions best_effort;
+  best_effort.reliable = false;
+  best_effort.user_data = qm::type_hash_user_data(kActionHash);
+  // A best-effort writer of actions: the sim's reliable reader cannot match it (requested).
+  auto writer = hostile.raw_writer("rt/ur5e/action", kActionType, best_effort);
+  // A reliable reader of robot_state: the sim's best-effort writer cannot serve it (offered).
+  auto reader =
+      hostile.stalled_reader("rt/ur5e/robot_state", qm::TypeSupportOf<qm::msg::RobotState>::kName);
+  std::this_thread::sleep_for(3s);  // discovery; no match is expected to wait for
+  EXPECT_EQ(writer->matched(), 0u);
+  EXPECT_EQ(reader->matched(), 0u);
+  const auto stats = stop(*sim);
+  EXPECT_GE(stats.at("incompatible_qos_requested"), 1u);
+  EXPECT_GE(stats.at("incompatible_qos_offered"), 1u);
+}
+
+TEST(HostileSimNode, SecondPublisherOnTheNamespaceIsCountedAndExclusiveRefusesToStart) {
+  const int domain = qm::testing::private_domain(5);
+  auto first = start_sim(domain, {"mode:=realtime"});
+  ASSERT_EQ(read_until(*first, "sim_node ready"), "sim_node ready");
+  // A second sim on the same namespace: with exclusive:=true it refuses (exit 1).
+  auto second = start_sim(domain, {"mode:=realtime", "exclusive:=true"});
+  EXPECT_EQ(second->wait(30s), 1);
+  // Without it, it runs, and the first one counts it.
+  auto third = start_sim(domain, {"mode:=realtime"});
+  ASSERT_EQ(read_until(*third, "sim_node ready"), "sim_node ready");
+  std::this_thread::sleep_for(2500ms);  // the first node polls once per second
+  const auto stats = stop(*first);
+  EXPECT_GE(stats.at("other_publishers"), 1u);
+  const auto third_stats = stop(*third);
+  EXPECT_GE(third_stats.at("other_publishers"), 1u);
+}
+
+TEST(HostileSimNode, FloodOfGarbageDoesNotStopTheArmFace) {
+  const int domain = qm::testing::private_domain(6);
+  qm::Node observer("observer", {domain});
+  StateWatch state(observer);
+  auto sim = start_sim(domain, {"mode:=realtime"});
+  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  qst::HostileParticipant hostile(domain);
+  qst::EndpointOptions ours;
+  ours.user_data = qm::type_hash_user_data(kActionHash);
+  auto writer = hostile.raw_writer("rt/ur5e/action", kActionType, ours);
+  ASSERT_TRUE(writer->wait_for_matched(1, 20));
+  const std::vector<uint8_t> garbage(600, 0xab);
+  const auto until = std::chrono::steady_clock::now() + 3s;
+  uint64_t sent = 0;
+  const uint64_t before = state.count;
+  while (std::chrono::steady_clock::now() < until) {
+    writer->send(garbage);
+    ++sent;
+  }
+  // 3 s at 20 Hz is 60 robot_state samples; ask for a third of them during the flood.
+  EXPECT_GE(state.count - before, 20u) << "robot_state during a flood of " << sent;
+  const auto stats = stop(*sim);
+  EXPECT_GT(stats.at("decode_failures"), 0u);
+  EXPECT_LE(stats.at("decode_failures"), sent);
+}
+
+// The old node retried a full transition history inside the control loop: with a reader that
+// matches and never takes, lockstep froze after about 5 000 steps (the writer's history) and
+// robot_state stopped. Now the loop only ever pushes into the queue.
+TEST(HostileSimNode, ReaderThatNeverTakesDoesNotFreezeTheControlLoop) {
+  const int domain = qm::testing::private_domain(9);
+  qst::HostileParticipant hostile(domain);
+  auto stalled =
+      hostile.stalled_reader("rt/ur5e/transition", qm::TypeSupportOf<qm::msg::Transition>::kName);
+  qm::Node policy("policy", {domain});
+  StateWatch state(policy);
+  Responder responder(policy);
+  auto sim = start_sim(domain, {"mode:=lockstep", "horizon:=100000", "wait_for_subscribers:=1",
+                                "transition_queue_mib:=16"});
+  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  const uint64_t kWellPastTheOldFreeze = 7000;
+  EXPECT_TRUE(eventually([&] { return responder.max_step >= kWellPastTheOldFreeze; }, 120s))
+      << "lockstep stopped at step " << responder.max_step;
+  EXPECT_TRUE(state.grows_by(50));
+  const auto stats = stop(*sim);
+  EXPECT_GE(stats.at("steps"), kWellPastTheOldFreeze);
+  EXPECT_EQ(stats.at("queue_full_pauses"), 0u);
+}
+
+// At its bound the queue pauses the episode, robot_state goes on; when the stalled reader
+// goes away and a real one comes, everything queued arrives: no step of the episode is missing.
+TEST(HostileSimNode, FullQueuePausesTheEpisodeAndDrainsToTheNextReaderWithoutLoss) {
+  const int domain = qm::testing::private_domain(10);
+  auto hostile = std::make_unique<qst::HostileParticipant>(domain);
+  auto stalled =
+      hostile->stalled_reader("rt/ur5e/transition", qm::TypeSupportOf<qm::msg::Transition>::kName);
+  qm::Node policy("policy", {domain});
+  StateWatch state(policy);
+  Responder responder(policy);
+  // 0.25 MiB: a few hundred Door/UR5e transitions.
+  auto sim = start_sim(domain, {"mode:=lockstep", "horizon:=100000", "wait_for_subscribers:=1",
+                                "transition_queue_mib:=0.25"});
+  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  ASSERT_TRUE(eventually([&] { return responder.max_step > 100; }, 60s));
+  // Paused: the step count stands still while robot_state goes on.
+  uint64_t paused_at = 0;
+  ASSERT_TRUE(eventually(
+      [&] {
+        const uint64_t s = responder.max_step;
+        std::this_thread::sleep_for(500ms);
+        paused_at = s;
+        return responder.max_step == s;
+      },
+      60s));
+  EXPECT_TRUE(state.grows_by(10, 5s)) << "robot_state stopped while the episode was paused";
+  EXPECT_EQ(responder.max_step, paused_at);
+  EXPECT_LT(paused_at, 2000u);
+
+  // The stalled reader leaves (its participant too); a real reader takes everything.
+  std::mutex mutex;
+  std::set<uint32_t> steps;
+  uint64_t received = 0;
+  auto reader = policy.create_subscription<qm::msg::Transition>(
+      "/ur5e/transition", qm::Qos::reliable_keep_all(), [&](const qm::msg::Transition& t) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (t.episode() == 0) steps.insert(t.step());
+        ++received;
+      });
+  stalled.reset();
+  hostile.reset();
+  ASSERT_TRUE(eventually([&] { return responder.max_step > paused_at + 200; }, 60s))
+      << "the episode did not resume after the queue drained";
+  const auto stats = stop(*sim);
+  EXPECT_GT(stats.at("queue_full_pauses"), 0u);
+  EXPECT_LE(stats.at("queue_peak_bytes"), stats.at("queue_capacity_bytes"));
+  // Acknowledged means in our reader's history; its listener may still be handing them over.
+  const size_t delivered = stats.at("steps") - stats.at("transitions_unsent");
+  EXPECT_TRUE(eventually(
+      [&] {
+        std::lock_guard<std::mutex> lock(mutex);
+        return steps.size() >= delivered;
+      },
+      10s))
+      << "received " << received << " of " << delivered;
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_FALSE(steps.empty());
+  EXPECT_EQ(*steps.begin(), 0u);
+  EXPECT_EQ(steps.size(), *steps.rbegin() + 1) << "a transition is missing";
+}
+
+// A node killed with -9 and restarted rejoins, ten times in a row: the new process's
+// observations reach the long-lived policy and its actions reach the new process (lockstep
+// steps only then), over the default transport.
+TEST(HostileSimNode, KilledWithSigkillAndRestartedRejoinsTenTimesInARow) {
+  const int domain = qm::testing::private_domain(11);
+  qm::Node policy("policy", {domain});
+  Responder responder(policy);
+  for (int round = 0; round < 10; ++round) {
+    auto sim = start_sim(domain, {"mode:=lockstep", "horizon:=100000"});
+    ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready") << "round " << round;
+    responder.max_step = 0;
+    EXPECT_TRUE(eventually([&] { return responder.max_step >= 20; }, 30s))
+        << "round " << round << ": the restarted node did not rejoin";
+    sim->signal(SIGKILL);
+    EXPECT_EQ(sim->wait(10s), 128 + SIGKILL);
+  }
+}
