@@ -111,10 +111,17 @@ ParameterValue yaml_value(const YAML::Node& node, const std::string& key,
   throw ConfigError(where + ": parameter '" + key + "' has no value");
 }
 
+// A map key as text; a key that is itself a map or a list (YAML's "? ..." form) is an error
+// naming the file, not a yaml-cpp conversion exception (found by fuzz_parameters).
+std::string key_text(const YAML::Node& key, const std::string& where) {
+  if (!key.IsScalar()) throw ConfigError(where + ": a key must be a plain name, not a map or list");
+  return key.Scalar();
+}
+
 void flatten(const YAML::Node& map, const std::string& prefix, const std::string& where,
              std::vector<std::pair<std::string, ParameterValue>>* out) {
   for (const auto& kv : map) {
-    const std::string key = prefix + kv.first.as<std::string>();
+    const std::string key = prefix + key_text(kv.first, where);
     if (kv.second.IsMap()) {
       flatten(kv.second, key + ".", where, out);
     } else {
@@ -297,7 +304,7 @@ void Parameters::load_file(const std::string& path) {
     const std::string where = path + " [" + section + "]";
     if (!node.IsMap()) throw ConfigError(where + ": expected a map with 'ros__parameters'");
     for (const auto& kv : node) {
-      const auto key = kv.first.as<std::string>();
+      const auto key = key_text(kv.first, where);
       if (key != "ros__parameters") {
         throw ConfigError(where + ": unexpected key '" + key + "' (expected 'ros__parameters')");
       }
@@ -312,7 +319,7 @@ void Parameters::load_file(const std::string& path) {
   if (!found) {
     // A file that does not mention this node is almost always a typo in the node name.
     std::string names;
-    for (const auto& kv : root) names += (names.empty() ? "" : ", ") + kv.first.as<std::string>();
+    for (const auto& kv : root) names += (names.empty() ? "" : ", ") + key_text(kv.first, path);
     throw ConfigError(path + ": no section for node '" + node_name_ +
                       "' or '/**' (found: " + names + ")");
   }

@@ -118,6 +118,14 @@ TEST(ParameterErrors, MalformedYamlNamesTheFile) {
   EXPECT_NE(msg.find("malformed.yaml: malformed YAML"), std::string::npos) << msg;
 }
 
+// Found by fuzz_parameters: a key that is a map ("? ..." syntax) escaped as a yaml-cpp
+// conversion exception (exit 1, or std::terminate outside guarded_main) instead of exit 2.
+TEST(ParameterErrors, KeyThatIsAMapIsAConfigErrorNamingTheFile) {
+  auto p = declared();
+  const auto msg = error_of([&] { p.load_file(kData + "/complex_key.yaml"); });
+  EXPECT_NE(msg.find("complex_key.yaml: a key must be a plain name"), std::string::npos) << msg;
+}
+
 TEST(ParameterErrors, FileWithoutThisNodesSectionIsAnError) {
   auto p = declared();
   const auto msg = error_of([&] { p.load_file(kData + "/no_section.yaml"); });

@@ -1,0 +1,3 @@
+tset_node:
+  ros__parameters:
+    env_id: 2

@@ -1,0 +1,3 @@
+test_node:
+  ros__parameters:
+    rate_hz: 5000.0

@@ -1,0 +1,3 @@
+#:os__parameters:
+?    sn" e ac:
+     ~
