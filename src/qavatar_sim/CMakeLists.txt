@@ -93,6 +93,12 @@ if(BUILD_TESTING)
     add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
     set_tests_properties(${t} PROPERTIES TIMEOUT 120)
   endforeach()
+  # The sim node's transition queue (header-only, in nodes/).
+  add_executable(test_transition_queue test/test_transition_queue.cpp)
+  target_link_libraries(test_transition_queue PRIVATE GTest::gtest_main)
+  target_compile_options(test_transition_queue PRIVATE ${QAVATAR_WARNINGS})
+  add_test(NAME test_transition_queue COMMAND test_transition_queue
+           --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_transition_queue.gtest.xml)
   # sim_node over DDS: the test process is the scripted policy.
   add_executable(test_sim_node test/test_sim_node.cpp)
   target_link_libraries(test_sim_node PRIVATE qavatar_sim qavatar_msgs::runtime GTest::gtest_main)

@@ -333,6 +333,24 @@ TEST(HostileSimNode, FullQueuePausesTheEpisodeAndDrainsToTheNextReaderWithoutLos
   EXPECT_EQ(steps.size(), *steps.rbegin() + 1) << "a transition is missing";
 }
 
+// Realtime with no transition reader at all: transitions wait in the queue; at its bound the
+// arm holds (the sim stops advancing) and reports, robot_state goes on at the control rate.
+TEST(HostileSimNode, RealtimeHoldsTheArmAtTheQueueBoundAndRobotStateGoesOn) {
+  const int domain = qm::testing::private_domain(12);
+  qm::Node observer("observer", {domain});
+  StateWatch state(observer);
+  // 0.03 MiB: about 50 transitions, 2.5 s at 20 Hz.
+  auto sim = start_sim(domain, {"mode:=realtime", "transition_queue_mib:=0.03"});
+  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  std::this_thread::sleep_for(4s);
+  EXPECT_TRUE(state.grows_by(20, 5s)) << "robot_state stopped at the queue bound";
+  const auto stats = stop(*sim);
+  EXPECT_GT(stats.at("queue_full_pauses"), 0u);
+  EXPECT_LE(stats.at("queue_peak_bytes"), stats.at("queue_capacity_bytes"));
+  EXPECT_EQ(stats.at("transitions_unsent"), stats.at("steps")) << "nothing may be dropped";
+  EXPECT_LT(stats.at("steps"), 80u);
+}
+
 // A node killed with -9 and restarted rejoins, ten times in a row: the new process's
 // observations reach the long-lived policy and its actions reach the new process (lockstep
 // steps only then), over the default transport.

@@ -29,14 +29,30 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const uint8_t* payload = data + 1;
   const size_t n = size - 1;
   switch (data[0] % 8) {
-    case 0: check<qm::msg::Time>(payload, n); break;
-    case 1: check<qm::msg::RobotState>(payload, n); break;
-    case 2: check<qm::msg::Observation>(payload, n); break;
-    case 3: check<qm::msg::Action>(payload, n); break;
-    case 4: check<qm::msg::Transition>(payload, n); break;
-    case 5: check<qm::msg::EpisodeSummary>(payload, n); break;
-    case 6: check<qm::msg::PolicyWeights>(payload, n); break;
-    default: check<qm::msg::TrainingStatus>(payload, n); break;
+    case 0:
+      check<qm::msg::Time>(payload, n);
+      break;
+    case 1:
+      check<qm::msg::RobotState>(payload, n);
+      break;
+    case 2:
+      check<qm::msg::Observation>(payload, n);
+      break;
+    case 3:
+      check<qm::msg::Action>(payload, n);
+      break;
+    case 4:
+      check<qm::msg::Transition>(payload, n);
+      break;
+    case 5:
+      check<qm::msg::EpisodeSummary>(payload, n);
+      break;
+    case 6:
+      check<qm::msg::PolicyWeights>(payload, n);
+      break;
+    default:
+      check<qm::msg::TrainingStatus>(payload, n);
+      break;
   }
   return 0;
 }

@@ -15,6 +15,6 @@ sim_node:
     observation_resend_s: 1.0    # lockstep: re-send the pending observation after this long
     wait_for_subscribers: 0      # wait for this many transition readers before the first step
     qos_profiles_file: ""        # Fast DDS XML profiles (empty: the built-in QoS presets)
-    transition_queue_mib: 64.0   # memory bound of unacknowledged transitions (about 100 000 for
+    transition_queue_mib: 64.0   # memory bound of unacknowledged transitions (about 115 000 for
                                  # Door/UR5e); when full the task pauses, robot_state goes on
     exclusive: false             # true: refuse to start when another node publishes here
