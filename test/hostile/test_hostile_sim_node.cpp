@@ -103,18 +103,37 @@ struct Responder {
 
 }  // namespace
 
-TEST(HostileSimNode, MalformedActionSamplesAreCountedAndTheNodeKeepsRunning) {
-  const int domain = qm::testing::private_domain(1);
-  qm::Node observer("observer", {domain});
-  StateWatch state(observer);
-  auto sim = start_sim(domain, {"mode:=realtime"});
-  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
-  qst::HostileParticipant hostile(domain);
-  qst::EndpointOptions ours;
-  ours.user_data = qm::type_hash_user_data(kActionHash);
-  auto writer = hostile.raw_writer("rt/ur5e/action", kActionType, ours);
-  ASSERT_TRUE(writer->wait_for_matched(1, 20));
-  ASSERT_TRUE(state.grows_by(3));
+// Most tests: a realtime sim_node on a private domain, a watch on its robot_state and the
+// hostile client on the same domain.
+class HostileSimNode : public ::testing::Test {
+ protected:
+  void start_realtime(int domain_offset) {
+    domain_ = qm::testing::private_domain(domain_offset);
+    observer_ = std::make_unique<qm::Node>("observer", qm::NodeOptions{domain_});
+    state_ = std::make_unique<StateWatch>(*observer_);
+    sim_ = start_sim(domain_, {"mode:=realtime"});
+    ASSERT_EQ(read_until(*sim_, "sim_node ready"), "sim_node ready");
+    hostile_ = std::make_unique<qst::HostileParticipant>(domain_);
+  }
+  // A raw-bytes writer on the sim's action topic announcing `hash` ("": none), matched.
+  std::unique_ptr<qst::HostileParticipant::RawWriter> action_writer(const std::string& hash) {
+    qst::EndpointOptions o;
+    if (!hash.empty()) o.user_data = qm::type_hash_user_data(hash.c_str());
+    auto w = hostile_->raw_writer("rt/ur5e/action", kActionType, o);
+    EXPECT_TRUE(w->wait_for_matched(1, 20));
+    return w;
+  }
+  int domain_ = 0;
+  std::unique_ptr<qm::Node> observer_;
+  std::unique_ptr<StateWatch> state_;
+  std::unique_ptr<Child> sim_;
+  std::unique_ptr<qst::HostileParticipant> hostile_;
+};
+
+TEST_F(HostileSimNode, MalformedActionSamplesAreCountedAndTheNodeKeepsRunning) {
+  ASSERT_NO_FATAL_FAILURE(start_realtime(1));
+  auto writer = action_writer(kActionHash);
+  ASSERT_TRUE(state_->grows_by(3));
 
   const auto valid = qm::serialize(action(0, 0, 0, std::vector<float>(7, 0.0f)));
   auto trailing = valid;
@@ -127,42 +146,33 @@ TEST(HostileSimNode, MalformedActionSamplesAreCountedAndTheNodeKeepsRunning) {
                                          trailing}) {
     ASSERT_TRUE(writer->send(bytes));
   }
-  EXPECT_TRUE(state.grows_by(20)) << "robot_state stopped after the malformed samples";
-  const auto stats = stop(*sim);
+  EXPECT_TRUE(state_->grows_by(20)) << "robot_state stopped after the malformed samples";
+  const auto stats = stop(*sim_);
   EXPECT_EQ(stats.at("decode_failures"), 4u);
   EXPECT_EQ(stats.at("rejected_actions"), 0u);
 }
 
-TEST(HostileSimNode, AnotherLayoutUnderOurTypeNameIsNotDecodedAsAnAction) {
-  const int domain = qm::testing::private_domain(2);
-  qm::Node observer("observer", {domain});
-  StateWatch state(observer);
-  auto sim = start_sim(domain, {"mode:=realtime"});
-  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
-  qst::HostileParticipant hostile(domain);
+TEST_F(HostileSimNode, AnotherLayoutUnderOurTypeNameIsNotDecodedAsAnAction) {
+  ASSERT_NO_FATAL_FAILURE(start_realtime(2));
   // Action with `values` as doubles: what drove the joints at full speed before.
   const auto doubles = qst::cdr_payload([](eprosima::fastcdr::Cdr& c) {
     c << int32_t{0} << uint32_t{0} << uint32_t{0} << uint32_t{0} << uint32_t{0};
     c << std::vector<double>(7, 1.0) << uint64_t{0};
   });
-  qst::EndpointOptions other_hash, liar;
-  other_hash.user_data = qm::type_hash_user_data("0123456789abcdef0123456789abcdef");
-  liar.user_data = qm::type_hash_user_data(kActionHash);
-  auto plain = hostile.raw_writer("rt/ur5e/action", kActionType);  // no hash (plain Fast DDS)
-  auto other = hostile.raw_writer("rt/ur5e/action", kActionType, other_hash);
-  auto lying = hostile.raw_writer("rt/ur5e/action", kActionType, liar);
-  for (auto* w : {plain.get(), other.get(), lying.get()}) ASSERT_TRUE(w->wait_for_matched(1, 20));
+  auto plain = action_writer("");  // no hash: plain Fast DDS
+  auto other = action_writer("0123456789abcdef0123456789abcdef");
+  auto lying = action_writer(kActionHash);
   ASSERT_TRUE(plain->send(doubles));
   ASSERT_TRUE(other->send(doubles));
   ASSERT_TRUE(lying->send(doubles));  // announces our hash: the strict decoder rejects it
-  EXPECT_TRUE(state.grows_by(20));
-  const auto stats = stop(*sim);
+  EXPECT_TRUE(state_->grows_by(20));
+  const auto stats = stop(*sim_);
   EXPECT_EQ(stats.at("type_mismatches"), 2u);
   EXPECT_EQ(stats.at("decode_failures"), 1u);
   EXPECT_EQ(stats.at("rejected_actions"), 0u);
 }
 
-TEST(HostileSimNode, ActionsOfOtherEnvsStaleIdsAndNanAreCountedWithTheirReason) {
+TEST_F(HostileSimNode, ActionsOfOtherEnvsStaleIdsAndNanAreCountedWithTheirReason) {
   const int domain = qm::testing::private_domain(3);
   qm::Node peer("peer", {domain});
   StateWatch state(peer);
@@ -185,7 +195,7 @@ TEST(HostileSimNode, ActionsOfOtherEnvsStaleIdsAndNanAreCountedWithTheirReason) 
   EXPECT_NE(log.find("non-finite value nan at index 2"), std::string::npos) << log;
 }
 
-TEST(HostileSimNode, IncompatibleQosIsCountedRequestedAndOffered) {
+TEST_F(HostileSimNode, IncompatibleQosIsCountedRequestedAndOffered) {
   const int domain = qm::testing::private_domain(4);
   auto sim = start_sim(domain, {"mode:=realtime"});
   ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
@@ -206,7 +216,7 @@ TEST(HostileSimNode, IncompatibleQosIsCountedRequestedAndOffered) {
   EXPECT_GE(stats.at("incompatible_qos_offered"), 1u);
 }
 
-TEST(HostileSimNode, SecondPublisherOnTheNamespaceIsCountedAndExclusiveRefusesToStart) {
+TEST_F(HostileSimNode, SecondPublisherOnTheNamespaceIsCountedAndExclusiveRefusesToStart) {
   const int domain = qm::testing::private_domain(5);
   auto first = start_sim(domain, {"mode:=realtime"});
   ASSERT_EQ(read_until(*first, "sim_node ready"), "sim_node ready");
@@ -223,28 +233,20 @@ TEST(HostileSimNode, SecondPublisherOnTheNamespaceIsCountedAndExclusiveRefusesTo
   EXPECT_GE(third_stats.at("other_publishers"), 1u);
 }
 
-TEST(HostileSimNode, FloodOfGarbageDoesNotStopTheArmFace) {
-  const int domain = qm::testing::private_domain(6);
-  qm::Node observer("observer", {domain});
-  StateWatch state(observer);
-  auto sim = start_sim(domain, {"mode:=realtime"});
-  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
-  qst::HostileParticipant hostile(domain);
-  qst::EndpointOptions ours;
-  ours.user_data = qm::type_hash_user_data(kActionHash);
-  auto writer = hostile.raw_writer("rt/ur5e/action", kActionType, ours);
-  ASSERT_TRUE(writer->wait_for_matched(1, 20));
+TEST_F(HostileSimNode, FloodOfGarbageDoesNotStopTheArmFace) {
+  ASSERT_NO_FATAL_FAILURE(start_realtime(6));
+  auto writer = action_writer(kActionHash);
   const std::vector<uint8_t> garbage(600, 0xab);
   const auto until = std::chrono::steady_clock::now() + 3s;
   uint64_t sent = 0;
-  const uint64_t before = state.count;
+  const uint64_t before = state_->count;
   while (std::chrono::steady_clock::now() < until) {
     writer->send(garbage);
     ++sent;
   }
   // 3 s at 20 Hz is 60 robot_state samples; ask for a third of them during the flood.
-  EXPECT_GE(state.count - before, 20u) << "robot_state during a flood of " << sent;
-  const auto stats = stop(*sim);
+  EXPECT_GE(state_->count - before, 20u) << "robot_state during a flood of " << sent;
+  const auto stats = stop(*sim_);
   EXPECT_GT(stats.at("decode_failures"), 0u);
   EXPECT_LE(stats.at("decode_failures"), sent);
 }
@@ -252,7 +254,7 @@ TEST(HostileSimNode, FloodOfGarbageDoesNotStopTheArmFace) {
 // The old node retried a full transition history inside the control loop: with a reader that
 // matches and never takes, lockstep froze after about 5 000 steps (the writer's history) and
 // robot_state stopped. Now the loop only ever pushes into the queue.
-TEST(HostileSimNode, ReaderThatNeverTakesDoesNotFreezeTheControlLoop) {
+TEST_F(HostileSimNode, ReaderThatNeverTakesDoesNotFreezeTheControlLoop) {
   const int domain = qm::testing::private_domain(9);
   qst::HostileParticipant hostile(domain);
   auto stalled =
@@ -274,7 +276,7 @@ TEST(HostileSimNode, ReaderThatNeverTakesDoesNotFreezeTheControlLoop) {
 
 // At its bound the queue pauses the episode, robot_state goes on; when the stalled reader
 // goes away and a real one comes, everything queued arrives: no step of the episode is missing.
-TEST(HostileSimNode, FullQueuePausesTheEpisodeAndDrainsToTheNextReaderWithoutLoss) {
+TEST_F(HostileSimNode, FullQueuePausesTheEpisodeAndDrainsToTheNextReaderWithoutLoss) {
   const int domain = qm::testing::private_domain(10);
   auto hostile = std::make_unique<qst::HostileParticipant>(domain);
   auto stalled =
@@ -335,7 +337,7 @@ TEST(HostileSimNode, FullQueuePausesTheEpisodeAndDrainsToTheNextReaderWithoutLos
 
 // Realtime with no transition reader at all: transitions wait in the queue; at its bound the
 // arm holds (the sim stops advancing) and reports, robot_state goes on at the control rate.
-TEST(HostileSimNode, RealtimeHoldsTheArmAtTheQueueBoundAndRobotStateGoesOn) {
+TEST_F(HostileSimNode, RealtimeHoldsTheArmAtTheQueueBoundAndRobotStateGoesOn) {
   const int domain = qm::testing::private_domain(12);
   qm::Node observer("observer", {domain});
   StateWatch state(observer);
@@ -354,7 +356,7 @@ TEST(HostileSimNode, RealtimeHoldsTheArmAtTheQueueBoundAndRobotStateGoesOn) {
 // A node killed with -9 and restarted rejoins, ten times in a row: the new process's
 // observations reach the long-lived policy and its actions reach the new process (lockstep
 // steps only then), over the default transport.
-TEST(HostileSimNode, KilledWithSigkillAndRestartedRejoinsTenTimesInARow) {
+TEST_F(HostileSimNode, KilledWithSigkillAndRestartedRejoinsTenTimesInARow) {
   const int domain = qm::testing::private_domain(11);
   qm::Node policy("policy", {domain});
   Responder responder(policy);
