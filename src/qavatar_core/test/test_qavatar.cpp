@@ -344,6 +344,10 @@ TEST_F(QAvatarTest, BadSourceDirectoriesAreRefusedNamingTheFileAndBothSides) {
   expect_error(base + "task_version: 0\nobs_dim: 2\nact_dim: 2\n", "paper",
                {"manifest.yaml", "'paper'", "fit-flow"});
   expect_error("robot: none\n", "", {"manifest.yaml", "'task'"});
+  expect_error(base +
+                   "task_version: 0\nobs_dim: 2\nact_dim: 2\nflows:\n  test:\n    kind: separate\n"
+                   "    state: {file: gone.ckpt}\n    action: {file: gone.ckpt}\n",
+               "test", {"gone.ckpt", "not found", "fit-flow"});
   fs::remove_all(dir);
   EXPECT_THROW(qc::SourceModel("/nonexistent/source", ""), qavatar_msgs::ConfigError);
 }

@@ -158,7 +158,11 @@ namespace {
 
 FittedFlow load_profile_flow(const YAML::Node& node, const SourceManifest& m,
                              const std::string& what, int64_t expected_dim) {
+  if (!node) throw ConfigError("source manifest " + m.manifest_path + ": no " + what + " flow");
   const std::string file = m.dir + "/" + field<std::string>(node, "file", m.manifest_path);
+  if (!std::filesystem::exists(file))
+    throw ConfigError("flow " + file + " (" + what + "), named in " + m.manifest_path +
+                      ", not found: run qavatar fit-flow --source " + m.dir);
   FittedFlow f = load_flow(file);
   if (f.flow.shape().dim != expected_dim)
     throw ConfigError("flow " + file + " (" + what + ") has dim " +
