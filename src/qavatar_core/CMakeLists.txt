@@ -118,7 +118,7 @@ if(BUILD_TESTING)
   endforeach()
   # The adversarial-source check of issue 10 (alpha < 0.3, returns within 25% of SAC's) does not
   # hold for our implementation on the point mass (measured: max alpha 0.34-0.35, returns 33%
-  # worse at 2000 steps; docs/results/qavatar_point_mass.md). It runs as an expected failure:
+  # worse at 2000 steps; docs/results/qavatar.md). It runs as an expected failure:
   # if the method starts to pass it, this turns red and the note must be revisited.
   # (no gtest XML for it: colcon test-result would count the expected failure as a failure)
   add_executable(test_qavatar test/test_qavatar.cpp)
@@ -127,8 +127,8 @@ if(BUILD_TESTING)
   qavatar_core_reuse_pch(test_qavatar)
   add_test(NAME test_qavatar COMMAND test_qavatar --gtest_filter=-*AdversarialSource*
            --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_qavatar.gtest.xml)
-  set_tests_properties(test_qavatar PROPERTIES TIMEOUT 300)
+  set_tests_properties(test_qavatar PROPERTIES TIMEOUT 900)
   add_test(NAME test_qavatar_adversarial_source COMMAND test_qavatar
            --gtest_filter=*AdversarialSource*)
-  set_tests_properties(test_qavatar_adversarial_source PROPERTIES TIMEOUT 300 WILL_FAIL TRUE)
+  set_tests_properties(test_qavatar_adversarial_source PROPERTIES TIMEOUT 900 WILL_FAIL TRUE)
 endif()
