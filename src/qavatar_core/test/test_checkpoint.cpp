@@ -312,3 +312,24 @@ TEST_F(CheckpointTest, AtomicWriteReplacesTheWholeFileAndLeavesNoTempFile) {
 }
 
 }  // namespace
+
+// A section size near 2^64 used to wrap the parser's bounds check and send it back into the
+// file, looping forever (found by fuzz_checkpoint); it must be refused as corrupt.
+TEST(CheckpointReader, ASectionSizeThatWrapsAroundIsRefused) {
+  std::string body("QAVCKPT\n", 8);
+  const uint32_t version = qc::kCheckpointFormatVersion, name_len = 1;
+  const uint64_t size = ~uint64_t{0} - 4;
+  body.append(reinterpret_cast<const char*>(&version), 4);
+  body.append(reinterpret_cast<const char*>(&name_len), 4);
+  body.append("a");
+  body.append(reinterpret_cast<const char*>(&size), 8);
+  body.append(std::string(16, 'x'));
+  const uint64_t length = body.size();
+  body.append(reinterpret_cast<const char*>(&length), 8);
+  const uint32_t crc = qc::crc32(body.data(), body.size());
+  body.append(reinterpret_cast<const char*>(&crc), 4);
+  const std::string path = (fs::temp_directory_path() / "qavatar_wrap.ckpt").string();
+  std::ofstream(path, std::ios::binary) << body;
+  EXPECT_THROW(qc::CheckpointReader{path}, qc::CheckpointError);
+  fs::remove(path);
+}

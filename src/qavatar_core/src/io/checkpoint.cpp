@@ -95,8 +95,10 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
   }
   size_t pos = sizeof(kMagic) + sizeof(uint32_t);
   const size_t body_end = data.size() - kTrailer;
-  auto need = [&](size_t n) {
-    if (pos + n > body_end) throw CheckpointError(bad + "a section runs past the end");
+  // (n > body_end - pos, not pos + n > body_end: a size near 2^64 would wrap the sum and send
+  // the parser back into the file, found by fuzz_checkpoint)
+  auto need = [&](uint64_t n) {
+    if (n > body_end - pos) throw CheckpointError(bad + "a section runs past the end");
   };
   while (true) {
     need(sizeof(uint32_t));
@@ -104,7 +106,7 @@ CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
     std::memcpy(&name_len, data.data() + pos, sizeof(name_len));
     pos += sizeof(name_len);
     if (name_len == 0) break;
-    need(name_len + sizeof(uint64_t));
+    need(uint64_t{name_len} + sizeof(uint64_t));
     std::string name = data.substr(pos, name_len);
     pos += name_len;
     uint64_t size = 0;
