@@ -47,5 +47,21 @@ if(BUILD_TESTING)
     add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${results}/${t}.gtest.xml)
   endforeach()
   set_tests_properties(test_hostile_runtime PROPERTIES TIMEOUT 120)
+
+  # The node graph: sim_node, policy_node and learner_node as separate processes.
+  set(core_hints)
+  foreach(prefix ${CMAKE_PREFIX_PATH} ${env_prefixes})
+    list(APPEND core_hints ${prefix}/lib/qavatar_core)
+  endforeach()
+  find_program(QAVATAR_POLICY_NODE policy_node HINTS ${core_hints} NO_DEFAULT_PATH REQUIRED)
+  find_program(QAVATAR_LEARNER_NODE learner_node HINTS ${core_hints} NO_DEFAULT_PATH REQUIRED)
+  add_executable(test_graph graph/test_graph.cpp)
+  target_link_libraries(test_graph PRIVATE qavatar_msgs::runtime GTest::gtest_main)
+  target_compile_options(test_graph PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_definitions(test_graph PRIVATE QAVATAR_SIM_NODE="${QAVATAR_SIM_NODE}"
+                             QAVATAR_POLICY_NODE="${QAVATAR_POLICY_NODE}"
+                             QAVATAR_LEARNER_NODE="${QAVATAR_LEARNER_NODE}")
+  add_test(NAME test_graph COMMAND test_graph --gtest_output=xml:${results}/test_graph.gtest.xml)
+  set_tests_properties(test_graph PROPERTIES TIMEOUT 600)
   set_tests_properties(test_hostile_sim_node PROPERTIES TIMEOUT 600)
 endif()

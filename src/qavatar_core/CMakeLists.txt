@@ -35,6 +35,7 @@ add_library(qavatar_core_core
   src/rl/qavatar.cpp
   src/rl/source_flows.cpp
   src/io/progress_log.cpp
+  src/io/run_directory.cpp
   src/rl/evaluation.cpp
   src/rl/trainer.cpp)
 target_include_directories(qavatar_core_core PUBLIC
@@ -65,6 +66,26 @@ target_compile_options(qavatar_core_tabular PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_core_tabular PROPERTIES EXPORT_NAME tabular)
 add_library(qavatar_core::tabular ALIAS qavatar_core_tabular)
 
+# --- inference: the policy node's allocation-free Eigen actor (no LibTorch) ----------------
+add_library(qavatar_core_inference src/inference/eigen_actor.cpp)
+target_include_directories(qavatar_core_inference PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(qavatar_core_inference PUBLIC Eigen3::Eigen)
+target_compile_options(qavatar_core_inference PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_core_inference PROPERTIES EXPORT_NAME inference)
+add_library(qavatar_core::inference ALIAS qavatar_core_inference)
+
+# --- nodes: the only executables of this package that speak DDS (the libraries do not) -------
+find_package(qavatar_msgs REQUIRED COMPONENTS base runtime)
+add_executable(policy_node nodes/policy_node.cpp)
+target_link_libraries(policy_node PRIVATE qavatar_core_inference qavatar_msgs::runtime)
+target_compile_options(policy_node PRIVATE ${QAVATAR_WARNINGS})
+add_executable(learner_node nodes/learner_node.cpp)
+target_link_libraries(learner_node PRIVATE qavatar_core_core qavatar_msgs::runtime)
+target_compile_options(learner_node PRIVATE ${QAVATAR_WARNINGS})
+install(TARGETS policy_node learner_node DESTINATION lib/${PROJECT_NAME})
+
 # --- benchmark: `qavatar bench sac_update` ---------------------------------------------------
 add_executable(bench_sac_update bench/sac_update.cpp)
 target_link_libraries(bench_sac_update PRIVATE qavatar_core_core)
@@ -76,10 +97,15 @@ function(qavatar_core_reuse_pch target)
   target_precompile_headers(${target} REUSE_FROM qavatar_core_core)
 endfunction()
 qavatar_core_reuse_pch(bench_sac_update)
+qavatar_core_reuse_pch(learner_node)
 add_executable(bench_qavatar_update bench/qavatar_update.cpp)
 target_link_libraries(bench_qavatar_update PRIVATE qavatar_core_core)
 target_compile_options(bench_qavatar_update PRIVATE ${QAVATAR_WARNINGS})
 qavatar_core_reuse_pch(bench_qavatar_update)
+add_executable(bench_inference bench/inference.cpp)
+target_link_libraries(bench_inference PRIVATE qavatar_core_core qavatar_core_inference)
+target_compile_options(bench_inference PRIVATE ${QAVATAR_WARNINGS})
+qavatar_core_reuse_pch(bench_inference)
 
 # --- install and export -------------------------------------------------------------------
 include(CMakePackageConfigHelpers)
@@ -87,9 +113,9 @@ install(DIRECTORY include/ DESTINATION include)
 # One export set per component (see cmake/qavatar_coreConfig.cmake.in): a project that asks for
 # `env` never looks for LibTorch.
 install(TARGETS qavatar_core_env EXPORT qavatar_core_envTargets)
-install(TARGETS qavatar_core_core qavatar_core_tabular EXPORT qavatar_core_coreTargets
+install(TARGETS qavatar_core_core qavatar_core_tabular qavatar_core_inference EXPORT qavatar_core_coreTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
-install(TARGETS bench_sac_update bench_qavatar_update DESTINATION lib/qavatar/bench)
+install(TARGETS bench_sac_update bench_qavatar_update bench_inference DESTINATION lib/qavatar/bench)
 install(EXPORT qavatar_core_envTargets NAMESPACE qavatar_core:: DESTINATION share/qavatar_core/cmake)
 install(EXPORT qavatar_core_coreTargets NAMESPACE qavatar_core:: DESTINATION share/qavatar_core/cmake)
 configure_package_config_file(cmake/qavatar_coreConfig.cmake.in
@@ -108,6 +134,12 @@ if(BUILD_TESTING)
   target_link_libraries(test_tabular PRIVATE qavatar_core_tabular GTest::gtest_main)
   target_compile_options(test_tabular PRIVATE ${QAVATAR_WARNINGS})
   add_test(NAME test_tabular COMMAND test_tabular --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_tabular.gtest.xml)
+  add_executable(test_inference test/test_inference.cpp)
+  target_link_libraries(test_inference PRIVATE qavatar_core_core qavatar_core_inference
+                        qavatar_msgs::runtime GTest::gtest_main)
+  target_compile_options(test_inference PRIVATE ${QAVATAR_WARNINGS})
+  qavatar_core_reuse_pch(test_inference)
+  add_test(NAME test_inference COMMAND test_inference --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_inference.gtest.xml)
   foreach(t test_nn test_replay_buffer test_sac test_checkpoint test_trainer test_flow)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE qavatar_core_core GTest::gtest_main)

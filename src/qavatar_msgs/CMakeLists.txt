@@ -14,7 +14,7 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 # --- message types: generated from msg/*.idl at build time, never committed --------------
 set(QAVATAR_MSG_TYPES Time RobotState Observation Action Transition EpisodeSummary
-    PolicyWeights TrainingStatus)
+    PolicyWeights TrainingStatus EnvSpec LearnerFeedback)
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/qavatar_msgs/msg)
 set(idl_files)
 set(gen_sources)

@@ -73,9 +73,6 @@ int main(int argc, char** argv) {
     const std::vector<std::string> dirs = split_list(params.get<std::string>("source"));
     if (qc::method_uses_source(qconfig.method) && dirs.empty())
       throw qm::ConfigError("method '" + qconfig.method + "' needs --source DIR");
-    if (qconfig.method == "ft" && dirs.size() != 1)
-      throw qm::ConfigError("method 'ft' fine-tunes one source; got " +
-                            std::to_string(dirs.size()));
     for (const std::string& dir : dirs) {
       // The source must fit its own task as this build defines it (dims, task version).
       const qc::SourceManifest m = qc::read_source_manifest(dir);
@@ -94,18 +91,8 @@ int main(int argc, char** argv) {
     qavatar_bringup::report_blas("qavatar transfer");
 
     qc::Sac sac(sac_config, qc::sac_dims_from_spec(train_env->spec()));
-    std::unique_ptr<qc::QAvatar> qavatar;
-    if (qconfig.method == "ft") {
-      qc::SourceModel source(dirs[0], "");
-      qc::init_from_source_hidden_layers(sac, source.sac());
-    } else if (qc::method_uses_hybrid_critic(qconfig.method)) {
-      std::vector<qc::SourceModel> sources;
-      const std::string profile =
-          qc::method_uses_flows(qconfig.method) ? qconfig.flow_profile : std::string();
-      for (const std::string& dir : dirs) sources.emplace_back(dir, profile);
-      qavatar = std::make_unique<qc::QAvatar>(qconfig, sac, std::move(sources));
-      trainer_config.extra_metrics = qc::QAvatar::metric_keys(dirs.size());
-    }
+    std::unique_ptr<qc::QAvatar> qavatar =
+        qc::attach_method(qconfig, sac, dirs, &trainer_config.extra_metrics);
     qc::Trainer trainer(trainer_config, sac, *train_env, *eval_env, out);
     if (resume) {
       if (!trainer.resume()) throw qm::ConfigError("--resume: no checkpoint in '" + out + "'");

@@ -1,7 +1,5 @@
 #include "verb_support.hpp"
 
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +9,7 @@
 
 #include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/io/atomic_file.hpp"
+#include "qavatar_core/io/run_directory.hpp"
 #include "qavatar_core/rl/sac_config.hpp"
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/shutdown.hpp"
@@ -73,21 +72,7 @@ void report_blas(const std::string& program) {
   }
 }
 
-namespace {
-
-std::string format_duration(double s) {
-  if (!std::isfinite(s) || s <= 0) return "-";
-  const long total = static_cast<long>(s);
-  char buf[32];
-  if (total >= 3600) {
-    std::snprintf(buf, sizeof buf, "%ldh%02ldm", total / 3600, (total % 3600) / 60);
-  } else {
-    std::snprintf(buf, sizeof buf, "%ldm%02lds", total / 60, total % 60);
-  }
-  return buf;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::vector<Flag> training_flags() {
   return {
@@ -124,46 +109,17 @@ void require_fresh_or_resumed(const std::string& out, bool resume) {
 
 void record_run(const std::string& out, const qavatar_msgs::Parameters& params, int argc,
                 const char* const* argv) {
-  qavatar_core::write_file_atomically(
-      out + "/config.yaml",
-      "# resolved parameters of this run (source after '#')\n" + params.to_yaml());
-  std::string command;  // one line per invocation (a resumed run adds one)
-  for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
-  qavatar_core::AppendFile(out + "/command.txt").append(command + "\n");
+  qavatar_core::record_run(out, params.to_yaml(), argc, argv);
 }
 
 void run_with_progress(
     const std::string& program, qavatar_core::Trainer& trainer, const std::string& out,
     const std::function<std::string(const qavatar_core::TrainingProgress&)>& extra) {
   qavatar_msgs::ShutdownSignal shutdown;
-  const bool tty = ::isatty(STDERR_FILENO);
-  auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
-  auto progress = [&](const qavatar_core::TrainingProgress& p) {
-    char buf[256];
-    std::string eval = "-";
-    if (p.has_eval) {
-      char e[96];
-      std::snprintf(e, sizeof e, "%.1f ± %.1f @%lld (best %.1f)", p.last_eval_mean, p.last_eval_std,
-                    static_cast<long long>(p.last_eval_step), p.best_eval_mean);
-      eval = e;
-    }
-    std::snprintf(buf, sizeof buf, "step %lld/%lld (%.1f%%)  %.1f steps/s  ETA %s  eval %s",
-                  static_cast<long long>(p.steps), static_cast<long long>(p.total_steps),
-                  100.0 * p.steps / std::max<int64_t>(p.total_steps, 1), p.steps_per_s,
-                  format_duration(p.eta_s).c_str(), eval.c_str());
-    const std::string line = buf + (extra ? extra(p) : std::string());
-    if (tty) {
-      std::fprintf(stderr, "\r\033[K%s", line.c_str());
-    } else {
-      // Log files get a line every 30 s instead of a redrawn one.
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_line < std::chrono::seconds(30) && p.steps < p.total_steps) return;
-      last_line = now;
-      std::fprintf(stderr, "%s\n", line.c_str());
-    }
-  };
+  qavatar_core::ProgressLine line(extra);
+  auto progress = [&](const qavatar_core::TrainingProgress& p) { line.report(p); };
   trainer.run([&] { return shutdown.requested(); }, progress);
-  if (tty) std::fprintf(stderr, "\n");
+  line.finish();
   if (shutdown.requested()) {
     std::cerr << program << ": stopped at step " << trainer.steps()
               << "; checkpoint written, continue with --resume --out " << out << "\n";

@@ -20,6 +20,13 @@
 // Modes:     lockstep  waits for the action answering (env_id, episode, step) of the last
 //                      observation (re-sent every observation_resend_s while waiting);
 //            realtime  steps every control period whatever arrives, like hardware.
+// Learner:  learner_protocol:=true (the node graph, docs/node_graph.md): every transition
+//            carries this process's random session and a sequence number; it leaves the queue
+//            only when the learner's feedback says a checkpoint holds it, everything still
+//            held is re-sent to a restarted learner, and in lockstep a step waits for the
+//            learner's credit. role:=evaluation publishes no transitions and runs the
+//            learner's evaluation requests (episodes flagged evaluation, given seeds, weights
+//            of at least the requested version). /<ns>/env_spec (latched) says what runs here.
 // Stops on SIGINT/SIGTERM (exit 0), after `episodes` episodes when > 0 (exit 0), and exits 2 on
 // bad parameters. Prints "sim_node ready" and, at the end, one "sim_node stats ..." line on stdout.
 #include <algorithm>
@@ -30,6 +37,7 @@
 #include <iostream>
 #include <mutex>
 #include <optional>
+#include <random>
 #include <thread>
 
 #include "qavatar_msgs/errors.hpp"
@@ -56,7 +64,17 @@ struct Counters {
   uint64_t wrong_env_actions = 0;  // env_id of another environment
   uint64_t queue_full_pauses = 0;  // control periods paused/held because the queue was full
   uint64_t overruns = 0;           // realtime: a step that took longer than the period
+  uint64_t credit_waits = 0;       // lockstep periods waited for the learner's credit
+  uint64_t learner_restarts = 0;   // new learner sessions seen (everything held re-sent)
+  uint64_t evaluations = 0;        // evaluation requests completed
 };
+
+uint64_t random_session() {
+  std::random_device rd;
+  uint64_t s = 0;
+  while (s == 0) s = (static_cast<uint64_t>(rd()) << 32) ^ rd();
+  return s;
+}
 
 size_t transition_bytes(const qm::msg::Transition& t) {
   return sizeof(t) +
@@ -87,8 +105,12 @@ class SimNode {
         resend_s_(p.get<double>("observation_resend_s")),
         wait_for_subscribers_(static_cast<size_t>(p.get<int64_t>("wait_for_subscribers"))),
         exclusive_(p.get<bool>("exclusive")),
+        learner_protocol_(p.get<bool>("learner_protocol")),
+        evaluation_role_(p.get<std::string>("role") == "evaluation"),
+        session_(random_session()),
         queue_(static_cast<size_t>(p.get<double>("transition_queue_mib") * 1024 * 1024),
                &transition_bytes) {
+    credit_through_ = static_cast<uint64_t>(p.get<int64_t>("credit_window"));
     env_ = qs::make_env(p.get<std::string>("task"), p.get<std::string>("robot"),
                         qs::task_config_from_parameters(p, ""));
     std::string ns = p.get<std::string>("namespace");
@@ -107,6 +129,14 @@ class SimNode {
                                                                    qm::Qos::reliable_keep_all());
     episode_pub_ =
         node_->create_publisher<qm::msg::EpisodeSummary>(prefix + "/episode", qm::Qos::reliable());
+    if (evaluation_role_ && !lockstep_)
+      throw qm::ConfigError("role 'evaluation' needs mode 'lockstep'");
+    spec_pub_ = node_->create_publisher<qm::msg::EnvSpec>(prefix + "/env_spec", qm::Qos::latched());
+    if (learner_protocol_ || evaluation_role_) {
+      feedback_sub_ = node_->create_subscription<qm::msg::LearnerFeedback>(
+          "/qavatar/learner_feedback", qm::Qos::latched(),
+          [this](const qm::msg::LearnerFeedback& f) { on_feedback(f); });
+    }
     action_sub_ = node_->create_subscription<qm::msg::Action>(
         prefix + "/action", qm::Qos::reliable(),
         [this](const qm::msg::Action& a) { on_action(a); });
@@ -128,6 +158,7 @@ class SimNode {
                queue_.capacity_bytes() / (transition_size_ + queue_.kEntryOverhead),
                " transitions)");
     if (exclusive_) check_exclusive(prefix);
+    publish_env_spec(p);
   }
 
   ~SimNode() { stop_sender(); }
@@ -140,7 +171,7 @@ class SimNode {
     }
     std::cout << "sim_node ready" << std::endl;
     sender_ = std::thread([this] { send_transitions(); });
-    start_episode();
+    if (!evaluation_role_) start_episode();
     if (lockstep_) {
       run_lockstep();
     } else {
@@ -179,7 +210,8 @@ class SimNode {
               << " transitions_resent=" << transitions_resent_.load()
               << " transition_retries=" << transition_retries_.load()
               << " transitions_unsent=" << queue_.size() << " overruns=" << c_.overruns
-              << std::endl;
+              << " credit_waits=" << c_.credit_waits << " learner_restarts=" << c_.learner_restarts
+              << " evaluations=" << c_.evaluations << " session=" << session_ << std::endl;
     log().info("stopped after ", c_.steps, " steps, ", c_.episodes, " episodes",
                shutdown_.signal_number() ? " (signal)" : "");
     return qm::kExitSuccess;
@@ -233,7 +265,8 @@ class SimNode {
         confirmed.clear();
       }
       while (!confirmed.empty() && Clock::now() - confirmed.front().at >= kConfirmGrace) {
-        queue_.release_through(confirmed.front().seq);
+        // With the learner protocol only the learner's checkpoint releases (on_feedback).
+        if (!learner_protocol_) queue_.release_through(confirmed.front().seq);
         confirmed.pop_front();
       }
       if (transition_pub_->matched() == 0) {  // nobody to deliver to: keep them queued
@@ -256,6 +289,14 @@ class SimNode {
         }
         if (interrupted) break;
         ++transitions_sent_;
+      }
+      // With the learner protocol, delivery is the learner's business: what its checkpoint
+      // holds is released (on_feedback) and the rest is re-sent to a restarted learner, so the
+      // sender does not wait for DDS acknowledgements (a round trip per batch would pace the
+      // whole graph once the credit keeps the batches small).
+      if (learner_protocol_) {
+        if (interrupted) requeue_unconfirmed();
+        continue;
       }
       // Delivered when every matched reader acknowledged, and none of them left meanwhile.
       while (!interrupted && !sender_stop_) {
@@ -312,6 +353,10 @@ class SimNode {
       ++stale_in_callback_;
       return;
     }
+    if (in_evaluation_ && a.policy_version() < eval_min_version_) {
+      ++stale_in_callback_;  // older weights than the evaluation asked for
+      return;
+    }
     if (!lockstep_ && a.episode() != episode_) {
       ++stale_in_callback_;
       return;
@@ -321,8 +366,72 @@ class SimNode {
     wake_.notify_all();
   }
 
+  // DDS listener thread. Our entry of the feedback: credit, and what a checkpoint holds.
+  void on_feedback(const qm::msg::LearnerFeedback& f) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (f.learner_session() != learner_session_) {
+      if (learner_session_ != 0) {  // a restarted learner: re-send everything still held
+        ++learner_restarts_in_callback_;
+        queue_.requeue_in_flight();
+      }
+      learner_session_ = f.learner_session();
+    }
+    const size_t n = std::min({f.env_ids().size(), f.sessions().size(), f.credit_through().size(),
+                               f.checkpointed_through().size()});
+    for (size_t i = 0; i < n; ++i) {
+      if (f.env_ids()[i] != env_id_ || f.sessions()[i] != session_) continue;
+      credit_through_ = std::max(credit_through_, f.credit_through()[i]);
+      queue_.release_through(f.checkpointed_through()[i]);
+    }
+    if (evaluation_role_ && f.eval_request() > eval_request_seen_) {
+      eval_request_seen_ = f.eval_request();
+      eval_seeds_.assign(f.eval_seeds().begin(), f.eval_seeds().end());
+      eval_version_ = f.eval_policy_version();
+    }
+    wake_.notify_all();
+  }
+
+  // Whether this step may be taken now; when not, robot_state goes on and the caller waits.
+  // Lockstep with the learner protocol: the next transition's seq must be within the credit.
+  // Evaluation role: an evaluation episode must be under way (or a request waiting).
+  bool may_step() {
+    if (evaluation_role_) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (in_evaluation_) return true;
+      if (eval_seeds_.empty()) return false;
+      eval_queue_.assign(eval_seeds_.begin(), eval_seeds_.end());
+      eval_seeds_.clear();
+      eval_min_version_ = eval_version_;
+      in_evaluation_ = true;
+      log().info("evaluation request ", eval_request_seen_, ": ", eval_queue_.size(),
+                 " episode(s) with policy version >= ", eval_min_version_);
+    } else if (lockstep_ && learner_protocol_) {
+      bool ok;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ok = produced_ + 1 <= credit_through_;
+      }
+      if (!ok) {
+        ++c_.credit_waits;
+        publish_robot_state();
+        return false;
+      }
+      return true;
+    } else {
+      return true;
+    }
+    start_episode();  // the first episode of an evaluation request
+    return true;
+  }
+
   void start_episode() {
-    obs_ = env_->reset(seed_ + episode_);
+    uint64_t seed = seed_ + episode_;
+    if (evaluation_role_) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      seed = eval_queue_.front();
+      eval_queue_.pop_front();
+    }
+    obs_ = env_->reset(seed);
     episode_return_ = 0.0;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -336,7 +445,13 @@ class SimNode {
   void run_lockstep() {
     const auto period = std::chrono::duration<double>(env_->spec().control_period_s);
     while (!shutdown_.requested()) {
-      if (!queue_has_room()) {  // paused: the pending action stays pending
+      if (!may_step()) {  // waiting for credit or for an evaluation request
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait_for(lock, period);
+        collect_stale_locked();
+        continue;
+      }
+      if (!evaluation_role_ && !queue_has_room()) {  // paused: the pending action stays pending
         shutdown_.wait_for(std::chrono::duration_cast<Clock::duration>(period));
         std::lock_guard<std::mutex> lock(mutex_);
         collect_stale_locked();
@@ -401,6 +516,12 @@ class SimNode {
   }
 
   void collect_stale_locked() {
+    if (learner_restarts_in_callback_ > 0) {
+      c_.learner_restarts += learner_restarts_in_callback_;
+      learner_restarts_in_callback_ = 0;
+      log().warn("a new learner session: re-sending the ", queue_.size(),
+                 " transition(s) no checkpoint holds yet");
+    }
     if (wrong_env_in_callback_ > 0) {
       c_.wrong_env_actions += wrong_env_in_callback_;
       log().warn_throttled(wrong_env_throttle_, "ignored ", wrong_env_in_callback_,
@@ -438,12 +559,13 @@ class SimNode {
       } else {
         r = env_->step(values);
       }
+      last_policy_version_ = action->policy_version();
     }
     ++c_.steps;
     episode_return_ += r.reward;
     const uint32_t step = step_;
     obs_ = r.observation;
-    publish_transition(obs_before, r, step);
+    if (!evaluation_role_) publish_transition(obs_before, r, step);
     publish_robot_state();
     const bool done = r.terminated || r.truncated;
     {
@@ -462,6 +584,14 @@ class SimNode {
       ++episode_;
     }
     if (episodes_limit_ > 0 && c_.episodes >= static_cast<uint64_t>(episodes_limit_)) return false;
+    if (evaluation_role_) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (eval_queue_.empty()) {  // request done: idle until the next one
+        in_evaluation_ = false;
+        ++c_.evaluations;
+        return true;
+      }
+    }
     start_episode();
     return true;
   }
@@ -473,6 +603,11 @@ class SimNode {
     o.episode(episode_);
     o.step(step_);
     o.values(std::vector<float>(obs_.begin(), obs_.end()));
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      o.evaluation(in_evaluation_);
+      o.min_policy_version(in_evaluation_ ? eval_min_version_ : 0);
+    }
     if (!obs_pub_->publish(o)) log().warn_throttled(obs_throttle_, "observation publish timed out");
   }
 
@@ -483,6 +618,11 @@ class SimNode {
     t.env_id(env_id_);
     t.episode(episode_);
     t.step(step);
+    t.session(session_);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      t.seq(++produced_);
+    }
     t.obs(std::vector<float>(obs.begin(), obs.end()));
     const auto& applied = env_->applied_action();
     t.action(std::vector<float>(applied.begin(), applied.end()));
@@ -490,6 +630,7 @@ class SimNode {
     t.next_obs(std::vector<float>(r.observation.begin(), r.observation.end()));
     t.terminated(r.terminated);
     t.truncated(r.truncated);
+    t.success(r.info.success);
     // Never dropped, never waited for: queue_has_room() was checked before this step.
     while (queue_.push(std::move(t)) == 0) std::this_thread::sleep_for(1ms);
   }
@@ -515,6 +656,23 @@ class SimNode {
     state_pub_->publish(m);
   }
 
+  void publish_env_spec(const qm::Parameters& p) {
+    const auto& s = env_->spec();
+    qm::msg::EnvSpec m;
+    m.stamp(qm::now_stamp());
+    m.env_id(env_id_);
+    m.session(session_);
+    m.role(p.get<std::string>("role"));
+    m.task(s.task);
+    m.robot(s.robot);
+    m.task_version(static_cast<uint32_t>(s.task_version));
+    m.obs_dim(static_cast<uint32_t>(s.observation_space.dim()));
+    m.act_dim(static_cast<uint32_t>(s.action_space.dim()));
+    m.gamma(s.gamma);
+    m.control_period_s(s.control_period_s);
+    spec_pub_->publish(m);
+  }
+
   void publish_episode(const qavatar_core::StepResult& last) {
     qm::msg::EpisodeSummary e;
     e.stamp(qm::now_stamp());
@@ -523,6 +681,8 @@ class SimNode {
     e.episode_return(episode_return_);
     e.length(step_);
     e.success(env_->success_seen() || last.info.success);
+    e.evaluation(evaluation_role_);
+    e.policy_version(last_policy_version_);
     if (!episode_pub_->publish(e))
       log().warn("episode summary publish timed out (episode ", episode_, ")");
     log().info("episode ", episode_, ": return ", episode_return_, ", length ", step_,
@@ -537,6 +697,9 @@ class SimNode {
   const double resend_s_;
   const size_t wait_for_subscribers_;
   const bool exclusive_;
+  const bool learner_protocol_;
+  const bool evaluation_role_;
+  const uint64_t session_;
   qs::TransitionQueue<qm::msg::Transition> queue_;
   size_t transition_size_ = 0;  // bytes one transition of this env holds
   std::thread sender_;
@@ -550,6 +713,8 @@ class SimNode {
   std::unique_ptr<qm::Publisher<qm::msg::Transition>> transition_pub_;
   std::unique_ptr<qm::Publisher<qm::msg::EpisodeSummary>> episode_pub_;
   std::unique_ptr<qm::Subscription<qm::msg::Action>> action_sub_;
+  std::unique_ptr<qm::Publisher<qm::msg::EnvSpec>> spec_pub_;
+  std::unique_ptr<qm::Subscription<qm::msg::LearnerFeedback>> feedback_sub_;
   std::vector<std::string> joint_names_;
 
   // guards episode_, step_, pending_, received_at_, stale_in_callback_, wrong_env_in_callback_,
@@ -563,6 +728,17 @@ class SimNode {
   uint64_t stale_in_callback_ = 0;
   uint64_t wrong_env_in_callback_ = 0;
   uint32_t last_wrong_env_ = 0;
+  // the learner protocol (also guarded by mutex_)
+  uint64_t produced_ = 0;        // transitions produced (the last seq)
+  uint64_t credit_through_ = 0;  // a lockstep step may produce seq <= this
+  uint64_t learner_session_ = 0;
+  uint64_t learner_restarts_in_callback_ = 0;
+  uint64_t eval_request_seen_ = 0, eval_version_ = 0;
+  uint64_t eval_min_version_ = 0;
+  std::vector<uint64_t> eval_seeds_;  // of a request not started yet
+  std::deque<uint64_t> eval_queue_;   // seeds of the request under way
+  bool in_evaluation_ = false;
+  uint64_t last_policy_version_ = 0;  // control loop only
 
   std::vector<double> obs_;  // [obs_dim] the observation last published
   double episode_return_ = 0.0;
@@ -599,6 +775,15 @@ int main(int argc, char** argv) {
                     "when full, the task pauses until they drain");
     p.declare("exclusive", false,
               "refuse to start when another node already publishes under this namespace");
+    p.declare("learner_protocol", false,
+              "with a learner_node (docs/node_graph.md): transitions are released only once the "
+              "learner's checkpoint holds them, re-sent to a restarted learner, and in lockstep "
+              "each step waits for the learner's credit");
+    p.declare_range("credit_window", int64_t{8}, 1, 1e9,
+                    "learner protocol: transitions a lockstep sim may produce before any credit");
+    p.declare_choice("role", "train", {"train", "evaluation"},
+                     "train: publish transitions; evaluation: run the learner's evaluation "
+                     "requests (no transitions)");
     if (p.parse_command_line(argc, argv)) {
       std::cout << p.help();
       return 0;

@@ -252,4 +252,27 @@ void init_from_source_hidden_layers(Sac& target, const Sac& source) {
   target.critic().target_parameters().copy_from(target.critic().parameters());
 }
 
+std::unique_ptr<QAvatar> attach_method(const QAvatarConfig& config, Sac& target,
+                                       const std::vector<std::string>& source_dirs,
+                                       std::vector<std::string>* extra_metrics) {
+  if (method_uses_source(config.method) && source_dirs.empty())
+    throw qavatar_msgs::ConfigError("method '" + config.method + "' needs a source directory");
+  if (config.method == "ft") {
+    if (source_dirs.size() != 1) {
+      throw qavatar_msgs::ConfigError("method 'ft' fine-tunes one source; got " +
+                                      std::to_string(source_dirs.size()));
+    }
+    SourceModel source(source_dirs[0], "");
+    init_from_source_hidden_layers(target, source.sac());
+    return nullptr;
+  }
+  if (!method_uses_hybrid_critic(config.method)) return nullptr;
+  std::vector<SourceModel> sources;
+  const std::string profile = method_uses_flows(config.method) ? config.flow_profile : "";
+  for (const std::string& dir : source_dirs) sources.emplace_back(dir, profile);
+  auto qavatar = std::make_unique<QAvatar>(config, target, std::move(sources));
+  if (extra_metrics) *extra_metrics = QAvatar::metric_keys(source_dirs.size());
+  return qavatar;
+}
+
 }  // namespace qavatar_core

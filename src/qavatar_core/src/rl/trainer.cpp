@@ -82,11 +82,25 @@ Trainer::Trainer(const TrainerConfig& config, Sac& agent, Env& train_env, Env& e
                  std::string run_dir)
     : config_(config),
       agent_(agent),
-      train_env_(train_env),
-      eval_env_(eval_env),
+      train_env_(&train_env),
+      eval_env_(&eval_env),
       run_dir_(std::move(run_dir)) {
   fs::create_directories(checkpoint_dir());
   fs::create_directories(run_dir_ + "/best");
+}
+
+Trainer::Trainer(const TrainerConfig& config, Sac& agent, std::string run_dir)
+    : config_(config),
+      agent_(agent),
+      train_env_(nullptr),
+      eval_env_(nullptr),
+      run_dir_(std::move(run_dir)) {
+  fs::create_directories(checkpoint_dir());
+  fs::create_directories(run_dir_ + "/best");
+}
+
+uint64_t Trainer::evaluation_stream() const {
+  return kEvalStreamBase + static_cast<uint64_t>(evaluations_);
 }
 
 Trainer::~Trainer() = default;
@@ -120,7 +134,7 @@ bool Trainer::resume() {
 }
 
 // The recent-episode list as both checkpoint layouts store it: a count, then the records.
-std::deque<Trainer::EpisodeRecord> Trainer::read_recent(ByteReader& r) {
+std::deque<EpisodeRecord> Trainer::read_recent(ByteReader& r) {
   const auto n = r.get<uint64_t>();
   if (n > 1000000) throw CheckpointError("trainer.recent: " + std::to_string(n) + " episodes");
   std::deque<EpisodeRecord> recent(n);
@@ -151,6 +165,7 @@ StateList Trainer::loop_state(int64_t* steps) {
       });
   l.values("trainer.eval", &progress_.has_eval, &progress_.last_eval_step,
            &progress_.last_eval_mean, &progress_.last_eval_std);
+  if (extra_state_) extra_state_(l);
   return l;
 }
 
@@ -209,11 +224,14 @@ void Trainer::save_checkpoint() {
 }
 
 void Trainer::evaluate_now() {
-  const uint64_t stream = kEvalStreamBase + static_cast<uint64_t>(evaluations_);
+  record_evaluation(evaluate_policy(
+      *eval_env_, [this](const std::vector<double>& obs) { return agent_.act(obs, true); },
+      static_cast<int>(config_.eval_episodes), config_.seed, evaluation_stream()));
+}
+
+void Trainer::record_evaluation(const EvaluationResult& result) {
   ++evaluations_;
-  last_eval_ = evaluate_policy(
-      eval_env_, [this](const std::vector<double>& obs) { return agent_.act(obs, true); },
-      static_cast<int>(config_.eval_episodes), config_.seed, stream);
+  last_eval_ = result;
   eval_in_row_ = true;
   progress_.has_eval = true;
   progress_.last_eval_step = agent_.env_steps();
@@ -225,9 +243,9 @@ void Trainer::evaluate_now() {
     // The emitter quotes and escapes the env's names as YAML needs (they are free text).
     YAML::Emitter yaml;
     yaml.SetDoublePrecision(10);
-    yaml << YAML::BeginMap << YAML::Key << "task" << YAML::Value << eval_env_.spec().task
-         << YAML::Key << "robot" << YAML::Value << eval_env_.spec().robot << YAML::Key << "steps"
-         << YAML::Value << agent_.env_steps() << YAML::Key << "eval_episodes" << YAML::Value
+    yaml << YAML::BeginMap << YAML::Key << "task" << YAML::Value << agent_.dims().task << YAML::Key
+         << "robot" << YAML::Value << agent_.dims().robot << YAML::Key << "steps" << YAML::Value
+         << agent_.env_steps() << YAML::Key << "eval_episodes" << YAML::Value
          << config_.eval_episodes << YAML::Key << "eval_mean_return" << YAML::Value
          << last_eval_.mean_return() << YAML::Key << "eval_std_return" << YAML::Value
          << last_eval_.std_return() << YAML::Key << "eval_success_rate" << YAML::Value
@@ -280,102 +298,120 @@ void Trainer::write_log_row() {
   log_->write(row);
 }
 
-void Trainer::run(const std::function<bool()>& stop,
-                  const std::function<void(const TrainingProgress&)>& progress,
-                  double progress_period_s) {
-  using clock = std::chrono::steady_clock;
+void Trainer::begin() {
   log_ = std::make_unique<ProgressLog>(run_dir_ + "/progress.csv",
                                        log_columns(config_.extra_metrics), resumed_at_);
   progress_.total_steps = config_.total_steps;
+  progress_.steps = agent_.env_steps();
+  start_ = window_start_ = std::chrono::steady_clock::now();
+  window_start_steps_ = agent_.env_steps();
+  elapsed_before_ = elapsed_s_;
+}
 
-  // An episode starts at the top of the loop, so a checkpoint taken at an episode boundary
-  // resumes exactly where an uninterrupted run would continue.
-  std::vector<double> obs;
-  bool need_reset = true;
-  double ep_return = 0.0;
-  int64_t ep_length = 0;
-  bool ep_success = false;
+void Trainer::record_episode_start() { ++episodes_; }
 
-  const auto start = clock::now();
-  auto last_report = start;
-  int64_t window_start_steps = agent_.env_steps();
-  auto window_start = start;
-  const double elapsed_before = elapsed_s_;
-
-  while (agent_.env_steps() < config_.total_steps && !stop()) {
-    if (need_reset) {
-      obs = train_env_.reset(
-          episode_seed(config_.seed, kTrainStream, static_cast<uint64_t>(episodes_)));
-      ++episodes_;
-      need_reset = false;
-      ep_return = 0.0;
-      ep_length = 0;
-      ep_success = false;
+bool Trainer::record_step(const Metrics& metrics, const EpisodeRecord* finished) {
+  static const char* const kLogged[] = {"critic_loss",       "actor_loss", "entropy_coef",
+                                        "entropy_coef_loss", "entropy",    "q_mean"};
+  if (!metrics.empty() && metrics.count("skipped") && metrics.at("skipped") == 0.0) {
+    for (const char* key : kLogged) {
+      auto it = metrics.find(key);
+      if (it != metrics.end()) metric_sums_[key] += it->second;
     }
-    std::vector<double> action = agent_.act(obs);
-    StepResult step = train_env_.step(action);
-    agent_.observe({obs, action, step.reward, step.observation, step.terminated, step.truncated});
-    ep_return += step.reward;
-    ++ep_length;
-    ep_success = ep_success || step.info.success;
-
-    const Metrics metrics = agent_.update();
-    static const char* const kLogged[] = {"critic_loss",       "actor_loss", "entropy_coef",
-                                          "entropy_coef_loss", "entropy",    "q_mean"};
-    if (!metrics.empty() && metrics.count("skipped") && metrics.at("skipped") == 0.0) {
-      for (const char* key : kLogged) {
-        auto it = metrics.find(key);
-        if (it != metrics.end()) metric_sums_[key] += it->second;
-      }
-      for (const std::string& key : config_.extra_metrics) {
-        auto it = metrics.find(key);
-        if (it == metrics.end()) continue;
-        metric_sums_[key] += it->second;
-        progress_.metrics[key] = it->second;
-      }
-      ++metric_count_;
+    for (const std::string& key : config_.extra_metrics) {
+      auto it = metrics.find(key);
+      if (it == metrics.end()) continue;
+      metric_sums_[key] += it->second;
+      progress_.metrics[key] = it->second;
     }
-
-    if (step.terminated || step.truncated) {
-      recent_.push_back({ep_return, ep_length, ep_success});
-      if (recent_.size() > kRolloutWindow) recent_.pop_front();
-      need_reset = true;
-    } else {
-      obs = std::move(step.observation);
-    }
-
-    const int64_t steps = agent_.env_steps();
-    const auto now = clock::now();
-    elapsed_s_ = elapsed_before + std::chrono::duration<double>(now - start).count();
-    const double window_s = std::chrono::duration<double>(now - window_start).count();
-    if (window_s >= 10.0) {  // rate over a recent window, not since the start
-      progress_.steps_per_s = static_cast<double>(steps - window_start_steps) / window_s;
-      window_start = now;
-      window_start_steps = steps;
-    } else if (progress_.steps_per_s == 0.0 && window_s > 0.5) {
-      progress_.steps_per_s = static_cast<double>(steps - window_start_steps) / window_s;
-    }
-    if (config_.eval_interval > 0 && steps % config_.eval_interval == 0) evaluate_now();
-    if (steps % config_.log_interval == 0) write_log_row();
-    if (config_.checkpoint_interval > 0 && steps % config_.checkpoint_interval == 0 &&
-        steps < config_.total_steps) {
-      save_checkpoint();
-    }
-    progress_.steps = steps;
-    progress_.episodes = episodes_;
-    progress_.eta_s = progress_.steps_per_s > 0
-                          ? static_cast<double>(config_.total_steps - steps) / progress_.steps_per_s
-                          : 0.0;
-    if (progress && std::chrono::duration<double>(now - last_report).count() >= progress_period_s) {
-      progress(progress_);
-      last_report = now;
-    }
+    ++metric_count_;
   }
+  if (finished != nullptr) {
+    recent_.push_back(*finished);
+    if (recent_.size() > kRolloutWindow) recent_.pop_front();
+  }
+
+  const int64_t steps = agent_.env_steps();
+  const auto now = std::chrono::steady_clock::now();
+  elapsed_s_ = elapsed_before_ + std::chrono::duration<double>(now - start_).count();
+  const double window_s = std::chrono::duration<double>(now - window_start_).count();
+  if (window_s >= 10.0) {  // rate over a recent window, not since the start
+    progress_.steps_per_s = static_cast<double>(steps - window_start_steps_) / window_s;
+    window_start_ = now;
+    window_start_steps_ = steps;
+  } else if (progress_.steps_per_s == 0.0 && window_s > 0.5) {
+    progress_.steps_per_s = static_cast<double>(steps - window_start_steps_) / window_s;
+  }
+  progress_.steps = steps;
+  progress_.episodes = episodes_;
+  progress_.eta_s = progress_.steps_per_s > 0
+                        ? static_cast<double>(config_.total_steps - steps) / progress_.steps_per_s
+                        : 0.0;
+  return config_.eval_interval > 0 && steps % config_.eval_interval == 0;
+}
+
+bool Trainer::finish_step() {
+  const int64_t steps = agent_.env_steps();
+  if (steps % config_.log_interval == 0) write_log_row();
+  if (config_.checkpoint_interval > 0 && steps % config_.checkpoint_interval == 0 &&
+      steps < config_.total_steps) {
+    save_checkpoint();
+    return true;
+  }
+  return false;
+}
+
+void Trainer::end() {
   save_checkpoint();
   if (agent_.env_steps() >= config_.total_steps) {
     fs::create_directories(run_dir_ + "/final");
     agent_.save_checkpoint(run_dir_ + "/final/sac.ckpt", false);
   }
+}
+
+void Trainer::run(const std::function<bool()>& stop,
+                  const std::function<void(const TrainingProgress&)>& progress,
+                  double progress_period_s) {
+  if (train_env_ == nullptr) throw std::logic_error("Trainer::run needs environments");
+  begin();
+  // An episode starts at the top of the loop, so a checkpoint taken at an episode boundary
+  // resumes exactly where an uninterrupted run would continue.
+  std::vector<double> obs;
+  bool need_reset = true;
+  EpisodeRecord episode;
+  auto last_report = std::chrono::steady_clock::now();
+
+  while (agent_.env_steps() < config_.total_steps && !stop()) {
+    if (need_reset) {
+      obs = train_env_->reset(
+          episode_seed(config_.seed, kTrainStream, static_cast<uint64_t>(episodes_)));
+      record_episode_start();
+      need_reset = false;
+      episode = EpisodeRecord{};
+    }
+    std::vector<double> action = agent_.act(obs);
+    StepResult step = train_env_->step(action);
+    agent_.observe({obs, action, step.reward, step.observation, step.terminated, step.truncated});
+    episode.ret += step.reward;
+    ++episode.length;
+    episode.success = episode.success || step.info.success;
+
+    const Metrics metrics = agent_.update();
+    const bool done = step.terminated || step.truncated;
+    if (done) {
+      need_reset = true;
+    } else {
+      obs = std::move(step.observation);
+    }
+    if (record_step(metrics, done ? &episode : nullptr)) evaluate_now();
+    finish_step();
+    const auto now = std::chrono::steady_clock::now();
+    if (progress && std::chrono::duration<double>(now - last_report).count() >= progress_period_s) {
+      progress(progress_);
+      last_report = now;
+    }
+  }
+  end();
   if (progress) progress(progress_);
 }
 

@@ -121,4 +121,13 @@ class QAvatar {
 // hidden sizes with at least two hidden layers.
 void init_from_source_hidden_layers(Sac& target, const Sac& source);
 
+// Sets `target` up for `config.method` with the given source directories, the same way for
+// the in-process `qavatar transfer` and the learner node: `ft` initialises from the one
+// source, the hybrid-critic methods attach a QAvatar (returned; it must outlive training),
+// `sac` leaves the target as it is. `extra_metrics` gets the trainer's extra metric keys.
+// ConfigError when the method needs sources it was not given.
+std::unique_ptr<QAvatar> attach_method(const QAvatarConfig& config, Sac& target,
+                                       const std::vector<std::string>& source_dirs,
+                                       std::vector<std::string>* extra_metrics);
+
 }  // namespace qavatar_core

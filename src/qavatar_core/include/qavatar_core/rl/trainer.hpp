@@ -11,6 +11,7 @@
 //   checkpoints/ckpt_<steps>.state   loop state (episode counter, best eval, rollout window)
 //   best/sac.ckpt, best/eval.yaml    agent with the best evaluation so far (no replay buffer)
 //   final/sac.ckpt                   agent at the end of training (no replay buffer)
+#include <chrono>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -69,12 +70,22 @@ struct TrainingProgress {
   std::map<std::string, double> metrics;  // latest values of TrainerConfig::extra_metrics
 };
 
+// The record of one finished episode (training rollouts and the rollout/ columns).
+struct EpisodeRecord {
+  double ret = 0.0;
+  int64_t length = 0;
+  bool success = false;
+};
+
 class Trainer {
  public:
   // `train_env` and `eval_env` are two instances of the same task (evaluation never disturbs
   // the training episode). The agent, envs and directory must outlive the trainer.
   Trainer(const TrainerConfig& config, Sac& agent, Env& train_env, Env& eval_env,
           std::string run_dir);
+  // Without environments: the caller brings the transitions and the evaluations (the learner
+  // node) and drives the step-level API below; run() is not available.
+  Trainer(const TrainerConfig& config, Sac& agent, std::string run_dir);
   ~Trainer();
 
   // Loads the newest complete checkpoint of the run directory. False when there is none.
@@ -88,18 +99,38 @@ class Trainer {
            const std::function<void(const TrainingProgress&)>& progress,
            double progress_period_s = 2.0);
 
+  // Step-level API; run() is this loop around an Env. Per transition, after the agent has
+  // observed it and run its update:
+  //   [record_episode_start()] record_step(...) [record_evaluation(...) when it returned true]
+  //   finish_step()
+  // begin() before the first step (after resume()), end() after the last.
+  void begin();
+  void record_episode_start();
+  // Metric, episode and rate bookkeeping of the step just taken; `finished` is the episode
+  // that this step ended, if any. True when an evaluation is due at this step.
+  bool record_step(const std::map<std::string, double>& update_metrics,
+                   const EpisodeRecord* finished);
+  void record_evaluation(const EvaluationResult& result);
+  // The progress.csv row and the checkpoint due at this step. True when a checkpoint was written.
+  bool finish_step();
+  // The final checkpoint (and final/ when total_steps were reached).
+  void end();
+  // Writes a checkpoint now (the learner node on SIGTERM).
+  void save_checkpoint();
+  // The evaluation stream of the next evaluation: its episode i resets with
+  // episode_seed(config.seed, evaluation_stream(), i), in-process or on an evaluation sim.
+  uint64_t evaluation_stream() const;
+  // Further sections of each checkpoint's loop state (e.g. the learner's per-sim sequence
+  // numbers); call before resume().
+  void set_extra_state(std::function<void(StateList&)> add) { extra_state_ = std::move(add); }
+
   int64_t steps() const;
+  const TrainerConfig& config() const { return config_; }
   const TrainingProgress& last_progress() const { return progress_; }
 
  private:
-  struct EpisodeRecord {
-    double ret;
-    int64_t length;
-    bool success;
-  };
   void evaluate_now();
   void write_log_row();
-  void save_checkpoint();
   // The checkpointed loop state as one list; `steps` is the loop's step count (checked against
   // the agent's on resume).
   StateList loop_state(int64_t* steps);
@@ -109,10 +140,11 @@ class Trainer {
 
   TrainerConfig config_;
   Sac& agent_;
-  Env& train_env_;
-  Env& eval_env_;
+  Env* train_env_;  // nullptr: transitions come from elsewhere
+  Env* eval_env_;
   std::string run_dir_;
   std::unique_ptr<ProgressLog> log_;
+  std::function<void(StateList&)> extra_state_;
 
   // loop state (checkpointed)
   int64_t episodes_ = 0;  // episodes started
@@ -128,6 +160,11 @@ class Trainer {
   bool eval_in_row_ = false;
   EvaluationResult last_eval_;
   TrainingProgress progress_;
+
+  // rates (this process)
+  std::chrono::steady_clock::time_point start_, window_start_;
+  int64_t window_start_steps_ = 0;
+  double elapsed_before_ = 0.0;
 };
 
 }  // namespace qavatar_core

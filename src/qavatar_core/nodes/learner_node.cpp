@@ -1,0 +1,612 @@
+// learner_node: trains the target policy from the transitions of one or more sim_nodes with
+// any method of `qavatar transfer` (the same Sac, QAvatar and Trainer code), following the
+// protocol of docs/node_graph.md:
+//   - transitions are inserted in arrival order, each followed by the update that is due
+//     (SAC's schedule: the update-to-data ratio of the in-process trainer), deduplicated and
+//     gap-checked per (env_id, session) by sequence number and (episode, step);
+//   - a lockstep sim gets credit for `learner.credit_window` transitions beyond what was
+//     processed, so the sims are throttled and no data is dropped; with realtime sims the
+//     learner inserts without updating while more than `learner.max_backlog` wait, and
+//     reports the achieved ratio;
+//   - weights are published (latched) when learning starts, every `learner.publish_every`
+//     updates and before each evaluation; evaluations run on the evaluation sim of
+//     `learner.eval_namespace` while training pauses, as in-process;
+//   - the run directory is the trainer's (progress.csv, checkpoints/, best/, final/); after
+//     each checkpoint the sims hear what it holds and release it; `resume:=true` continues
+//     from the newest checkpoint and the sims re-send what it lacks.
+// Stops at train.total_steps, on SIGINT/SIGTERM (a checkpoint first, exit 0); exits 2 on bad
+// parameters and 1 when the sims do not match the configuration.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <random>
+
+#include "policy_weights.hpp"
+#include "qavatar_core/blas_backend.hpp"
+#include "qavatar_core/io/checkpoint.hpp"
+#include "qavatar_core/io/run_directory.hpp"
+#include "qavatar_core/io/state_list.hpp"
+#include "qavatar_core/rl/evaluation.hpp"
+#include "qavatar_core/rl/qavatar.hpp"
+#include "qavatar_core/rl/sac.hpp"
+#include "qavatar_core/rl/sac_config.hpp"
+#include "qavatar_core/rl/trainer.hpp"
+#include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/node.hpp"
+#include "qavatar_msgs/parameters.hpp"
+#include "qavatar_msgs/shutdown.hpp"
+
+namespace qm = qavatar_msgs;
+namespace qc = qavatar_core;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+namespace {
+
+// What the learner knows of one sim process's transition stream.
+struct Stream {
+  uint64_t last_seq = 0;        // the newest seq inserted
+  uint64_t checkpointed = 0;    // a checkpoint holds everything up to here
+  uint32_t episode = 0;         // the episode of the last transition
+  uint32_t next_step = 0;       // the step expected next within it
+  bool in_episode = false;      // false: the next transition starts an episode (step 0)
+  qc::EpisodeRecord record;     // the episode under way (not checkpointed)
+};
+using StreamKey = std::pair<uint32_t, uint64_t>;  // (env_id, session)
+
+uint64_t random_session() {
+  std::random_device rd;
+  uint64_t s = 0;
+  while (s == 0) s = (static_cast<uint64_t>(rd()) << 32) ^ rd();
+  return s;
+}
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  size_t at = 0;
+  while (at <= s.size()) {
+    const size_t comma = std::min(s.find(',', at), s.size());
+    if (comma > at) out.push_back(s.substr(at, comma - at));
+    at = comma + 1;
+  }
+  return out;
+}
+
+bool finite(const std::vector<float>& v) {
+  return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
+}
+
+class LearnerNode {
+ public:
+  LearnerNode(qm::ShutdownSignal& shutdown, const qm::Parameters& p, int argc, char** argv)
+      : shutdown_(shutdown),
+        params_(p),
+        argc_(argc),
+        argv_(argv),
+        task_(p.get<std::string>("task")),
+        robot_(p.get<std::string>("robot")),
+        out_(p.get<std::string>("out")),
+        resume_(p.get<bool>("resume")),
+        window_(static_cast<uint64_t>(p.get<int64_t>("learner.credit_window"))),
+        publish_every_(p.get<int64_t>("learner.publish_every")),
+        max_backlog_(static_cast<size_t>(p.get<int64_t>("learner.max_backlog"))),
+        eval_ns_(p.get<std::string>("learner.eval_namespace")),
+        session_(random_session()) {
+    qconfig_ = qc::qavatar_config_from_parameters(p, "qavatar.");
+    qconfig_.seed = static_cast<uint64_t>(p.get<int64_t>("seed"));
+    sac_config_ = qc::sac_config_from_parameters(p, "sac.");
+    sac_config_.seed = qconfig_.seed;
+    trainer_config_ = qc::trainer_config_from_parameters(p, "train.");
+    trainer_config_.seed = qconfig_.seed;
+    sources_ = split_list(p.get<std::string>("source"));
+    if (qc::method_uses_source(qconfig_.method) && sources_.empty())
+      throw qm::ConfigError("method '" + qconfig_.method + "' needs -p source:=DIR");
+    if (out_.empty()) throw qm::ConfigError("parameter 'out' (the run directory) is empty");
+    if (!resume_ && std::filesystem::exists(out_ + "/checkpoints/latest")) {
+      throw qm::ConfigError("run directory '" + out_ +
+                            "' already has checkpoints: pass -p resume:=true to continue it, "
+                            "or another out");
+    }
+    if (resume_ && !std::filesystem::exists(out_ + "/checkpoints/latest"))
+      throw qm::ConfigError("resume: no checkpoint in '" + out_ + "'");
+    namespaces_ = p.get<std::vector<std::string>>("learner.namespaces");
+    if (namespaces_.empty()) throw qm::ConfigError("learner.namespaces is empty");
+    for (const auto& ns : namespaces_) qm::dds_topic_name("/" + ns + "/transition");
+    if (!eval_ns_.empty()) qm::dds_topic_name("/" + eval_ns_ + "/episode");
+
+    node_ = std::make_unique<qm::Node>("learner_node",
+                                       qm::NodeOptions{-1, p.get<std::string>("qos_profiles_file")});
+    weights_pub_ =
+        node_->create_publisher<qm::msg::PolicyWeights>("/qavatar/policy", qm::Qos::latched());
+    feedback_pub_ = node_->create_publisher<qm::msg::LearnerFeedback>("/qavatar/learner_feedback",
+                                                                      qm::Qos::latched());
+    status_pub_ =
+        node_->create_publisher<qm::msg::TrainingStatus>("/qavatar/status", qm::Qos::reliable());
+    for (const auto& ns : namespaces_) {
+      transition_subs_.push_back(node_->create_subscription<qm::msg::Transition>(
+          "/" + ns + "/transition", qm::Qos::reliable_keep_all(),
+          [this](const qm::msg::Transition& t) {
+            std::lock_guard<std::mutex> lock(inbox_mutex_);
+            ++received_;
+            inbox_.push_back(t);
+            inbox_wake_.notify_one();
+          }));
+      spec_subs_.push_back(node_->create_subscription<qm::msg::EnvSpec>(
+          "/" + ns + "/env_spec", qm::Qos::latched(),
+          [this](const qm::msg::EnvSpec& s) { on_spec(s, false); }));
+    }
+    if (!eval_ns_.empty()) {
+      spec_subs_.push_back(node_->create_subscription<qm::msg::EnvSpec>(
+          "/" + eval_ns_ + "/env_spec", qm::Qos::latched(),
+          [this](const qm::msg::EnvSpec& s) { on_spec(s, true); }));
+      eval_sub_ = node_->create_subscription<qm::msg::EpisodeSummary>(
+          "/" + eval_ns_ + "/episode", qm::Qos::reliable(),
+          [this](const qm::msg::EpisodeSummary& e) {
+            std::lock_guard<std::mutex> lock(inbox_mutex_);
+            if (e.evaluation() && e.policy_version() == eval_version_ && eval_version_ != 0) {
+              eval_.returns.push_back(e.episode_return());
+              eval_.lengths.push_back(static_cast<int>(e.length()));
+              eval_.successes.push_back(e.success());
+            }
+            inbox_wake_.notify_one();
+          });
+    }
+  }
+
+  int run() {
+    log().info("waiting for a sim on /", namespaces_.front(), "/env_spec (", qconfig_.method,
+               " on ", task_, "/", robot_, ", run directory ", out_, ")");
+    qm::msg::EnvSpec spec;
+    {
+      std::unique_lock<std::mutex> lock(inbox_mutex_);
+      while (!train_spec_ && !shutdown_.requested()) inbox_wake_.wait_for(lock, 100ms);
+      if (!train_spec_) return qm::kExitSuccess;
+      spec = *train_spec_;
+    }
+    if (spec.task() != task_ || spec.robot() != robot_) {
+      log().error("the sim runs ", spec.task(), "/", spec.robot(), " but this learner is set up for ",
+                  task_, "/", robot_);
+      return qm::kExitFailure;
+    }
+    setup(spec);
+    publish_feedback();
+    train();
+    trainer_->end();
+    mark_checkpointed();
+    publish_feedback();
+    publish_status();
+    feedback_pub_->wait_for_acknowledgments(2s);
+    line_->finish();
+    std::cout << "learner_node stats steps=" << sac_->env_steps() << " updates=" << sac_->n_updates()
+              << " inserted=" << inserted_ << " duplicates=" << duplicates_ << " gaps=" << gaps_
+              << " rejected=" << rejected_ << " lag_skipped_updates=" << lag_skipped_
+              << " policy_version=" << version_ << " evaluations=" << evaluations_
+              << " received=" << received_.load() << " buffer=" << sac_->replay_buffer().size()
+              << " update_ratio_ppm=" << static_cast<uint64_t>(std::llround(update_ratio() * 1e6));
+    for (const auto& [env, n] : inserted_per_env_) std::cout << " inserted_env" << env << "=" << n;
+    std::cout << std::endl;
+    log().info(shutdown_.requested() ? "stopped" : "done", " at step ", sac_->env_steps(),
+               "; checkpoint in ", out_, "/checkpoints");
+    return qm::kExitSuccess;
+  }
+
+ private:
+  const qm::Logger& log() const { return node_->logger(); }
+
+  // DDS listener thread.
+  void on_spec(const qm::msg::EnvSpec& s, bool evaluation_namespace) {
+    std::lock_guard<std::mutex> lock(inbox_mutex_);
+    if (evaluation_namespace) {
+      if (s.role() == "evaluation") eval_sim_seen_ = true;
+    } else if (s.role() == "train") {
+      if (!train_spec_) train_spec_ = s;
+      if (s.obs_dim() != train_spec_->obs_dim() || s.act_dim() != train_spec_->act_dim() ||
+          s.task() != train_spec_->task() || s.robot() != train_spec_->robot()) {
+        ++mismatched_specs_;
+      }
+    }
+    inbox_wake_.notify_one();
+  }
+
+  void setup(const qm::msg::EnvSpec& spec) {
+    qc::set_compute_threads(static_cast<int>(params_.get<int64_t>("threads")));
+    std::cerr << "learner_node: blas: " << qc::blas_backend() << " (" << qc::blas_library_path()
+              << ")\n";
+    const qc::SacDims dims{spec.obs_dim(),  spec.act_dim(), spec.gamma(),
+                           spec.task(),     spec.robot(),   static_cast<int>(spec.task_version())};
+    sac_ = std::make_unique<qc::Sac>(sac_config_, dims);
+    qavatar_ = qc::attach_method(qconfig_, *sac_, sources_, &trainer_config_.extra_metrics);
+    trainer_ = std::make_unique<qc::Trainer>(trainer_config_, *sac_, out_);
+    trainer_->set_extra_state([this](qc::StateList& l) { add_stream_state(l); });
+    if (resume_) {
+      if (!trainer_->resume()) throw qm::ConfigError("resume: no checkpoint in '" + out_ + "'");
+      mark_checkpointed();
+      log().info("resumed ", out_, " at step ", sac_->env_steps(), ", replay buffer ",
+                 sac_->replay_buffer().size(), " transitions, ", streams_.size(),
+                 " sim stream(s) known");
+      if (sac_->env_steps() >= sac_config_.learning_starts) publish_weights();
+    }
+    qc::record_run(out_, params_.to_yaml(), argc_, argv_);
+    trainer_->begin();
+    line_ = std::make_unique<qc::ProgressLine>([this](const qc::TrainingProgress& p) {
+      char buf[160];
+      auto get = [&](const char* k) {
+        auto it = p.metrics.find(k);
+        return it == p.metrics.end() ? 0.0 : it->second;
+      };
+      if (qavatar_) {
+        std::snprintf(buf, sizeof buf, "  alpha %.3f  eps_td %.4g  eps_cd %.4g  ratio %.3f",
+                      get("alpha"), get("eps_td"), get("eps_cd"), update_ratio());
+      } else {
+        std::snprintf(buf, sizeof buf, "  ratio %.3f", update_ratio());
+      }
+      return std::string(buf);
+    });
+    log().info(qconfig_.method, " on ", spec.task(), "/", spec.robot(), " (obs ", spec.obs_dim(),
+               ", act ", spec.act_dim(), "), ", trainer_config_.total_steps, " steps, seed ",
+               qconfig_.seed, ", sims on ", namespaces_.size(), " namespace(s)",
+               eval_ns_.empty() ? std::string(", no evaluation sim")
+                                : ", evaluation on /" + eval_ns_);
+  }
+
+  // The per-sim sequence state in each checkpoint: what it holds of each stream.
+  void add_stream_state(qc::StateList& l) {
+    l.add(
+        "learner.streams",
+        [this](qc::ByteWriter& w) {
+          w.put<uint64_t>(streams_.size());
+          for (const auto& [key, s] : streams_) {
+            w.put<uint32_t>(key.first);
+            w.put<uint64_t>(key.second);
+            w.put<uint64_t>(s.last_seq);
+            w.put<uint32_t>(s.episode);
+            w.put<uint32_t>(s.next_step);
+            w.put<uint8_t>(s.in_episode ? 1 : 0);
+          }
+        },
+        [this](qc::ByteReader& r) -> std::function<void()> {
+          const auto n = r.get<uint64_t>();
+          if (n > 1000000) throw qc::CheckpointError("learner.streams: " + std::to_string(n));
+          std::map<StreamKey, Stream> staged;
+          for (uint64_t i = 0; i < n; ++i) {
+            const auto env = r.get<uint32_t>();
+            const auto session = r.get<uint64_t>();
+            Stream s;
+            s.last_seq = r.get<uint64_t>();
+            s.episode = r.get<uint32_t>();
+            s.next_step = r.get<uint32_t>();
+            s.in_episode = r.get<uint8_t>() != 0;
+            staged[{env, session}] = s;
+          }
+          return [this, staged] { streams_ = staged; };
+        });
+    l.values("learner.counters", &inserted_, &duplicates_, &gaps_, &rejected_, &lag_skipped_,
+             &version_);
+  }
+
+  // Why `t` cannot be inserted ("" when it can).
+  std::string problem(const qm::msg::Transition& t) const {
+    const auto& d = sac_->dims();
+    if (t.obs().size() != static_cast<size_t>(d.obs_dim) ||
+        t.next_obs().size() != static_cast<size_t>(d.obs_dim)) {
+      return "obs sizes " + std::to_string(t.obs().size()) + "/" +
+             std::to_string(t.next_obs().size()) + ", expected " + std::to_string(d.obs_dim);
+    }
+    if (t.action().size() != static_cast<size_t>(d.act_dim)) {
+      return "action size " + std::to_string(t.action().size()) + ", expected " +
+             std::to_string(d.act_dim);
+    }
+    if (!finite(t.obs()) || !finite(t.next_obs()) || !finite(t.action()) ||
+        !std::isfinite(t.reward())) {
+      return "non-finite values";
+    }
+    if (t.session() == 0 || t.seq() == 0) return "no session or sequence number";
+    return "";
+  }
+
+  void train() {
+    auto last_status = Clock::now();
+    auto last_progress = Clock::now() - 1h;
+    while (!shutdown_.requested() && sac_->env_steps() < trainer_config_.total_steps) {
+      std::optional<qm::msg::Transition> t;
+      size_t backlog = 0;
+      {
+        std::unique_lock<std::mutex> lock(inbox_mutex_);
+        inbox_wake_.wait_for(lock, 50ms, [this] { return !inbox_.empty(); });
+        if (!inbox_.empty()) {
+          t = std::move(inbox_.front());
+          inbox_.pop_front();
+        }
+        backlog = inbox_.size();
+      }
+      const auto now = Clock::now();
+      if (now - last_status >= 1s) {
+        publish_status();
+        last_status = now;
+      }
+      if (now - last_progress >= 2s) {
+        line_->report(trainer_->last_progress());
+        last_progress = now;
+      }
+      if (t) step(*t, backlog);
+    }
+    line_->report(trainer_->last_progress());
+  }
+
+  void step(const qm::msg::Transition& t, size_t backlog) {
+    const std::string why = problem(t);
+    if (!why.empty()) {
+      ++rejected_;
+      log().warn_throttled(reject_throttle_, "rejected a transition of env ", t.env_id(), " (",
+                           why, "; ", rejected_, " rejected)");
+      return;
+    }
+    Stream& s = streams_[{t.env_id(), t.session()}];
+    if (t.seq() <= s.last_seq) {  // re-sent after a restart: the buffer has it already
+      ++duplicates_;
+      return;
+    }
+    const bool seq_gap = t.seq() != s.last_seq + 1;
+    const bool id_gap = s.in_episode ? (t.episode() != s.episode || t.step() != s.next_step)
+                                     : t.step() != 0;
+    if (seq_gap || id_gap) {
+      ++gaps_;
+      log().warn_throttled(gap_throttle_, "env ", t.env_id(), ": transition seq ", t.seq(),
+                           " (episode ", t.episode(), " step ", t.step(), ") after seq ",
+                           s.last_seq, " (episode ", s.episode, " step ", s.next_step,
+                           " expected): ", gaps_, " gap(s)");
+    }
+    s.last_seq = t.seq();
+    s.episode = t.episode();
+    s.next_step = t.step() + 1;
+    if (t.step() == 0) {
+      trainer_->record_episode_start();
+      s.record = qc::EpisodeRecord{};
+    }
+    const bool done = t.terminated() || t.truncated();
+    s.in_episode = !done;
+    s.record.ret += t.reward();
+    ++s.record.length;
+    s.record.success = s.record.success || t.success();
+
+    sac_->observe({std::vector<double>(t.obs().begin(), t.obs().end()),
+                   std::vector<double>(t.action().begin(), t.action().end()), t.reward(),
+                   std::vector<double>(t.next_obs().begin(), t.next_obs().end()), t.terminated(),
+                   t.truncated()});
+    ++inserted_;
+    ++inserted_per_env_[t.env_id()];
+    // SAC acts with its actor from learning_starts on: the policy node needs it from now.
+    if (version_ == 0 && sac_->env_steps() >= sac_config_.learning_starts) publish_weights();
+    qc::Metrics metrics;
+    if (backlog > max_backlog_) {
+      ++lag_skipped_;  // realtime sims outrun the learner: keep the data, skip the update
+      log().warn_throttled(lag_throttle_, backlog, " transitions wait: inserting without updating (",
+                           lag_skipped_, " updates skipped so far)");
+    } else {
+      metrics = sac_->update();
+    }
+    if (!metrics.empty()) last_metrics_ = metrics;
+    if (!metrics.empty() && ++updates_since_publish_ >= publish_every_) publish_weights();
+    if (trainer_->record_step(metrics, done ? &s.record : nullptr)) evaluate();
+    if (trainer_->finish_step()) mark_checkpointed();
+    if (s.last_seq >= granted_[{t.env_id(), t.session()}] + window_ / 2 || trainer_->steps() % 64 == 0)
+      publish_feedback();
+  }
+
+  void evaluate() {
+    if (eval_ns_.empty()) {
+      if (!eval_warned_) log().warn("no learner.eval_namespace: evaluations are skipped");
+      eval_warned_ = true;
+      return;
+    }
+    publish_weights();
+    const int episodes = static_cast<int>(trainer_config_.eval_episodes);
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex_);
+      eval_ = qc::EvaluationResult{};
+      eval_version_ = version_;
+    }
+    ++eval_request_;
+    eval_seeds_.clear();
+    for (int i = 0; i < episodes; ++i) {
+      eval_seeds_.push_back(
+          qc::episode_seed(trainer_config_.seed, trainer_->evaluation_stream(), i));
+    }
+    paused_ = true;  // no credit while evaluating: training waits, as in-process
+    publish_feedback();
+    const auto start = Clock::now();
+    qc::EvaluationResult result;
+    bool complete = false;
+    while (!shutdown_.requested()) {
+      std::unique_lock<std::mutex> lock(inbox_mutex_);
+      inbox_wake_.wait_for(lock, 100ms);
+      if (static_cast<int>(eval_.returns.size()) >= episodes) {
+        result = eval_;
+        complete = true;
+        break;
+      }
+      if (!eval_sim_seen_ && Clock::now() - start > 10s) {
+        log().warn("no evaluation sim on /", eval_ns_, " after 10 s: evaluation at step ",
+                   sac_->env_steps(), " skipped");
+        break;
+      }
+      if (Clock::now() - start > 30s) {
+        log().warn_throttled(eval_throttle_, "evaluation at step ", sac_->env_steps(), ": ",
+                             eval_.returns.size(), " of ", episodes, " episodes after ",
+                             static_cast<int>(std::chrono::duration<double>(Clock::now() - start)
+                                                  .count()),
+                             " s");
+      }
+    }
+    paused_ = false;
+    publish_feedback();
+    if (!complete) return;
+    ++evaluations_;
+    trainer_->record_evaluation(result);
+    log().info("evaluation at step ", sac_->env_steps(), " (policy version ", version_, "): ",
+               result.mean_return(), " ± ", result.std_return(), ", success ",
+               result.success_rate());
+  }
+
+  void publish_weights() {
+    weights_pub_->publish(qc::to_message(sac_->export_actor(), ++version_));
+    updates_since_publish_ = 0;
+  }
+
+  void mark_checkpointed() {
+    for (auto& [key, s] : streams_) s.checkpointed = s.last_seq;
+  }
+
+  void publish_feedback() {
+    qm::msg::LearnerFeedback f;
+    f.stamp(qm::now_stamp());
+    f.learner_session(session_);
+    std::vector<uint32_t> envs;
+    std::vector<uint64_t> sessions, credit, held;
+    for (const auto& [key, s] : streams_) {
+      envs.push_back(key.first);
+      sessions.push_back(key.second);
+      const uint64_t c = paused_ ? s.last_seq : s.last_seq + window_;
+      credit.push_back(c);
+      held.push_back(s.checkpointed);
+      granted_[key] = s.last_seq;
+    }
+    f.env_ids(envs);
+    f.sessions(sessions);
+    f.credit_through(credit);
+    f.checkpointed_through(held);
+    f.eval_request(eval_request_);
+    f.eval_policy_version(eval_version_);
+    f.eval_seeds(eval_seeds_);
+    feedback_pub_->publish(f);
+  }
+
+  double update_ratio() const {
+    const int64_t after = sac_->env_steps() - sac_config_.learning_starts;
+    return after > 0 ? static_cast<double>(sac_->n_updates()) / static_cast<double>(after) : 0.0;
+  }
+
+  void publish_status() {
+    if (!sac_) return;
+    const qc::TrainingProgress& p = trainer_->last_progress();
+    auto get = [&](const char* k, double fallback = 0.0) {
+      auto it = last_metrics_.find(k);
+      return it == last_metrics_.end() ? fallback : it->second;
+    };
+    qm::msg::TrainingStatus s;
+    s.stamp(qm::now_stamp());
+    s.env_steps(static_cast<uint64_t>(sac_->env_steps()));
+    s.updates(static_cast<uint64_t>(sac_->n_updates()));
+    s.skipped_updates(static_cast<uint64_t>(sac_->n_skipped()));
+    s.alpha(get("alpha"));
+    s.eps_td(get("eps_td"));
+    s.eps_cd(get("eps_cd"));
+    s.actor_loss(get("actor_loss"));
+    s.critic_loss(get("critic_loss"));
+    s.mapping_loss(get("mapping_loss"));
+    s.entropy_coef(sac_->entropy_coef());
+    s.env_steps_per_s(p.steps_per_s);
+    s.updates_per_s(p.steps_per_s * update_ratio());
+    s.update_ratio(update_ratio());
+    s.policy_version(version_);
+    s.duplicates(duplicates_);
+    s.gaps(gaps_);
+    s.rejected(rejected_);
+    status_pub_->publish(s);
+  }
+
+  qm::ShutdownSignal& shutdown_;
+  const qm::Parameters& params_;
+  int argc_;
+  char** argv_;
+  const std::string task_, robot_, out_;
+  const bool resume_;
+  const uint64_t window_;
+  const int64_t publish_every_;
+  const size_t max_backlog_;
+  const std::string eval_ns_;
+  const uint64_t session_;
+  std::vector<std::string> namespaces_, sources_;
+  qc::QAvatarConfig qconfig_;
+  qc::SacConfig sac_config_;
+  qc::TrainerConfig trainer_config_;
+
+  std::unique_ptr<qm::Node> node_;
+  std::unique_ptr<qm::Publisher<qm::msg::PolicyWeights>> weights_pub_;
+  std::unique_ptr<qm::Publisher<qm::msg::LearnerFeedback>> feedback_pub_;
+  std::unique_ptr<qm::Publisher<qm::msg::TrainingStatus>> status_pub_;
+  std::vector<std::unique_ptr<qm::Subscription<qm::msg::Transition>>> transition_subs_;
+  std::vector<std::unique_ptr<qm::Subscription<qm::msg::EnvSpec>>> spec_subs_;
+  std::unique_ptr<qm::Subscription<qm::msg::EpisodeSummary>> eval_sub_;
+
+  // filled by DDS listener threads, guarded by inbox_mutex_
+  std::mutex inbox_mutex_;
+  std::condition_variable inbox_wake_;
+  std::deque<qm::msg::Transition> inbox_;
+  std::atomic<uint64_t> received_{0};  // transitions that arrived (inserted or not)
+  std::optional<qm::msg::EnvSpec> train_spec_;
+  uint64_t mismatched_specs_ = 0;
+  bool eval_sim_seen_ = false;
+  uint64_t eval_version_ = 0;  // the version evaluated by the request under way
+  qc::EvaluationResult eval_;
+
+  // the training thread's
+  std::unique_ptr<qc::Sac> sac_;
+  std::unique_ptr<qc::QAvatar> qavatar_;
+  std::unique_ptr<qc::Trainer> trainer_;
+  std::unique_ptr<qc::ProgressLine> line_;
+  std::map<StreamKey, Stream> streams_;
+  std::map<StreamKey, uint64_t> granted_;
+  std::map<uint32_t, uint64_t> inserted_per_env_;  // this process  // last_seq when credit was last published
+  qc::Metrics last_metrics_;
+  uint64_t version_ = 0;
+  int64_t updates_since_publish_ = 0;
+  uint64_t inserted_ = 0, duplicates_ = 0, gaps_ = 0, rejected_ = 0, lag_skipped_ = 0;
+  uint64_t evaluations_ = 0, eval_request_ = 0;
+  std::vector<uint64_t> eval_seeds_;
+  bool paused_ = false, eval_warned_ = false;
+  qm::Throttle reject_throttle_{2.0}, gap_throttle_{2.0}, lag_throttle_{2.0}, eval_throttle_{30.0};
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return qm::guarded_main("learner_node", [&] {
+    qm::ShutdownSignal shutdown;  // first, before any DDS thread starts
+    qm::Parameters p("learner_node");
+    p.declare("task", std::string("door"), "task the sims must run: door | wipe");
+    p.declare("robot", std::string("ur5e"), "robot the sims must run");
+    p.declare_range("seed", int64_t{0}, 0, 1e15, "seed of the agent and the evaluation episodes");
+    p.declare("out", std::string(), "run directory");
+    p.declare("resume", false, "continue from the newest checkpoint in the run directory");
+    p.declare_range("threads", int64_t{1}, 1, 64, "LibTorch and BLAS threads");
+    p.declare("source", std::string(),
+              "source directory with manifest.yaml (several: comma-separated)");
+    p.declare("qos_profiles_file", std::string(), "Fast DDS XML profiles file");
+    p.declare("learner.namespaces", std::vector<std::string>{"ur5e"},
+              "namespaces of the training sims (/<ns>/transition, /<ns>/env_spec)");
+    p.declare("learner.eval_namespace", std::string(),
+              "namespace of the evaluation sim (empty: no evaluations)");
+    p.declare_range("learner.credit_window", int64_t{8}, 1, 1e9,
+                    "transitions a lockstep sim may run ahead of the learner");
+    p.declare_range("learner.publish_every", int64_t{8}, 1, 1e9,
+                    "updates between policy weight publications");
+    p.declare_range("learner.max_backlog", int64_t{10000}, 1, 1e9,
+                    "waiting transitions beyond which updates are skipped (realtime sims)");
+    qc::declare_sac_parameters(p, "sac.");
+    qc::declare_trainer_parameters(p, "train.");
+    qc::declare_qavatar_parameters(p, "qavatar.");
+    if (p.parse_command_line(argc, argv)) {
+      std::cout << p.help();
+      return 0;
+    }
+    LearnerNode node(shutdown, p, argc, argv);
+    return node.run();
+  });
+}

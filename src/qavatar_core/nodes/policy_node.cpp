@@ -1,0 +1,225 @@
+// policy_node: answers every observation of one sim with an action (docs/node_graph.md).
+//
+// Weights come from the learner on /qavatar/policy (latched: a policy node that starts or
+// restarts late gets the newest without a republish) and run in an allocation-free Eigen actor.
+//   training  a sample of the stochastic actor (seeded), uniform in [-1, 1] before any weights
+//             (SAC's warm-up); new weights take effect at once.
+//   deploy    the deterministic action tanh(mean); no answer before weights arrive (the sim's
+//             watchdog holds the arm); new weights take effect at the next episode start, so
+//             an episode runs on one policy.
+// Evaluation observations get the deterministic action in either mode, and only from weights
+// at least as new as they ask for (the answer waits for those weights).
+// Bad input never stops the node: an observation of the wrong size or with NaN/Inf, and
+// weights that do not fit (architecture, layer sizes, value count, observation size) are
+// rejected, counted and logged (throttled). Prints "policy_node ready" and, at the end, one
+// "policy_node stats ..." line.
+#include <cmath>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <random>
+
+#include "policy_weights.hpp"
+#include "qavatar_core/inference/eigen_actor.hpp"
+#include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/node.hpp"
+#include "qavatar_msgs/parameters.hpp"
+#include "qavatar_msgs/shutdown.hpp"
+
+namespace qm = qavatar_msgs;
+namespace qc = qavatar_core;
+using namespace std::chrono_literals;
+
+namespace {
+
+class PolicyNode {
+ public:
+  PolicyNode(const qm::Parameters& p)
+      : deploy_(p.get<std::string>("mode") == "deploy"),
+        rng_(static_cast<uint64_t>(p.get<int64_t>("seed"))) {
+    const std::string prefix = "/" + p.get<std::string>("namespace");
+    node_ = std::make_unique<qm::Node>(
+        "policy_node", qm::NodeOptions{-1, p.get<std::string>("qos_profiles_file")});
+    action_pub_ = node_->create_publisher<qm::msg::Action>(prefix + "/action", qm::Qos::reliable());
+    spec_sub_ = node_->create_subscription<qm::msg::EnvSpec>(
+        prefix + "/env_spec", qm::Qos::latched(), [this](const qm::msg::EnvSpec& s) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          obs_dim_ = s.obs_dim();
+          act_dim_ = s.act_dim();
+        });
+    weights_sub_ = node_->create_subscription<qm::msg::PolicyWeights>(
+        "/qavatar/policy", qm::Qos::latched(),
+        [this](const qm::msg::PolicyWeights& w) { on_weights(w); });
+    obs_sub_ = node_->create_subscription<qm::msg::Observation>(
+        prefix + "/observation", qm::Qos::reliable(),
+        [this](const qm::msg::Observation& o) { on_observation(o); });
+    node_->logger().info(deploy_ ? "deploy" : "training", " mode, observations on ", prefix,
+                         "/observation, domain ", node_->domain_id());
+  }
+
+  int run(qm::ShutdownSignal& shutdown) {
+    std::cout << "policy_node ready" << std::endl;
+    while (!shutdown.requested()) shutdown.wait_for(200ms);
+    std::lock_guard<std::mutex> lock(mutex_);
+    const qm::ReaderStats o = obs_sub_->stats(), w = weights_sub_->stats();
+    std::cout << "policy_node stats answered=" << answered_ << " random=" << random_
+              << " held=" << held_ << " rejected_observations=" << rejected_obs_
+              << " rejected_weights=" << rejected_weights_ << " weights_received=" << weights_in_
+              << " policy_version=" << version_ << " decode_failures="
+              << o.decode_failures + w.decode_failures
+              << " type_mismatches=" << o.type_mismatches + w.type_mismatches << std::endl;
+    return qm::kExitSuccess;
+  }
+
+ private:
+  const qm::Logger& log() const { return node_->logger(); }
+
+  // DDS listener thread.
+  void on_weights(const qm::msg::PolicyWeights& m) {
+    std::optional<qc::EigenActor> actor;
+    std::string problem;
+    try {
+      actor.emplace(qc::from_message(m));
+    } catch (const std::invalid_argument& e) {
+      problem = e.what();
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (actor && obs_dim_ != 0 && (actor->obs_dim() != obs_dim_ || actor->act_dim() != act_dim_)) {
+      problem = "actor for obs " + std::to_string(actor->obs_dim()) + " act " +
+                std::to_string(actor->act_dim()) + ", the env has obs " +
+                std::to_string(obs_dim_) + " act " + std::to_string(act_dim_);
+    }
+    if (!problem.empty()) {
+      ++rejected_weights_;
+      log().warn_throttled(weights_throttle_, "rejected policy weights version ", m.version(),
+                           ": ", problem, " (", rejected_weights_, " rejected)");
+      return;
+    }
+    ++weights_in_;
+    // Deploy mode changes the policy only between episodes: now if none ran yet or an
+    // episode start waits for these weights.
+    if (!deploy_ || !actor_ || (waiting_ && waiting_->step() == 0)) {
+      staged_.reset();
+      actor_.emplace(std::move(*actor));
+      version_ = m.version();
+      answer_waiting_locked();
+    } else {
+      staged_.emplace(std::move(*actor));  // deploy: from the next episode on
+      staged_version_ = m.version();
+    }
+  }
+
+  // DDS listener thread.
+  void on_observation(const qm::msg::Observation& o) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (deploy_ && o.step() == 0 && staged_) {
+      actor_.emplace(std::move(*staged_));
+      staged_.reset();
+      version_ = staged_version_;
+    }
+    const uint32_t expected = actor_ ? static_cast<uint32_t>(actor_->obs_dim()) : obs_dim_;
+    std::string problem;
+    if (expected != 0 && o.values().size() != expected) {
+      problem = "size " + std::to_string(o.values().size()) + ", expected " +
+                std::to_string(expected);
+    }
+    for (size_t i = 0; problem.empty() && i < o.values().size(); ++i) {
+      if (!std::isfinite(o.values()[i])) problem = "non-finite value at index " + std::to_string(i);
+    }
+    if (!problem.empty()) {
+      ++rejected_obs_;
+      log().warn_throttled(obs_throttle_, "rejected observation of env ", o.env_id(), " (",
+                           problem, "; ", rejected_obs_, " rejected)");
+      return;
+    }
+    const bool needs_actor = deploy_ || o.evaluation() || o.min_policy_version() > 0;
+    if ((needs_actor && !actor_) || (actor_ && version_ < o.min_policy_version()) ||
+        (!actor_ && o.min_policy_version() > 0)) {
+      ++held_;  // answered when fitting weights arrive
+      waiting_ = o;
+      return;
+    }
+    answer_locked(o);
+  }
+
+  void answer_waiting_locked() {
+    if (waiting_ && version_ >= waiting_->min_policy_version()) {
+      const qm::msg::Observation o = std::move(*waiting_);
+      waiting_.reset();
+      answer_locked(o);
+    }
+  }
+
+  void answer_locked(const qm::msg::Observation& o) {
+    qm::msg::Action a;
+    a.stamp(qm::now_stamp());
+    a.env_id(o.env_id());
+    a.episode(o.episode());
+    a.step(o.step());
+    if (!actor_) {
+      if (act_dim_ == 0) {  // nothing says the action size yet (no env_spec, no weights)
+        ++held_;
+        return;
+      }
+      std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
+      action_.resize(act_dim_);
+      for (float& v : action_) v = uniform(rng_);
+      ++random_;
+      a.policy_version(0);
+    } else {
+      action_.resize(static_cast<size_t>(actor_->act_dim()));
+      if (deploy_ || o.evaluation()) {
+        actor_->deterministic(o.values().data(), action_.data());
+      } else {
+        noise_.resize(action_.size());
+        for (float& n : noise_) n = normal_(rng_);
+        actor_->sample(o.values().data(), noise_.data(), action_.data());
+      }
+      a.policy_version(version_);
+    }
+    a.values(action_);
+    ++answered_;
+    if (!action_pub_->publish(a)) log().warn_throttled(action_throttle_, "action publish timed out");
+  }
+
+  const bool deploy_;
+  std::unique_ptr<qm::Node> node_;
+  std::unique_ptr<qm::Publisher<qm::msg::Action>> action_pub_;
+  std::unique_ptr<qm::Subscription<qm::msg::EnvSpec>> spec_sub_;
+  std::unique_ptr<qm::Subscription<qm::msg::PolicyWeights>> weights_sub_;
+  std::unique_ptr<qm::Subscription<qm::msg::Observation>> obs_sub_;
+
+  std::mutex mutex_;  // guards everything below (callbacks come from several DDS threads)
+  std::mt19937_64 rng_;
+  std::normal_distribution<float> normal_;
+  std::optional<qc::EigenActor> actor_, staged_;
+  uint64_t version_ = 0, staged_version_ = 0;
+  uint32_t obs_dim_ = 0, act_dim_ = 0;  // from the env spec (0: not seen yet)
+  std::optional<qm::msg::Observation> waiting_;
+  std::vector<float> action_, noise_;
+  uint64_t answered_ = 0, random_ = 0, held_ = 0, rejected_obs_ = 0, rejected_weights_ = 0,
+           weights_in_ = 0;
+  qm::Throttle weights_throttle_{2.0}, obs_throttle_{2.0}, action_throttle_{2.0};
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return qm::guarded_main("policy_node", [&] {
+    qm::ShutdownSignal shutdown;  // first, before any DDS thread starts
+    qm::Parameters p("policy_node");
+    p.declare("namespace", std::string("ur5e"), "topic namespace of the sim it serves");
+    p.declare_choice("mode", "training", {"training", "deploy"},
+                     "training: stochastic actor (uniform before weights); deploy: deterministic, "
+                     "hold until weights arrive, new weights from the next episode");
+    p.declare_range("seed", int64_t{0}, 0, 1e15, "seed of the action noise");
+    p.declare("qos_profiles_file", std::string(), "Fast DDS XML profiles file");
+    if (p.parse_command_line(argc, argv)) {
+      std::cout << p.help();
+      return 0;
+    }
+    qm::dds_topic_name("/" + p.get<std::string>("namespace") + "/observation");
+    PolicyNode node(p);
+    return node.run(shutdown);
+  });
+}

@@ -1,0 +1,402 @@
+// The node graph as separate processes (docs/node_graph.md): sim_node, policy_node and
+// learner_node with tiny networks and short episodes. Each test asserts on the nodes' stats
+// lines, the learner's run directory and what the test process sees on the topics.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <thread>
+
+#include "qavatar_msgs/messages.hpp"
+#include "qavatar_msgs/node.hpp"
+#include "qavatar_msgs/testing/child_process.hpp"
+
+namespace qm = qavatar_msgs;
+namespace fs = std::filesystem;
+using qm::testing::Child;
+using qm::testing::parse_stats;
+using Stats = std::map<std::string, uint64_t>;
+using namespace std::chrono_literals;
+
+namespace {
+
+bool eventually(const std::function<bool()>& ok, std::chrono::duration<double> timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (ok()) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return ok();
+}
+
+// Reads lines until one starts with `prefix` (returned; "" at end of output); the others are
+// appended to `*seen` when given.
+std::string read_until(Child& c, const std::string& prefix, std::string* seen = nullptr) {
+  for (std::string line = c.read_line(); !line.empty(); line = c.read_line()) {
+    if (line.find(prefix) != std::string::npos) return line;
+    if (seen != nullptr) *seen += line + "\n";
+  }
+  return "";
+}
+
+std::vector<std::string> with_params(const std::vector<std::string>& params) {
+  std::vector<std::string> args;
+  for (const auto& p : params) {
+    args.push_back("-p");
+    args.push_back(p);
+  }
+  return args;
+}
+
+// A fresh directory under the system temp dir.
+std::string temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() /
+                     ("qavatar_graph_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+// The learner's parameters: tiny networks, 100-step episodes, evaluation and checkpoints
+// every `interval` steps.
+std::string learner_params(const std::string& dir, int64_t total, int64_t interval) {
+  std::ostringstream y;
+  y << "learner_node:\n  ros__parameters:\n"
+    << "    sac: {hidden_sizes: [32, 32], batch_size: 32, learning_starts: 100,"
+       " buffer_size: 20000}\n"
+    << "    train: {total_steps: " << total << ", eval_interval: " << interval
+    << ", eval_episodes: 2, log_interval: 500, checkpoint_interval: " << interval << "}\n"
+    << "    qavatar: {method: sac}\n";
+  const std::string path = dir + "/learner.yaml";
+  std::ofstream(path) << y.str();
+  return path;
+}
+
+struct Graph {
+  int domain = qm::testing::private_domain();
+  std::vector<std::unique_ptr<Child>> sims, policies;
+
+  void add_sim(const std::string& ns, int env_id, const std::string& role = "train") {
+    sims.push_back(std::make_unique<Child>(
+        QAVATAR_SIM_NODE,
+        with_params({"task:=door", "robot:=ur5e", "horizon:=100", "namespace:=" + ns,
+                     "env_id:=" + std::to_string(env_id), "learner_protocol:=true",
+                     "role:=" + role, "seed:=" + std::to_string(10 + env_id)}),
+        domain));
+    policies.push_back(std::make_unique<Child>(
+        QAVATAR_POLICY_NODE,
+        with_params({"namespace:=" + ns, role == "train" ? "mode:=training" : "mode:=deploy"}),
+        domain));
+  }
+  // SIGINT to every sim and policy node; their stats lines in start order.
+  std::vector<Stats> stop_all() {
+    std::vector<Stats> out;
+    for (auto* group : {&sims, &policies}) {
+      for (auto& c : *group) c->signal(SIGINT);
+    }
+    for (auto* group : {&sims, &policies}) {
+      for (auto& c : *group) {
+        const std::string line = read_until(*c, " stats ");
+        EXPECT_EQ(c->wait(30s), 0) << line;
+        out.push_back(parse_stats(line));
+      }
+    }
+    return out;
+  }
+};
+
+size_t count_lines(const std::string& path) {
+  std::ifstream in(path);
+  size_t n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+TEST(Graph, SimPolicyLearnerTrainEvaluateAndWriteTheRunDirectory) {
+  const std::string dir = temp_dir("full");
+  Graph g;
+  g.add_sim("ur5e", 0);
+  g.add_sim("ur5e_eval", 100, "evaluation");
+  auto learner = std::make_unique<Child>(
+      QAVATAR_LEARNER_NODE,
+      std::vector<std::string>{"--params-file", learner_params(dir, 2000, 1000), "-p",
+                               "out:=" + dir + "/run", "-p", "learner.eval_namespace:=ur5e_eval"},
+      g.domain);
+  const std::string line = read_until(*learner, "learner_node stats");
+  ASSERT_EQ(learner->wait(60s), 0) << line;
+  const Stats l = parse_stats(line);
+  const std::vector<Stats> s = g.stop_all();  // sim, eval sim, policy, eval policy
+
+  EXPECT_EQ(l.at("steps"), 2000u);
+  EXPECT_EQ(l.at("inserted"), 2000u);
+  EXPECT_EQ(l.at("duplicates"), 0u);
+  EXPECT_EQ(l.at("gaps"), 0u);
+  EXPECT_EQ(l.at("rejected"), 0u);
+  EXPECT_EQ(l.at("update_ratio_ppm"), 1000000u);
+  // Every transition the sim produced was received; it ran at most one credit window ahead.
+  EXPECT_GE(s[0].at("steps"), 2000u);
+  EXPECT_LE(s[0].at("steps"), 2000u + 8u);
+  EXPECT_EQ(s[0].at("transitions_resent"), 0u);
+  EXPECT_GE(l.at("received"), 2000u);
+  EXPECT_LE(l.at("received"), s[0].at("transitions_sent"));
+  EXPECT_GT(s[0].at("credit_waits"), 0u);  // the learner throttled the sim
+  // Policy versions advanced (first at learning_starts, then every 8 updates, and before
+  // each evaluation) and the training policy node used them.
+  EXPECT_GE(l.at("policy_version"), (2000u - 100u) / 8u);
+  EXPECT_GT(s[2].at("answered"), 1900u);
+  EXPECT_GE(s[2].at("random"), 95u);  // SAC's uniform warm-up before the first weights
+  EXPECT_GT(s[2].at("policy_version"), 100u);
+  // Two evaluations of two episodes on the evaluation sim, with the deterministic actor.
+  EXPECT_EQ(l.at("evaluations"), 2u);
+  EXPECT_EQ(s[1].at("evaluations"), 2u);
+  EXPECT_EQ(s[1].at("episodes"), 4u);
+  EXPECT_EQ(s[1].at("transitions_sent"), 0u);
+
+  const std::string run = dir + "/run";
+  for (const char* f : {"config.yaml", "command.txt", "progress.csv", "checkpoints/latest",
+                        "best/sac.ckpt", "best/eval.yaml", "final/sac.ckpt"}) {
+    EXPECT_TRUE(fs::exists(run + "/" + f)) << f;
+  }
+  EXPECT_EQ(count_lines(run + "/progress.csv"), 1u + 4u);  // header + a row per 500 steps
+  std::ifstream csv(run + "/progress.csv");
+  std::string header, row;
+  std::getline(csv, header);
+  EXPECT_NE(header.find("eval/mean_reward"), std::string::npos);
+  std::string last;
+  while (std::getline(csv, row)) last = row;
+  EXPECT_EQ(last.rfind("2000,", 0), 0u) << last;
+}
+
+TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
+  const std::string dir = temp_dir("two");
+  Graph g;
+  g.add_sim("ur5e_a", 0);
+  g.add_sim("ur5e_b", 1);
+  auto learner = std::make_unique<Child>(
+      QAVATAR_LEARNER_NODE,
+      std::vector<std::string>{"--params-file", learner_params(dir, 2000, 0), "-p",
+                               "out:=" + dir + "/run", "-p",
+                               "learner.namespaces:=[ur5e_a, ur5e_b]"},
+      g.domain);
+  const std::string line = read_until(*learner, "learner_node stats");
+  ASSERT_EQ(learner->wait(60s), 0) << line;
+  const Stats l = parse_stats(line);
+  const std::vector<Stats> s = g.stop_all();
+  EXPECT_EQ(l.at("inserted"), 2000u);
+  ASSERT_TRUE(l.count("inserted_env0") && l.count("inserted_env1")) << line;
+  EXPECT_EQ(l.at("inserted_env0") + l.at("inserted_env1"), 2000u);
+  // Both fed the buffer, in about equal shares (each is throttled by its own credit).
+  EXPECT_GT(l.at("inserted_env0"), 600u);
+  EXPECT_GT(l.at("inserted_env1"), 600u);
+  EXPECT_EQ(l.at("gaps"), 0u);
+  // The ratio: one gradient step per transition after learning_starts, within 5 %.
+  EXPECT_NEAR(static_cast<double>(l.at("update_ratio_ppm")) / 1e6, 1.0, 0.05);
+  EXPECT_LE(s[0].at("steps"), l.at("inserted_env0") + 8u);
+  EXPECT_LE(s[1].at("steps"), l.at("inserted_env1") + 8u);
+}
+
+// Counts TrainingStatus samples and keeps the newest env_steps.
+struct StatusWatch {
+  explicit StatusWatch(qm::Node& node)
+      : sub(node.create_subscription<qm::msg::TrainingStatus>(
+            "/qavatar/status", qm::Qos::reliable(),
+            [this](const qm::msg::TrainingStatus& s) { steps = s.env_steps(); })) {}
+  std::atomic<uint64_t> steps{0};
+  std::unique_ptr<qm::Subscription<qm::msg::TrainingStatus>> sub;
+};
+
+TEST(Graph, LearnerKilledWithSigkillResumesAndNoTransitionIsLost) {
+  const std::string dir = temp_dir("kill");
+  Graph g;
+  g.add_sim("ur5e", 0);
+  const std::string params = learner_params(dir, 3000, 1000);
+  const std::vector<std::string> base = {"--params-file", params, "-p", "out:=" + dir + "/run",
+                                         "-p", "train.eval_interval:=0"};
+  qm::Node watcher("graph_test", qm::NodeOptions{g.domain});
+  StatusWatch status(watcher);
+  auto learner = std::make_unique<Child>(QAVATAR_LEARNER_NODE, base, g.domain);
+  // Past the checkpoint at 1000, before the next one.
+  ASSERT_TRUE(eventually([&] { return status.steps >= 1500; }, 120s)) << status.steps;
+  learner->signal(SIGKILL);
+  EXPECT_EQ(learner->wait(10s), 128 + SIGKILL);
+  const uint64_t killed_at = status.steps;
+  ASSERT_LT(killed_at, 2000u);
+  std::this_thread::sleep_for(1s);  // the sim waits for credit meanwhile
+
+  std::vector<std::string> again = base;
+  again.insert(again.end(), {"-p", "resume:=true"});
+  auto resumed = std::make_unique<Child>(QAVATAR_LEARNER_NODE, again, g.domain,
+                                         /*merge_stderr=*/true);
+  std::string log;
+  const std::string line = read_until(*resumed, "learner_node stats", &log);
+  ASSERT_EQ(resumed->wait(60s), 0) << log;
+  const Stats l = parse_stats(line);
+  const std::vector<Stats> s = g.stop_all();
+  // The step counter continued from the checkpoint with its buffer.
+  EXPECT_NE(log.find("at step 1000, replay buffer 1000 transitions"), std::string::npos) << log;
+  EXPECT_EQ(l.at("steps"), 3000u);
+  EXPECT_EQ(l.at("buffer"), 3000u);
+  // What the sim produced after the checkpoint was re-sent: nothing is missing.
+  EXPECT_EQ(l.at("gaps"), 0u);
+  EXPECT_EQ(l.at("inserted"), 3000u);
+  EXPECT_EQ(s[0].at("learner_restarts"), 1u);
+  EXPECT_GE(s[0].at("transitions_resent"), killed_at - 1000u);
+}
+
+// Hand-built weights: obs 3 -> 4 -> 2 * act 2.
+qm::msg::PolicyWeights small_weights(uint64_t version) {
+  qm::msg::PolicyWeights w;
+  w.version(version);
+  w.architecture("tanh_gaussian_mlp_relu");
+  w.layer_sizes({3, 4, 4});
+  std::vector<float> v;
+  for (int i = 0; i < 3 * 4 + 4 + 4 * 4 + 4; ++i) v.push_back(0.05f * static_cast<float>(i % 7) - 0.1f);
+  w.values(v);
+  return w;
+}
+
+qm::msg::Observation observation(uint32_t episode, uint32_t step, std::vector<float> v) {
+  qm::msg::Observation o;
+  o.env_id(0);
+  o.episode(episode);
+  o.step(step);
+  o.values(std::move(v));
+  return o;
+}
+
+TEST(Graph, RestartedPolicyNodeGetsTheLatestWeightsAndBadInputIsCounted) {
+  Graph g;
+  qm::Node test("graph_test", qm::NodeOptions{g.domain});
+  auto weights = test.create_publisher<qm::msg::PolicyWeights>("/qavatar/policy",
+                                                               qm::Qos::latched());
+  auto obs = test.create_publisher<qm::msg::Observation>("/ns/observation", qm::Qos::reliable());
+  std::mutex m;
+  std::vector<qm::msg::Action> actions;
+  auto sub = test.create_subscription<qm::msg::Action>(
+      "/ns/action", qm::Qos::reliable(), [&](const qm::msg::Action& a) {
+        std::lock_guard<std::mutex> lock(m);
+        actions.push_back(a);
+      });
+  ASSERT_TRUE(weights->publish(small_weights(7)));  // once: never republished below
+  auto answered = [&](size_t n) {
+    return eventually(
+        [&] {
+          std::lock_guard<std::mutex> lock(m);
+          return actions.size() >= n;
+        },
+        20s);
+  };
+  for (int round = 0; round < 2; ++round) {  // start, kill -9, start again
+    {
+      std::lock_guard<std::mutex> lock(m);
+      actions.clear();
+    }
+    auto policy = std::make_unique<Child>(QAVATAR_POLICY_NODE,
+                                          with_params({"namespace:=ns", "mode:=deploy"}), g.domain);
+    ASSERT_EQ(read_until(*policy, "policy_node ready"), "policy_node ready");
+    ASSERT_TRUE(obs->wait_for_matched(1, 20s));
+    ASSERT_TRUE(sub->wait_for_matched(1, 20s));
+    // Deploy mode holds until weights arrive; the latched ones arrive without a republish.
+    bool got = false;
+    for (int i = 0; i < 100 && !got; ++i) {
+      obs->publish(observation(0, 0, {0.1f, 0.2f, 0.3f}));
+      got = answered(1) || got;
+    }
+    ASSERT_TRUE(got) << "round " << round;
+    {
+      std::lock_guard<std::mutex> lock(m);
+      EXPECT_EQ(actions.front().policy_version(), 7u);
+      ASSERT_EQ(actions.front().values().size(), 2u);
+      for (float v : actions.front().values()) EXPECT_TRUE(std::isfinite(v) && std::abs(v) <= 1.f);
+    }
+    if (round == 0) {
+      policy->signal(SIGKILL);
+      policy->wait(10s);
+      continue;
+    }
+    // Bad input: weights that do not fit, observations of the wrong size and with NaN.
+    auto bad = small_weights(8);
+    bad.layer_sizes({3, 5, 4});
+    weights->publish(bad);
+    obs->publish(observation(0, 1, {0.1f, 0.2f}));
+    obs->publish(observation(0, 1, {0.1f, NAN, 0.3f}));
+    obs->publish(observation(0, 1, {0.1f, 0.2f, 0.3f}));
+    size_t before;
+    {
+      std::lock_guard<std::mutex> lock(m);
+      before = actions.size();
+    }
+    ASSERT_TRUE(answered(before + 1));
+    {
+      std::lock_guard<std::mutex> lock(m);
+      EXPECT_EQ(actions.back().policy_version(), 7u);  // the bad weights were not taken
+    }
+    policy->signal(SIGINT);
+    const Stats p = parse_stats(read_until(*policy, "policy_node stats"));
+    EXPECT_EQ(policy->wait(20s), 0);
+    EXPECT_EQ(p.at("rejected_weights"), 1u);
+    EXPECT_EQ(p.at("rejected_observations"), 2u);
+    EXPECT_EQ(p.at("policy_version"), 7u);
+  }
+}
+
+qm::msg::Transition transition(uint64_t session, uint64_t seq, uint32_t step,
+                               std::vector<float> obs) {
+  qm::msg::Transition t;
+  t.env_id(0);
+  t.session(session);
+  t.seq(seq);
+  t.episode(0);
+  t.step(step);
+  t.obs(obs);
+  t.next_obs(obs);
+  t.action({0.5f, -0.5f});
+  t.reward(1.0f);
+  return t;
+}
+
+TEST(Graph, LearnerCountsForeignTransitionsAndKeepsTraining) {
+  const std::string dir = temp_dir("foreign");
+  Graph g;
+  qm::Node test("graph_test", qm::NodeOptions{g.domain});
+  auto spec = test.create_publisher<qm::msg::EnvSpec>("/ur5e/env_spec", qm::Qos::latched());
+  auto tr = test.create_publisher<qm::msg::Transition>("/ur5e/transition",
+                                                       qm::Qos::reliable_keep_all());
+  qm::msg::EnvSpec e;
+  e.session(9);
+  e.role("train");
+  e.task("door");
+  e.robot("ur5e");
+  e.task_version(2);
+  e.obs_dim(3);
+  e.act_dim(2);
+  e.gamma(0.9);
+  e.control_period_s(0.05);
+  spec->publish(e);
+  auto learner = std::make_unique<Child>(
+      QAVATAR_LEARNER_NODE,
+      std::vector<std::string>{"--params-file", learner_params(dir, 150, 0), "-p",
+                               "out:=" + dir + "/run"},
+      g.domain);
+  ASSERT_TRUE(tr->wait_for_matched(1, 30s));
+  tr->publish(transition(9, 1, 0, {1.f, 2.f}));         // wrong observation size
+  tr->publish(transition(9, 1, 0, {1.f, NAN, 2.f}));    // non-finite
+  tr->publish(transition(0, 1, 0, {1.f, 2.f, 3.f}));    // no session
+  for (uint32_t i = 1; i <= 100; ++i) tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
+  tr->publish(transition(9, 50, 49, {1.f, 2.f, 3.f}));  // a duplicate
+  for (uint32_t i = 101; i <= 150; ++i) tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
+  const std::string line = read_until(*learner, "learner_node stats");
+  ASSERT_EQ(learner->wait(60s), 0) << line;
+  const Stats l = parse_stats(line);
+  EXPECT_EQ(l.at("rejected"), 3u);
+  EXPECT_EQ(l.at("duplicates"), 1u);
+  EXPECT_EQ(l.at("inserted"), 150u);
+  EXPECT_EQ(l.at("gaps"), 0u);
+  EXPECT_EQ(l.at("updates"), 50u);  // trained on after learning_starts (100)
+}
+
+}  // namespace
