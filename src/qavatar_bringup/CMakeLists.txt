@@ -36,6 +36,18 @@ target_compile_options(qavatar_verb_tabular PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_verb_tabular PROPERTIES OUTPUT_NAME tabular)
 install(TARGETS qavatar_verb_tabular DESTINATION lib/qavatar/verbs)
 
+# --- `qavatar launch`: yaml-cpp and msgs' base only (no LibTorch, no DDS), so the launcher
+# starts in milliseconds and runs wherever the nodes run.
+add_library(qavatar_launch STATIC launch/launch_file.cpp launch/process_group.cpp)
+target_include_directories(qavatar_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(qavatar_launch PUBLIC qavatar_msgs::base)
+target_compile_options(qavatar_launch PRIVATE ${QAVATAR_WARNINGS})
+add_executable(qavatar_verb_launch verbs/launch.cpp)
+target_link_libraries(qavatar_verb_launch PRIVATE qavatar_launch)
+target_compile_options(qavatar_verb_launch PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_verb_launch PROPERTIES OUTPUT_NAME launch)
+install(TARGETS qavatar_verb_launch DESTINATION lib/qavatar/verbs)
+
 install(PROGRAMS scripts/qavatar DESTINATION bin)
 install(DIRECTORY sources/ DESTINATION share/qavatar_bringup/sources)
 install(FILES package.xml DESTINATION share/qavatar_bringup)
@@ -58,4 +70,16 @@ if(BUILD_TESTING)
   # `qavatar tabular`: exit codes, the toy's figures, --json parses.
   add_test(NAME test_tabular_verb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_tabular_verb.sh
            $<TARGET_FILE:qavatar_verb_tabular>)
+  # The launch file parser and substitutions (the processes: qavatar_system_tests' test_launcher).
+  find_package(GTest REQUIRED)
+  add_executable(test_launch_file test/test_launch_file.cpp)
+  target_link_libraries(test_launch_file PRIVATE qavatar_launch GTest::gtest_main)
+  target_compile_options(test_launch_file PRIVATE ${QAVATAR_WARNINGS})
+  add_test(NAME test_launch_file COMMAND test_launch_file
+           --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_launch_file.gtest.xml)
+  set_tests_properties(test_launch_file PROPERTIES TIMEOUT 30)
+  # The launcher must stay light: neither LibTorch nor Fast DDS among its linked libraries.
+  add_test(NAME test_launch_links_light
+           COMMAND bash -c "! readelf -d \"$1\" | grep NEEDED | grep -E 'libtorch|libc10|fastrtps|fastcdr'"
+                   _ $<TARGET_FILE:qavatar_verb_launch>)
 endif()
