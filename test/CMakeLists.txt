@@ -48,4 +48,21 @@ if(BUILD_TESTING)
   endforeach()
   set_tests_properties(test_hostile_runtime PROPERTIES TIMEOUT 120)
   set_tests_properties(test_hostile_sim_node PROPERTIES TIMEOUT 600)
+
+  # `qavatar launch` (qavatar_bringup) on real processes, through the installed command line: a
+  # test-only node (never installed; the test puts it in a throw-away prefix) and sim_node.
+  set(cli_hints)
+  foreach(prefix ${CMAKE_PREFIX_PATH} ${env_prefixes})
+    list(APPEND cli_hints ${prefix}/bin)
+  endforeach()
+  find_program(QAVATAR_CLI qavatar HINTS ${cli_hints} NO_DEFAULT_PATH REQUIRED)
+  add_executable(launch_test_node launch/launch_test_node.cpp)
+  target_compile_options(launch_test_node PRIVATE -Wall -Wextra -Wpedantic)
+  add_executable(test_launcher launch/test_launcher.cpp)
+  target_link_libraries(test_launcher PRIVATE qavatar_msgs::base GTest::gtest_main)
+  target_compile_options(test_launcher PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_definitions(test_launcher PRIVATE QAVATAR_CLI="${QAVATAR_CLI}"
+                             LAUNCH_TEST_NODE="$<TARGET_FILE:launch_test_node>")
+  add_test(NAME test_launcher COMMAND test_launcher --gtest_output=xml:${results}/test_launcher.gtest.xml)
+  set_tests_properties(test_launcher PROPERTIES TIMEOUT 120)
 endif()

@@ -260,7 +260,9 @@ void ProcessGroup::kill_all_now() {
 
 int ProcessGroup::run(const qavatar_msgs::ShutdownSignal& shutdown) {
   ::signal(SIGPIPE, SIG_IGN);  // a closed stdout must not kill us and orphan the nodes
-  for (auto& c : children_) start(c);
+  for (auto& c : children_) {
+    if (stop_stage_ == 0) start(c);  // a required node that could not start stops the rest
+  }
   auto deadline = Clock::time_point::max();
   for (;;) {
     if (stop_stage_ == 0 && shutdown.requested()) {
@@ -308,9 +310,12 @@ int ProcessGroup::run(const qavatar_msgs::ShutdownSignal& shutdown) {
   }
   // Pipes still open belong to processes that exited (held by a grandchild): close them.
   for (auto& c : children_) read_output(c, /*drain=*/true);
-  const bool all_ok =
-      std::all_of(children_.begin(), children_.end(), [](const Child& c) { return c.ok; });
-  report(all_ok ? "all nodes exited cleanly" : "done; some node did not exit cleanly");
+  std::string failed;
+  for (const auto& c : children_) {
+    if (!c.ok) failed += (failed.empty() ? "" : ", ") + c.spec.name;
+  }
+  const bool all_ok = failed.empty();
+  report(all_ok ? "all nodes exited cleanly" : "done; did not end cleanly: " + failed);
   return all_ok ? 0 : 1;
 }
 

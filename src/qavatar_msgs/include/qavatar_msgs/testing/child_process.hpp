@@ -94,6 +94,7 @@ class Child {
     return s;
   }
   void signal(int sig) { kill(pid_, sig); }
+  pid_t pid() const { return pid_; }
   // Exit code, or -1 when it did not exit within the timeout.
   int wait(std::chrono::duration<double> timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
