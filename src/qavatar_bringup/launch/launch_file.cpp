@@ -38,9 +38,14 @@ int line_of(const YAML::Node& node) { return node.Mark().line + 1; }
 // Walks one launch file: every error names the file and line.
 class Parser {
  public:
+  // declarations_only: the arg entries as written (no substitution, nothing required), and no
+  // nodes; for --show-args.
   Parser(std::string source, const std::map<std::string, std::string>& arg_values,
-         const LaunchEnvironment& env)
-      : source_(std::move(source)), arg_values_(arg_values), env_(env) {}
+         const LaunchEnvironment& env, bool declarations_only = false)
+      : source_(std::move(source)),
+        arg_values_(arg_values),
+        env_(env),
+        declarations_only_(declarations_only) {}
 
   LaunchDescription parse(const std::string& text) {
     YAML::Node root;
@@ -66,13 +71,13 @@ class Parser {
       if (kind == "arg") {
         out.arguments.push_back(parse_arg(kv.second, line_of(kv.first)));
       } else if (kind == "node") {
-        out.nodes.push_back(parse_node(kv.second, line_of(kv.first)));
+        if (!declarations_only_) out.nodes.push_back(parse_node(kv.second, line_of(kv.first)));
       } else {
         fail(line_of(kv.first), "unknown launch entry '" + kind + "' (supported: arg, node)");
       }
     }
     for (const auto& [name, value] : arg_values_) {
-      if (args_.count(name) == 0) {
+      if (args_.count(name) == 0 && !declarations_only_) {
         std::vector<std::string> declared;
         for (const auto& a : out.arguments) declared.push_back(a.name);
         throw ConfigError(source_ + ": launch argument '" + name + ":=" + value +
@@ -140,6 +145,12 @@ class Parser {
       fail(line, "invalid arg name '" + a.name + "'");
     }
     if (args_.count(a.name) != 0) fail(line, "arg '" + a.name + "' is declared twice");
+    if (declarations_only_) {
+      if (map["description"]) a.description = map["description"].as<std::string>("");
+      if (map["default"]) a.default_value = map["default"].as<std::string>("");
+      args_[a.name] = "";
+      return a;
+    }
     if (map["description"]) a.description = scalar(map, "description");
     if (map["default"]) a.default_value = scalar(map, "default");
     const auto given = arg_values_.find(a.name);
@@ -323,6 +334,7 @@ class Parser {
   std::string source_;
   const std::map<std::string, std::string>& arg_values_;
   const LaunchEnvironment& env_;
+  bool declarations_only_;
   std::map<std::string, std::string> args_;  // declared so far -> resolved value
 };
 
@@ -359,14 +371,24 @@ LaunchDescription parse_launch(const std::string& text, const std::string& sourc
   return Parser(source, arg_values, env).parse(text);
 }
 
-LaunchDescription load_launch_file(const std::string& path,
-                                   const std::map<std::string, std::string>& arg_values,
-                                   const LaunchEnvironment& env) {
+std::vector<LaunchArgument> declared_arguments(const std::string& text, const std::string& source) {
+  const std::map<std::string, std::string> none;
+  const LaunchEnvironment env;
+  return Parser(source, none, env, /*declarations_only=*/true).parse(text).arguments;
+}
+
+std::string read_launch_file(const std::string& path) {
   std::ifstream in(path);
   if (!in || fs::is_directory(path)) throw ConfigError("cannot read launch file '" + path + "'");
   std::stringstream text;
   text << in.rdbuf();
-  return parse_launch(text.str(), path, arg_values, env);
+  return text.str();
+}
+
+LaunchDescription load_launch_file(const std::string& path,
+                                   const std::map<std::string, std::string>& arg_values,
+                                   const LaunchEnvironment& env) {
+  return parse_launch(read_launch_file(path), path, arg_values, env);
 }
 
 std::string find_executable(const std::string& pkg, const std::string& exec,

@@ -77,7 +77,11 @@ struct LaunchEnvironment {
 LaunchDescription parse_launch(const std::string& text, const std::string& source,
                                const std::map<std::string, std::string>& arg_values,
                                const LaunchEnvironment& env);
-// Reads and parses a file (ConfigError when it cannot be read).
+// The arg entries as written (defaults not substituted, none required): for --show-args.
+std::vector<LaunchArgument> declared_arguments(const std::string& text, const std::string& source);
+// The text of a launch file (ConfigError when it cannot be read).
+std::string read_launch_file(const std::string& path);
+// Reads and parses a file.
 LaunchDescription load_launch_file(const std::string& path,
                                    const std::map<std::string, std::string>& arg_values,
                                    const LaunchEnvironment& env);

@@ -284,3 +284,19 @@ TEST(LaunchFile, ShellSplitAndJoinRoundTrip) {
   const std::vector<std::string> words = {"plain", "with space", "it's", "", "-p", "k:=[1, 2]"};
   EXPECT_EQ(*qb::shell_split(qb::shell_join(words)), words);
 }
+
+TEST(LaunchFile, DeclaredArgumentsAreListedAsWrittenWithoutNeedingValues) {
+  const auto args = qb::declared_arguments(R"yaml(
+launch:
+- arg: {name: source, description: source model directory}
+- arg: {name: out, default: "$(env HOME)/runs", description: run directory}
+- node: {pkg: p, exec: $(var source)}
+)yaml",
+                                           "x.yaml");
+  ASSERT_EQ(args.size(), 2u);
+  EXPECT_EQ(args[0].name, "source");
+  EXPECT_FALSE(args[0].default_value.has_value());
+  EXPECT_EQ(args[0].description, "source model directory");
+  EXPECT_EQ(args[1].default_value, "$(env HOME)/runs");
+  EXPECT_EQ(args[1].line, 4);
+}

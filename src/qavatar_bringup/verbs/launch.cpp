@@ -20,7 +20,8 @@ namespace qm = qavatar_msgs;
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: qavatar launch FILE [NAME:=value ...] [--grace S] [--print]
+constexpr const char* kUsage =
+    R"(usage: qavatar launch FILE [NAME:=value ...] [--grace S] [--print] [--show-args]
 
 Runs each node of a launch file (ROS 2 YAML launch format, a subset) as its own process. Each
 node's output lines are prefixed with "[name] "; the launcher's own with "[launch] ".
@@ -29,6 +30,7 @@ node's output lines are prefixed with "[name] "; the launcher's own with "[launc
   --grace S    on Ctrl-C / SIGTERM: SIGINT to every node, SIGTERM after S seconds, SIGKILL after
                S more (default 5)
   --print      print each node's resolved command line and exit, starting nothing
+  --show-args  list the launch arguments the file declares and exit
   --help       this text
 
 File format:
@@ -57,6 +59,7 @@ struct Options {
   std::map<std::string, std::string> args;
   double grace_s = 5.0;
   bool print = false;
+  bool show_args = false;
   bool help = false;
 };
 
@@ -68,6 +71,8 @@ Options parse_options(int argc, char** argv) {
       o.help = true;
     } else if (a == "--print") {
       o.print = true;
+    } else if (a == "--show-args") {
+      o.show_args = true;
     } else if (a == "--grace" || a.rfind("--grace=", 0) == 0) {
       std::string v;
       if (a == "--grace") {
@@ -120,6 +125,17 @@ int main(int argc, char** argv) {
       return qm::kExitSuccess;
     }
     if (o.file.empty()) throw qm::ConfigError("no launch file given (usage: qavatar launch FILE)");
+    if (o.show_args) {
+      const auto args = qb::declared_arguments(qb::read_launch_file(o.file), o.file);
+      if (args.empty()) std::cout << "(no launch arguments)\n";
+      for (const auto& a : args) {
+        std::cout << a.name
+                  << ":=" << (a.default_value ? *a.default_value : std::string("(required)"));
+        if (!a.description.empty()) std::cout << "  # " << a.description;
+        std::cout << "\n";
+      }
+      return qm::kExitSuccess;
+    }
     const auto env = qb::LaunchEnvironment::from_process(self_prefix());
     const qb::LaunchDescription launch = qb::load_launch_file(o.file, o.args, env);
     if (launch.nodes.empty()) throw qm::ConfigError(o.file + ": no node to launch");
