@@ -51,11 +51,8 @@ if(BUILD_TESTING)
 
   # `qavatar launch` (qavatar_bringup) on real processes, through the installed command line: a
   # test-only node (never installed; the test puts it in a throw-away prefix) and sim_node.
-  set(cli_hints)
-  foreach(prefix ${CMAKE_PREFIX_PATH} ${env_prefixes})
-    list(APPEND cli_hints ${prefix}/bin)
-  endforeach()
-  find_program(QAVATAR_CLI qavatar HINTS ${cli_hints} NO_DEFAULT_PATH REQUIRED)
+  # qavatar_bringup installs no CMake config, so colcon puts only its bin/ on PATH.
+  find_program(QAVATAR_CLI qavatar REQUIRED)
   add_executable(launch_test_node launch/launch_test_node.cpp)
   target_compile_options(launch_test_node PRIVATE -Wall -Wextra -Wpedantic)
   add_executable(test_launcher launch/test_launcher.cpp)

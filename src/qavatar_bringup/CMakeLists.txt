@@ -78,8 +78,9 @@ if(BUILD_TESTING)
   add_test(NAME test_launch_file COMMAND test_launch_file
            --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_launch_file.gtest.xml)
   set_tests_properties(test_launch_file PROPERTIES TIMEOUT 30)
-  # The launcher must stay light: neither LibTorch nor Fast DDS among its linked libraries.
+  # The launcher must stay light: neither LibTorch nor Fast DDS among its linked libraries
+  # (yaml-cpp must be listed, so an empty or failed readelf cannot pass).
   add_test(NAME test_launch_links_light
-           COMMAND bash -c "! readelf -d \"$1\" | grep NEEDED | grep -E 'libtorch|libc10|fastrtps|fastcdr'"
-                   _ $<TARGET_FILE:qavatar_verb_launch>)
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_launch_links_light.sh
+                   $<TARGET_FILE:qavatar_verb_launch>)
 endif()
