@@ -70,14 +70,17 @@ if(BUILD_TESTING)
   # `qavatar tabular`: exit codes, the toy's figures, --json parses.
   add_test(NAME test_tabular_verb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_tabular_verb.sh
            $<TARGET_FILE:qavatar_verb_tabular>)
-  # The launch file parser and substitutions (the processes: qavatar_system_tests' test_launcher).
+  # The launch file parser and substitutions, and the output line splitting (the processes
+  # themselves: qavatar_system_tests' test_launcher).
   find_package(GTest REQUIRED)
-  add_executable(test_launch_file test/test_launch_file.cpp)
-  target_link_libraries(test_launch_file PRIVATE qavatar_launch GTest::gtest_main)
-  target_compile_options(test_launch_file PRIVATE ${QAVATAR_WARNINGS})
-  add_test(NAME test_launch_file COMMAND test_launch_file
-           --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_launch_file.gtest.xml)
-  set_tests_properties(test_launch_file PROPERTIES TIMEOUT 30)
+  foreach(t test_launch_file test_line_splitter)
+    add_executable(${t} test/${t}.cpp)
+    target_link_libraries(${t} PRIVATE qavatar_launch GTest::gtest_main)
+    target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})
+    add_test(NAME ${t} COMMAND ${t}
+             --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
+    set_tests_properties(${t} PROPERTIES TIMEOUT 30)
+  endforeach()
   # The launcher must stay light: neither LibTorch nor Fast DDS among its linked libraries
   # (yaml-cpp must be listed, so an empty or failed readelf cannot pass).
   add_test(NAME test_launch_links_light
