@@ -64,4 +64,18 @@ if(BUILD_TESTING)
   add_test(NAME test_graph COMMAND test_graph --gtest_output=xml:${results}/test_graph.gtest.xml)
   set_tests_properties(test_graph PROPERTIES TIMEOUT 600)
   set_tests_properties(test_hostile_sim_node PROPERTIES TIMEOUT 600)
+
+  # `qavatar launch` (qavatar_bringup) on real processes, through the installed command line: a
+  # test-only node (never installed; the test puts it in a throw-away prefix) and sim_node.
+  # qavatar_bringup installs no CMake config, so colcon puts only its bin/ on PATH.
+  find_program(QAVATAR_CLI qavatar REQUIRED)
+  add_executable(launch_test_node launch/launch_test_node.cpp)
+  target_compile_options(launch_test_node PRIVATE -Wall -Wextra -Wpedantic)
+  add_executable(test_launcher launch/test_launcher.cpp)
+  target_link_libraries(test_launcher PRIVATE qavatar_msgs::base GTest::gtest_main)
+  target_compile_options(test_launcher PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_definitions(test_launcher PRIVATE QAVATAR_CLI="${QAVATAR_CLI}"
+                             LAUNCH_TEST_NODE="$<TARGET_FILE:launch_test_node>")
+  add_test(NAME test_launcher COMMAND test_launcher --gtest_output=xml:${results}/test_launcher.gtest.xml)
+  set_tests_properties(test_launcher PROPERTIES TIMEOUT 120)
 endif()
