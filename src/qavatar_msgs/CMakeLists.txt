@@ -46,7 +46,43 @@ foreach(type ${QAVATAR_MSG_TYPES})
   string(APPEND traits "template <>\nstruct TypeSupportOf<msg::${type}> {\n"
          "  using PubSubType = msg::${type}PubSubType;\n"
          "  static constexpr const char* kName = \"qavatar_msgs::msg::dds_::${type}_\";\n"
-         "  static constexpr const char* kTypeHash = \"${hash}\";\n};\n")
+         "  static constexpr const char* kTypeHash = \"${hash}\";\n"
+         "  static constexpr bool kForeign = false;\n};\n")
+endforeach()
+# ROS 2 types (msg/ros2/<package>.idl, one file per ROS 2 package), so that ROS 2 drivers can talk
+# to our nodes (docs/real_arm.md). Foreign: ROS 2 writers announce no qavatar type hash, so a
+# reader of these types also takes writers that announce none (kForeign); a writer announcing
+# another hash is still refused. Our own endpoints announce the hash as usual.
+set(QAVATAR_ROS2_MSG_FILES builtin_interfaces std_msgs sensor_msgs)  # includes before includers
+set(QAVATAR_ROS2_MSG_TYPES builtin_interfaces/Time std_msgs/Header std_msgs/MultiArrayDimension
+    std_msgs/MultiArrayLayout std_msgs/Float64MultiArray sensor_msgs/JointState)
+set(ros2_idl_files)
+set(ros2_gen_sources)
+set(ros2_gen_headers)
+foreach(file ${QAVATAR_ROS2_MSG_FILES})
+  qavatar_idl_text(${CMAKE_CURRENT_SOURCE_DIR}/msg/ros2/${file}.idl text)
+  string(REGEX MATCHALL "#include\"[A-Za-z0-9_]+\\.idl\"" incs "${text}")
+  foreach(inc ${incs})  # the included files' layouts are known already (listed before)
+    string(REGEX REPLACE "#include\"([A-Za-z0-9_]+)\\.idl\"" "\\1" inc_name "${inc}")
+    string(APPEND text "${ros2_layout_${inc_name}}")
+  endforeach()
+  set(ros2_layout_${file} "${text}")
+  list(APPEND ros2_idl_files ${CMAKE_CURRENT_SOURCE_DIR}/msg/ros2/${file}.idl)
+  list(APPEND ros2_gen_sources ${gen_dir}/${file}.cxx ${gen_dir}/${file}PubSubTypes.cxx)
+  list(APPEND ros2_gen_headers ${gen_dir}/${file}.h ${gen_dir}/${file}PubSubTypes.h)
+  string(APPEND includes "#include \"qavatar_msgs/msg/${file}PubSubTypes.h\"\n")
+endforeach()
+foreach(entry ${QAVATAR_ROS2_MSG_TYPES})
+  string(REPLACE "/" ";" parts "${entry}")
+  list(GET parts 0 package)
+  list(GET parts 1 type)
+  string(SHA256 hash "${ros2_layout_${package}}")
+  string(SUBSTRING "${hash}" 0 32 hash)
+  string(APPEND traits "template <>\nstruct TypeSupportOf<::${package}::msg::${type}> {\n"
+         "  using PubSubType = ::${package}::msg::${type}PubSubType;\n"
+         "  static constexpr const char* kName = \"${package}::msg::dds_::${type}_\";\n"
+         "  static constexpr const char* kTypeHash = \"${hash}\";\n"
+         "  static constexpr bool kForeign = true;\n};\n")
 endforeach()
 add_custom_command(
   OUTPUT ${gen_sources} ${gen_headers}
@@ -55,6 +91,15 @@ add_custom_command(
   DEPENDS ${idl_files}
   COMMENT "fastddsgen: generating type support for ${QAVATAR_MSG_TYPES}"
   VERBATIM)
+add_custom_command(
+  OUTPUT ${ros2_gen_sources} ${ros2_gen_headers}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
+  COMMAND ${FASTDDSGEN} -typeros2 -replace -I ${CMAKE_CURRENT_SOURCE_DIR}/msg/ros2 -d ${gen_dir} ${ros2_idl_files}
+  DEPENDS ${ros2_idl_files}
+  COMMENT "fastddsgen: generating type support for the ROS 2 types ${QAVATAR_ROS2_MSG_TYPES}"
+  VERBATIM)
+list(APPEND gen_sources ${ros2_gen_sources})
+list(APPEND gen_headers ${ros2_gen_headers})
 set(QAVATAR_MSGS_INCLUDES "${includes}")
 set(QAVATAR_MSGS_TRAITS "${traits}")
 configure_file(cmake/type_support.hpp.in
@@ -144,7 +189,8 @@ if(BUILD_TESTING)
   add_executable(msgs_test_peer test/peer.cpp)
   target_link_libraries(msgs_test_peer PRIVATE qavatar_msgs_runtime)
   target_compile_options(msgs_test_peer PRIVATE ${QAVATAR_WARNINGS})
-  foreach(t test_serialization test_parameters test_pubsub test_multiprocess test_qos test_logging)
+  foreach(t test_serialization test_ros2_types test_parameters test_pubsub test_multiprocess test_qos
+            test_logging)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE qavatar_msgs_runtime GTest::gtest_main)
     target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})

@@ -196,10 +196,11 @@ struct NodeImpl {
 
   // Whether samples of the writer behind `publication` may be decoded as a type whose layout
   // hash is `hash`. Writers of this participant are ours; any other must have announced the
-  // same hash (an unannounced one is refused: its layout is unknown). `*announced` receives
-  // what it announced.
+  // same hash (an unannounced one is refused: its layout is unknown), unless
+  // `accept_unannounced` (a foreign ROS 2 type, whose ROS 2 writers announce none). `*announced`
+  // receives what it announced.
   bool writer_has_layout(const rtps::InstanceHandle_t& publication, const char* hash,
-                         std::string* announced) {
+                         bool accept_unannounced, std::string* announced) {
     const rtps::GUID_t guid = rtps::iHandle2GUID(publication);
     if (guid.guidPrefix == own_prefix) return true;
     std::lock_guard<std::mutex> lock(discovery_mutex);
@@ -209,6 +210,7 @@ struct NodeImpl {
       return false;
     }
     *announced = it->second.hash.empty() ? "(none)" : it->second.hash;
+    if (it->second.hash.empty()) return accept_unannounced;
     return it->second.hash == hash;
   }
 
@@ -313,11 +315,12 @@ class DdsWriter final : public Writer, public fdds::DataWriterListener {
 class DdsReader final : public Reader, public fdds::DataReaderListener {
  public:
   DdsReader(std::shared_ptr<NodeImpl> node, std::string ros_topic, fdds::Topic* topic,
-            const char* type_hash, SampleHandler on_sample)
+            const char* type_hash, bool accept_unannounced, SampleHandler on_sample)
       : node_(std::move(node)),
         ros_topic_(std::move(ros_topic)),
         topic_(topic),
         type_hash_(type_hash),
+        accept_unannounced_(accept_unannounced),
         on_sample_(std::move(on_sample)) {}
 
   ~DdsReader() override {
@@ -378,7 +381,8 @@ class DdsReader final : public Reader, public fdds::DataReaderListener {
  private:
   void handle(const fdds::SampleInfo& info) {
     std::string announced;
-    if (!node_->writer_has_layout(info.publication_handle, type_hash_, &announced)) {
+    if (!node_->writer_has_layout(info.publication_handle, type_hash_, accept_unannounced_,
+                                  &announced)) {
       ++type_mismatches_;
       node_->logger.warn_throttled(type_throttle_, "rejected a sample on ", ros_topic_,
                                    ": its writer announces layout hash ", announced,
@@ -417,6 +421,7 @@ class DdsReader final : public Reader, public fdds::DataReaderListener {
   std::string ros_topic_;
   fdds::Topic* topic_;
   const char* type_hash_;
+  const bool accept_unannounced_;
   SampleHandler on_sample_;
   RawSample raw_;  // reused by every take (the listener thread is the only user)
   fdds::DataReader* reader_ = nullptr;
@@ -516,8 +521,8 @@ std::unique_ptr<detail::Reader> Node::make_reader(const std::string& topic, cons
   }
   rqos.user_data().data_vec(detail::user_data_bytes(type.hash));
   fdds::Topic* t = impl_->acquire_topic(topic, type.name, type.factory);
-  auto reader =
-      std::make_unique<detail::DdsReader>(impl_, topic, t, type.hash, std::move(on_sample));
+  auto reader = std::make_unique<detail::DdsReader>(impl_, topic, t, type.hash,
+                                                    type.accept_unannounced, std::move(on_sample));
   fdds::DataReader* r = impl_->subscriber->create_datareader(t, rqos, reader.get());
   if (r == nullptr) {
     throw std::runtime_error("node '" + impl_->name + "': cannot create a DataReader on " + topic +

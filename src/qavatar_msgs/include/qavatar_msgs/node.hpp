@@ -80,7 +80,8 @@ class Node {
   const Logger& logger() const;
 
   // Every endpoint announces its type's layout hash in USER_DATA (see wire.hpp); readers take
-  // samples only from writers announcing the same hash.
+  // samples only from writers announcing the same hash, and, for a foreign (ROS 2) type
+  // (TypeSupportOf<T>::kForeign), also from writers announcing none.
   template <typename T>
   std::unique_ptr<Publisher<T>> create_publisher(const std::string& topic, const Qos& qos) {
     return std::unique_ptr<Publisher<T>>(new Publisher<T>(make_writer(topic, type_info<T>(), qos)));
@@ -106,11 +107,12 @@ class Node {
   struct TypeInfo {
     const char* name;
     const char* hash;
+    bool accept_unannounced;  // foreign types: writers without a hash are taken too
     detail::TypeFactory factory;
   };
   template <typename T>
   static TypeInfo type_info() {
-    return {TypeSupportOf<T>::kName, TypeSupportOf<T>::kTypeHash,
+    return {TypeSupportOf<T>::kName, TypeSupportOf<T>::kTypeHash, TypeSupportOf<T>::kForeign,
             [] { return new detail::WireType<T>(); }};
   }
   std::unique_ptr<detail::Writer> make_writer(const std::string& topic, const TypeInfo& type,
