@@ -16,10 +16,19 @@ include(GNUInstallDirs)
 
 set(QAVATAR_SIM_INSTALLED_MODELS ${CMAKE_INSTALL_PREFIX}/share/qavatar_sim/models)
 
+# --- the robot table alone (joint names, limits; no MuJoCo): for drivers and checkers --------
+add_library(qavatar_sim_robots src/robots.cpp)
+target_include_directories(qavatar_sim_robots PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(qavatar_sim_robots PUBLIC qavatar_msgs::base)
+target_compile_options(qavatar_sim_robots PRIVATE ${QAVATAR_WARNINGS})
+add_library(qavatar_sim::robots ALIAS qavatar_sim_robots)
+set_target_properties(qavatar_sim_robots PROPERTIES EXPORT_NAME robots)
+
 # --- library: models, arm layer, controllers, tasks, registry (no DDS, no LibTorch) ----------
 add_library(qavatar_sim
   src/scene.cpp
-  src/robots.cpp
   src/arm.cpp
   src/controllers/joint_velocity_controller.cpp
   src/controllers/gripper_controller.cpp
@@ -31,7 +40,8 @@ add_library(qavatar_sim
 target_include_directories(qavatar_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(qavatar_sim PUBLIC qavatar_core::env qavatar_msgs::base mujoco::mujoco)
+target_link_libraries(qavatar_sim PUBLIC qavatar_sim_robots qavatar_core::env qavatar_msgs::base
+                      mujoco::mujoco)
 target_compile_options(qavatar_sim PRIVATE ${QAVATAR_WARNINGS})
 # Where the models are found at run time (overridable with $QAVATAR_SIM_MODELS).
 target_compile_definitions(qavatar_sim PRIVATE QAVATAR_SIM_MODELS_DIR="${QAVATAR_SIM_INSTALLED_MODELS}")
@@ -56,6 +66,15 @@ add_executable(sim_node nodes/sim_node.cpp)
 target_link_libraries(sim_node PRIVATE qavatar_sim qavatar_msgs::runtime)
 target_compile_options(sim_node PRIVATE ${QAVATAR_WARNINGS})
 
+# --- the real-arm driver contract (docs/real_arm.md): a mock driver and its checker, no MuJoCo -
+add_executable(mock_arm_node nodes/mock_arm_node.cpp)
+target_link_libraries(mock_arm_node PRIVATE qavatar_sim_robots qavatar_msgs::runtime)
+target_compile_options(mock_arm_node PRIVATE ${QAVATAR_WARNINGS})
+add_executable(qavatar_sim_driver_check tools/driver_check.cpp)
+target_link_libraries(qavatar_sim_driver_check PRIVATE qavatar_sim_robots qavatar_msgs::runtime)
+target_compile_options(qavatar_sim_driver_check PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_sim_driver_check PROPERTIES OUTPUT_NAME driver-check)
+
 # --- benchmark ------------------------------------------------------------------------------
 add_executable(bench_env_step bench/env_step.cpp)
 target_link_libraries(bench_env_step PRIVATE qavatar_sim)
@@ -66,12 +85,14 @@ include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ DESTINATION include)
 install(DIRECTORY models/ DESTINATION share/qavatar_sim/models)
 install(DIRECTORY config/ DESTINATION share/qavatar_sim/config)
-install(TARGETS qavatar_sim EXPORT qavatar_simTargets
+install(TARGETS qavatar_sim_robots qavatar_sim EXPORT qavatar_simTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
-install(TARGETS qavatar_sim_envs qavatar_sim_render DESTINATION lib/qavatar/verbs)
-install(TARGETS sim_node DESTINATION lib/qavatar_sim)
+install(TARGETS qavatar_sim_envs qavatar_sim_render qavatar_sim_driver_check
+        DESTINATION lib/qavatar/verbs)
+install(TARGETS sim_node mock_arm_node DESTINATION lib/qavatar_sim)
 # Also as a verb: `qavatar sim -p task:=door -p robot:=ur5e ...`.
 install(PROGRAMS $<TARGET_FILE:sim_node> DESTINATION lib/qavatar/verbs RENAME sim)
+install(PROGRAMS $<TARGET_FILE:mock_arm_node> DESTINATION lib/qavatar/verbs RENAME mock-arm)
 install(TARGETS bench_env_step DESTINATION lib/qavatar/bench)
 install(EXPORT qavatar_simTargets NAMESPACE qavatar_sim:: DESTINATION share/qavatar_sim/cmake)
 configure_package_config_file(cmake/qavatar_simConfig.cmake.in

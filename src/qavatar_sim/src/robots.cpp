@@ -21,6 +21,10 @@ RobotSpec make_panda() {
     r.actuators.push_back("panda_joint" + std::to_string(i) + "_motor");
   }
   r.rest_pose = {0.0, M_PI / 16.0, 0.0, -5.0 * M_PI / 6.0, 0.0, M_PI - 0.2, M_PI / 4.0};
+  r.position_min = {-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973};
+  r.position_max = {2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973};
+  r.velocity_limit = {2.1750, 2.1750, 2.1750, 2.1750, 2.6100, 2.6100, 2.6100};  // Franka datasheet
+  r.ros2_joints = r.joints;  // franka_ros2 names the Panda's joints as we do
   r.mount_height_m = kMountHeight_m;
   r.gripper.bodies_file = "panda_gripper.xml";
   r.gripper.extras_file = "panda_gripper_actuators.xml";
@@ -44,6 +48,11 @@ RobotSpec make_ur5e() {
               "ur5e_wrist_1",      "ur5e_wrist_2",       "ur5e_wrist_3"};
   for (const auto& j : r.joints) r.actuators.push_back(j + "_motor");
   r.rest_pose = {-0.470, -1.735, 2.480, -2.275, -1.590, -1.991};
+  r.position_min = {-2 * M_PI, -2 * M_PI, -M_PI, -2 * M_PI, -2 * M_PI, -2 * M_PI};
+  r.position_max = {2 * M_PI, 2 * M_PI, M_PI, 2 * M_PI, 2 * M_PI, 2 * M_PI};
+  r.velocity_limit.assign(6, M_PI);  // 180 deg/s on every joint
+  r.ros2_joints = {"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
+                   "wrist_2_joint",      "wrist_3_joint"};  // ur_robot_driver
   r.mount_height_m = kMountHeight_m;
   r.gripper.bodies_file = "robotiq85.xml";
   r.gripper.extras_file = "robotiq85_actuators.xml";

@@ -157,6 +157,25 @@ TEST(Models, PublishedMasses) {
   EXPECT_DOUBLE_EQ(pa->model()->dof_damping[pa->model()->jnt_dofadr[j7]], 0.01);
 }
 
+// The robot table's joint limits (used without MuJoCo, e.g. by mock_arm_node) are the MJCF's.
+TEST(Models, RobotTableJointRangesAreTheModels) {
+  for (const std::string robot : {"ur5e", "panda"}) {
+    auto env = qs::make_env("door", robot, {}, QAVATAR_SIM_SOURCE_MODELS);
+    const qs::RobotSpec& spec = qs::robot_spec(robot);
+    ASSERT_EQ(spec.position_min.size(), spec.joints.size());
+    ASSERT_EQ(spec.position_max.size(), spec.joints.size());
+    ASSERT_EQ(spec.velocity_limit.size(), spec.joints.size());
+    ASSERT_EQ(spec.ros2_joints.size(), spec.joints.size());
+    const auto& ids = env->arm().joint_ids();
+    for (size_t i = 0; i < ids.size(); ++i) {
+      EXPECT_NEAR(env->model()->jnt_range[2 * ids[i]], spec.position_min[i], 1e-6)
+          << spec.joints[i];
+      EXPECT_NEAR(env->model()->jnt_range[2 * ids[i] + 1], spec.position_max[i], 1e-6)
+          << spec.joints[i];
+    }
+  }
+}
+
 TEST(Models, RobotiqSixJointsOneActuator) {
   auto ur = qs::make_env("door", "ur5e", {}, QAVATAR_SIM_SOURCE_MODELS);
   ur->reset(0);

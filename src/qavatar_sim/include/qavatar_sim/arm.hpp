@@ -54,7 +54,7 @@ class ArmInterface {
 //   mj_step1(m, d); arm.apply_control(); mj_step2(m, d);
 class MujocoArm : public ArmInterface {
  public:
-  static constexpr double kMaxJointVelocity = 0.5;  // rad/s, the scale of a normalised action
+  static constexpr double kMaxJointVelocity = kActionVelocityScale;  // rad/s
 
   // eef_site: the site reported as eef_position ("grip_site" or "wipe_site").
   MujocoArm(const mjModel* model, mjData* data, RobotSpec spec, bool with_gripper,

@@ -1,10 +1,16 @@
 #pragma once
 
-// The two arms as data: model files, joint and actuator names, rest poses and mount heights.
+// The two arms as data: model files, joint and actuator names, joint limits, rest poses and
+// mount heights. Built as its own library (qavatar_sim::robots, no MuJoCo) so that a real-arm
+// driver or a checker can use the same table.
 #include <string>
 #include <vector>
 
 namespace qavatar_sim {
+
+// rad/s per unit of normalised action: the joint-velocity controller's v_des = 0.5 a, a in
+// [-1, 1] (robosuite's JOINT_VELOCITY output limits; tasks_and_robots.md section 3).
+constexpr double kActionVelocityScale = 0.5;
 
 // A position-servo gripper driven by one normalised command (see GripperController).
 struct GripperSpec {
@@ -26,6 +32,12 @@ struct RobotSpec {
   std::vector<std::string> joints;     // [n] arm joints, base to wrist
   std::vector<std::string> actuators;  // [n] torque motors, same order
   std::vector<double> rest_pose;       // [n] rad
+  std::vector<double> position_min;    // [n] rad, the joint ranges of the MJCF (test_models)
+  std::vector<double> position_max;    // [n] rad
+  std::vector<double> velocity_limit;  // [n] rad/s, the hardware's joint speed limits (datasheet)
+  // [n] the joint names the vendor's ROS 2 driver uses (same order as `joints`), e.g. UR's
+  // shoulder_pan_joint; ros2_control topics carry these (docs/real_arm.md).
+  std::vector<std::string> ros2_joints;
   // Height (m) of the arm's base origin above the floor = pedestal height (robosuite's mount).
   double mount_height_m = 0.0;
   GripperSpec gripper;  // used by Door; Wipe mounts the wiping tool instead
