@@ -46,6 +46,32 @@ if(BUILD_TESTING)
     target_compile_definitions(${t} PRIVATE QAVATAR_SIM_NODE="${QAVATAR_SIM_NODE}")
     add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${results}/${t}.gtest.xml)
   endforeach()
+  # The real-arm driver contract (docs/real_arm.md): mock_arm_node and sim_node against
+  # `qavatar driver-check`, each as a separate process.
+  find_program(QAVATAR_MOCK_ARM_NODE mock_arm_node HINTS ${sim_hints} NO_DEFAULT_PATH REQUIRED)
+  set(verb_hints)
+  foreach(prefix ${CMAKE_PREFIX_PATH} ${env_prefixes})
+    list(APPEND verb_hints ${prefix}/lib/qavatar/verbs)
+  endforeach()
+  find_program(QAVATAR_DRIVER_CHECK driver-check HINTS ${verb_hints} NO_DEFAULT_PATH REQUIRED)
+  add_executable(test_driver_contract driver/test_driver_contract.cpp)
+  target_link_libraries(test_driver_contract PRIVATE hostile_client GTest::gtest_main)
+  target_compile_options(test_driver_contract PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_definitions(test_driver_contract PRIVATE
+    QAVATAR_SIM_NODE="${QAVATAR_SIM_NODE}"
+    QAVATAR_MOCK_ARM_NODE="${QAVATAR_MOCK_ARM_NODE}"
+    QAVATAR_DRIVER_CHECK="${QAVATAR_DRIVER_CHECK}")
+  # One ctest per case (each well under 60 s), so that `ctest -R` can pick one.
+  foreach(case MockArmQavatarInterfacePassesDriverCheck MockArmRos2ControlInterfacePassesDriverCheck
+          MockArmRos2ControlUnderANamespacePassesDriverCheck
+          SimNodeRealtimePassesDriverCheckExceptTheVelocityLimit
+          DriverCheckFailsADriverThatMissesTheRate DriverCheckUsageErrorsExit2
+          Ros2WritersWithoutOurHashDriveTheMockAndOtherLayoutsAreRefused MockArmNodeLinksNoMujoco)
+    add_test(NAME test_driver_contract.${case} COMMAND test_driver_contract
+             --gtest_filter=DriverContract.${case}
+             --gtest_output=xml:${results}/test_driver_contract.${case}.gtest.xml)
+    set_tests_properties(test_driver_contract.${case} PROPERTIES TIMEOUT 60)
+  endforeach()
   set_tests_properties(test_hostile_runtime PROPERTIES TIMEOUT 120)
   set_tests_properties(test_hostile_sim_node PROPERTIES TIMEOUT 600)
 endif()
