@@ -7,8 +7,8 @@
 //                          with gripper:=true one more value, the gripper command (its sign is
 //                          integrated, 0.25 per period, as the sim's gripper controller does).
 // interface:=ros2_control  sensor_msgs/JointState on [/<ns>]/joint_states (reliable, keep last
-//                          10: ROS 2's system default, which every reader matches), and
-//                          std_msgs/Float64MultiArray in rad/s (reliable) on
+//                          10: every reader matches it), and std_msgs/Float64MultiArray in
+//                          rad/s (best effort: every writer matches it) on
 //                          [/<ns>]/forward_velocity_controller/commands, clamped to the joint
 //                          speed limits; the vendor driver's joint names; no gripper.
 // Both: no valid command for 2 control periods -> zero-velocity hold; a command with the wrong
@@ -77,7 +77,7 @@ class MockArmNode {
       joint_state_pub_ =
           node_->create_publisher<sensor_msgs::msg::JointState>(topics.state, qm::Qos::reliable());
       command_sub_ = node_->create_subscription<std_msgs::msg::Float64MultiArray>(
-          topics.command, qm::Qos::reliable(),
+          topics.command, qm::Qos::sensor_data(),
           [this](const std_msgs::msg::Float64MultiArray& m) { on_command(m.data()); });
       joint_names_ = spec_.ros2_joints;
     }
