@@ -49,6 +49,7 @@ set_target_properties(qavatar_verb_launch PROPERTIES OUTPUT_NAME launch)
 install(TARGETS qavatar_verb_launch DESTINATION lib/qavatar/verbs)
 
 install(PROGRAMS scripts/qavatar DESTINATION bin)
+install(PROGRAMS bench/graph.sh DESTINATION lib/qavatar/bench RENAME bench_graph)
 install(DIRECTORY sources/ DESTINATION share/qavatar_bringup/sources)
 install(FILES package.xml DESTINATION share/qavatar_bringup)
 

@@ -54,8 +54,8 @@ std::vector<std::string> with_params(const std::vector<std::string>& params) {
 
 // A fresh directory under the system temp dir.
 std::string temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("qavatar_graph_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("qavatar_graph_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d.string();
@@ -84,8 +84,8 @@ struct Graph {
     sims.push_back(std::make_unique<Child>(
         QAVATAR_SIM_NODE,
         with_params({"task:=door", "robot:=ur5e", "horizon:=100", "namespace:=" + ns,
-                     "env_id:=" + std::to_string(env_id), "learner_protocol:=true",
-                     "role:=" + role, "seed:=" + std::to_string(10 + env_id)}),
+                     "env_id:=" + std::to_string(env_id), "learner_protocol:=true", "role:=" + role,
+                     "seed:=" + std::to_string(10 + env_id)}),
         domain));
     policies.push_back(std::make_unique<Child>(
         QAVATAR_POLICY_NODE,
@@ -214,8 +214,8 @@ TEST(Graph, LearnerKilledWithSigkillResumesAndNoTransitionIsLost) {
   Graph g;
   g.add_sim("ur5e", 0);
   const std::string params = learner_params(dir, 3000, 1000);
-  const std::vector<std::string> base = {"--params-file", params, "-p", "out:=" + dir + "/run",
-                                         "-p", "train.eval_interval:=0"};
+  const std::vector<std::string> base = {"--params-file",        params, "-p",
+                                         "out:=" + dir + "/run", "-p",   "train.eval_interval:=0"};
   qm::Node watcher("graph_test", qm::NodeOptions{g.domain});
   StatusWatch status(watcher);
   auto learner = std::make_unique<Child>(QAVATAR_LEARNER_NODE, base, g.domain);
@@ -254,7 +254,8 @@ qm::msg::PolicyWeights small_weights(uint64_t version) {
   w.architecture("tanh_gaussian_mlp_relu");
   w.layer_sizes({3, 4, 4});
   std::vector<float> v;
-  for (int i = 0; i < 3 * 4 + 4 + 4 * 4 + 4; ++i) v.push_back(0.05f * static_cast<float>(i % 7) - 0.1f);
+  for (int i = 0; i < 3 * 4 + 4 + 4 * 4 + 4; ++i)
+    v.push_back(0.05f * static_cast<float>(i % 7) - 0.1f);
   w.values(v);
   return w;
 }
@@ -271,16 +272,16 @@ qm::msg::Observation observation(uint32_t episode, uint32_t step, std::vector<fl
 TEST(Graph, RestartedPolicyNodeGetsTheLatestWeightsAndBadInputIsCounted) {
   Graph g;
   qm::Node test("graph_test", qm::NodeOptions{g.domain});
-  auto weights = test.create_publisher<qm::msg::PolicyWeights>("/qavatar/policy",
-                                                               qm::Qos::latched());
+  auto weights =
+      test.create_publisher<qm::msg::PolicyWeights>("/qavatar/policy", qm::Qos::latched());
   auto obs = test.create_publisher<qm::msg::Observation>("/ns/observation", qm::Qos::reliable());
   std::mutex m;
   std::vector<qm::msg::Action> actions;
-  auto sub = test.create_subscription<qm::msg::Action>(
-      "/ns/action", qm::Qos::reliable(), [&](const qm::msg::Action& a) {
-        std::lock_guard<std::mutex> lock(m);
-        actions.push_back(a);
-      });
+  auto sub = test.create_subscription<qm::msg::Action>("/ns/action", qm::Qos::reliable(),
+                                                       [&](const qm::msg::Action& a) {
+                                                         std::lock_guard<std::mutex> lock(m);
+                                                         actions.push_back(a);
+                                                       });
   ASSERT_TRUE(weights->publish(small_weights(7)));  // once: never republished below
   auto answered = [&](size_t n) {
     return eventually(
@@ -364,8 +365,8 @@ TEST(Graph, LearnerCountsForeignTransitionsAndKeepsTraining) {
   Graph g;
   qm::Node test("graph_test", qm::NodeOptions{g.domain});
   auto spec = test.create_publisher<qm::msg::EnvSpec>("/ur5e/env_spec", qm::Qos::latched());
-  auto tr = test.create_publisher<qm::msg::Transition>("/ur5e/transition",
-                                                       qm::Qos::reliable_keep_all());
+  auto tr =
+      test.create_publisher<qm::msg::Transition>("/ur5e/transition", qm::Qos::reliable_keep_all());
   qm::msg::EnvSpec e;
   e.session(9);
   e.role("train");
@@ -377,15 +378,15 @@ TEST(Graph, LearnerCountsForeignTransitionsAndKeepsTraining) {
   e.gamma(0.9);
   e.control_period_s(0.05);
   spec->publish(e);
-  auto learner = std::make_unique<Child>(
-      QAVATAR_LEARNER_NODE,
-      std::vector<std::string>{"--params-file", learner_params(dir, 150, 0), "-p",
-                               "out:=" + dir + "/run"},
-      g.domain);
+  auto learner =
+      std::make_unique<Child>(QAVATAR_LEARNER_NODE,
+                              std::vector<std::string>{"--params-file", learner_params(dir, 150, 0),
+                                                       "-p", "out:=" + dir + "/run"},
+                              g.domain);
   ASSERT_TRUE(tr->wait_for_matched(1, 30s));
-  tr->publish(transition(9, 1, 0, {1.f, 2.f}));         // wrong observation size
-  tr->publish(transition(9, 1, 0, {1.f, NAN, 2.f}));    // non-finite
-  tr->publish(transition(0, 1, 0, {1.f, 2.f, 3.f}));    // no session
+  tr->publish(transition(9, 1, 0, {1.f, 2.f}));       // wrong observation size
+  tr->publish(transition(9, 1, 0, {1.f, NAN, 2.f}));  // non-finite
+  tr->publish(transition(0, 1, 0, {1.f, 2.f, 3.f}));  // no session
   for (uint32_t i = 1; i <= 100; ++i) tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
   tr->publish(transition(9, 50, 49, {1.f, 2.f, 3.f}));  // a duplicate
   for (uint32_t i = 101; i <= 150; ++i) tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));

@@ -20,6 +20,7 @@
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <deque>
 #include <filesystem>
 #include <iostream>
@@ -51,12 +52,12 @@ namespace {
 
 // What the learner knows of one sim process's transition stream.
 struct Stream {
-  uint64_t last_seq = 0;        // the newest seq inserted
-  uint64_t checkpointed = 0;    // a checkpoint holds everything up to here
-  uint32_t episode = 0;         // the episode of the last transition
-  uint32_t next_step = 0;       // the step expected next within it
-  bool in_episode = false;      // false: the next transition starts an episode (step 0)
-  qc::EpisodeRecord record;     // the episode under way (not checkpointed)
+  uint64_t last_seq = 0;      // the newest seq inserted
+  uint64_t checkpointed = 0;  // a checkpoint holds everything up to here
+  uint32_t episode = 0;       // the episode of the last transition
+  uint32_t next_step = 0;     // the step expected next within it
+  bool in_episode = false;    // false: the next transition starts an episode (step 0)
+  qc::EpisodeRecord record;   // the episode under way (not checkpointed)
 };
 using StreamKey = std::pair<uint32_t, uint64_t>;  // (env_id, session)
 
@@ -120,8 +121,8 @@ class LearnerNode {
     for (const auto& ns : namespaces_) qm::dds_topic_name("/" + ns + "/transition");
     if (!eval_ns_.empty()) qm::dds_topic_name("/" + eval_ns_ + "/episode");
 
-    node_ = std::make_unique<qm::Node>("learner_node",
-                                       qm::NodeOptions{-1, p.get<std::string>("qos_profiles_file")});
+    node_ = std::make_unique<qm::Node>(
+        "learner_node", qm::NodeOptions{-1, p.get<std::string>("qos_profiles_file")});
     weights_pub_ =
         node_->create_publisher<qm::msg::PolicyWeights>("/qavatar/policy", qm::Qos::latched());
     feedback_pub_ = node_->create_publisher<qm::msg::LearnerFeedback>("/qavatar/learner_feedback",
@@ -170,8 +171,8 @@ class LearnerNode {
       spec = *train_spec_;
     }
     if (spec.task() != task_ || spec.robot() != robot_) {
-      log().error("the sim runs ", spec.task(), "/", spec.robot(), " but this learner is set up for ",
-                  task_, "/", robot_);
+      log().error("the sim runs ", spec.task(), "/", spec.robot(),
+                  " but this learner is set up for ", task_, "/", robot_);
       return qm::kExitFailure;
     }
     setup(spec);
@@ -183,16 +184,29 @@ class LearnerNode {
     publish_status();
     feedback_pub_->wait_for_acknowledgments(2s);
     line_->finish();
-    std::cout << "learner_node stats steps=" << sac_->env_steps() << " updates=" << sac_->n_updates()
-              << " inserted=" << inserted_ << " duplicates=" << duplicates_ << " gaps=" << gaps_
-              << " rejected=" << rejected_ << " lag_skipped_updates=" << lag_skipped_
-              << " policy_version=" << version_ << " evaluations=" << evaluations_
-              << " received=" << received_.load() << " buffer=" << sac_->replay_buffer().size()
+    std::cout << "learner_node stats steps=" << sac_->env_steps()
+              << " updates=" << sac_->n_updates() << " inserted=" << inserted_
+              << " duplicates=" << duplicates_ << " gaps=" << gaps_ << " rejected=" << rejected_
+              << " lag_skipped_updates=" << lag_skipped_ << " policy_version=" << version_
+              << " evaluations=" << evaluations_ << " received=" << received_.load()
+              << " buffer=" << sac_->replay_buffer().size()
               << " update_ratio_ppm=" << static_cast<uint64_t>(std::llround(update_ratio() * 1e6));
     for (const auto& [env, n] : inserted_per_env_) std::cout << " inserted_env" << env << "=" << n;
     std::cout << std::endl;
     log().info(shutdown_.requested() ? "stopped" : "done", " at step ", sac_->env_steps(),
-               "; checkpoint in ", out_, "/checkpoints");
+               "; checkpoint in ", out_, "/checkpoints",
+               shutdown_.requested() ? ", continue with -p resume:=true" : "");
+    // The evaluation summary: the last evaluation and the best (its model is in best/).
+    const qc::TrainingProgress& p = trainer_->last_progress();
+    if (p.has_eval) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "evaluation summary: last %.1f ± %.1f at step %lld; best %.1f (model and "
+                    "figures in %s/best)",
+                    p.last_eval_mean, p.last_eval_std, static_cast<long long>(p.last_eval_step),
+                    p.best_eval_mean, out_.c_str());
+      log().info(buf);
+    }
     return qm::kExitSuccess;
   }
 
@@ -218,8 +232,8 @@ class LearnerNode {
     qc::set_compute_threads(static_cast<int>(params_.get<int64_t>("threads")));
     std::cerr << "learner_node: blas: " << qc::blas_backend() << " (" << qc::blas_library_path()
               << ")\n";
-    const qc::SacDims dims{spec.obs_dim(),  spec.act_dim(), spec.gamma(),
-                           spec.task(),     spec.robot(),   static_cast<int>(spec.task_version())};
+    const qc::SacDims dims{spec.obs_dim(), spec.act_dim(), spec.gamma(),
+                           spec.task(),    spec.robot(),   static_cast<int>(spec.task_version())};
     sac_ = std::make_unique<qc::Sac>(sac_config_, dims);
     qavatar_ = qc::attach_method(qconfig_, *sac_, sources_, &trainer_config_.extra_metrics);
     trainer_ = std::make_unique<qc::Trainer>(trainer_config_, *sac_, out_);
@@ -248,11 +262,11 @@ class LearnerNode {
       }
       return std::string(buf);
     });
-    log().info(qconfig_.method, " on ", spec.task(), "/", spec.robot(), " (obs ", spec.obs_dim(),
-               ", act ", spec.act_dim(), "), ", trainer_config_.total_steps, " steps, seed ",
-               qconfig_.seed, ", sims on ", namespaces_.size(), " namespace(s)",
-               eval_ns_.empty() ? std::string(", no evaluation sim")
-                                : ", evaluation on /" + eval_ns_);
+    log().info(
+        qconfig_.method, " on ", spec.task(), "/", spec.robot(), " (obs ", spec.obs_dim(), ", act ",
+        spec.act_dim(), "), ", trainer_config_.total_steps, " steps, seed ", qconfig_.seed,
+        ", sims on ", namespaces_.size(), " namespace(s)",
+        eval_ns_.empty() ? std::string(", no evaluation sim") : ", evaluation on /" + eval_ns_);
   }
 
   // The per-sim sequence state in each checkpoint: what it holds of each stream.
@@ -343,8 +357,8 @@ class LearnerNode {
     const std::string why = problem(t);
     if (!why.empty()) {
       ++rejected_;
-      log().warn_throttled(reject_throttle_, "rejected a transition of env ", t.env_id(), " (",
-                           why, "; ", rejected_, " rejected)");
+      log().warn_throttled(reject_throttle_, "rejected a transition of env ", t.env_id(), " (", why,
+                           "; ", rejected_, " rejected)");
       return;
     }
     Stream& s = streams_[{t.env_id(), t.session()}];
@@ -353,8 +367,8 @@ class LearnerNode {
       return;
     }
     const bool seq_gap = t.seq() != s.last_seq + 1;
-    const bool id_gap = s.in_episode ? (t.episode() != s.episode || t.step() != s.next_step)
-                                     : t.step() != 0;
+    const bool id_gap =
+        s.in_episode ? (t.episode() != s.episode || t.step() != s.next_step) : t.step() != 0;
     if (seq_gap || id_gap) {
       ++gaps_;
       log().warn_throttled(gap_throttle_, "env ", t.env_id(), ": transition seq ", t.seq(),
@@ -386,8 +400,9 @@ class LearnerNode {
     qc::Metrics metrics;
     if (backlog > max_backlog_) {
       ++lag_skipped_;  // realtime sims outrun the learner: keep the data, skip the update
-      log().warn_throttled(lag_throttle_, backlog, " transitions wait: inserting without updating (",
-                           lag_skipped_, " updates skipped so far)");
+      log().warn_throttled(lag_throttle_, backlog,
+                           " transitions wait: inserting without updating (", lag_skipped_,
+                           " updates skipped so far)");
     } else {
       metrics = sac_->update();
     }
@@ -395,7 +410,8 @@ class LearnerNode {
     if (!metrics.empty() && ++updates_since_publish_ >= publish_every_) publish_weights();
     if (trainer_->record_step(metrics, done ? &s.record : nullptr)) evaluate();
     if (trainer_->finish_step()) mark_checkpointed();
-    if (s.last_seq >= granted_[{t.env_id(), t.session()}] + window_ / 2 || trainer_->steps() % 64 == 0)
+    if (s.last_seq >= granted_[{t.env_id(), t.session()}] + window_ / 2 ||
+        trainer_->steps() % 64 == 0)
       publish_feedback();
   }
 
@@ -437,11 +453,10 @@ class LearnerNode {
         break;
       }
       if (Clock::now() - start > 30s) {
-        log().warn_throttled(eval_throttle_, "evaluation at step ", sac_->env_steps(), ": ",
-                             eval_.returns.size(), " of ", episodes, " episodes after ",
-                             static_cast<int>(std::chrono::duration<double>(Clock::now() - start)
-                                                  .count()),
-                             " s");
+        log().warn_throttled(
+            eval_throttle_, "evaluation at step ", sac_->env_steps(), ": ", eval_.returns.size(),
+            " of ", episodes, " episodes after ",
+            static_cast<int>(std::chrono::duration<double>(Clock::now() - start).count()), " s");
       }
     }
     paused_ = false;
@@ -449,8 +464,8 @@ class LearnerNode {
     if (!complete) return;
     ++evaluations_;
     trainer_->record_evaluation(result);
-    log().info("evaluation at step ", sac_->env_steps(), " (policy version ", version_, "): ",
-               result.mean_return(), " ± ", result.std_return(), ", success ",
+    log().info("evaluation at step ", sac_->env_steps(), " (policy version ", version_,
+               "): ", result.mean_return(), " ± ", result.std_return(), ", success ",
                result.success_rate());
   }
 
@@ -563,7 +578,8 @@ class LearnerNode {
   std::unique_ptr<qc::ProgressLine> line_;
   std::map<StreamKey, Stream> streams_;
   std::map<StreamKey, uint64_t> granted_;
-  std::map<uint32_t, uint64_t> inserted_per_env_;  // this process  // last_seq when credit was last published
+  std::map<uint32_t, uint64_t>
+      inserted_per_env_;  // this process  // last_seq when credit was last published
   qc::Metrics last_metrics_;
   uint64_t version_ = 0;
   int64_t updates_since_publish_ = 0;

@@ -65,8 +65,8 @@ class PolicyNode {
     std::cout << "policy_node stats answered=" << answered_ << " random=" << random_
               << " held=" << held_ << " rejected_observations=" << rejected_obs_
               << " rejected_weights=" << rejected_weights_ << " weights_received=" << weights_in_
-              << " policy_version=" << version_ << " decode_failures="
-              << o.decode_failures + w.decode_failures
+              << " policy_version=" << version_
+              << " decode_failures=" << o.decode_failures + w.decode_failures
               << " type_mismatches=" << o.type_mismatches + w.type_mismatches << std::endl;
     return qm::kExitSuccess;
   }
@@ -86,13 +86,13 @@ class PolicyNode {
     std::lock_guard<std::mutex> lock(mutex_);
     if (actor && obs_dim_ != 0 && (actor->obs_dim() != obs_dim_ || actor->act_dim() != act_dim_)) {
       problem = "actor for obs " + std::to_string(actor->obs_dim()) + " act " +
-                std::to_string(actor->act_dim()) + ", the env has obs " +
-                std::to_string(obs_dim_) + " act " + std::to_string(act_dim_);
+                std::to_string(actor->act_dim()) + ", the env has obs " + std::to_string(obs_dim_) +
+                " act " + std::to_string(act_dim_);
     }
     if (!problem.empty()) {
       ++rejected_weights_;
-      log().warn_throttled(weights_throttle_, "rejected policy weights version ", m.version(),
-                           ": ", problem, " (", rejected_weights_, " rejected)");
+      log().warn_throttled(weights_throttle_, "rejected policy weights version ", m.version(), ": ",
+                           problem, " (", rejected_weights_, " rejected)");
       return;
     }
     ++weights_in_;
@@ -120,16 +120,16 @@ class PolicyNode {
     const uint32_t expected = actor_ ? static_cast<uint32_t>(actor_->obs_dim()) : obs_dim_;
     std::string problem;
     if (expected != 0 && o.values().size() != expected) {
-      problem = "size " + std::to_string(o.values().size()) + ", expected " +
-                std::to_string(expected);
+      problem =
+          "size " + std::to_string(o.values().size()) + ", expected " + std::to_string(expected);
     }
     for (size_t i = 0; problem.empty() && i < o.values().size(); ++i) {
       if (!std::isfinite(o.values()[i])) problem = "non-finite value at index " + std::to_string(i);
     }
     if (!problem.empty()) {
       ++rejected_obs_;
-      log().warn_throttled(obs_throttle_, "rejected observation of env ", o.env_id(), " (",
-                           problem, "; ", rejected_obs_, " rejected)");
+      log().warn_throttled(obs_throttle_, "rejected observation of env ", o.env_id(), " (", problem,
+                           "; ", rejected_obs_, " rejected)");
       return;
     }
     const bool needs_actor = deploy_ || o.evaluation() || o.min_policy_version() > 0;
@@ -179,7 +179,8 @@ class PolicyNode {
     }
     a.values(action_);
     ++answered_;
-    if (!action_pub_->publish(a)) log().warn_throttled(action_throttle_, "action publish timed out");
+    if (!action_pub_->publish(a))
+      log().warn_throttled(action_throttle_, "action publish timed out");
   }
 
   const bool deploy_;

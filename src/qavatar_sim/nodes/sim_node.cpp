@@ -372,7 +372,7 @@ class SimNode {
     if (f.learner_session() != learner_session_) {
       if (learner_session_ != 0) {  // a restarted learner: re-send everything still held
         ++learner_restarts_in_callback_;
-        queue_.requeue_in_flight();
+        transitions_resent_ += queue_.requeue_in_flight();
       }
       learner_session_ = f.learner_session();
     }

@@ -16,8 +16,7 @@ constexpr float kLogStdMax = 2.0f;
 EigenActor::EigenActor(const ActorWeights& w) : obs_dim_(w.obs_dim), act_dim_(w.act_dim) {
   if (w.obs_dim <= 0 || w.act_dim <= 0) {
     throw std::invalid_argument("actor weights: obs_dim " + std::to_string(w.obs_dim) +
-                                " and act_dim " + std::to_string(w.act_dim) +
-                                " must be positive");
+                                " and act_dim " + std::to_string(w.act_dim) + " must be positive");
   }
   if (w.layers.empty()) throw std::invalid_argument("actor weights: no layers");
   int64_t in = w.obs_dim;
@@ -25,8 +24,8 @@ EigenActor::EigenActor(const ActorWeights& w) : obs_dim_(w.obs_dim), act_dim_(w.
     const DenseLayer& layer = w.layers[l];
     const std::string name = "actor weights: layer " + std::to_string(l) + " ";
     if (layer.in != in) {
-      throw std::invalid_argument(name + "takes " + std::to_string(layer.in) + " inputs, expected " +
-                                  std::to_string(in));
+      throw std::invalid_argument(name + "takes " + std::to_string(layer.in) +
+                                  " inputs, expected " + std::to_string(in));
     }
     if (layer.out <= 0) throw std::invalid_argument(name + "has no outputs");
     if (layer.weight.size() != static_cast<size_t>(layer.in * layer.out) ||
@@ -42,9 +41,9 @@ EigenActor::EigenActor(const ActorWeights& w) : obs_dim_(w.obs_dim), act_dim_(w.
     in = layer.out;
   }
   if (in != 2 * w.act_dim) {
-    throw std::invalid_argument("actor weights: the last layer gives " + std::to_string(in) +
-                                " outputs, expected 2 * act_dim = " +
-                                std::to_string(2 * w.act_dim));
+    throw std::invalid_argument(
+        "actor weights: the last layer gives " + std::to_string(in) +
+        " outputs, expected 2 * act_dim = " + std::to_string(2 * w.act_dim));
   }
 }
 

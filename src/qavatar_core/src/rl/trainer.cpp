@@ -243,13 +243,15 @@ void Trainer::record_evaluation(const EvaluationResult& result) {
     // The emitter quotes and escapes the env's names as YAML needs (they are free text).
     YAML::Emitter yaml;
     yaml.SetDoublePrecision(10);
-    yaml << YAML::BeginMap << YAML::Key << "task" << YAML::Value << agent_.dims().task << YAML::Key
-         << "robot" << YAML::Value << agent_.dims().robot << YAML::Key << "steps" << YAML::Value
-         << agent_.env_steps() << YAML::Key << "eval_episodes" << YAML::Value
-         << config_.eval_episodes << YAML::Key << "eval_mean_return" << YAML::Value
-         << last_eval_.mean_return() << YAML::Key << "eval_std_return" << YAML::Value
-         << last_eval_.std_return() << YAML::Key << "eval_success_rate" << YAML::Value
-         << last_eval_.success_rate() << YAML::EndMap;
+    // The env's names in-process; the learner node (no env) has them from the sims' spec.
+    const std::string& task = eval_env_ ? eval_env_->spec().task : agent_.dims().task;
+    const std::string& robot = eval_env_ ? eval_env_->spec().robot : agent_.dims().robot;
+    yaml << YAML::BeginMap << YAML::Key << "task" << YAML::Value << task << YAML::Key << "robot"
+         << YAML::Value << robot << YAML::Key << "steps" << YAML::Value << agent_.env_steps()
+         << YAML::Key << "eval_episodes" << YAML::Value << config_.eval_episodes << YAML::Key
+         << "eval_mean_return" << YAML::Value << last_eval_.mean_return() << YAML::Key
+         << "eval_std_return" << YAML::Value << last_eval_.std_return() << YAML::Key
+         << "eval_success_rate" << YAML::Value << last_eval_.success_rate() << YAML::EndMap;
     write_file_atomically(run_dir_ + "/best/eval.yaml", std::string(yaml.c_str()) + "\n");
   }
   progress_.best_eval_mean = best_eval_mean_;

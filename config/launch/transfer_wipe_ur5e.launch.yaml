@@ -1,0 +1,57 @@
+# Wipe/UR5e with QAvatar and the shipped Panda Wipe source, as separate processes:
+#   qavatar launch config/launch/transfer_wipe_ur5e.launch.yaml [steps:=N] [out:=DIR] [seed:=S]
+# A training sim and its policy node, an evaluation sim and its deploy-mode policy node, and
+# the learner (docs/node_graph.md). The launch ends when the learner has finished its run.
+launch:
+- arg: {name: task, default: wipe}
+- arg: {name: source, default: "$(dirname)/../../src/qavatar_bringup/sources/wipe_panda"}
+- arg: {name: out, default: runs/graph_wipe_ur5e_qavatar_s0}
+- arg: {name: steps, default: "100000"}
+- arg: {name: seed, default: "0"}
+- arg: {name: method, default: qavatar}
+- arg: {name: resume, default: "false"}
+- node:
+    pkg: qavatar_sim
+    exec: sim_node
+    name: sim
+    namespace: ur5e
+    param:
+    - from: $(dirname)/../graph_$(var task)_ur5e.yaml
+    - {name: seed, value: $(var seed)}
+- node:
+    pkg: qavatar_core
+    exec: policy_node
+    name: policy
+    namespace: ur5e
+    param:
+    - from: $(dirname)/../graph_$(var task)_ur5e.yaml
+    - {name: seed, value: $(var seed)}
+- node:
+    pkg: qavatar_sim
+    exec: sim_node
+    name: eval_sim
+    namespace: ur5e_eval
+    param:
+    - from: $(dirname)/../graph_$(var task)_ur5e.yaml
+    - {name: role, value: evaluation}
+    - {name: env_id, value: 100}
+- node:
+    pkg: qavatar_core
+    exec: policy_node
+    name: eval_policy
+    namespace: ur5e_eval
+    param:
+    - {name: mode, value: deploy}
+- node:
+    pkg: qavatar_core
+    exec: learner_node
+    name: learner
+    required: true
+    param:
+    - from: $(dirname)/../graph_$(var task)_ur5e.yaml
+    - {name: source, value: $(var source)}
+    - {name: out, value: $(var out)}
+    - {name: seed, value: $(var seed)}
+    - {name: resume, value: $(var resume)}
+    - {name: qavatar.method, value: $(var method)}
+    - {name: train.total_steps, value: $(var steps)}

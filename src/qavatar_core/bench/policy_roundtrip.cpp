@@ -1,0 +1,97 @@
+// qavatar bench policy_roundtrip [N]: observation -> action round trip through a policy_node
+// process (deploy mode, the Door/UR5e actor shape 46 -> 256 -> 256 -> 2 * 7 with random
+// weights), N sequential requests (default 5000) after 200 warm-up ones: p50, p99 and max in
+// microseconds, with the load average (the aim, p99 <= 0.5 ms, is for an idle machine).
+#include <unistd.h>
+
+#include <algorithm>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <random>
+
+#include "../nodes/policy_weights.hpp"
+#include "qavatar_msgs/node.hpp"
+#include "qavatar_msgs/testing/child_process.hpp"
+
+namespace qm = qavatar_msgs;
+namespace qc = qavatar_core;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+int main(int argc, char** argv) {
+  const int n = argc > 1 ? std::atoi(argv[1]) : 5000;
+  if (n <= 0) {
+    std::fprintf(stderr, "usage: qavatar bench policy_roundtrip [N]\n");
+    return 2;
+  }
+  // <prefix>/lib/qavatar/bench/this -> <prefix>/lib/qavatar_core/policy_node
+  const auto self = std::filesystem::read_symlink("/proc/self/exe");
+  const std::string policy_node = (self.parent_path() / "../../qavatar_core/policy_node").string();
+  const int domain = qm::testing::private_domain(7);
+  qm::Node node("bench_policy_roundtrip", qm::NodeOptions{domain});
+  auto weights = node.create_publisher<qm::msg::PolicyWeights>("/qavatar/policy", qm::Qos::latched());
+  auto obs_pub = node.create_publisher<qm::msg::Observation>("/bench/observation", qm::Qos::reliable());
+  std::mutex m;
+  std::condition_variable cv;
+  uint32_t answered = 0;
+  auto sub = node.create_subscription<qm::msg::Action>(
+      "/bench/action", qm::Qos::reliable(), [&](const qm::msg::Action& a) {
+        std::lock_guard<std::mutex> lock(m);
+        answered = a.step() + 1;
+        cv.notify_all();
+      });
+  qc::ActorWeights w;
+  w.obs_dim = 46;
+  w.act_dim = 7;
+  std::mt19937_64 rng(1);
+  std::normal_distribution<float> g(0.0f, 0.05f);
+  int64_t in = 46;
+  for (int64_t out : {256, 256, 14}) {
+    qc::DenseLayer l;
+    l.in = in;
+    l.out = out;
+    for (int64_t i = 0; i < in * out; ++i) l.weight.push_back(g(rng));
+    l.bias.assign(static_cast<size_t>(out), 0.0f);
+    w.layers.push_back(l);
+    in = out;
+  }
+  weights->publish(qc::to_message(w, 1));
+  qm::testing::Child policy(policy_node, {"-p", "namespace:=bench", "-p", "mode:=deploy"}, domain);
+  if (policy.read_line() != "policy_node ready" || !obs_pub->wait_for_matched(1, 20s) ||
+      !sub->wait_for_matched(1, 20s)) {
+    std::fprintf(stderr, "policy_roundtrip: the policy node did not come up\n");
+    return 1;
+  }
+  qm::msg::Observation o;
+  o.env_id(0);
+  o.episode(0);
+  std::vector<float> values(46);
+  std::vector<double> us;
+  for (int i = 0; i < n + 200; ++i) {
+    for (float& v : values) v = g(rng) * 20.0f;
+    o.step(static_cast<uint32_t>(i));
+    o.values(values);
+    const auto start = Clock::now();
+    obs_pub->publish(o);
+    std::unique_lock<std::mutex> lock(m);
+    if (!cv.wait_for(lock, 5s, [&] { return answered > static_cast<uint32_t>(i); })) {
+      std::fprintf(stderr, "policy_roundtrip: no answer to request %d\n", i);
+      return 1;
+    }
+    if (i >= 200) us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+  }
+  policy.signal(SIGINT);
+  policy.wait(10s);
+  std::sort(us.begin(), us.end());
+  double load = 0;
+  std::ifstream("/proc/loadavg") >> load;
+  const auto at = [&](double q) { return us[static_cast<size_t>(q * (us.size() - 1))]; };
+  std::printf(
+      "{\"bench\":\"policy_roundtrip\",\"metric\":\"p50_us\",\"value\":%.4g,\"p99_us\":%.4g,"
+      "\"max_us\":%.4g,\"requests\":%d,\"loadavg_1min\":%.2f}\n",
+      at(0.5), at(0.99), us.back(), n, load);
+  return 0;
+}
