@@ -95,6 +95,7 @@ if(BUILD_TESTING)
   # test-only node (never installed; the test puts it in a throw-away prefix) and sim_node.
   # qavatar_bringup installs no CMake config, so colcon puts only its bin/ on PATH.
   find_program(QAVATAR_CLI qavatar REQUIRED)
+  target_compile_definitions(test_graph PRIVATE QAVATAR_CLI="${QAVATAR_CLI}")
   add_executable(launch_test_node launch/launch_test_node.cpp)
   target_compile_options(launch_test_node PRIVATE -Wall -Wextra -Wpedantic)
   add_executable(test_launcher launch/test_launcher.cpp)

@@ -171,6 +171,59 @@ TEST(Graph, SimPolicyLearnerTrainEvaluateAndWriteTheRunDirectory) {
   EXPECT_EQ(last.rfind("2000,", 0), 0u) << last;
 }
 
+// The same graph started by `qavatar launch` from a launch file: the launcher ends with the
+// required learner and stops the rest; the nodes' stats lines come prefixed with their names.
+TEST(Graph, LaunchedGraphRunsToTheEnd) {
+  const std::string dir = temp_dir("launched");
+  const std::string params = learner_params(dir, 2000, 1000);
+  std::ofstream(dir + "/graph.launch.yaml") << R"(launch:
+- arg: {name: out}
+- node: {pkg: qavatar_sim, exec: sim_node, name: sim, namespace: ur5e,
+         param: [{name: task, value: door}, {name: horizon, value: 100},
+                 {name: learner_protocol, value: true}]}
+- node: {pkg: qavatar_core, exec: policy_node, name: policy, namespace: ur5e}
+- node: {pkg: qavatar_sim, exec: sim_node, name: eval_sim, namespace: ur5e_eval,
+         param: [{name: horizon, value: 100}, {name: role, value: evaluation},
+                 {name: env_id, value: 100}]}
+- node: {pkg: qavatar_core, exec: policy_node, name: eval_policy, namespace: ur5e_eval,
+         param: [{name: mode, value: deploy}]}
+- node: {pkg: qavatar_core, exec: learner_node, name: learner, required: true,
+         param: [{from: )" + params + R"(}, {name: out, value: $(var out)},
+                 {name: learner.eval_namespace, value: ur5e_eval}]}
+)";
+  Child launch(QAVATAR_CLI,
+               {"launch", dir + "/graph.launch.yaml", "out:=" + dir + "/run", "--grace", "5"},
+               qm::testing::private_domain(), /*merge_stderr=*/true);
+  std::map<std::string, Stats> stats;  // by node name
+  std::string log;
+  for (std::string line = launch.read_line(); !line.empty(); line = launch.read_line()) {
+    log += line + "\n";
+    const size_t close = line.find("] ");
+    if (line.rfind("[", 0) == 0 && close != std::string::npos &&
+        line.find("_node stats ", close) != std::string::npos) {
+      stats[line.substr(1, close - 1)] = parse_stats(line);
+    }
+  }
+  ASSERT_EQ(launch.wait(30s), 0) << log;
+  for (const char* name : {"sim", "policy", "eval_sim", "eval_policy", "learner"})
+    ASSERT_TRUE(stats.count(name)) << name << "\n" << log;
+  const Stats& l = stats["learner"];
+  EXPECT_EQ(l.at("steps"), 2000u);
+  EXPECT_EQ(l.at("inserted"), 2000u);
+  EXPECT_EQ(l.at("gaps"), 0u);
+  EXPECT_EQ(l.at("evaluations"), 2u);
+  // What the sim sent, the learner received, but for the credit window it may run ahead.
+  EXPECT_GE(l.at("received"), 2000u);
+  EXPECT_LE(l.at("received"), stats["sim"].at("transitions_sent"));
+  EXPECT_LE(stats["sim"].at("transitions_sent"), l.at("received") + 8u);
+  EXPECT_GT(stats["policy"].at("policy_version"), 100u);
+  EXPECT_EQ(stats["eval_sim"].at("evaluations"), 2u);
+  for (const char* f :
+       {"config.yaml", "progress.csv", "checkpoints/latest", "best/eval.yaml", "final/sac.ckpt"}) {
+    EXPECT_TRUE(fs::exists(dir + "/run/" + f)) << f;
+  }
+}
+
 TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
   const std::string dir = temp_dir("two");
   Graph g;

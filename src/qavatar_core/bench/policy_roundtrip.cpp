@@ -32,17 +32,19 @@ int main(int argc, char** argv) {
   const std::string policy_node = (self.parent_path() / "../../qavatar_core/policy_node").string();
   const int domain = qm::testing::private_domain(7);
   qm::Node node("bench_policy_roundtrip", qm::NodeOptions{domain});
-  auto weights = node.create_publisher<qm::msg::PolicyWeights>("/qavatar/policy", qm::Qos::latched());
-  auto obs_pub = node.create_publisher<qm::msg::Observation>("/bench/observation", qm::Qos::reliable());
+  auto weights =
+      node.create_publisher<qm::msg::PolicyWeights>("/qavatar/policy", qm::Qos::latched());
+  auto obs_pub =
+      node.create_publisher<qm::msg::Observation>("/bench/observation", qm::Qos::reliable());
   std::mutex m;
   std::condition_variable cv;
   uint32_t answered = 0;
-  auto sub = node.create_subscription<qm::msg::Action>(
-      "/bench/action", qm::Qos::reliable(), [&](const qm::msg::Action& a) {
-        std::lock_guard<std::mutex> lock(m);
-        answered = a.step() + 1;
-        cv.notify_all();
-      });
+  auto sub = node.create_subscription<qm::msg::Action>("/bench/action", qm::Qos::reliable(),
+                                                       [&](const qm::msg::Action& a) {
+                                                         std::lock_guard<std::mutex> lock(m);
+                                                         answered = a.step() + 1;
+                                                         cv.notify_all();
+                                                       });
   qc::ActorWeights w;
   w.obs_dim = 46;
   w.act_dim = 7;
@@ -81,7 +83,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "policy_roundtrip: no answer to request %d\n", i);
       return 1;
     }
-    if (i >= 200) us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+    if (i >= 200)
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
   }
   policy.signal(SIGINT);
   policy.wait(10s);
