@@ -48,6 +48,13 @@ target_compile_options(qavatar_verb_launch PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_verb_launch PROPERTIES OUTPUT_NAME launch)
 install(TARGETS qavatar_verb_launch DESTINATION lib/qavatar/verbs)
 
+# `qavatar experiment`: the grid runner (yaml-cpp and msgs' base only).
+add_executable(qavatar_verb_experiment verbs/experiment.cpp)
+target_link_libraries(qavatar_verb_experiment PRIVATE qavatar_msgs::base)
+target_compile_options(qavatar_verb_experiment PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_verb_experiment PROPERTIES OUTPUT_NAME experiment)
+install(TARGETS qavatar_verb_experiment DESTINATION lib/qavatar/verbs)
+
 install(PROGRAMS scripts/qavatar DESTINATION bin)
 install(PROGRAMS bench/graph.sh DESTINATION lib/qavatar/bench RENAME bench_graph)
 install(DIRECTORY sources/ DESTINATION share/qavatar_bringup/sources)
@@ -68,6 +75,10 @@ if(BUILD_TESTING)
            $<TARGET_FILE:qavatar_verb_fit_flow> $<TARGET_FILE:qavatar_verb_transfer>
            ${CMAKE_CURRENT_SOURCE_DIR}/../../config ${CMAKE_CURRENT_SOURCE_DIR}/sources)
   set_tests_properties(test_transfer PROPERTIES TIMEOUT 600)
+  # The grid runner: its children are `qavatar transfer` from the installed command line.
+  add_test(NAME test_experiment COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_experiment.sh
+           $<TARGET_FILE:qavatar_verb_experiment>)
+  set_tests_properties(test_experiment PROPERTIES TIMEOUT 600)
   # `qavatar tabular`: exit codes, the toy's figures, --json parses.
   add_test(NAME test_tabular_verb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_tabular_verb.sh
            $<TARGET_FILE:qavatar_verb_tabular>)

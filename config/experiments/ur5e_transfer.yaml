@@ -1,0 +1,16 @@
+# The paper's UR5e comparison (issue 12): Door and Wipe, QAvatar (cpu-profile flows), SAC from
+# scratch and fine-tuning, 3 seeds, 100 000 target steps, in-process; plus one Door QAvatar
+# seed through the launched node graph. Two runs at a time (one per core on the 2-core machine).
+#   qavatar experiment --config config/experiments/ur5e_transfer.yaml
+# Resumable: run the same command again after an interruption.
+experiment:
+  out: runs/experiment_ur5e
+  jobs: 2
+  steps: 100000
+  runs:
+  - {task: door, config: config/transfer_door_ur5e_cpu.yaml,
+     source: src/qavatar_bringup/sources/door_panda, methods: [qavatar, sac, ft], seeds: [0, 1, 2]}
+  - {task: wipe, config: config/transfer_wipe_ur5e_cpu.yaml,
+     source: src/qavatar_bringup/sources/wipe_panda, methods: [qavatar, sac, ft], seeds: [0, 1, 2]}
+  - {task: door, launch: config/launch/transfer_door_ur5e.launch.yaml, name: graph,
+     methods: [qavatar], seeds: [0]}

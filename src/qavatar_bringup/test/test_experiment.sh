@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# `qavatar experiment` on a tiny grid (SAC on Door/UR5e, 50-step episodes, two seeds, two at a
+# time): the runs finish, a second call skips them, raising the grid's steps resumes them
+# (with --resume, from their checkpoints), and a bad grid is refused with exit 2.
+set -u
+experiment=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/check.sh"
+cat > "$tmp/tiny.yaml" <<YAML
+transfer:
+  ros__parameters:
+    task: door
+    robot: ur5e
+    env: {horizon: 50}
+    sac: {hidden_sizes: [32, 32], batch_size: 32, learning_starts: 50, buffer_size: 5000}
+    qavatar: {method: sac}
+    train: {eval_interval: 100, eval_episodes: 1, log_interval: 100, checkpoint_interval: 100}
+YAML
+grid() {  # grid STEPS
+  cat > "$tmp/grid.yaml" <<YAML
+experiment:
+  out: $tmp/runs
+  jobs: 2
+  steps: $1
+  runs:
+  - {task: door, config: $tmp/tiny.yaml, methods: [sac], seeds: [0, 1]}
+YAML
+}
+last_step() { tail -n 1 "$1/progress.csv" | cut -d, -f1; }
+
+grid 100
+check "the grid runs" 0 "2 of 2 runs finished, 0 failed" "$experiment" --config "$tmp/grid.yaml"
+[ "$(last_step "$tmp/runs/door_sac_s0")" = 100 ] && [ "$(last_step "$tmp/runs/door_sac_s1")" = 100 ] \
+  && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL steps after the first call"; }
+out=$("$experiment" --config "$tmp/grid.yaml" 2>&1)
+[[ "$out" == *"2 of 2 runs finished"* && "$out" != *"started"* ]] && pass=$((pass + 1)) \
+  || { fail=$((fail + 1)); echo "FAIL finished runs are skipped: $out"; }
+grid 200
+check "raised steps resume the runs" 0 "door_sac_s0 (pid" "$experiment" --config "$tmp/grid.yaml"
+grep -q "resumed $tmp/runs/door_sac_s1 at step 100" "$tmp/runs/door_sac_s1.log" \
+  && [ "$(last_step "$tmp/runs/door_sac_s1")" = 200 ] && pass=$((pass + 1)) \
+  || { fail=$((fail + 1)); echo "FAIL resume: $(tail -5 "$tmp/runs/door_sac_s1.log")"; }
+check "dry run" 0 "done" "$experiment" --config "$tmp/grid.yaml" --dry-run
+printf 'experiment:\n  runs:\n  - {task: door, config: x.yaml, methods: [sac], seeds: [0], colour: red}\n' \
+  > "$tmp/bad.yaml"
+check "unknown key" 2 "unknown key 'colour'" "$experiment" --config "$tmp/bad.yaml"
+check "no config" 2 "--config F is required" "$experiment"
+echo "test_experiment: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
