@@ -91,6 +91,24 @@ if(BUILD_TESTING)
   set_tests_properties(test_graph PROPERTIES TIMEOUT 600)
   set_tests_properties(test_hostile_sim_node PROPERTIES TIMEOUT 600)
 
+  # sim_node's ros2_control arm face (docs/real_arm.md): driver-check, the loop with
+  # policy_node commanding through it, and a ROS 2-style writer without our type hash.
+  add_executable(test_ros2_control driver/test_ros2_control.cpp)
+  target_link_libraries(test_ros2_control PRIVATE hostile_client GTest::gtest_main)
+  target_compile_options(test_ros2_control PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_definitions(test_ros2_control PRIVATE
+    QAVATAR_SIM_NODE="${QAVATAR_SIM_NODE}"
+    QAVATAR_POLICY_NODE="${QAVATAR_POLICY_NODE}"
+    QAVATAR_DRIVER_CHECK="${QAVATAR_DRIVER_CHECK}")
+  foreach(case SimNodeNeedsRealtime SimNodePassesDriverCheckExceptTheClampAtTheUrLimit
+          PolicyNodeDrivesSimNodeThroughForwardVelocityCommands
+          Ros2WritersWithoutOurHashCommandSimNodeAndBadCommandsAreRejected)
+    add_test(NAME test_ros2_control.${case} COMMAND test_ros2_control
+             --gtest_filter=Ros2Control.${case}
+             --gtest_output=xml:${results}/test_ros2_control.${case}.gtest.xml)
+    set_tests_properties(test_ros2_control.${case} PROPERTIES TIMEOUT 90)
+  endforeach()
+
   # `qavatar launch` (qavatar_bringup) on real processes, through the installed command line: a
   # test-only node (never installed; the test puts it in a throw-away prefix) and sim_node.
   # qavatar_bringup installs no CMake config, so colcon puts only its bin/ on PATH.

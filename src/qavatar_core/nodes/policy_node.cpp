@@ -9,6 +9,13 @@
 //             an episode runs on one policy.
 // Evaluation observations get the deterministic action in either mode, and only from weights
 // at least as new as they ask for (the answer waits for those weights).
+// interface:=ros2_control commands the arm the way a ROS 2 stack does, instead of Action on
+// /<ns>/action: std_msgs/Float64MultiArray on [/<ns>]/forward_velocity_controller/commands (the
+// UR driver's forward velocity controller; prefixed only when `namespace` is set explicitly),
+// the first command_joints values of each action x 0.5 rad/s (the sim's action scale) as the
+// controller's setpoint. The gripper component of a Door action is not sent (the controller has
+// only the arm joints). The observation side is unchanged; the sim (or the real driver) must
+// run at the control rate (sim_node mode:=realtime), since such commands carry no step ids.
 // Bad input never stops the node: an observation of the wrong size or with NaN/Inf, and
 // weights that do not fit (architecture, layer sizes, value count, observation size) are
 // rejected, counted and logged (throttled). Prints "policy_node ready" and, at the end, one
@@ -32,15 +39,32 @@ using namespace std::chrono_literals;
 
 namespace {
 
+// rad/s at a normalised action of 1: qavatar_sim::kActionVelocityScale (robots.hpp), which this
+// library cannot include (qavatar_sim depends on qavatar_core, not the other way round).
+constexpr double kActionVelocityScale = 0.5;
+
 class PolicyNode {
  public:
   PolicyNode(const qm::Parameters& p)
       : deploy_(p.get<std::string>("mode") == "deploy"),
+        command_joints_(static_cast<size_t>(p.get<int64_t>("command_joints"))),
         rng_(static_cast<uint64_t>(p.get<int64_t>("seed"))) {
     const std::string prefix = "/" + p.get<std::string>("namespace");
     node_ = std::make_unique<qm::Node>(
         "policy_node", qm::NodeOptions{-1, p.get<std::string>("qos_profiles_file")});
-    action_pub_ = node_->create_publisher<qm::msg::Action>(prefix + "/action", qm::Qos::reliable());
+    std::string commands_on = prefix + "/action";
+    if (p.get<std::string>("interface") == "ros2_control") {
+      // The UR driver's topic has no namespace unless one was asked for (docs/real_arm.md).
+      commands_on = (p.source("namespace") == "default" ? std::string() : prefix) +
+                    "/forward_velocity_controller/commands";
+      qm::dds_topic_name(commands_on);
+      // Reliable: a reliable writer matches a best-effort reader and a reliable one.
+      command_pub_ = node_->create_publisher<std_msgs::msg::Float64MultiArray>(commands_on,
+                                                                               qm::Qos::reliable());
+    } else {
+      action_pub_ =
+          node_->create_publisher<qm::msg::Action>(prefix + "/action", qm::Qos::reliable());
+    }
     spec_sub_ = node_->create_subscription<qm::msg::EnvSpec>(
         prefix + "/env_spec", qm::Qos::latched(), [this](const qm::msg::EnvSpec& s) {
           std::lock_guard<std::mutex> lock(mutex_);
@@ -53,8 +77,11 @@ class PolicyNode {
     obs_sub_ = node_->create_subscription<qm::msg::Observation>(
         prefix + "/observation", qm::Qos::reliable(),
         [this](const qm::msg::Observation& o) { on_observation(o); });
-    node_->logger().info(deploy_ ? "deploy" : "training", " mode, observations on ", prefix,
-                         "/observation, domain ", node_->domain_id());
+    node_->logger().info(
+        deploy_ ? "deploy" : "training", " mode, observations on ", prefix,
+        "/observation, commands on ", commands_on,
+        command_pub_ ? " (rad/s, " + std::to_string(command_joints_) + " joints)" : std::string(),
+        ", domain ", node_->domain_id());
   }
 
   int run(qm::ShutdownSignal& shutdown) {
@@ -177,15 +204,38 @@ class PolicyNode {
       }
       a.policy_version(version_);
     }
+    if (command_pub_) {
+      publish_command();
+      return;
+    }
     a.values(action_);
     ++answered_;
     if (!action_pub_->publish(a))
       log().warn_throttled(action_throttle_, "action publish timed out");
   }
 
+  // ros2_control: the arm part of action_ as the forward velocity controller's setpoint, rad/s.
+  void publish_command() {
+    if (action_.size() < command_joints_) {
+      ++held_;
+      log().warn_throttled(action_throttle_, "action of ", action_.size(), " values, fewer than ",
+                           command_joints_, " command joints: not sent");
+      return;
+    }
+    command_.resize(command_joints_);
+    for (size_t i = 0; i < command_joints_; ++i) command_[i] = kActionVelocityScale * action_[i];
+    std_msgs::msg::Float64MultiArray m;
+    m.data(command_);
+    ++answered_;
+    if (!command_pub_->publish(m))
+      log().warn_throttled(action_throttle_, "command publish timed out");
+  }
+
   const bool deploy_;
+  const size_t command_joints_;  // ros2_control: values per command (the arm's joints)
   std::unique_ptr<qm::Node> node_;
-  std::unique_ptr<qm::Publisher<qm::msg::Action>> action_pub_;
+  std::unique_ptr<qm::Publisher<qm::msg::Action>> action_pub_;                    // or
+  std::unique_ptr<qm::Publisher<std_msgs::msg::Float64MultiArray>> command_pub_;  // ros2_control
   std::unique_ptr<qm::Subscription<qm::msg::EnvSpec>> spec_sub_;
   std::unique_ptr<qm::Subscription<qm::msg::PolicyWeights>> weights_sub_;
   std::unique_ptr<qm::Subscription<qm::msg::Observation>> obs_sub_;
@@ -198,6 +248,7 @@ class PolicyNode {
   uint32_t obs_dim_ = 0, act_dim_ = 0;  // from the env spec (0: not seen yet)
   std::optional<qm::msg::Observation> waiting_;
   std::vector<float> action_, noise_;
+  std::vector<double> command_;  // ros2_control: rad/s
   uint64_t answered_ = 0, random_ = 0, held_ = 0, rejected_obs_ = 0, rejected_weights_ = 0,
            weights_in_ = 0;
   qm::Throttle weights_throttle_{2.0}, obs_throttle_{2.0}, action_throttle_{2.0};
@@ -209,7 +260,17 @@ int main(int argc, char** argv) {
   return qm::guarded_main("policy_node", [&] {
     qm::ShutdownSignal shutdown;  // first, before any DDS thread starts
     qm::Parameters p("policy_node");
-    p.declare("namespace", std::string("ur5e"), "topic namespace of the sim it serves");
+    p.declare("namespace", std::string("ur5e"),
+              "topic namespace of the sim it serves (ros2_control: the command topic carries it "
+              "only when it is set explicitly)");
+    p.declare_choice(
+        "interface", "qavatar", {"qavatar", "ros2_control"},
+        "qavatar: Action on /<ns>/action; ros2_control: the arm part of each action x "
+        "0.5 rad/s as Float64MultiArray on /forward_velocity_controller/commands (no "
+        "gripper), for sim_node mode:=realtime interface:=ros2_control or a UR driver");
+    p.declare_range("command_joints", int64_t{6}, 1, 64,
+                    "ros2_control: values per command, the first ones of the action (the UR "
+                    "forward velocity controller's 6 joints; the Panda's 7)");
     p.declare_choice("mode", "training", {"training", "deploy"},
                      "training: stochastic actor (uniform before weights); deploy: deterministic, "
                      "hold until weights arrive, new weights from the next episode");

@@ -5,6 +5,12 @@
 //            An action with the wrong size or a NaN/Inf -> rejected, the step holds.
 //            Finite actions are clipped to [-1, 1] by the env.
 //            The reason of every rejection is logged (throttled) and each class is counted.
+//            interface:=ros2_control (realtime only) takes the UR ROS 2 driver's topics instead
+//            of /<ns>/action (docs/real_arm.md): sensor_msgs/JointState on [/<ns>]/joint_states
+//            beside robot_state, std_msgs/Float64MultiArray in rad/s on
+//            [/<ns>]/forward_velocity_controller/commands, each turned into an Action of the
+//            current step (rad/s / 0.5, gripper 0 = held) on the same path: watchdog, clamping
+//            and rejection as for an Action. Prefixed only when `namespace` is set explicitly.
 // Task face: /<ns>/observation (reliable), /<ns>/episode (reliable) summaries, and
 //            /<ns>/transition (reliable, keep all), never dropped and never waited for: the
 //            control loop pushes each transition into a bounded queue (transition_queue_mib)
@@ -45,11 +51,13 @@
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_msgs/shutdown.hpp"
+#include "qavatar_sim/driver_contract.hpp"
 #include "qavatar_sim/registry.hpp"
 #include "transition_queue.hpp"
 
 namespace qm = qavatar_msgs;
 namespace qs = qavatar_sim;
+namespace dc = qavatar_sim::driver_contract;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
@@ -59,7 +67,7 @@ struct Counters {
   uint64_t steps = 0;
   uint64_t episodes = 0;
   uint64_t watchdog_holds = 0;     // realtime: steps held because no valid action came in time
-  uint64_t rejected_actions = 0;   // wrong size or non-finite
+  uint64_t rejected_actions = 0;   // wrong size or non-finite (an Action or a ros2_control command)
   uint64_t stale_actions = 0;      // ids that do not match the pending observation
   uint64_t wrong_env_actions = 0;  // env_id of another environment
   uint64_t queue_full_pauses = 0;  // control periods paused/held because the queue was full
@@ -100,6 +108,7 @@ class SimNode {
       : shutdown_(shutdown),
         env_id_(static_cast<uint32_t>(p.get<int64_t>("env_id"))),
         lockstep_(p.get<std::string>("mode") == "lockstep"),
+        interface_(dc::interface_from_name(p.get<std::string>("interface"))),
         episodes_limit_(p.get<int64_t>("episodes")),
         seed_(static_cast<uint64_t>(p.get<int64_t>("seed"))),
         resend_s_(p.get<double>("observation_resend_s")),
@@ -111,13 +120,33 @@ class SimNode {
         queue_(static_cast<size_t>(p.get<double>("transition_queue_mib") * 1024 * 1024),
                &transition_bytes) {
     credit_through_ = static_cast<uint64_t>(p.get<int64_t>("credit_window"));
+    // ros2_control commands carry no (episode, step) ids, so nothing could say which lockstep
+    // step one answers: they only make sense for an arm that steps at the control rate.
+    if (interface_ == dc::Interface::kRos2Control && lockstep_)
+      throw qm::ConfigError(
+          "interface 'ros2_control' needs mode 'realtime' (its commands carry "
+          "no step ids to answer a lockstep step with)");
     env_ = qs::make_env(p.get<std::string>("task"), p.get<std::string>("robot"),
                         qs::task_config_from_parameters(p, ""));
     std::string ns = p.get<std::string>("namespace");
+    // The UR driver's topics have no namespace (/joint_states) unless one is asked for.
+    const dc::Topics ros2_topics =
+        dc::topics(dc::Interface::kRos2Control, p.source("namespace") == "default" ? "" : ns);
     if (ns.empty()) ns = p.get<std::string>("robot");
     const std::string prefix = "/" + ns;
     for (const char* t : {"/robot_state", "/observation", "/transition", "/episode", "/action"}) {
       qm::dds_topic_name(prefix + t);  // ConfigError for a namespace ROS 2 would reject
+    }
+    arm_joints_ = env_->arm().joint_names().size();
+    action_dim_ = env_->spec().action_space.dim();
+    if (interface_ == dc::Interface::kRos2Control) {
+      qm::dds_topic_name(ros2_topics.state);
+      qm::dds_topic_name(ros2_topics.command);
+      if (env_->robot().ros2_joints.size() != arm_joints_)
+        throw qm::ConfigError("robot '" + env_->robot().name + "' has no ROS 2 joint names");
+      // Our action layout: the arm joints, then one gripper command when a gripper is mounted.
+      if (action_dim_ != arm_joints_ + (env_->arm().has_gripper() ? 1 : 0))
+        throw std::logic_error("action layout is not the arm joints + gripper");
     }
     node_ = std::make_unique<qm::Node>(
         "sim_node", qm::NodeOptions{-1, p.get<std::string>("qos_profiles_file")});
@@ -137,9 +166,19 @@ class SimNode {
           "/qavatar/learner_feedback", qm::Qos::latched(),
           [this](const qm::msg::LearnerFeedback& f) { on_feedback(f); });
     }
-    action_sub_ = node_->create_subscription<qm::msg::Action>(
-        prefix + "/action", qm::Qos::reliable(),
-        [this](const qm::msg::Action& a) { on_action(a); });
+    if (interface_ == dc::Interface::kQavatar) {
+      action_sub_ = node_->create_subscription<qm::msg::Action>(
+          prefix + "/action", qm::Qos::reliable(),
+          [this](const qm::msg::Action& a) { on_action(a); });
+    } else {
+      // As mock_arm_node: write reliable, read best effort, so that a ROS 2 peer's
+      // SystemDefaultsQoS matches on either side (docs/real_arm.md).
+      joint_state_pub_ = node_->create_publisher<sensor_msgs::msg::JointState>(ros2_topics.state,
+                                                                               qm::Qos::reliable());
+      command_sub_ = node_->create_subscription<std_msgs::msg::Float64MultiArray>(
+          ros2_topics.command, qm::Qos::sensor_data(),
+          [this](const std_msgs::msg::Float64MultiArray& m) { on_command(m); });
+    }
     const auto& s = env_->spec();
     joint_names_ = env_->arm().joint_names();
     if (env_->arm().has_gripper()) {
@@ -151,12 +190,16 @@ class SimNode {
     sample.next_obs(std::vector<float>(s.observation_space.dim()));
     sample.action(std::vector<float>(s.action_space.dim()));
     transition_size_ = transition_bytes(sample);
-    log().info("env ", env_id_, ": ", s.task, "/", s.robot, " obs ", s.observation_space.dim(),
-               " act ", s.action_space.dim(), ", ", lockstep_ ? "lockstep" : "realtime",
-               ", topics under ", prefix, ", domain ", node_->domain_id(), ", transition queue ",
-               queue_.capacity_bytes() / 1024, " KiB (about ",
-               queue_.capacity_bytes() / (transition_size_ + queue_.kEntryOverhead),
-               " transitions)");
+    log().info(
+        "env ", env_id_, ": ", s.task, "/", s.robot, " obs ", s.observation_space.dim(), " act ",
+        s.action_space.dim(), ", ", lockstep_ ? "lockstep" : "realtime", ", topics under ", prefix,
+        interface_ == dc::Interface::kRos2Control
+            ? ", ros2_control: state on " + ros2_topics.state + ", commands (rad/s, " +
+                  std::to_string(arm_joints_) + " values) on " + ros2_topics.command
+            : std::string(),
+        ", domain ", node_->domain_id(), ", transition queue ", queue_.capacity_bytes() / 1024,
+        " KiB (about ", queue_.capacity_bytes() / (transition_size_ + queue_.kEntryOverhead),
+        " transitions)");
     if (exclusive_) check_exclusive(prefix);
     publish_env_spec(p);
   }
@@ -183,7 +226,8 @@ class SimNode {
       std::this_thread::sleep_for(10ms);
     stop_sender();
     episode_pub_->wait_for_acknowledgments(2s);
-    const qm::ReaderStats a = action_sub_->stats();
+    const qm::ReaderStats a = action_sub_ ? action_sub_->stats() : qm::ReaderStats{};
+    const qm::ReaderStats cmd = command_sub_ ? command_sub_->stats() : qm::ReaderStats{};
     uint64_t offered_incompatible = 0;
     size_t other_publishers = other_publishers_seen_;
     for (const qm::WriterStats& w : writer_stats()) {
@@ -201,6 +245,10 @@ class SimNode {
               << " decode_failures=" << a.decode_failures
               << " type_mismatches=" << a.type_mismatches
               << " incompatible_qos_requested=" << a.incompatible_qos
+              << " commands_received=" << cmd.received
+              << " command_decode_failures=" << cmd.decode_failures
+              << " command_type_mismatches=" << cmd.type_mismatches
+              << " command_incompatible_qos=" << cmd.incompatible_qos
               << " incompatible_qos_offered=" << offered_incompatible
               << " other_publishers=" << other_publishers
               << " queue_full_pauses=" << c_.queue_full_pauses
@@ -221,8 +269,10 @@ class SimNode {
   const qm::Logger& log() const { return node_->logger(); }
 
   std::vector<qm::WriterStats> writer_stats() const {
-    return {state_pub_->stats(), obs_pub_->stats(), transition_pub_->stats(),
-            episode_pub_->stats()};
+    std::vector<qm::WriterStats> w = {state_pub_->stats(), obs_pub_->stats(),
+                                      transition_pub_->stats(), episode_pub_->stats()};
+    if (joint_state_pub_) w.push_back(joint_state_pub_->stats());
+    return w;
   }
 
   // exclusive:=true: discovery gets a moment to find a node already publishing here.
@@ -366,6 +416,35 @@ class SimNode {
     wake_.notify_all();
   }
 
+  // DDS listener thread. A ros2_control command: one value per arm joint in rad/s and no ids.
+  // A valid one becomes the Action of the current step (so the realtime path takes it as if the
+  // policy had answered this step); an invalid one is kept as the reason to hold at once.
+  void on_command(const std_msgs::msg::Float64MultiArray& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::string problem = dc::command_problem(m.data(), arm_joints_);
+    if (!problem.empty()) {
+      pending_.reset();
+      rejected_command_ = problem;
+      return;
+    }
+    qm::msg::Action a;
+    a.stamp(qm::now_stamp());
+    a.env_id(env_id_);
+    a.episode(episode_);
+    a.step(step_);
+    // The gripper component (Door) stays 0: its controller holds the gripper where it is.
+    std::vector<float> values(action_dim_, 0.0f);
+    for (size_t i = 0; i < arm_joints_; ++i) {
+      // Clipped here as the env would clip it, so that a huge finite rad/s cannot overflow the
+      // float to Inf and be rejected instead of clamped.
+      values[i] = static_cast<float>(std::clamp(m.data()[i] / qs::kActionVelocityScale, -1.0, 1.0));
+    }
+    a.values(std::move(values));
+    pending_ = std::move(a);
+    received_at_ = Clock::now();
+    rejected_command_.clear();
+  }
+
   // DDS listener thread. Our entry of the feedback: credit, and what a checkpoint holds.
   void on_feedback(const qm::msg::LearnerFeedback& f) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -437,6 +516,7 @@ class SimNode {
       std::lock_guard<std::mutex> lock(mutex_);
       step_ = 0;
       pending_.reset();
+      rejected_command_.clear();
     }
     publish_observation();
     publish_robot_state();
@@ -495,9 +575,11 @@ class SimNode {
         continue;
       }
       std::optional<qm::msg::Action> action;
+      std::string rejected_command;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         collect_stale_locked();
+        rejected_command.swap(rejected_command_);
         // Like a drive, the last command stays in force until the watchdog expires.
         if (pending_ && Clock::now() - received_at_ <= 2 * period) {
           action = pending_;
@@ -505,7 +587,7 @@ class SimNode {
           if (!env_->valid_action(v)) pending_.reset();  // rejected once, not every period
         }
       }
-      if (!do_step(action ? &*action : nullptr)) break;
+      if (!do_step(action ? &*action : nullptr, rejected_command)) break;
       if (Clock::now() > next) {
         ++c_.overruns;
         next = Clock::now();
@@ -538,11 +620,18 @@ class SimNode {
     }
   }
 
-  // One control step with `action` (nullptr: watchdog hold). False when the run is over.
-  bool do_step(const qm::msg::Action* action) {
+  // One control step with `action` (nullptr: watchdog hold). `rejected_command`: why the
+  // ros2_control command in force was rejected (it never became an Action); the step holds and
+  // is counted as a rejected action. False when the run is over.
+  bool do_step(const qm::msg::Action* action, const std::string& rejected_command = {}) {
     const std::vector<double> obs_before = obs_;
     qavatar_core::StepResult r;
-    if (action == nullptr) {
+    if (!rejected_command.empty()) {
+      ++c_.rejected_actions;
+      log().warn_throttled(reject_throttle_, "rejected command (", rejected_command, "): holding (",
+                           c_.rejected_actions, " rejected)");
+      r = env_->hold();
+    } else if (action == nullptr) {
       ++c_.watchdog_holds;
       log().warn_throttled(watchdog_throttle_,
                            "watchdog: no valid action for 2 control periods, holding (",
@@ -654,6 +743,18 @@ class SimNode {
         {s.eef_orientation[0], s.eef_orientation[1], s.eef_orientation[2], s.eef_orientation[3]});
     m.gripper(s.gripper_position);
     state_pub_->publish(m);
+    if (joint_state_pub_) {  // what a joint_state_broadcaster publishes: the arm joints only
+      sensor_msgs::msg::JointState j;
+      j.header().stamp().sec(m.stamp().sec());
+      j.header().stamp().nanosec(m.stamp().nanosec());
+      j.name(env_->robot().ros2_joints);
+      j.position(s.position);
+      j.velocity(s.velocity);
+      std::vector<double> effort = s.effort;
+      effort.resize(s.position.size(), 0.0);
+      j.effort(std::move(effort));
+      joint_state_pub_->publish(j);
+    }
   }
 
   void publish_env_spec(const qm::Parameters& p) {
@@ -692,6 +793,7 @@ class SimNode {
   qm::ShutdownSignal& shutdown_;
   const uint32_t env_id_;
   const bool lockstep_;
+  const dc::Interface interface_;
   const int64_t episodes_limit_;
   const uint64_t seed_;
   const double resend_s_;
@@ -715,16 +817,22 @@ class SimNode {
   std::unique_ptr<qm::Subscription<qm::msg::Action>> action_sub_;
   std::unique_ptr<qm::Publisher<qm::msg::EnvSpec>> spec_pub_;
   std::unique_ptr<qm::Subscription<qm::msg::LearnerFeedback>> feedback_sub_;
+  // interface:=ros2_control (otherwise null; then action_sub_ is null instead)
+  std::unique_ptr<qm::Publisher<sensor_msgs::msg::JointState>> joint_state_pub_;
+  std::unique_ptr<qm::Subscription<std_msgs::msg::Float64MultiArray>> command_sub_;
   std::vector<std::string> joint_names_;
+  size_t arm_joints_ = 0;  // the arm's joints: the first values of an action
+  size_t action_dim_ = 0;  // the arm's joints, then the gripper command (Door)
 
-  // guards episode_, step_, pending_, received_at_, stale_in_callback_, wrong_env_in_callback_,
-  // last_wrong_env_
+  // guards episode_, step_, pending_, received_at_, rejected_command_, stale_in_callback_,
+  // wrong_env_in_callback_, last_wrong_env_
   std::mutex mutex_;
   std::condition_variable wake_;
   uint32_t episode_ = 0;
   uint32_t step_ = 0;
   std::optional<qm::msg::Action> pending_;
   Clock::time_point received_at_{};
+  std::string rejected_command_;  // why the last ros2_control command was rejected ("" none)
   uint64_t stale_in_callback_ = 0;
   uint64_t wrong_env_in_callback_ = 0;
   uint32_t last_wrong_env_ = 0;
@@ -760,7 +868,12 @@ int main(int argc, char** argv) {
     p.declare_choice("mode", "lockstep", {"lockstep", "realtime"},
                      "lockstep: wait for each step's action; realtime: step at the control rate");
     p.declare("namespace", std::string(),
-              "topic namespace (/<namespace>/observation ...); empty: the robot name");
+              "topic namespace (/<namespace>/observation ...); empty: the robot name. The "
+              "ros2_control topics carry it only when it is set explicitly");
+    p.declare_choice("interface", "qavatar", dc::interface_names(),
+                     "arm face: qavatar (Action on /<ns>/action) or ros2_control (realtime only: "
+                     "JointState on /joint_states beside robot_state, Float64MultiArray in rad/s "
+                     "on /forward_velocity_controller/commands instead of Action)");
     p.declare_range("episodes", int64_t{0}, 0, 1e9,
                     "stop after this many episodes (0: run until stopped)");
     p.declare_range("seed", int64_t{0}, 0, 1e15, "episode k is reset with seed + k");
