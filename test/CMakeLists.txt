@@ -102,7 +102,8 @@ if(BUILD_TESTING)
     QAVATAR_DRIVER_CHECK="${QAVATAR_DRIVER_CHECK}")
   foreach(case SimNodeNeedsRealtime SimNodePassesDriverCheckExceptTheClampAtTheUrLimit
           PolicyNodeDrivesSimNodeThroughForwardVelocityCommands
-          Ros2WritersWithoutOurHashCommandSimNodeAndBadCommandsAreRejected)
+          Ros2WritersWithoutOurHashCommandSimNodeAndBadCommandsAreRejected
+          AnExplicitNamespacePrefixesBothNodesRos2Topics)
     add_test(NAME test_ros2_control.${case} COMMAND test_ros2_control
              --gtest_filter=Ros2Control.${case}
              --gtest_output=xml:${results}/test_ros2_control.${case}.gtest.xml)

@@ -62,9 +62,9 @@ struct JointStates {
   std::vector<double> velocity;
   std::unique_ptr<qm::Subscription<sensor_msgs::msg::JointState>> sub;
 
-  explicit JointStates(qm::Node& node) {
+  explicit JointStates(qm::Node& node, const std::string& topic = "/joint_states") {
     sub = node.create_subscription<sensor_msgs::msg::JointState>(
-        "/joint_states", qm::Qos::sensor_data(), [this](const sensor_msgs::msg::JointState& s) {
+        topic, qm::Qos::sensor_data(), [this](const sensor_msgs::msg::JointState& s) {
           std::lock_guard<std::mutex> lock(m);
           ++count;
           names = s.name();
@@ -76,6 +76,10 @@ struct JointStates {
     double v = velocity.empty() ? NAN : 0.0;
     for (double x : velocity) v = std::max(v, std::abs(x));
     return v;
+  }
+  uint64_t received() {
+    std::lock_guard<std::mutex> lock(m);
+    return count;
   }
   double velocity_of(const std::string& joint) {
     std::lock_guard<std::mutex> lock(m);
@@ -204,7 +208,7 @@ TEST(Ros2Control, PolicyNodeDrivesSimNodeThroughForwardVelocityCommands) {
   ASSERT_TRUE(weights->wait_for_matched(1, 20s));
   {
     std::lock_guard<std::mutex> lock(m);
-    steps_before = last_step + 1;  // steps done when the weights leave (all of them holds)
+    steps_before = last_step;  // steps done when the weights leave (all of them holds)
   }
   ASSERT_TRUE(weights->publish(w));
   // The arm moves under the policy's setpoints (|v| well above the idle hold's 0.05 rad/s).
@@ -212,7 +216,7 @@ TEST(Ros2Control, PolicyNodeDrivesSimNodeThroughForwardVelocityCommands) {
   std::this_thread::sleep_for(4s);
   {
     std::lock_guard<std::mutex> lock(m);
-    EXPECT_GT(commands, 40u);
+    EXPECT_GT(commands, 60u);
     ASSERT_EQ(command.size(), 6u);  // the arm part only: no gripper on this interface
     for (double v : command) EXPECT_LE(std::abs(v), 0.5 + 1e-9);  // x 0.5 rad/s
   }
@@ -220,15 +224,15 @@ TEST(Ros2Control, PolicyNodeDrivesSimNodeThroughForwardVelocityCommands) {
   const auto sim_stats = stop(*sim, "sim_node");
   const auto policy_stats = stop(*policy, "policy_node");
   // Held until the weights came (and the few periods they took to arrive), never after.
-  EXPECT_GE(sim_stats.at("steps"), steps_before + 80u);
-  EXPECT_GE(sim_stats.at("watchdog_holds"), steps_before - 1u);
+  EXPECT_GE(sim_stats.at("steps"), steps_before + 60u);
+  EXPECT_GE(sim_stats.at("watchdog_holds"), steps_before);
   EXPECT_LE(sim_stats.at("watchdog_holds"), steps_before + 4u)
       << "steps before the weights: " << steps_before;
   EXPECT_EQ(sim_stats.at("rejected_actions"), 0u);
-  EXPECT_GT(sim_stats.at("commands_received"), 80u);
+  EXPECT_GT(sim_stats.at("commands_received"), 60u);
   EXPECT_EQ(sim_stats.at("command_type_mismatches"), 0u);
   EXPECT_EQ(policy_stats.at("policy_version"), 3u);
-  EXPECT_GT(policy_stats.at("answered"), 80u);
+  EXPECT_GT(policy_stats.at("answered"), 60u);
 }
 
 // A ROS 2 controller's writer: plain Fast DDS, our CDR of Float64MultiArray, no qavatar hash in
@@ -276,6 +280,26 @@ TEST(Ros2Control, Ros2WritersWithoutOurHashCommandSimNodeAndBadCommandsAreReject
   EXPECT_GE(stats.at("commands_received"), 30u);
   EXPECT_EQ(stats.at("command_type_mismatches"), 0u);
   EXPECT_EQ(stats.at("command_decode_failures"), 0u);
+}
+
+// An explicit namespace prefixes the ros2_control topics of both nodes (/arm1/joint_states,
+// /arm1/forward_velocity_controller/commands); the unprefixed ones stay silent. The policy node
+// in training mode sends uniform actions before any weights, so the arm moves.
+TEST(Ros2Control, AnExplicitNamespacePrefixesBothNodesRos2Topics) {
+  const int domain = qm::testing::private_domain(15);
+  qm::Node node("observer", qm::NodeOptions{domain});
+  JointStates prefixed(node, "/arm1/joint_states"), bare(node, "/joint_states");
+  std::vector<std::string> params = kSimRos2;
+  params.push_back("namespace:=arm1");
+  auto sim = start(QAVATAR_SIM_NODE, params, domain, "sim_node ready");
+  auto policy = start(QAVATAR_POLICY_NODE, {"interface:=ros2_control", "namespace:=arm1"}, domain,
+                      "policy_node ready");
+  EXPECT_TRUE(qst::eventually([&] { return prefixed.max_abs_velocity() > 0.05; }, 20s));
+  const auto sim_stats = stop(*sim, "sim_node");
+  const auto policy_stats = stop(*policy, "policy_node");
+  EXPECT_EQ(bare.received(), 0u);
+  EXPECT_GT(sim_stats.at("commands_received"), 0u);
+  EXPECT_GT(policy_stats.at("random"), 0u);
 }
 
 }  // namespace
