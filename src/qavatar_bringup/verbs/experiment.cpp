@@ -105,8 +105,8 @@ std::vector<Run> read_grid(const std::string& file, const std::string& qavatar, 
   const YAML::Node x = root["experiment"];
   if (!x || !x.IsMap()) throw qm::ConfigError(file + ": no 'experiment:' map");
   static const std::set<std::string> top = {"out", "jobs", "steps", "runs"};
-  static const std::set<std::string> entry = {"task",  "config", "source", "launch",
-                                              "methods", "seeds", "name"};
+  static const std::set<std::string> entry = {"task",    "config", "source", "launch",
+                                              "methods", "seeds",  "name"};
   for (const auto& kv : x) {
     if (!top.count(kv.first.as<std::string>()))
       throw qm::ConfigError(file + ":" + std::to_string(kv.first.Mark().line + 1) +
@@ -143,13 +143,15 @@ std::vector<Run> read_grid(const std::string& file, const std::string& qavatar, 
         r.dir = out + "/" + r.name;
         r.total_steps = steps;
         if (e["config"]) {
-          r.argv = {qavatar, "transfer", "--config", e["config"].as<std::string>(), "--method",
-                    method,  "--seed",   seed,       "--out",  r.dir};
+          r.argv = {qavatar,    "transfer", "--config", e["config"].as<std::string>(),
+                    "--method", method,     "--seed",   seed,
+                    "--out",    r.dir};
           if (e["source"]) r.argv.insert(r.argv.end(), {"--source", e["source"].as<std::string>()});
           if (steps > 0) r.argv.insert(r.argv.end(), {"--steps", std::to_string(steps)});
         } else {
-          r.argv = {qavatar, "launch", e["launch"].as<std::string>(), "method:=" + method,
-                    "seed:=" + seed, "out:=" + r.dir};
+          r.argv = {
+              qavatar,         "launch",       e["launch"].as<std::string>(), "method:=" + method,
+              "seed:=" + seed, "out:=" + r.dir};
           if (e["source"]) r.argv.push_back("source:=" + e["source"].as<std::string>());
           if (steps > 0) r.argv.push_back("steps:=" + std::to_string(steps));
         }
@@ -200,8 +202,7 @@ int64_t configured_steps(const Run& r) {
 
 void print_table(const std::vector<Run>& runs) {
   static const char* kState[] = {"queued", "running", "done", "failed"};
-  std::printf("%-34s %-8s %10s %10s %8s %9s\n", "run", "state", "steps", "total", "steps/s",
-              "ETA");
+  std::printf("%-34s %-8s %10s %10s %8s %9s\n", "run", "state", "steps", "total", "steps/s", "ETA");
   for (const Run& r : runs) {
     const auto [steps, fps] = progress_of(r);
     const int64_t total = r.total_steps > 0 ? r.total_steps : configured_steps(r);
@@ -211,8 +212,8 @@ void print_table(const std::vector<Run>& runs) {
       std::snprintf(eta, sizeof eta, "%ldh%02ldm", s / 3600, (s % 3600) / 60);
     }
     std::printf("%-34s %-8s %10lld %10s %8.1f %9s\n", r.name.c_str(), kState[r.state],
-                static_cast<long long>(steps), total > 0 ? std::to_string(total).c_str() : "-",
-                fps, eta);
+                static_cast<long long>(steps), total > 0 ? std::to_string(total).c_str() : "-", fps,
+                eta);
   }
   std::fflush(stdout);
 }
@@ -254,7 +255,10 @@ int main(int argc, char** argv) {
       for (const Run& r : runs) {
         std::string cmd;
         for (const auto& a : r.argv) cmd += (cmd.empty() ? "" : " ") + a;
-        std::printf("%-8s %s%s\n", r.state == Run::kDone ? "done" : interrupted(r) ? "resume" : "new",
+        std::printf("%-8s %s%s\n",
+                    r.state == Run::kDone ? "done"
+                    : interrupted(r)      ? "resume"
+                                          : "new",
                     cmd.c_str(), interrupted(r) && r.state != Run::kDone ? " (resumed)" : "");
       }
       return 0;
@@ -271,7 +275,9 @@ int main(int argc, char** argv) {
           r.state = finished(r) ? Run::kDone : Run::kFailed;
           if (stopping && !finished(r)) r.state = Run::kQueued;  // stopped, not failed
           std::printf("experiment: %s %s (exit %d; log %s.log)\n", r.name.c_str(),
-                      r.state == Run::kDone ? "finished" : stopping ? "stopped" : "FAILED",
+                      r.state == Run::kDone ? "finished"
+                      : stopping            ? "stopped"
+                                            : "FAILED",
                       r.exit_code, r.dir.c_str());
         }
       }
