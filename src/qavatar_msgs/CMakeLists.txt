@@ -92,9 +92,29 @@ add_library(qavatar_msgs_runtime
 target_link_libraries(qavatar_msgs_runtime PUBLIC qavatar_msgs_base qavatar_msgs_types)
 target_compile_options(qavatar_msgs_runtime PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_msgs_runtime PROPERTIES EXPORT_NAME runtime)
+# --- introspection: message printers and the type table behind `qavatar topic` / `node` ------
+add_library(qavatar_msgs_introspection
+  src/introspection/field_writer.cpp
+  src/introspection/graph.cpp
+  src/introspection/message_types.cpp
+  src/introspection/rate_window.cpp)
+target_link_libraries(qavatar_msgs_introspection PUBLIC qavatar_msgs_runtime)
+target_compile_options(qavatar_msgs_introspection PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_msgs_introspection PROPERTIES EXPORT_NAME introspection)
+add_library(qavatar_msgs::introspection ALIAS qavatar_msgs_introspection)
 add_library(qavatar_msgs::base ALIAS qavatar_msgs_base)
 add_library(qavatar_msgs::types ALIAS qavatar_msgs_types)
 add_library(qavatar_msgs::runtime ALIAS qavatar_msgs_runtime)
+
+# --- verbs: `qavatar topic`, `qavatar node` (found by the dispatcher in lib/qavatar/verbs) ---
+foreach(verb topic node)
+  add_executable(qavatar_msgs_verb_${verb} verbs/${verb}.cpp)
+  target_link_libraries(qavatar_msgs_verb_${verb} PRIVATE qavatar_msgs_introspection)
+  target_compile_options(qavatar_msgs_verb_${verb} PRIVATE ${QAVATAR_WARNINGS})
+  set_target_properties(qavatar_msgs_verb_${verb} PROPERTIES OUTPUT_NAME ${verb}
+                        RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/verbs)
+  install(TARGETS qavatar_msgs_verb_${verb} DESTINATION lib/qavatar/verbs)
+endforeach()
 
 # --- benchmark ------------------------------------------------------------------------------
 add_executable(bench_dds_roundtrip bench/dds_roundtrip.cpp)
@@ -123,7 +143,7 @@ install(DIRECTORY msg/ DESTINATION share/qavatar_msgs/msg)
 # asks for `base` never looks for Fast DDS.
 install(TARGETS qavatar_msgs_base EXPORT qavatar_msgs_baseTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
-install(TARGETS qavatar_msgs_types qavatar_msgs_runtime EXPORT qavatar_msgs_runtimeTargets
+install(TARGETS qavatar_msgs_types qavatar_msgs_runtime qavatar_msgs_introspection EXPORT qavatar_msgs_runtimeTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
 install(TARGETS bench_dds_roundtrip DESTINATION lib/qavatar/bench)
 install(EXPORT qavatar_msgs_baseTargets NAMESPACE qavatar_msgs:: DESTINATION share/qavatar_msgs/cmake)
@@ -154,4 +174,14 @@ if(BUILD_TESTING)
     add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
     set_tests_properties(${t} PROPERTIES TIMEOUT 120)
   endforeach()
+  # The introspection library and the `topic` / `node` verbs as separate processes.
+  add_executable(test_introspection test/test_introspection.cpp)
+  target_link_libraries(test_introspection PRIVATE qavatar_msgs_introspection GTest::gtest_main)
+  target_compile_options(test_introspection PRIVATE ${QAVATAR_WARNINGS})
+  target_compile_definitions(test_introspection PRIVATE
+    QAVATAR_TOPIC_VERB="$<TARGET_FILE:qavatar_msgs_verb_topic>"
+    QAVATAR_NODE_VERB="$<TARGET_FILE:qavatar_msgs_verb_node>"
+    QAVATAR_MSG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/msg")
+  add_test(NAME test_introspection COMMAND test_introspection --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_introspection.gtest.xml)
+  set_tests_properties(test_introspection PROPERTIES TIMEOUT 300)
 endif()

@@ -118,19 +118,36 @@ struct NodeImpl;
 
 // Discovery of other participants' writers: their announced layout hash (readers take samples
 // only from writers announcing theirs) and who else publishes on the topics this node writes.
+// Participants and readers are kept too, for Node::graph() (introspection).
 class Discovery final : public fdds::DomainParticipantListener {
  public:
   explicit Discovery(NodeImpl* node) : node_(node) {}
+  void on_participant_discovery(fdds::DomainParticipant*,
+                                rtps::ParticipantDiscoveryInfo&& info) override;
   void on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override;
+  void on_subscriber_discovery(fdds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override;
 
  private:
   NodeImpl* node_;
 };
 
-struct RemoteWriter {
-  std::string topic;  // DDS topic name
-  std::string hash;   // announced layout hash ("" when none)
-};
+std::string prefix_text(const rtps::GuidPrefix_t& prefix) {
+  std::ostringstream out;
+  out << prefix;
+  return out.str();
+}
+
+template <typename ProxyData>
+GraphEndpoint graph_endpoint(const ProxyData& data) {
+  GraphEndpoint e;
+  e.topic = data.topicName().to_string();
+  e.type = data.typeName().to_string();
+  e.type_hash = type_hash_from_user_data(data.m_qos.m_userData.data_vec());
+  e.participant = prefix_text(data.guid().guidPrefix);
+  e.reliable = data.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
+  e.transient_local = data.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS;
+  return e;
+}
 
 struct NodeImpl {
   std::string name;
@@ -140,7 +157,9 @@ struct NodeImpl {
   rtps::GuidPrefix_t own_prefix;
   // Discovery state, written by the discovery thread, read by listener threads.
   std::mutex discovery_mutex;
-  std::map<rtps::GUID_t, RemoteWriter> remote_writers;
+  std::map<rtps::GUID_t, GraphEndpoint> remote_writers;
+  std::map<rtps::GUID_t, GraphEndpoint> remote_readers;
+  std::map<rtps::GuidPrefix_t, std::string> remote_participants;  // prefix -> name
   std::map<std::string, int> local_writer_topics;  // DDS topic -> writers of this node
   Throttle foreign_writer_throttle{5.0};
   fdds::DomainParticipant* participant = nullptr;
@@ -208,8 +227,8 @@ struct NodeImpl {
       *announced = "(writer not discovered)";
       return false;
     }
-    *announced = it->second.hash.empty() ? "(none)" : it->second.hash;
-    return it->second.hash == hash;
+    *announced = it->second.type_hash.empty() ? "(none)" : it->second.type_hash;
+    return it->second.type_hash == hash;
   }
 
   size_t other_writers(const std::string& dds_topic) {
@@ -234,8 +253,7 @@ void Discovery::on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDis
     case rtps::WriterDiscoveryInfo::DISCOVERED_WRITER:
     case rtps::WriterDiscoveryInfo::CHANGED_QOS_WRITER: {
       const bool is_new = node_->remote_writers.count(guid) == 0;
-      node_->remote_writers[guid] = {
-          topic, type_hash_from_user_data(info.info.m_qos.m_userData.data_vec())};
+      node_->remote_writers[guid] = graph_endpoint(info.info);
       auto own = node_->local_writer_topics.find(topic);
       if (is_new && own != node_->local_writer_topics.end() && own->second > 0) {
         std::ostringstream who;
@@ -249,6 +267,40 @@ void Discovery::on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDis
     default:  // removed, dropped or ignored
       node_->remote_writers.erase(guid);
       break;
+  }
+}
+
+void Discovery::on_subscriber_discovery(fdds::DomainParticipant*,
+                                        rtps::ReaderDiscoveryInfo&& info) {
+  const rtps::GUID_t guid = info.info.guid();
+  if (guid.guidPrefix == node_->own_prefix) return;
+  std::lock_guard<std::mutex> lock(node_->discovery_mutex);
+  if (info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER) {
+    node_->remote_readers.erase(guid);
+  } else {
+    node_->remote_readers[guid] = graph_endpoint(info.info);
+  }
+}
+
+void Discovery::on_participant_discovery(fdds::DomainParticipant*,
+                                         rtps::ParticipantDiscoveryInfo&& info) {
+  const rtps::GuidPrefix_t prefix = info.info.m_guid.guidPrefix;
+  if (prefix == node_->own_prefix) return;
+  std::lock_guard<std::mutex> lock(node_->discovery_mutex);
+  switch (info.status) {
+    case rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT:
+    case rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT:
+      node_->remote_participants[prefix] = info.info.m_participantName.to_string();
+      break;
+    default: {  // removed or dropped: its endpoints went with it
+      node_->remote_participants.erase(prefix);
+      for (auto* endpoints : {&node_->remote_writers, &node_->remote_readers}) {
+        for (auto it = endpoints->begin(); it != endpoints->end();) {
+          it = it->first.guidPrefix == prefix ? endpoints->erase(it) : std::next(it);
+        }
+      }
+      break;
+    }
   }
 }
 
@@ -477,6 +529,17 @@ Node::~Node() = default;
 const std::string& Node::name() const { return impl_->name; }
 int Node::domain_id() const { return impl_->domain_id; }
 const Logger& Node::logger() const { return impl_->logger; }
+
+GraphSnapshot Node::graph() const {
+  GraphSnapshot g;
+  std::lock_guard<std::mutex> lock(impl_->discovery_mutex);
+  for (const auto& p : impl_->remote_participants) {
+    g.participants.push_back({detail::prefix_text(p.first), p.second});
+  }
+  for (const auto& w : impl_->remote_writers) g.writers.push_back(w.second);
+  for (const auto& r : impl_->remote_readers) g.readers.push_back(r.second);
+  return g;
+}
 
 std::unique_ptr<detail::Writer> Node::make_writer(const std::string& topic, const TypeInfo& type,
                                                   const Qos& qos) {

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "qavatar_msgs/logging.hpp"
 #include "qavatar_msgs/qos.hpp"
@@ -48,6 +49,28 @@ struct WriterStats {
   size_t other_writers = 0;       // writers of other participants on this topic right now
 };
 
+// What discovery has seen of the other participants of the domain (introspection:
+// `qavatar topic list`, `qavatar node list`, the QoS `qavatar topic echo` matches).
+struct GraphEndpoint {
+  std::string topic;        // DDS topic name ("rt/ur5e/observation")
+  std::string type;         // DDS type name ("qavatar_msgs::msg::dds_::Observation_")
+  std::string type_hash;    // announced layout hash ("" when none)
+  std::string participant;  // GUID prefix of its participant
+  bool reliable = false;
+  bool transient_local = false;
+};
+
+struct GraphParticipant {
+  std::string guid_prefix;
+  std::string name;  // DDS participant name (our nodes: the node name)
+};
+
+struct GraphSnapshot {
+  std::vector<GraphParticipant> participants;  // without this node's own participant
+  std::vector<GraphEndpoint> writers;
+  std::vector<GraphEndpoint> readers;
+};
+
 namespace detail {
 struct NodeImpl;
 class Writer;
@@ -78,6 +101,8 @@ class Node {
   const std::string& name() const;
   int domain_id() const;
   const Logger& logger() const;
+  // The other participants and their endpoints as discovered so far.
+  GraphSnapshot graph() const;
 
   // Every endpoint announces its type's layout hash in USER_DATA (see wire.hpp); readers take
   // samples only from writers announcing the same hash.

@@ -85,7 +85,7 @@ class Child {
   Child(const Child&) = delete;
   Child& operator=(const Child&) = delete;
 
-  // Next line of the child's stdout ("" at end of file).
+  // Next line of the child's stdout ("" at end of file, and for an empty line: see at_end()).
   std::string read_line() {
     char buf[4096];
     if (fgets(buf, sizeof buf, out_) == nullptr) return "";
@@ -93,6 +93,8 @@ class Child {
     if (!s.empty() && s.back() == '\n') s.pop_back();
     return s;
   }
+  // Whether the child's stdout reached end of file.
+  bool at_end() const { return std::feof(out_) != 0; }
   void signal(int sig) { kill(pid_, sig); }
   // Exit code, or -1 when it did not exit within the timeout.
   int wait(std::chrono::duration<double> timeout) {
