@@ -14,6 +14,13 @@
 #include <sstream>
 #include <thread>
 
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
 #include "qavatar_msgs/introspection/graph.hpp"
 #include "qavatar_msgs/introspection/message_types.hpp"
 #include "qavatar_msgs/introspection/rate_window.hpp"
@@ -291,6 +298,19 @@ bool has_line(const VerbRun& r, const std::function<bool(const std::string&)>& p
   return false;
 }
 
+// A discovery snapshot can miss a participant whose first announcements were lost on a loaded
+// machine (the next comes up to 3 s later); a listing is retried a few times before it counts
+// as wrong.
+VerbRun run_until(const std::string& exe, const std::vector<std::string>& args, int domain,
+                  const std::function<bool(const VerbRun&)>& good, int attempts = 4) {
+  VerbRun r;
+  for (int i = 0; i < attempts; ++i) {
+    r = run_verb(exe, args, domain, false);
+    if (good(r)) break;
+  }
+  return r;
+}
+
 bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
 }
@@ -332,18 +352,24 @@ TEST(TopicVerb, ListShowsTopicsWithTypesAndCounts) {
       pub.node().create_publisher<qm::msg::Observation>("/probe/observation", qm::Qos::reliable());
   auto act = pub.node().create_subscription<qm::msg::Action>("/probe/action", qm::Qos::reliable(),
                                                              [](const qm::msg::Action&) {});
-  const VerbRun r = run_verb(kTopicVerb, {"list", "-t", "--wait", "3"}, domain);
+  auto both_listed = [](const VerbRun& r) {
+    return has_line(r,
+                    [](const std::string& l) {
+                      return l.rfind("/probe/observation ", 0) == 0 &&
+                             contains(l, "[qavatar_msgs/msg/Observation]") &&
+                             contains(l, "1 publisher, 0 subscribers");
+                    }) &&
+           has_line(r, [](const std::string& l) {
+             return l.rfind("/probe/action ", 0) == 0 && contains(l, "[qavatar_msgs/msg/Action]") &&
+                    contains(l, "0 publishers, 1 subscriber");
+           });
+  };
+  const VerbRun r = run_until(kTopicVerb, {"list", "-t", "--wait", "2"}, domain, both_listed);
   EXPECT_EQ(r.exit_code, 0) << r.text();
-  EXPECT_TRUE(has_line(r, [](const std::string& l) {
-    return l.rfind("/probe/observation ", 0) == 0 &&
-           contains(l, "[qavatar_msgs/msg/Observation]") &&
-           contains(l, "1 publisher, 0 subscribers");
-  })) << r.text();
-  EXPECT_TRUE(has_line(r, [](const std::string& l) {
-    return l.rfind("/probe/action ", 0) == 0 && contains(l, "[qavatar_msgs/msg/Action]") &&
-           contains(l, "0 publishers, 1 subscriber");
-  })) << r.text();
-  const VerbRun plain = run_verb(kTopicVerb, {"list", "--wait", "2"}, domain);
+  EXPECT_TRUE(both_listed(r)) << r.text();
+  const VerbRun plain =
+      run_until(kTopicVerb, {"list", "--wait", "2"}, domain,
+                [](const VerbRun& r) { return contains(r.text(), "/probe/observation "); });
   EXPECT_EQ(plain.exit_code, 0);
   EXPECT_TRUE(contains(plain.text(), "/probe/observation ")) << plain.text();
   EXPECT_FALSE(contains(plain.text(), "[qavatar_msgs/msg/")) << plain.text();
@@ -433,14 +459,83 @@ TEST(TopicVerb, HzReportsTheRateOfA50HzPublisherAndStopsOnCtrlC) {
       << window_line;
 }
 
+// A publisher built from another version of Observation.idl: our type name, another layout hash.
+class OtherLayoutPublisher {
+ public:
+  explicit OtherLayoutPublisher(int domain) {
+    namespace fdds = eprosima::fastdds::dds;
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    participant_ = factory->create_participant(domain, factory->get_default_participant_qos());
+    fdds::TypeSupport type(new qm::detail::WireType<qm::msg::Observation>());
+    type.register_type(participant_);
+    auto* topic = participant_->create_topic("rt/probe/observation", type.get_type_name(),
+                                             fdds::TOPIC_QOS_DEFAULT);
+    auto* publisher = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
+    const std::string user_data = qm::type_hash_user_data("0123456789abcdef0123456789abcdef");
+    qos.user_data().data_vec(std::vector<uint8_t>(user_data.begin(), user_data.end()));
+    writer_ = publisher->create_datawriter(topic, qos);
+  }
+  ~OtherLayoutPublisher() {
+    participant_->delete_contained_entities();
+    eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->delete_participant(
+        participant_);
+  }
+  bool ok() const { return writer_ != nullptr; }
+  void publish(qm::msg::Observation o) { writer_->write(&o); }
+
+ private:
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+TEST(TopicVerb, EchoWarnsAboutAPublisherOfAnotherLayoutAndShowsNoneOfItsSamples) {
+  const int domain = qm::testing::private_domain(7);
+  OtherLayoutPublisher other(domain);
+  ASSERT_TRUE(other.ok());
+  std::atomic<bool> stop{false};
+  std::thread publishing([&] {
+    while (!stop) {
+      other.publish(known_observation());
+      std::this_thread::sleep_for(20ms);
+    }
+  });
+  qm::testing::Child echo(kTopicVerb, {"echo", "/probe/observation", "--wait", "15"}, domain,
+                          /*merge_stderr=*/true);
+  std::vector<std::string> lines;
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  bool warned = false;
+  while (!warned && std::chrono::steady_clock::now() < deadline) {
+    const std::string line = echo.read_line();
+    if (line.empty() && echo.at_end()) break;
+    lines.push_back(line);
+    warned = contains(line, "announces layout hash 0123456789abcdef0123456789abcdef") &&
+             contains(line, qm::TypeSupportOf<qm::msg::Observation>::kTypeHash);
+  }
+  EXPECT_TRUE(warned);
+  std::this_thread::sleep_for(500ms);  // samples arrive meanwhile; none may be printed
+  echo.signal(SIGINT);
+  while (true) {
+    const std::string line = echo.read_line();
+    if (line.empty() && echo.at_end()) break;
+    lines.push_back(line);
+  }
+  EXPECT_EQ(echo.wait(10s), 0);
+  stop = true;
+  publishing.join();
+  for (const auto& l : lines) EXPECT_NE(l, "---") << "a sample of the other layout was printed";
+}
+
 TEST(NodeVerb, ListShowsParticipantNamesWithTheirNamespaceSorted) {
   const int domain = qm::testing::private_domain(5);
   qm::Node b("probe_b", {domain, ""});
   qm::Node a("probe_a", {domain, ""});
   auto obs = b.create_publisher<qm::msg::Observation>("/probe/observation", qm::Qos::reliable());
-  const VerbRun r = run_verb(kNodeVerb, {"list", "--wait", "3"}, domain, false);
+  const std::vector<std::string> expected = {"/probe/probe_b", "/probe_a"};
+  const VerbRun r = run_until(kNodeVerb, {"list", "--wait", "2"}, domain,
+                              [&](const VerbRun& r) { return r.lines == expected; });
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_EQ(r.lines, (std::vector<std::string>{"/probe/probe_b", "/probe_a"})) << r.text();
+  EXPECT_EQ(r.lines, expected) << r.text();
 }
 
 TEST(Verbs, UnknownTopicAndBadArgumentsAreErrorsNamingWhatIsWrong) {

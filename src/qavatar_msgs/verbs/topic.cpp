@@ -70,16 +70,23 @@ int list(ArgCursor& args, qm::ShutdownSignal& shutdown) {
   qm::Node node(kCliNodeName);
   if (!wait_discovery(shutdown, wait_s)) return qm::kExitSuccess;
   const auto topics = qi::summarize_topics(node.graph());
-  size_t width = 0;
-  for (const auto& t : topics) width = std::max(width, t.name.size());
+  auto type_text = [](const qi::TopicSummary& t) {
+    std::string s = "[";
+    for (size_t i = 0; i < t.types.size(); ++i) {
+      s += (i > 0 ? ", " : "") + qi::ros_type_name(t.types[i]);
+    }
+    return s + "]";
+  };
+  size_t name_width = 0, type_width = 0;
   for (const auto& t : topics) {
-    std::cout << t.name << std::string(width - t.name.size() + 2, ' ');
+    name_width = std::max(name_width, t.name.size());
+    type_width = std::max(type_width, type_text(t).size());
+  }
+  for (const auto& t : topics) {
+    std::cout << t.name << std::string(name_width - t.name.size() + 2, ' ');
     if (show_types) {
-      std::cout << "[";
-      for (size_t i = 0; i < t.types.size(); ++i) {
-        std::cout << (i > 0 ? ", " : "") << qi::ros_type_name(t.types[i]);
-      }
-      std::cout << "]  ";
+      const std::string type = type_text(t);
+      std::cout << type << std::string(type_width - type.size() + 2, ' ');
     }
     std::cout << plural(t.publishers, "publisher") << ", " << plural(t.subscribers, "subscriber")
               << "\n";
