@@ -94,40 +94,59 @@ int list(ArgCursor& args, qm::ShutdownSignal& shutdown) {
   return qm::kExitSuccess;
 }
 
-struct Resolved {
-  const qi::MessageType* type = nullptr;  // nullptr: Ctrl-C during the wait
+// What echo and hz share: the topic, how long to look for it, and what they found.
+struct TopicTarget {
+  std::string topic;
+  double wait_s = 2.0;
+  const qi::MessageType* type = nullptr;  // stays nullptr when Ctrl-C came during the wait
   qm::Qos qos;
 };
 
-// The type and reader QoS for `topic`, from the writers discovery finds within `wait_s` (or,
-// without writers, from its readers). Throws std::runtime_error when the topic is not found or
-// its type is not one of ours.
-Resolved resolve(qm::Node& node, qm::ShutdownSignal& shutdown, const std::string& topic,
-                 double wait_s, const char* verb) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
-  std::vector<qm::GraphEndpoint> writers, readers;
+// Consumes `--wait S` or the TOPIC argument; false for anything else.
+bool target_argument(ArgCursor& args, const char* verb, TopicTarget* target) {
+  std::string value;
+  if (args.option("--wait", nullptr, &value)) {
+    target->wait_s = qm::verbs::parse_seconds("--wait", value);
+    return true;
+  }
+  if (args.peek()[0] == '-') return false;
+  if (!target->topic.empty()) throw qm::verbs::unknown_argument(verb, args.peek());
+  target->topic = args.next();
+  return true;
+}
+
+void check_topic(const TopicTarget& target, const char* verb) {
+  if (target.topic.empty()) {
+    throw qm::ConfigError(std::string(verb) + " needs a TOPIC (e.g. /ur5e/observation)");
+  }
+  qm::dds_topic_name(target.topic);  // ConfigError naming what is wrong with the name
+}
+
+// The writers of `topic` discovery finds within `wait_s` (readers only when it finds none);
+// false on Ctrl-C.
+bool discover(qm::Node& node, qm::ShutdownSignal& shutdown, const TopicTarget& target,
+              std::vector<qm::GraphEndpoint>* writers, std::vector<qm::GraphEndpoint>* readers) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(target.wait_s);
   while (true) {
     const qm::GraphSnapshot g = node.graph();
-    writers = qi::writers_on(g, topic);
-    readers = qi::readers_on(g, topic);
-    if (!writers.empty() || std::chrono::steady_clock::now() >= deadline) break;
-    if (shutdown.wait_for(std::chrono::milliseconds(50))) return {};
+    *writers = qi::writers_on(g, target.topic);
+    *readers = qi::readers_on(g, target.topic);
+    if (!writers->empty() || std::chrono::steady_clock::now() >= deadline) break;
+    if (shutdown.wait_for(std::chrono::milliseconds(50))) return false;
   }
-  if (!writers.empty()) {
-    // Other writers of the topic are usually discovered in the same burst; let them arrive so
-    // the QoS fits all of them.
-    if (shutdown.wait_for(std::chrono::milliseconds(200))) return {};
-    writers = qi::writers_on(node.graph(), topic);
-  }
-  const auto& typed = writers.empty() ? readers : writers;
-  if (typed.empty()) {
-    std::ostringstream why;
-    why << "topic '" << topic << "' not found on domain " << node.domain_id() << " after " << wait_s
-        << " s (no publisher or subscriber; see 'qavatar topic list')";
-    throw std::runtime_error(why.str());
-  }
+  if (writers->empty()) return true;
+  // Other writers of the topic usually come in the same burst; the QoS must fit them all.
+  if (shutdown.wait_for(std::chrono::milliseconds(200))) return false;
+  *writers = qi::writers_on(node.graph(), target.topic);
+  return true;
+}
+
+// Our type among those announced on the topic; throws when there is none.
+const qi::MessageType* pick_type(const std::vector<qm::GraphEndpoint>& endpoints,
+                                 const std::string& topic, const char* verb) {
   std::set<std::string> types;
-  for (const auto& e : typed) types.insert(e.type);
+  for (const auto& e : endpoints) types.insert(e.type);
   const qi::MessageType* type = nullptr;
   for (const auto& t : types) {
     if (type == nullptr) type = qi::find_message_type(t);
@@ -139,31 +158,44 @@ Resolved resolve(qm::Node& node, qm::ShutdownSignal& shutdown, const std::string
                              ", which qavatar topic cannot decode (known: " + known + ")");
   }
   if (types.size() > 1) {
-    std::cerr << "qavatar topic " << verb << ": warning: " << topic << " carries " << types.size()
-              << " types; showing " << type->ros_name << "\n";
+    std::cerr << verb << ": warning: " << topic << " carries " << types.size() << " types; showing "
+              << type->ros_name << "\n";
   }
+  return type;
+}
+
+// Fills the type and reader QoS of `target` from discovery (see --help). Throws
+// std::runtime_error when the topic is not found or its type is not one of ours.
+void resolve(qm::Node& node, qm::ShutdownSignal& shutdown, const char* verb, TopicTarget* target) {
+  std::vector<qm::GraphEndpoint> writers, readers;
+  if (!discover(node, shutdown, *target, &writers, &readers)) return;
+  if (writers.empty() && readers.empty()) {
+    std::ostringstream why;
+    why << "topic '" << target->topic << "' not found on domain " << node.domain_id() << " after "
+        << target->wait_s << " s (no publisher or subscriber; see 'qavatar topic list')";
+    throw std::runtime_error(why.str());
+  }
+  const qi::MessageType* type = pick_type(writers.empty() ? readers : writers, target->topic, verb);
   for (const auto& w : writers) {
     if (w.type == type->dds_name && w.type_hash != type->type_hash) {
-      std::cerr << "qavatar topic " << verb << ": warning: a publisher of " << topic
+      std::cerr << verb << ": warning: a publisher of " << target->topic
                 << " announces layout hash " << (w.type_hash.empty() ? "(none)" : w.type_hash)
                 << ", this build's " << type->ros_name << " has " << type->type_hash
                 << ": its samples are not shown (built from another msg/*.idl?)\n";
     }
   }
-  Resolved r;
-  r.type = type;
-  r.qos = qi::reader_qos_for(writers);
   if (writers.empty()) {
-    std::cerr << "qavatar topic " << verb << ": " << topic
+    std::cerr << verb << ": " << target->topic
               << " has no publisher yet; waiting for one (reliable, volatile)\n";
   }
-  return r;
+  target->type = type;
+  target->qos = qi::reader_qos_for(writers);
 }
 
 int echo(ArgCursor& args, qm::ShutdownSignal& shutdown) {
-  std::string topic;
+  const char* verb = "qavatar topic echo";
+  TopicTarget target;
   size_t limit = 0;  // samples to print, 0: until Ctrl-C
-  double wait_s = 2.0;
   qi::PrintOptions options;
   std::string value;
   while (!args.done()) {
@@ -173,20 +205,14 @@ int echo(ArgCursor& args, qm::ShutdownSignal& shutdown) {
       limit = qm::verbs::parse_count("-n", value, 1);
     } else if (args.option("--field-limit", nullptr, &value)) {
       options.field_limit = qm::verbs::parse_count("--field-limit", value, 0);
-    } else if (args.option("--wait", nullptr, &value)) {
-      wait_s = qm::verbs::parse_seconds("--wait", value);
-    } else if (args.peek()[0] == '-' || !topic.empty()) {
-      throw qm::verbs::unknown_argument("qavatar topic echo", args.peek());
-    } else {
-      topic = args.next();
+    } else if (!target_argument(args, verb, &target)) {
+      throw qm::verbs::unknown_argument(verb, args.peek());
     }
   }
-  if (topic.empty())
-    throw qm::ConfigError("qavatar topic echo needs a TOPIC (e.g. /ur5e/observation)");
-  qm::dds_topic_name(topic);  // ConfigError naming what is wrong with it
+  check_topic(target, verb);
   qm::Node node(kCliNodeName);
-  const Resolved r = resolve(node, shutdown, topic, wait_s, "echo");
-  if (r.type == nullptr) return qm::kExitSuccess;
+  resolve(node, shutdown, verb, &target);
+  if (target.type == nullptr) return qm::kExitSuccess;
 
   // Samples are printed on the listener thread (the callback's reference dies with it) and
   // written to stdout from this one, which also stops after `limit`.
@@ -194,12 +220,15 @@ int echo(ArgCursor& args, qm::ShutdownSignal& shutdown) {
   std::condition_variable arrived;
   std::deque<std::string> pending;
   size_t accepted = 0;
-  auto sub = r.type->subscribe(node, topic, r.qos, [&](const qi::Sample& sample) {
+  auto sub = target.type->subscribe(node, target.topic, target.qos, [&](const qi::Sample& sample) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (limit > 0 && accepted >= limit) return;  // not printed: it will not be shown
+      ++accepted;
+    }
     std::ostringstream text;
     sample.print(text, options);
     std::lock_guard<std::mutex> lock(mutex);
-    if (limit > 0 && accepted >= limit) return;
-    ++accepted;
     pending.push_back(text.str());
     arrived.notify_one();
   });
@@ -217,32 +246,26 @@ int echo(ArgCursor& args, qm::ShutdownSignal& shutdown) {
 }
 
 int hz(ArgCursor& args, qm::ShutdownSignal& shutdown) {
-  std::string topic;
+  const char* verb = "qavatar topic hz";
+  TopicTarget target;
   size_t window = 10000;
-  double wait_s = 2.0;
   std::string value;
   while (!args.done()) {
     if (args.option("--window", "-w", &value)) {
       window = qm::verbs::parse_count("--window", value, 1);
-    } else if (args.option("--wait", nullptr, &value)) {
-      wait_s = qm::verbs::parse_seconds("--wait", value);
-    } else if (args.peek()[0] == '-' || !topic.empty()) {
-      throw qm::verbs::unknown_argument("qavatar topic hz", args.peek());
-    } else {
-      topic = args.next();
+    } else if (!target_argument(args, verb, &target)) {
+      throw qm::verbs::unknown_argument(verb, args.peek());
     }
   }
-  if (topic.empty())
-    throw qm::ConfigError("qavatar topic hz needs a TOPIC (e.g. /ur5e/observation)");
-  qm::dds_topic_name(topic);
+  check_topic(target, verb);
   qm::Node node(kCliNodeName);
-  const Resolved r = resolve(node, shutdown, topic, wait_s, "hz");
-  if (r.type == nullptr) return qm::kExitSuccess;
+  resolve(node, shutdown, verb, &target);
+  if (target.type == nullptr) return qm::kExitSuccess;
 
   std::mutex mutex;
   qi::RateWindow rates(window);
   const auto start = std::chrono::steady_clock::now();
-  auto sub = r.type->subscribe(node, topic, r.qos, [&](const qi::Sample&) {
+  auto sub = target.type->subscribe(node, target.topic, target.qos, [&](const qi::Sample&) {
     const double t =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::lock_guard<std::mutex> lock(mutex);
