@@ -459,14 +459,18 @@ TEST(TopicVerb, HzReportsTheRateOfA50HzPublisherAndStopsOnCtrlC) {
       << window_line;
 }
 
-// A publisher built from another version of Observation.idl: our type name, another layout hash.
+// A plain Fast DDS publisher of Observation's bytes on /probe/observation. By default as one
+// built from another version of Observation.idl (our type name, another layout hash); with
+// `type_name`, as a foreign type.
 class OtherLayoutPublisher {
  public:
-  explicit OtherLayoutPublisher(int domain) {
+  explicit OtherLayoutPublisher(int domain, const std::string& type_name = "") {
     namespace fdds = eprosima::fastdds::dds;
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     participant_ = factory->create_participant(domain, factory->get_default_participant_qos());
-    fdds::TypeSupport type(new qm::detail::WireType<qm::msg::Observation>());
+    auto* wire = new qm::detail::WireType<qm::msg::Observation>();
+    if (!type_name.empty()) wire->setName(type_name.c_str());
+    fdds::TypeSupport type(wire);
     type.register_type(participant_);
     auto* topic = participant_->create_topic("rt/probe/observation", type.get_type_name(),
                                              fdds::TOPIC_QOS_DEFAULT);
@@ -524,6 +528,47 @@ TEST(TopicVerb, EchoWarnsAboutAPublisherOfAnotherLayoutAndShowsNoneOfItsSamples)
   stop = true;
   publishing.join();
   for (const auto& l : lines) EXPECT_NE(l, "---") << "a sample of the other layout was printed";
+}
+
+TEST(TopicVerb, EchoOfAForeignTypeIsAnErrorNamingTheType) {
+  const int domain = qm::testing::private_domain(8);
+  OtherLayoutPublisher foreign(domain, "vendor::msg::dds_::Pose_");
+  ASSERT_TRUE(foreign.ok());
+  const VerbRun r = run_verb(kTopicVerb, {"echo", "/probe/observation", "--wait", "15"}, domain);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(contains(r.text(), "has type vendor/msg/Pose, which qavatar topic cannot decode"))
+      << r.text();
+}
+
+TEST(TopicVerb, EchoOfATopicWithOnlySubscribersWaitsForItsFirstPublisher) {
+  const int domain = qm::testing::private_domain(9);
+  qm::Node sim("probe_sim", {domain, ""});
+  auto actions = sim.create_subscription<qm::msg::Action>("/probe/action", qm::Qos::reliable(),
+                                                          [](const qm::msg::Action&) {});
+  qm::testing::Child echo(kTopicVerb, {"echo", "/probe/action", "--once", "--wait", "15"}, domain,
+                          /*merge_stderr=*/true);
+  std::vector<std::string> lines;
+  bool waiting = false;
+  while (!waiting) {
+    const std::string line = echo.read_line();
+    if (line.empty() && echo.at_end()) break;
+    waiting = contains(line, "/probe/action has no publisher yet");
+  }
+  ASSERT_TRUE(waiting);
+  RatePublisher policy(domain, "probe_policy", 50);
+  auto pub = policy.node().create_publisher<qm::msg::Action>("/probe/action", qm::Qos::reliable());
+  qm::msg::Action a;
+  a.policy_version(5);
+  policy.start([&] { pub->publish(a); });
+  while (true) {
+    const std::string line = echo.read_line();
+    if (line.empty() && echo.at_end()) break;
+    lines.push_back(line);
+  }
+  EXPECT_EQ(echo.wait(10s), 0);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines[lines.size() - 2], "policy_version: 5");
+  EXPECT_EQ(lines.back(), "---");
 }
 
 TEST(NodeVerb, ListShowsParticipantNamesWithTheirNamespaceSorted) {

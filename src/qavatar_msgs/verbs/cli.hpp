@@ -57,13 +57,13 @@ class ArgCursor {
   int i_;
 };
 
-// A duration in seconds: finite and >= 0.
+// A duration in seconds: 0 to 1e6 (larger ones would overflow the clocks' durations).
 inline double parse_seconds(const std::string& flag, const std::string& text) {
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(v) || v < 0) {
-    throw ConfigError(flag + " '" + text + "' is not a duration in seconds (a number >= 0)");
+  if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(v) || v < 0 || v > 1e6) {
+    throw ConfigError(flag + " '" + text + "' is not a duration in seconds (0 to 1e6)");
   }
   return v;
 }

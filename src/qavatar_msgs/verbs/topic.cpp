@@ -39,7 +39,7 @@ const char* kUsage =
     "         best effort, volatile or transient local) follow the topic's publishers.\n"
     "         --once: the first sample only; -n N: the first N; --field-limit K: elements\n"
     "         shown per sequence (default 16, 0: all); --wait S: how long to look for the\n"
-    "         topic (default 2 s)\n"
+    "         topic (default 2 s; a topic with subscribers only is taken after 1 s)\n"
     "  hz     the receive rate over the last N periods (--window, default 10000): average\n"
     "         rate, min, max and standard deviation of the periods, every second\n"
     "Ctrl-C stops echo and hz. Exit codes: 0 success, 1 runtime failure (e.g. the topic is not\n"
@@ -122,17 +122,24 @@ void check_topic(const TopicTarget& target, const char* verb) {
   qm::dds_topic_name(target.topic);  // ConfigError naming what is wrong with the name
 }
 
-// The writers of `topic` discovery finds within `wait_s` (readers only when it finds none);
-// false on Ctrl-C.
+// The writers of `topic` discovery finds within `wait_s`, and its readers. A topic seen only
+// through readers is taken 1 s later if no writer came meanwhile (its writers usually follow
+// at once; a topic nobody publishes yet should not cost the whole wait). False on Ctrl-C.
 bool discover(qm::Node& node, qm::ShutdownSignal& shutdown, const TopicTarget& target,
               std::vector<qm::GraphEndpoint>* writers, std::vector<qm::GraphEndpoint>* readers) {
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(target.wait_s);
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                  std::chrono::duration<double>(target.wait_s));
+  bool seen = false;
   while (true) {
     const qm::GraphSnapshot g = node.graph();
     *writers = qi::writers_on(g, target.topic);
     *readers = qi::readers_on(g, target.topic);
-    if (!writers->empty() || std::chrono::steady_clock::now() >= deadline) break;
+    if (!seen && !readers->empty()) {
+      seen = true;
+      deadline = std::min(deadline, Clock::now() + std::chrono::seconds(1));
+    }
+    if (!writers->empty() || Clock::now() >= deadline) break;
     if (shutdown.wait_for(std::chrono::milliseconds(50))) return false;
   }
   if (writers->empty()) return true;
