@@ -222,15 +222,22 @@ int echo(ArgCursor& args, qm::ShutdownSignal& shutdown) {
   if (target.type == nullptr) return qm::kExitSuccess;
 
   // Samples are printed on the listener thread (the callback's reference dies with it) and
-  // written to stdout from this one, which also stops after `limit`.
+  // written to stdout from this one, without the lock: a slow stdout (a pager) must not stall
+  // the DDS thread. Past kMaxPending unwritten samples the newest are dropped and counted.
+  constexpr size_t kMaxPending = 1000;
   std::mutex mutex;
   std::condition_variable arrived;
   std::deque<std::string> pending;
   size_t accepted = 0;
+  uint64_t dropped = 0;
   auto sub = target.type->subscribe(node, target.topic, target.qos, [&](const qi::Sample& sample) {
     {
       std::lock_guard<std::mutex> lock(mutex);
       if (limit > 0 && accepted >= limit) return;  // not printed: it will not be shown
+      if (pending.size() >= kMaxPending) {
+        ++dropped;
+        return;
+      }
       ++accepted;
     }
     std::ostringstream text;
@@ -240,12 +247,23 @@ int echo(ArgCursor& args, qm::ShutdownSignal& shutdown) {
     arrived.notify_one();
   });
   size_t printed = 0;
+  uint64_t dropped_reported = 0;
   while (!shutdown.requested() && (limit == 0 || printed < limit)) {
-    std::unique_lock<std::mutex> lock(mutex);
-    arrived.wait_for(lock, std::chrono::milliseconds(100), [&] { return !pending.empty(); });
-    while (!pending.empty()) {
-      std::cout << pending.front() << "---\n" << std::flush;
-      pending.pop_front();
+    std::deque<std::string> batch;
+    uint64_t dropped_now = 0;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      arrived.wait_for(lock, std::chrono::milliseconds(100), [&] { return !pending.empty(); });
+      batch.swap(pending);
+      dropped_now = dropped;
+    }
+    if (dropped_now > dropped_reported) {
+      std::cerr << verb << ": output too slow, " << dropped_now - dropped_reported
+                << " sample(s) not shown\n";
+      dropped_reported = dropped_now;
+    }
+    for (const auto& text : batch) {
+      std::cout << text << "---\n" << std::flush;
       ++printed;
     }
   }
