@@ -5,12 +5,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
-#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -129,24 +129,41 @@ TEST(Printer, ScalarTextFollowsYaml) {
   EXPECT_EQ(qi::scalar_text(uint64_t{18446744073709551615u}), "18446744073709551615");
 }
 
-// struct name -> field names in order, from every msg/*.idl (comments removed).
+bool is_word(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; }
+
+// The identifier that ends `text` (before an array bound "[3]" and spaces), or "".
+std::string last_word(std::string text) {
+  const size_t bracket = text.rfind('[');
+  if (bracket != std::string::npos) text.resize(bracket);
+  size_t end = text.size();
+  while (end > 0 && std::isspace(static_cast<unsigned char>(text[end - 1])) != 0) --end;
+  size_t start = end;
+  while (start > 0 && is_word(text[start - 1])) --start;
+  return text.substr(start, end - start);
+}
+
+// struct name -> field names in order, from every msg/*.idl (comments removed). A small hand
+// parser for our IDL subset (std::regex draws -Wmaybe-uninitialized from GCC 12 in the
+// sanitizer build).
 std::map<std::string, std::vector<std::string>> idl_structs() {
   std::map<std::string, std::vector<std::string>> out;
   for (const auto& f : std::filesystem::directory_iterator(QAVATAR_MSG_DIR)) {
     if (f.path().extension() != ".idl") continue;
     std::ifstream in(f.path());
-    std::stringstream buf;
-    buf << in.rdbuf();
-    const std::string text = std::regex_replace(buf.str(), std::regex("//[^\n]*"), "");
-    const std::regex structure("struct\\s+(\\w+)\\s*\\{([^}]*)\\}");
-    for (std::sregex_iterator it(text.begin(), text.end(), structure), end; it != end; ++it) {
-      std::vector<std::string>& fields = out[(*it)[1]];
-      std::stringstream body((*it)[2].str());
+    std::string text, line;
+    while (std::getline(in, line)) text += line.substr(0, line.find("//")) + "\n";
+    for (size_t pos = text.find("struct"); pos != std::string::npos;
+         pos = text.find("struct", pos + 1)) {
+      if ((pos > 0 && is_word(text[pos - 1])) || is_word(text[pos + 6])) continue;
+      const size_t open = text.find('{', pos);
+      const size_t close = text.find('}', open);
+      if (open == std::string::npos || close == std::string::npos) break;
+      std::vector<std::string>& fields = out[last_word(text.substr(pos + 6, open - pos - 6))];
+      std::stringstream body(text.substr(open + 1, close - open - 1));
       std::string member;
       while (std::getline(body, member, ';')) {
-        const std::regex last_word("(\\w+)\\s*(\\[[^\\]]*\\])?\\s*$");
-        std::smatch m;
-        if (std::regex_search(member, m, last_word)) fields.push_back(m[1]);
+        const std::string name = last_word(member);
+        if (!name.empty()) fields.push_back(name);
       }
     }
   }
