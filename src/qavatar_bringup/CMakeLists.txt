@@ -48,6 +48,19 @@ target_compile_options(qavatar_verb_launch PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_verb_launch PROPERTIES OUTPUT_NAME launch)
 install(TARGETS qavatar_verb_launch DESTINATION lib/qavatar/verbs)
 
+# --- `qavatar report`: statistics, SVG charts and the HTML/CSV/JSON writers; yaml-cpp and
+# msgs' base only, like the launcher (it reads run directories, it trains nothing).
+add_library(qavatar_report STATIC report/stats.cpp report/run_data.cpp report/svg_plot.cpp
+            report/analysis.cpp report/html_page.cpp report/exports.cpp)
+target_include_directories(qavatar_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(qavatar_report PUBLIC qavatar_msgs::base)
+target_compile_options(qavatar_report PRIVATE ${QAVATAR_WARNINGS})
+add_executable(qavatar_verb_report verbs/report.cpp)
+target_link_libraries(qavatar_verb_report PRIVATE qavatar_report)
+target_compile_options(qavatar_verb_report PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_verb_report PROPERTIES OUTPUT_NAME report)
+install(TARGETS qavatar_verb_report DESTINATION lib/qavatar/verbs)
+
 install(PROGRAMS scripts/qavatar DESTINATION bin)
 install(PROGRAMS bench/graph.sh DESTINATION lib/qavatar/bench RENAME bench_graph)
 install(DIRECTORY sources/ DESTINATION share/qavatar_bringup/sources)
@@ -82,6 +95,23 @@ if(BUILD_TESTING)
              --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
     set_tests_properties(${t} PROPERTIES TIMEOUT 30)
   endforeach()
+  # `qavatar report`: its statistics against hand-computed values, and the page as headless
+  # Chromium draws it (skipped without chromium unless CI is set).
+  find_package(PNG REQUIRED)
+  foreach(t test_report_stats test_report_render)
+    add_executable(${t} test/${t}.cpp)
+    target_link_libraries(${t} PRIVATE qavatar_report GTest::gtest_main)
+    target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})
+    add_test(NAME ${t} COMMAND ${t}
+             --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
+  endforeach()
+  target_link_libraries(test_report_render PRIVATE PNG::PNG)
+  set_tests_properties(test_report_stats PROPERTIES TIMEOUT 30)
+  set_tests_properties(test_report_render PROPERTIES TIMEOUT 90)
+  # The verb on the committed runs of docs/results: files written, exit codes.
+  add_test(NAME test_report_verb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_report_verb.sh
+           $<TARGET_FILE:qavatar_verb_report> ${CMAKE_CURRENT_SOURCE_DIR}/../../docs/results)
+  set_tests_properties(test_report_verb PROPERTIES TIMEOUT 60)
   # The launcher must stay light: neither LibTorch nor Fast DDS among its linked libraries
   # (yaml-cpp must be listed, so an empty or failed readelf cannot pass).
   add_test(NAME test_launch_links_light

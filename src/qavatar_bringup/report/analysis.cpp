@@ -1,0 +1,227 @@
+#include "report/analysis.hpp"
+
+#include <algorithm>
+#include <set>
+#include <sstream>
+
+namespace qavatar_bringup::report {
+
+namespace {
+
+// Parameters that differ between the runs of one group by design.
+const std::set<std::string> kPerRunParameters = {"seed", "out", "resume", "threads", "source"};
+const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+
+// One generator per purpose and index, so a band does not change when another group is added.
+std::mt19937_64 generator(uint64_t seed, uint64_t purpose, uint64_t index) {
+  std::seed_seq seq{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
+                    static_cast<uint32_t>(purpose), static_cast<uint32_t>(index)};
+  return std::mt19937_64(seq);
+}
+
+std::string method_label(const RunData& run, const AnalysisOptions& options) {
+  std::string label = run.method;
+  for (const auto& key : options.split_by) {
+    const auto it = run.parameters.find(key);
+    label += " " + key + "=" + (it == run.parameters.end() ? "(unset)" : it->second);
+  }
+  return label;
+}
+
+RunResult run_result(const RunData& run, const AnalysisOptions& options) {
+  RunResult r;
+  r.run = &run;
+  const Series& eval = run.eval();
+  const size_t n = eval.values.size();
+  const size_t k = std::min<size_t>(n, options.final_window);
+  r.final_evaluations = static_cast<int>(k);
+  r.final_return = mean(std::vector<double>(eval.values.end() - k, eval.values.end()));
+  r.last_step = eval.steps.back();
+  return r;
+}
+
+ThresholdSummary summarise(const std::vector<ThresholdTime>& times) {
+  ThresholdSummary s;
+  std::vector<double> steps;
+  for (const auto& t : times) {
+    ++s.runs;
+    s.reached += t.reached ? 1 : 0;
+    steps.push_back(static_cast<double>(t.step));
+  }
+  s.mean_steps = mean(steps);
+  return s;
+}
+
+void describe_group(GroupResult& g) {
+  std::map<int64_t, int> seeds;
+  std::set<int64_t> lengths;
+  for (const auto& r : g.runs) {
+    ++seeds[r.run->seed];
+    lengths.insert(r.last_step);
+  }
+  for (const auto& [seed, count] : seeds) {
+    if (count > 1) {
+      g.notes.push_back("seed " + std::to_string(seed) + " appears in " + std::to_string(count) +
+                        " runs: they are averaged as separate runs");
+    }
+  }
+  if (lengths.size() > 1) {
+    std::ostringstream o;
+    o << "runs end at different steps (";
+    for (const auto& r : g.runs)
+      o << r.run->name << ": " << r.last_step << (&r == &g.runs.back() ? "" : ", ");
+    o << "); at each step the mean and band use the runs that have it";
+    g.notes.push_back(o.str());
+  }
+  std::map<std::string, std::set<std::string>> values;
+  std::set<std::string> keys;
+  for (const auto& r : g.runs) {
+    for (const auto& [k, v] : r.run->parameters) keys.insert(k);
+  }
+  for (const auto& k : keys) {
+    if (kPerRunParameters.count(k)) continue;
+    for (const auto& r : g.runs) {
+      const auto it = r.run->parameters.find(k);
+      values[k].insert(it == r.run->parameters.end() ? "(unset)" : it->second);
+    }
+  }
+  for (const auto& [k, vs] : values) {
+    if (vs.size() < 2) continue;
+    std::string list;
+    for (const auto& v : vs) list += (list.empty() ? "" : ", ") + v;
+    g.notes.push_back("runs differ in " + k + " (" + list + "); use --split-by " + k +
+                      " to separate them");
+  }
+}
+
+}  // namespace
+
+Analysis analyse(const std::vector<RunData>& runs, const Baselines& baselines,
+                 const AnalysisOptions& options) {
+  Analysis a;
+  a.options = options;
+  std::map<std::tuple<std::string, std::string, std::string>, size_t> group_index;
+  std::map<std::pair<std::string, std::string>, size_t> task_index;
+  std::map<std::string, std::string> colors;
+  for (const auto& run : runs) {
+    const std::string method = method_label(run, options);
+    const auto task_key = std::make_pair(run.task, run.robot);
+    if (!task_index.count(task_key)) {
+      task_index[task_key] = a.tasks.size();
+      TaskResult t;
+      t.task = run.task;
+      t.robot = run.robot;
+      t.paper = paper_result(run.task, run.robot);
+      if (const auto b = baselines.find(task_key); b != baselines.end()) {
+        t.motionless = b->second.motionless;
+        t.random = b->second.random;
+      }
+      a.tasks.push_back(t);
+    }
+    const auto key = std::make_tuple(run.task, run.robot, method);
+    if (!group_index.count(key)) {
+      group_index[key] = a.groups.size();
+      GroupResult g;
+      g.task = run.task;
+      g.robot = run.robot;
+      g.method = method;
+      if (!colors.count(method)) {
+        colors[method] = kPalette[colors.size() % (sizeof(kPalette) / sizeof(kPalette[0]))];
+      }
+      g.color = colors[method];
+      a.tasks[task_index[task_key]].groups.push_back(a.groups.size());
+      a.groups.push_back(g);
+    }
+    a.groups[group_index[key]].runs.push_back(run_result(run, options));
+  }
+
+  for (size_t gi = 0; gi < a.groups.size(); ++gi) {
+    GroupResult& g = a.groups[gi];
+    std::vector<Curve> curves;
+    std::vector<double> finals;
+    for (const auto& r : g.runs) {
+      curves.push_back({r.run->eval().steps, r.run->eval().values});
+      finals.push_back(r.final_return);
+    }
+    auto rng = generator(options.seed, 1, gi);
+    g.curve = mean_curve(curves, options.resamples, options.level, rng);
+    g.final_mean = mean(finals);
+    g.final_std = sample_std(finals);
+    describe_group(g);
+  }
+
+  for (auto& t : a.tasks) {
+    bool first = true;
+    for (size_t gi : t.groups) {
+      if (first || a.groups[gi].final_mean > t.best_final) {
+        t.best_final = a.groups[gi].final_mean;
+        t.best_method = a.groups[gi].method;
+        first = false;
+      }
+    }
+    if (t.motionless && t.best_final > *t.motionless) {
+      t.relative_threshold =
+          *t.motionless + options.relative_fraction * (t.best_final - *t.motionless);
+    }
+    for (size_t gi : t.groups) {
+      GroupResult& g = a.groups[gi];
+      std::vector<ThresholdTime> paper_times, relative_times;
+      for (auto& r : g.runs) {
+        const Series& e = r.run->eval();
+        if (t.paper) {
+          r.paper_time =
+              time_to_threshold(e.steps, e.values, t.paper->threshold, options.smoothing_window);
+          paper_times.push_back(*r.paper_time);
+        }
+        if (t.relative_threshold) {
+          r.relative_time =
+              time_to_threshold(e.steps, e.values, *t.relative_threshold, options.smoothing_window);
+          relative_times.push_back(*r.relative_time);
+          r.normalized_final = (r.final_return - *t.motionless) / (t.best_final - *t.motionless);
+        }
+      }
+      if (!paper_times.empty()) g.paper_time = summarise(paper_times);
+      if (!relative_times.empty()) g.relative_time = summarise(relative_times);
+    }
+    if (!t.motionless) {
+      a.notes.push_back(t.task + "/" + t.robot +
+                        ": no motionless score (--baselines), so no relative threshold, no "
+                        "normalised score and no IQM for it");
+    } else if (!t.relative_threshold) {
+      a.notes.push_back(t.task + "/" + t.robot +
+                        ": no method's final return is above the motionless score, so it "
+                        "cannot be normalised and is left out of the IQM");
+    }
+  }
+
+  // IQM per method over the tasks it has normalised runs on; each task is a stratum.
+  std::map<std::string, std::vector<std::pair<std::string, std::vector<double>>>> strata;
+  for (const auto& g : a.groups) {
+    std::vector<double> scores;
+    for (const auto& r : g.runs) {
+      if (r.normalized_final) scores.push_back(*r.normalized_final);
+    }
+    if (!scores.empty()) strata[g.method].push_back({g.task + "/" + g.robot, scores});
+  }
+  uint64_t index = 0;
+  for (const auto& [method, by_task] : strata) {
+    IqmResult q;
+    q.method = method;
+    std::vector<double> pooled;
+    std::vector<std::vector<double>> s;
+    for (const auto& [task, scores] : by_task) {
+      q.tasks.push_back(task);
+      s.push_back(scores);
+      pooled.insert(pooled.end(), scores.begin(), scores.end());
+    }
+    q.runs = static_cast<int>(pooled.size());
+    q.iqm = interquartile_mean(pooled);
+    auto rng = generator(options.seed, 2, index++);
+    q.interval = stratified_bootstrap_iqm_ci(s, options.resamples, options.level, rng);
+    a.iqm.push_back(q);
+  }
+  return a;
+}
+
+}  // namespace qavatar_bringup::report

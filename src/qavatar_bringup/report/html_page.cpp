@@ -1,0 +1,332 @@
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "report/svg_plot.hpp"
+#include "report/writers.hpp"
+
+namespace qavatar_bringup::report {
+
+std::string format_number(double v, int precision) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", precision, v);
+  return buf;
+}
+
+std::string format_time(const ThresholdTime& t) {
+  return (t.reached ? "" : "> ") + std::to_string(t.step);
+}
+
+std::string format_summary(const ThresholdSummary& s) {
+  return (s.lower_bound() ? "> " : "") + format_number(s.mean_steps, 0) + " (" +
+         std::to_string(s.reached) + "/" + std::to_string(s.runs) + " reached)";
+}
+
+namespace {
+
+const char* const kRunPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                   "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+
+std::string esc(const std::string& s) { return escape_xml(s); }
+
+std::string task_title(const TaskResult& t) { return t.task + " / " + t.robot; }
+
+std::string learning_curve_svg(const Analysis& a, const TaskResult& t) {
+  PlotSpec p;
+  p.title = "Learning curves: " + task_title(t) + " (evaluation return, mean over runs, " +
+            format_number(a.options.level * 100, 0) + " % bootstrap band)";
+  p.x_label = "target-domain steps";
+  p.y_label = "eval/mean_reward";
+  for (size_t gi : t.groups) {
+    const GroupResult& g = a.groups[gi];
+    for (const auto& r : g.runs) {
+      PlotSeries s;
+      s.color = g.color;
+      s.width_px = 1.0;
+      s.opacity = 0.35;
+      for (size_t i = 0; i < r.run->eval().steps.size(); ++i) {
+        s.x.push_back(static_cast<double>(r.run->eval().steps[i]));
+        s.y.push_back(r.run->eval().values[i]);
+      }
+      p.series.push_back(s);
+    }
+    PlotSeries m;
+    m.label = g.method + " mean (" + std::to_string(g.runs.size()) + " runs)";
+    m.color = g.color;
+    m.width_px = 2.5;
+    PlotBand b;
+    b.label = g.method + " band (>= 2 runs)";
+    b.color = g.color;
+    for (const auto& c : g.curve) {
+      m.x.push_back(static_cast<double>(c.step));
+      m.y.push_back(c.mean);
+      b.x.push_back(static_cast<double>(c.step));
+      b.lo.push_back(c.has_interval ? c.interval.lo : std::nan(""));
+      b.hi.push_back(c.has_interval ? c.interval.hi : std::nan(""));
+    }
+    p.series.push_back(m);
+    p.bands.push_back(b);
+  }
+  if (t.motionless)
+    p.references.push_back(
+        {"motionless " + format_number(*t.motionless), "#666666", *t.motionless, "6,4"});
+  if (t.random)
+    p.references.push_back({"random " + format_number(*t.random), "#a0522d", *t.random, "2,3"});
+  if (t.paper)
+    p.references.push_back({"paper threshold " + format_number(t.paper->threshold, 0), "#000000",
+                            t.paper->threshold, "10,3,2,3"});
+  if (t.relative_threshold)
+    p.references.push_back({"relative threshold " + format_number(*t.relative_threshold), "#9467bd",
+                            *t.relative_threshold, "1,3"});
+  return render_svg(p);
+}
+
+// The QAvatar-family runs of a task: those that logged train/alpha.
+std::vector<const RunResult*> alpha_runs(const Analysis& a, const TaskResult& t) {
+  std::vector<const RunResult*> out;
+  for (size_t gi : t.groups) {
+    for (const auto& r : a.groups[gi].runs) {
+      if (r.run->has_alpha()) out.push_back(&r);
+    }
+  }
+  return out;
+}
+
+PlotSeries column_series(const RunData& run, const std::string& column, const std::string& label,
+                         const std::string& color, const std::string& dash) {
+  PlotSeries s;
+  s.label = label;
+  s.color = color;
+  s.dash = dash;
+  if (const Series* c = run.column(column)) {
+    for (size_t i = 0; i < c->steps.size(); ++i) {
+      s.x.push_back(static_cast<double>(c->steps[i]));
+      s.y.push_back(c->values[i]);
+    }
+  }
+  return s;
+}
+
+std::string alpha_svgs(const Analysis& a, const TaskResult& t) {
+  const auto runs = alpha_runs(a, t);
+  if (runs.empty()) return "";
+  PlotSpec alpha, eps;
+  alpha.title = "α(t), weight of the source critic: " + task_title(t);
+  alpha.x_label = eps.x_label = "target-domain steps";
+  alpha.y_label = "train/alpha";
+  eps.title = "Bellman errors ε_td (solid) and ε_cd (dashed), log scale: " + task_title(t);
+  eps.y_label = "mean |TD error|";
+  eps.log_y = true;
+  alpha.height_px = eps.height_px = 320;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const RunData& run = *runs[i]->run;
+    const std::string color = kRunPalette[i % (sizeof(kRunPalette) / sizeof(kRunPalette[0]))];
+    alpha.series.push_back(column_series(run, "train/alpha", run.name, color, ""));
+    eps.series.push_back(column_series(run, "train/eps_td", run.name + " ε_td", color, ""));
+    eps.series.push_back(column_series(run, "train/eps_cd", run.name + " ε_cd", color, "6,3"));
+  }
+  return "<figure>" + render_svg(alpha) + "</figure>\n<figure>" + render_svg(eps) + "</figure>\n";
+}
+
+const char* kStyle = R"(body{font-family:sans-serif;max-width:1140px;margin:16px auto;color:#222}
+table{border-collapse:collapse;margin:8px 0 16px}td,th{border:1px solid #ccc;padding:3px 8px;
+text-align:right}th{background:#f2f2f2}td.l,th.l{text-align:left}figure{margin:8px 0}
+.note{color:#8a4b00}code{background:#f4f4f4;padding:0 3px}dt{font-weight:bold;margin-top:6px})";
+
+void runs_table(std::ostringstream& o, const Analysis& a) {
+  o << "<h2>Runs</h2>\n<table><tr><th class=l>run directory</th><th class=l>task</th>"
+       "<th class=l>robot</th><th class=l>method</th><th>seed</th><th>evaluations</th>"
+       "<th>last step</th></tr>\n";
+  for (const auto& g : a.groups) {
+    for (const auto& r : g.runs) {
+      o << "<tr><td class=l>" << esc(r.run->dir) << "</td><td class=l>" << esc(g.task)
+        << "</td><td class=l>" << esc(g.robot) << "</td><td class=l>" << esc(g.method)
+        << "</td><td>" << r.run->seed << "</td><td>" << r.run->eval().steps.size() << "</td><td>"
+        << r.last_step << "</td></tr>\n";
+    }
+  }
+  o << "</table>\n";
+  for (const auto& g : a.groups) {
+    for (const auto& n : g.notes) {
+      o << "<p class=note>" << esc(g.task + "/" + g.robot + " " + g.method) << ": " << esc(n)
+        << ".</p>\n";
+    }
+  }
+  for (const auto& n : a.notes) o << "<p class=note>" << esc(n) << ".</p>\n";
+}
+
+void threshold_table(std::ostringstream& o, const Analysis& a, const TaskResult& t) {
+  o << "<table><tr><th class=l>method</th><th class=l>run</th><th>paper threshold";
+  if (t.paper) o << " " << format_number(t.paper->threshold, 0);
+  o << "</th><th>relative threshold";
+  if (t.relative_threshold) o << " " << format_number(*t.relative_threshold);
+  o << "</th><th>final return (last " << a.options.final_window
+    << " evals)</th><th>normalised final</th></tr>\n";
+  for (size_t gi : t.groups) {
+    const GroupResult& g = a.groups[gi];
+    for (const auto& r : g.runs) {
+      o << "<tr><td class=l>" << esc(g.method) << "</td><td class=l>" << esc(r.run->name)
+        << " (seed " << r.run->seed << ")</td><td>"
+        << (r.paper_time ? format_time(*r.paper_time) : "—") << "</td><td>"
+        << (r.relative_time ? format_time(*r.relative_time) : "—") << "</td><td>"
+        << format_number(r.final_return) << " at " << r.last_step << "</td><td>"
+        << (r.normalized_final ? format_number(*r.normalized_final, 3) : "—") << "</td></tr>\n";
+    }
+    o << "<tr><th class=l>" << esc(g.method) << "</th><th class=l>mean of " << g.runs.size()
+      << "</th><th>" << (g.paper_time ? format_summary(*g.paper_time) : "—") << "</th><th>"
+      << (g.relative_time ? format_summary(*g.relative_time) : "—") << "</th><th>"
+      << format_number(g.final_mean) << " ± " << format_number(g.final_std)
+      << "</th><th></th></tr>\n";
+  }
+  o << "</table>\n";
+}
+
+const char* paper_method(const std::string& method) {
+  if (method == "qavatar") return "QAvatar";
+  if (method == "sac") return "SAC";
+  if (method == "ft") return "FT";
+  return nullptr;
+}
+
+void paper_table(std::ostringstream& o, const Analysis& a, const TaskResult& t) {
+  if (!t.paper) return;
+  const PaperTaskResult& p = *t.paper;
+  o << "<p>Beside the paper (" << kPaperSeeds << " seeds, " << kPaperTargetSteps
+    << " target steps; its time to threshold may not smooth as we do):</p>\n"
+       "<table><tr><th class=l>method</th><th>our runs</th><th>our last steps</th>"
+       "<th>our steps to "
+    << format_number(p.threshold, 0) << "</th><th>paper steps to " << format_number(p.threshold, 0)
+    << "</th><th>our final</th><th>paper final (100k)</th></tr>\n";
+  for (size_t gi : t.groups) {
+    const GroupResult& g = a.groups[gi];
+    const char* name = paper_method(g.runs.front().run->method);
+    std::string paper_steps = "—", paper_final = "—";
+    if (name && std::string(name) == "QAvatar") {
+      paper_steps = format_number(p.steps_qavatar, 0);
+      paper_final =
+          format_number(p.final_qavatar.mean) + " ± " + format_number(p.final_qavatar.std);
+    } else if (name && std::string(name) == "SAC") {
+      paper_steps = format_number(p.steps_sac, 0);
+      paper_final = format_number(p.final_sac.mean) + " ± " + format_number(p.final_sac.std);
+    } else if (name) {
+      paper_final = format_number(p.final_ft.mean) + " ± " + format_number(p.final_ft.std);
+    }
+    std::string lasts;
+    for (const auto& r : g.runs) lasts += (lasts.empty() ? "" : ", ") + std::to_string(r.last_step);
+    o << "<tr><td class=l>" << esc(g.method) << "</td><td>" << g.runs.size() << "</td><td>" << lasts
+      << "</td><td>" << (g.paper_time ? format_summary(*g.paper_time) : "—") << "</td><td>"
+      << paper_steps << "</td><td>" << format_number(g.final_mean) << " ± "
+      << format_number(g.final_std) << "</td><td>" << paper_final << "</td></tr>\n";
+  }
+  o << "</table>\n";
+}
+
+void iqm_table(std::ostringstream& o, const Analysis& a) {
+  o << "<h2>IQM of normalised final returns across tasks</h2>\n";
+  if (a.iqm.empty()) {
+    o << "<p class=note>Not computed: it needs the motionless scores (--baselines).</p>\n";
+    return;
+  }
+  o << "<table><tr><th class=l>method</th><th class=l>tasks (strata)</th><th>runs</th>"
+       "<th>IQM</th><th>"
+    << format_number(a.options.level * 100, 0) << " % CI (stratified bootstrap)</th></tr>\n";
+  for (const auto& q : a.iqm) {
+    std::string tasks;
+    for (const auto& t : q.tasks) tasks += (tasks.empty() ? "" : ", ") + t;
+    o << "<tr><td class=l>" << esc(q.method) << "</td><td class=l>" << esc(tasks) << "</td><td>"
+      << q.runs << "</td><td>" << format_number(q.iqm, 3) << "</td><td>["
+      << format_number(q.interval.lo, 3) << ", " << format_number(q.interval.hi, 3)
+      << "]</td></tr>\n";
+  }
+  o << "</table>\n<p class=note>Methods covering different tasks are not comparable by their "
+       "IQM; with one or two runs per task the interval says little.</p>\n";
+}
+
+void definitions(std::ostringstream& o, const Analysis& a) {
+  const auto& opt = a.options;
+  o << "<h2>Definitions</h2>\n<dl>\n"
+    << "<dt>Groups</dt><dd>Runs are grouped by (task, robot, method) from each run's "
+       "<code>config.yaml</code>: <code>task</code>, <code>robot</code>, "
+       "<code>qavatar.method</code> (absent in <code>qavatar train</code> runs: "
+       "<code>sac</code>)";
+  if (!opt.split_by.empty()) {
+    o << ", with the values of";
+    for (const auto& k : opt.split_by) o << " <code>" << esc(k) << "</code>";
+    o << " appended to the method";
+  }
+  o << "; the seed is <code>seed</code>.</dd>\n"
+    << "<dt>Mean curve and band</dt><dd>At every evaluation step, the mean of "
+       "<code>eval/mean_reward</code> over the runs of the group that have an evaluation at "
+       "that step (curves of unequal length: later steps average fewer runs). Band: percentile "
+       "bootstrap of that mean, "
+    << opt.resamples << " resamples of the runs with replacement, the "
+    << format_number((1 - opt.level) / 2 * 100, 1) << " and "
+    << format_number((1 + opt.level) / 2 * 100, 1) << " % quantiles (linear interpolation), seed "
+    << opt.seed << "; drawn only where at least 2 runs have the step.</dd>\n"
+    << "<dt>Time to threshold</dt><dd>The first evaluation step at which the trailing moving "
+       "average of the last up-to-"
+    << opt.smoothing_window
+    << " evaluations reaches the threshold. A run that never does is shown as \"&gt; its last "
+       "step\". The group mean averages the runs' steps; when a run did not reach it, its last "
+       "step stands in and the mean is a lower bound (\"&gt;\").</dd>\n"
+    << "<dt>Thresholds</dt><dd>Paper: Door 90, Wipe 45 (QAvatar, ICLR 2026). Relative: "
+       "motionless + "
+    << format_number(opt.relative_fraction * 100, 0)
+    << " % of (best final mean − motionless), best final mean over all methods of the "
+       "task.</dd>\n"
+    << "<dt>Final return</dt><dd>Per run, the mean of its last " << opt.final_window
+    << " evaluations (fewer if it has fewer), at whatever step the run ended (listed). Group: "
+       "mean ± sample standard deviation (n − 1) over runs.</dd>\n"
+    << "<dt>Normalised score</dt><dd>(final − motionless) / (best final mean of the task − "
+       "motionless): 0 = the motionless policy, 1 = the best method's mean final return on that "
+       "task.</dd>\n"
+    << "<dt>IQM</dt><dd>As rliable's <code>aggregate_iqm</code> "
+       "(<code>scipy.stats.trim_mean(x, 0.25)</code>): the pooled normalised final scores of a "
+       "method's runs over all its tasks are sorted, floor(n/4) are dropped from each end and "
+       "the rest averaged. No fractional weights at the quartiles (scipy trims whole values "
+       "only), so for n &lt; 4 it is the plain mean.</dd>\n"
+    << "<dt>IQM interval</dt><dd>Stratified bootstrap (rliable's protocol): each of "
+    << opt.resamples
+    << " resamples draws, within each task separately, as many runs as the task has, with "
+       "replacement; the IQM of the pooled resample; percentile interval at "
+    << format_number(opt.level * 100, 0) << " %.</dd>\n"
+    << "<dt>Random numbers</dt><dd>std::mt19937_64 seeded per curve and per method from "
+       "<code>--seed</code>; indices by rejection sampling, so the numbers are the same on "
+       "every platform.</dd>\n</dl>\n";
+}
+
+}  // namespace
+
+std::string render_html(const Analysis& a, const ReportContext& c) {
+  std::ostringstream o;
+  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+       "<title>qavatar report</title>\n<style>"
+    << kStyle << "</style></head><body>\n<h1>qavatar report</h1>\n<p>" << a.groups.size()
+    << " groups from ";
+  size_t runs = 0;
+  for (const auto& g : a.groups) runs += g.runs.size();
+  o << runs << " runs. Command: <code>" << esc(c.command) << "</code>";
+  if (!c.baselines.empty()) o << ". Baselines: <code>" << esc(c.baselines) << "</code>";
+  o << ".</p>\n";
+  runs_table(o, a);
+  for (const auto& t : a.tasks) {
+    o << "<h2>" << esc(task_title(t)) << "</h2>\n<figure>" << learning_curve_svg(a, t)
+      << "</figure>\n"
+      << alpha_svgs(a, t);
+    o << "<h3>Time to threshold and final return</h3>\n";
+    if (t.relative_threshold) {
+      o << "<p>Relative threshold " << format_number(*t.relative_threshold) << " = motionless "
+        << format_number(*t.motionless) << " + "
+        << format_number(a.options.relative_fraction * 100, 0) << " % × (best final mean "
+        << format_number(t.best_final) << " of " << esc(t.best_method) << " − motionless).</p>\n";
+    }
+    threshold_table(o, a, t);
+    paper_table(o, a, t);
+  }
+  iqm_table(o, a);
+  definitions(o, a);
+  o << "</body></html>\n";
+  return o.str();
+}
+
+}  // namespace qavatar_bringup::report

@@ -1,0 +1,174 @@
+#include "report/run_data.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "qavatar_msgs/errors.hpp"
+
+namespace qavatar_bringup::report {
+
+namespace qm = qavatar_msgs;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw qm::ConfigError("cannot read '" + path + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::stringstream ss(line);
+  while (std::getline(ss, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+bool parse_double(const std::string& s, double& out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return *end == '\0' && std::isfinite(out);
+}
+
+}  // namespace
+
+const Series& RunData::eval() const {
+  static const Series kEmpty;
+  const Series* s = column("eval/mean_reward");
+  return s ? *s : kEmpty;
+}
+
+const Series* RunData::column(const std::string& name) const {
+  const auto it = columns.find(name);
+  return it == columns.end() || it->second.steps.empty() ? nullptr : &it->second;
+}
+
+std::map<std::string, Series> parse_progress_csv(const std::string& text,
+                                                 const std::string& source) {
+  std::stringstream in(text);
+  std::string line;
+  if (!std::getline(in, line)) throw qm::ConfigError("'" + source + "' is empty");
+  const auto header = split_csv_line(line);
+  std::map<std::string, Series> columns;
+  for (size_t c = 1; c < header.size(); ++c) columns[header[c]];
+  int line_no = 1;
+  int64_t last_step = -1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    const auto cells = split_csv_line(line);
+    double step = 0.0;
+    if (cells.size() != header.size() || !parse_double(cells[0], step)) {
+      throw qm::ConfigError("'" + source + "' line " + std::to_string(line_no) + ": expected " +
+                            std::to_string(header.size()) + " cells with a step first, found '" +
+                            line + "'");
+    }
+    const auto s = static_cast<int64_t>(step);
+    if (s <= last_step) {
+      throw qm::ConfigError("'" + source + "' line " + std::to_string(line_no) + ": step " +
+                            std::to_string(s) + " does not follow step " +
+                            std::to_string(last_step));
+    }
+    last_step = s;
+    for (size_t c = 1; c < cells.size(); ++c) {
+      double v = 0.0;
+      if (!parse_double(cells[c], v)) continue;
+      auto& series = columns[header[c]];
+      series.steps.push_back(s);
+      series.values.push_back(v);
+    }
+  }
+  return columns;
+}
+
+RunData load_run(const std::string& dir) {
+  RunData run;
+  run.dir = dir;
+  run.name = fs::path(dir).lexically_normal().filename().string();
+  if (run.name.empty()) run.name = fs::path(dir).lexically_normal().parent_path().filename();
+  const std::string config_path = (fs::path(dir) / "config.yaml").string();
+  if (!fs::exists(config_path)) {
+    throw qm::ConfigError("'" + config_path +
+                          "' not found: a run directory written by qavatar train/transfer has "
+                          "one (task, robot, method and seed are read from it)");
+  }
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(config_path);
+  } catch (const YAML::Exception& e) {
+    throw qm::ConfigError("'" + config_path + "': " + e.what());
+  }
+  if (!root.IsMap() || root.size() != 1) {
+    throw qm::ConfigError("'" + config_path + "': expected one node name at the top, found " +
+                          std::to_string(root.size()) + " keys");
+  }
+  const auto node = root.begin();
+  run.node = node->first.as<std::string>();
+  const YAML::Node params = node->second["ros__parameters"];
+  if (!params || !params.IsMap()) {
+    throw qm::ConfigError("'" + config_path + "': no ros__parameters under '" + run.node + "'");
+  }
+  for (const auto& kv : params) {
+    if (kv.second.IsScalar()) run.parameters[kv.first.as<std::string>()] = kv.second.Scalar();
+  }
+  auto require = [&](const char* key) {
+    const auto it = run.parameters.find(key);
+    if (it == run.parameters.end()) {
+      throw qm::ConfigError("'" + config_path + "' has no parameter '" + key + "'");
+    }
+    return it->second;
+  };
+  run.task = require("task");
+  run.robot = run.parameters.count("robot") ? run.parameters["robot"] : "";
+  const auto method = run.parameters.find("qavatar.method");
+  run.method = method == run.parameters.end() ? "sac" : method->second;
+  const std::string seed = require("seed");
+  char* end = nullptr;
+  run.seed = std::strtoll(seed.c_str(), &end, 10);
+  if (seed.empty() || *end != '\0') {
+    throw qm::ConfigError("'" + config_path + "': seed '" + seed + "' is not an integer");
+  }
+  const std::string progress_path = (fs::path(dir) / "progress.csv").string();
+  run.columns = parse_progress_csv(read_text(progress_path), progress_path);
+  if (run.eval().steps.empty()) {
+    throw qm::ConfigError("'" + progress_path + "' has no eval/mean_reward values");
+  }
+  return run;
+}
+
+std::map<std::pair<std::string, std::string>, Baseline> load_baselines(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw qm::ConfigError("cannot read baselines '" + path + "'");
+  std::map<std::pair<std::string, std::string>, Baseline> out;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    try {
+      // A JSON object is a YAML flow mapping, so yaml-cpp reads these lines.
+      const YAML::Node j = YAML::Load(line);
+      const std::string policy = j["policy"].as<std::string>();
+      Baseline& b = out[{j["task"].as<std::string>(), j["robot"].as<std::string>()}];
+      const double score = j["mean_return"].as<double>();
+      if (policy == "baseline:motionless") b.motionless = score;
+      if (policy == "baseline:random") b.random = score;
+    } catch (const YAML::Exception& e) {
+      throw qm::ConfigError("'" + path + "' line " + std::to_string(line_no) + ": " + e.what());
+    }
+  }
+  return out;
+}
+
+}  // namespace qavatar_bringup::report

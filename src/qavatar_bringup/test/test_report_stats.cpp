@@ -1,0 +1,143 @@
+// The statistics of `qavatar report` against values computed by hand on small inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "report/run_data.hpp"
+#include "report/stats.hpp"
+
+namespace qr = qavatar_bringup::report;
+
+TEST(ReportStats, TrailingMovingAverageUsesWhatExistsAtTheStart) {
+  const auto m = qr::trailing_moving_average({1, 2, 3, 4, 5}, 3);
+  const std::vector<double> expected{1.0, 1.5, 2.0, 3.0, 4.0};
+  ASSERT_EQ(m.size(), expected.size());
+  for (size_t i = 0; i < m.size(); ++i) EXPECT_DOUBLE_EQ(m[i], expected[i]) << i;
+}
+
+TEST(ReportStats, TimeToThresholdWithACrossing) {
+  // Smoothed over 3: 0, 50, 33.3, 66.7, so 60 is first reached at the 4th evaluation.
+  const auto t = qr::time_to_threshold({2000, 4000, 6000, 8000}, {0, 100, 0, 100}, 60.0);
+  EXPECT_TRUE(t.reached);
+  EXPECT_EQ(t.step, 8000);
+  // A single spike of 300 is smoothed to 150 at its own step, so 100 is reached there.
+  const auto spike = qr::time_to_threshold({2000, 4000, 6000}, {0, 300, 0}, 100.0);
+  EXPECT_TRUE(spike.reached);
+  EXPECT_EQ(spike.step, 4000);
+}
+
+TEST(ReportStats, TimeToThresholdWithoutACrossingGivesTheBudget) {
+  // The raw curve touches 100 once, the smoothed one peaks at 66.7: not reached.
+  const auto t = qr::time_to_threshold({2000, 4000, 6000, 8000}, {0, 100, 0, 100}, 90.0);
+  EXPECT_FALSE(t.reached);
+  EXPECT_EQ(t.step, 8000);
+  const auto spike = qr::time_to_threshold({2000, 4000, 6000}, {0, 300, 0}, 200.0);
+  EXPECT_FALSE(spike.reached);
+  EXPECT_EQ(spike.step, 6000);
+}
+
+TEST(ReportStats, InterquartileMeanTrimsWholeValuesLikeScipy) {
+  // n = 8: drop 2 from each end, mean of 3, 4, 5, 6.
+  EXPECT_DOUBLE_EQ(qr::interquartile_mean({8, 1, 7, 2, 6, 3, 5, 4}), 4.5);
+  // n = 5: floor(5/4) = 1 from each end: mean of 2, 3, 10 (a fractional-weight IQM gives 4.8).
+  EXPECT_DOUBLE_EQ(qr::interquartile_mean({10, 1, 3, 2, 100}), 5.0);
+  // n = 20 (0..19): drop 5 from each end, mean of 5..14.
+  std::vector<double> x;
+  for (int i = 0; i < 20; ++i) x.push_back(i);
+  EXPECT_DOUBLE_EQ(qr::interquartile_mean(x), 9.5);
+  // n < 4: nothing is trimmed.
+  EXPECT_DOUBLE_EQ(qr::interquartile_mean({1, 2, 9}), 4.0);
+}
+
+TEST(ReportStats, QuantileInterpolatesLinearly) {
+  EXPECT_DOUBLE_EQ(qr::quantile({4, 1, 3, 2}, 0.25), 1.75);
+  EXPECT_DOUBLE_EQ(qr::quantile({4, 1, 3, 2}, 0.975), 3.925);
+  EXPECT_DOUBLE_EQ(qr::quantile({4, 1, 3, 2}, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(qr::quantile({4, 1, 3, 2}, 1.0), 4.0);
+}
+
+TEST(ReportStats, DrawIndexIsInRangeAndUniform) {
+  std::mt19937_64 rng(7);
+  std::vector<int> counts(3);
+  for (int i = 0; i < 30000; ++i) ++counts[qr::draw_index(rng, 3)];
+  for (int c : counts) EXPECT_NEAR(c, 10000, 400);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(qr::draw_index(rng, 1), 0u);
+}
+
+TEST(ReportStats, BootstrapOfTwoValuesHasTheHandComputedInterval) {
+  // Resample means of {0, 10} are 0, 5, 10 with probabilities 1/4, 1/2, 1/4: the 2.5 % and
+  // 97.5 % quantiles of 4000 of them are 0 and 10.
+  std::mt19937_64 rng(1);
+  const auto ci = qr::bootstrap_mean_ci({0, 10}, 4000, 0.95, rng);
+  EXPECT_DOUBLE_EQ(ci.lo, 0.0);
+  EXPECT_DOUBLE_EQ(ci.hi, 10.0);
+  std::mt19937_64 rng2(1);
+  const auto constant = qr::bootstrap_mean_ci({5, 5, 5}, 2000, 0.95, rng2);
+  EXPECT_DOUBLE_EQ(constant.lo, 5.0);
+  EXPECT_DOUBLE_EQ(constant.hi, 5.0);
+}
+
+TEST(ReportStats, BootstrapIsReproducibleUnderASeed) {
+  const std::vector<double> v{1, 2, 4, 8, 16};
+  std::mt19937_64 a(42), b(42), c(43);
+  const auto ia = qr::bootstrap_mean_ci(v, 2000, 0.95, a);
+  const auto ib = qr::bootstrap_mean_ci(v, 2000, 0.95, b);
+  const auto ic = qr::bootstrap_mean_ci(v, 2000, 0.95, c);
+  EXPECT_EQ(ia.lo, ib.lo);
+  EXPECT_EQ(ia.hi, ib.hi);
+  EXPECT_TRUE(ia.lo != ic.lo || ia.hi != ic.hi);
+  // The sample mean 6.2 lies inside; the extremes of the data bound the interval.
+  EXPECT_LT(ia.lo, 6.2);
+  EXPECT_GT(ia.hi, 6.2);
+  EXPECT_GE(ia.lo, 1.0);
+  EXPECT_LE(ia.hi, 16.0);
+}
+
+TEST(ReportStats, StratifiedBootstrapResamplesWithinEachTask) {
+  // One run per task: every stratified resample is the data itself, IQM of {0, 10} = 5. (An
+  // unstratified resample of the pool would also draw {0, 0} and {10, 10}.)
+  std::mt19937_64 rng(3);
+  const auto one = qr::stratified_bootstrap_iqm_ci({{0}, {10}}, 2000, 0.95, rng);
+  EXPECT_DOUBLE_EQ(one.lo, 5.0);
+  EXPECT_DOUBLE_EQ(one.hi, 5.0);
+  // Constant strata of unequal size: pooled {1, 1, 1, 3, 3}, IQM = mean(1, 1, 3) = 5/3.
+  const auto constant = qr::stratified_bootstrap_iqm_ci({{1, 1, 1}, {3, 3}}, 2000, 0.95, rng);
+  EXPECT_DOUBLE_EQ(constant.lo, 5.0 / 3.0);
+  EXPECT_DOUBLE_EQ(constant.hi, 5.0 / 3.0);
+  std::mt19937_64 a(9), b(9);
+  const std::vector<std::vector<double>> strata{{0.1, 0.5, 0.9}, {0.2, 1.0}};
+  const auto ia = qr::stratified_bootstrap_iqm_ci(strata, 2000, 0.95, a);
+  const auto ib = qr::stratified_bootstrap_iqm_ci(strata, 2000, 0.95, b);
+  EXPECT_EQ(ia.lo, ib.lo);
+  EXPECT_EQ(ia.hi, ib.hi);
+  EXPECT_LT(ia.lo, ia.hi);
+}
+
+TEST(ReportStats, MeanCurveOfUnequalLengthsUsesTheRunsThatHaveEachStep) {
+  const std::vector<qr::Curve> runs{{{2000, 4000, 6000}, {1, 2, 3}}, {{2000, 4000}, {3, 4}}};
+  std::mt19937_64 rng(0);
+  const auto c = qr::mean_curve(runs, 2000, 0.95, rng);
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c[0].step, 2000);
+  EXPECT_DOUBLE_EQ(c[0].mean, 2.0);
+  EXPECT_EQ(c[0].runs, 2);
+  EXPECT_TRUE(c[0].has_interval);
+  // Two values 1 and 3: the interval spans them, as in the {0, 10} case.
+  EXPECT_DOUBLE_EQ(c[0].interval.lo, 1.0);
+  EXPECT_DOUBLE_EQ(c[0].interval.hi, 3.0);
+  EXPECT_DOUBLE_EQ(c[1].mean, 3.0);
+  EXPECT_EQ(c[2].step, 6000);
+  EXPECT_DOUBLE_EQ(c[2].mean, 3.0);
+  EXPECT_EQ(c[2].runs, 1);
+  EXPECT_FALSE(c[2].has_interval);  // no band from one run
+}
+
+TEST(ReportStats, ProgressCsvSkipsEmptyCellsAndRejectsDisorder) {
+  const auto cols = qr::parse_progress_csv(
+      "time/total_timesteps,eval/mean_reward,train/alpha\n1000,,0.5\n2000,7.5,0.4\n", "t.csv");
+  EXPECT_EQ(cols.at("eval/mean_reward").steps, std::vector<int64_t>{2000});
+  EXPECT_EQ(cols.at("eval/mean_reward").values, std::vector<double>{7.5});
+  EXPECT_EQ(cols.at("train/alpha").steps, (std::vector<int64_t>{1000, 2000}));
+  EXPECT_ANY_THROW(qr::parse_progress_csv("s,v\n2000,1\n1000,2\n", "t.csv"));
+  EXPECT_ANY_THROW(qr::parse_progress_csv("s,v\n2000\n", "t.csv"));
+}

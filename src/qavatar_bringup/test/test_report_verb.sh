@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# `qavatar report` on the committed runs of docs/results: the three files, their numbers, the
+# same output for the same seed, and exit code 2 for bad usage.
+#   test_report_verb.sh REPORT_EXE DOCS_RESULTS_DIR
+set -u
+report=$1
+r=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/check.sh"
+runs=("$r/transfer_door_ur5e_qavatar_cpu_s0" "$r/scratch_door_ur5e_s0" "$r/scratch_door_ur5e_s1"
+      "$r/scratch_wipe_ur5e_s0" "$r/scratch_wipe_ur5e_s1")
+check "writes the report" 0 "5 runs in 3 groups" \
+  "$report" "${runs[@]}" --baselines "$r/baselines_task_v2.jsonl" --resamples 2000 --out "$tmp/a"
+for f in report.html report.csv report.json; do
+  check "$f written" 0 "" test -s "$tmp/a/$f"
+done
+# SAC seed 0 on Door first reaches the paper's 90 (smoothed over 3 evaluations) at 22000 steps.
+check "csv: time to threshold" 0 "22000,reached" \
+  grep "^run,door,ur5e,sac,scratch_door_ur5e_s0,0,,steps_to_paper_threshold," "$tmp/a/report.csv"
+check "csv: the paper's numbers" 0 "216.6" grep "^paper,door,ur5e,qavatar,.*final_mean" "$tmp/a/report.csv"
+check "json: IQM present" 0 '"iqm": [' cat "$tmp/a/report.json"
+check "same seed, same report" 0 "" \
+  "$report" "${runs[@]}" --baselines "$r/baselines_task_v2.jsonl" --resamples 2000 --out "$tmp/b"
+check "identical csv" 0 "" cmp "$tmp/a/report.csv" "$tmp/b/report.csv"
+check "without baselines: no IQM" 0 "Not computed" \
+  sh -c "'$report' '$r/scratch_wipe_ur5e_s0' --out '$tmp/c' >/dev/null && cat '$tmp/c/report.html'"
+check "no runs" 2 "no run directories" "$report" --out "$tmp/d"
+check "no --out" 2 "--out DIR is required" "$report" "$r/scratch_door_ur5e_s0"
+check "not a run directory" 2 "config.yaml' not found" "$report" "$tmp" --out "$tmp/d"
+check "bad option" 2 "unknown option '--nope'" "$report" --nope
+check "bad resamples" 2 "--resamples expects" "$report" "$r/scratch_door_ur5e_s0" --resamples 0 --out "$tmp/d"
+check "help" 0 "usage: qavatar report" "$report" --help
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
