@@ -219,6 +219,24 @@ void paper_table(std::ostringstream& o, const Analysis& a, const TaskResult& t) 
       << format_number(g.final_std) << "</td><td>" << paper_final << "</td></tr>\n";
   }
   o << "</table>\n";
+  // The paper's headline: QAvatar's steps over SAC's, when each is one group here.
+  const GroupResult *ours_q = nullptr, *ours_s = nullptr;
+  int nq = 0, ns = 0;
+  for (size_t gi : t.groups) {
+    const std::string& m = a.groups[gi].runs.front().run->method;
+    if (m == "qavatar") ours_q = &a.groups[gi], ++nq;
+    if (m == "sac") ours_s = &a.groups[gi], ++ns;
+  }
+  if (nq == 1 && ns == 1 && ours_q->paper_time && ours_s->paper_time) {
+    o << "<p>Steps to " << format_number(p.threshold, 0) << ", QAvatar / SAC: paper "
+      << format_number(p.steps_qavatar / p.steps_sac, 2) << "; ours ";
+    if (ours_q->paper_time->lower_bound() || ours_s->paper_time->lower_bound()) {
+      o << "not defined (a run did not reach the threshold within its steps).</p>\n";
+    } else {
+      o << format_number(ours_q->paper_time->mean_steps / ours_s->paper_time->mean_steps, 2)
+        << ".</p>\n";
+    }
+  }
 }
 
 void iqm_table(std::ostringstream& o, const Analysis& a) {

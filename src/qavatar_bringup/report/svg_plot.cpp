@@ -10,7 +10,7 @@ namespace qavatar_bringup::report {
 
 namespace {
 
-constexpr double kLeft = 70, kRight = 270, kTop = 34, kBottom = 50;  // margins, px
+constexpr double kLeft = 70, kRight = 330, kTop = 34, kBottom = 50;  // margins, px
 
 std::string num(double v) {
   char buf[32];
@@ -199,8 +199,8 @@ std::string render_svg(const PlotSpec& spec) {
       << "\" y2=\"" << num(ly) << "\" stroke=\"" << color << "\" stroke-width=\"" << width
       << "\" stroke-opacity=\"" << opacity << "\"";
     if (!dash.empty()) o << " stroke-dasharray=\"" << dash << "\"";
-    o << "/>\n<text x=\"" << num(lx + 32) << "\" y=\"" << num(ly + 4) << "\">" << escape_xml(label)
-      << "</text>\n";
+    o << "/>\n<text x=\"" << num(lx + 32) << "\" y=\"" << num(ly + 4) << "\" font-size=\"11\">"
+      << escape_xml(label) << "</text>\n";
     ly += 18;
   };
   for (const auto& s : spec.series) {

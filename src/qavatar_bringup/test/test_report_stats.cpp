@@ -62,6 +62,10 @@ TEST(ReportStats, DrawIndexIsInRangeAndUniform) {
   for (int i = 0; i < 30000; ++i) ++counts[qr::draw_index(rng, 3)];
   for (int c : counts) EXPECT_NEAR(c, 10000, 400);
   for (int i = 0; i < 100; ++i) EXPECT_EQ(qr::draw_index(rng, 1), 0u);
+  // The standard fixes mt19937_64's first output for the default seed 5489:
+  // 14514284786278117030, which is 30 mod 1000 (far below the rejection limit).
+  std::mt19937_64 standard(5489);
+  EXPECT_EQ(qr::draw_index(standard, 1000), 30u);
 }
 
 TEST(ReportStats, BootstrapOfTwoValuesHasTheHandComputedInterval) {
@@ -86,6 +90,9 @@ TEST(ReportStats, BootstrapIsReproducibleUnderASeed) {
   EXPECT_EQ(ia.lo, ib.lo);
   EXPECT_EQ(ia.hi, ib.hi);
   EXPECT_TRUE(ia.lo != ic.lo || ia.hi != ic.hi);
+  // Pinned (not hand-computed): a change of generator, index drawing or order shows here.
+  EXPECT_NEAR(ia.lo, 2.0, 1e-9);
+  EXPECT_NEAR(ia.hi, 11.2, 1e-9);
   // The sample mean 6.2 lies inside; the extremes of the data bound the interval.
   EXPECT_LT(ia.lo, 6.2);
   EXPECT_GT(ia.hi, 6.2);
@@ -111,6 +118,8 @@ TEST(ReportStats, StratifiedBootstrapResamplesWithinEachTask) {
   EXPECT_EQ(ia.lo, ib.lo);
   EXPECT_EQ(ia.hi, ib.hi);
   EXPECT_LT(ia.lo, ia.hi);
+  EXPECT_NEAR(ia.lo, 0.4 / 3.0, 1e-9);  // pinned, as above
+  EXPECT_NEAR(ia.hi, 2.8 / 3.0, 1e-9);
 }
 
 TEST(ReportStats, MeanCurveOfUnequalLengthsUsesTheRunsThatHaveEachStep) {
