@@ -204,9 +204,20 @@ TEST_F(ReportRender, PlotsAreDrawnWithoutConsoleErrors) {
   }
   EXPECT_GT(non_white, img.pixels.size() / 4 / 50) << "under 2 % of the page is drawn";
   EXPECT_GT(colours.size(), 100u);
-  // The plots are drawn: each group's mean-curve colour covers a line's worth of pixels.
+  // The plots are drawn: each group's colour covers far more pixels than on the same page with
+  // its curves (the <polyline>s) taken out, where only legends and bands remain.
+  std::string no_curves = html;
+  for (size_t at; (at = no_curves.find("<polyline")) != std::string::npos;) {
+    no_curves.erase(at, no_curves.find("/>", at) + 2 - at);
+  }
+  const fs::path bare_page = work_ / "no_curves.html", bare_png = work_ / "no_curves.png";
+  write(bare_page, no_curves);
+  ASSERT_EQ(render(chromium_, bare_page, bare_png, work_).exit_code, 0);
+  const Rgba bare = read_png(bare_png.string());
   for (const auto& g : analysis.groups) {
-    EXPECT_GT(count_colour(img, g.color), 300) << g.method << " (" << g.color << ") not drawn";
+    const int drawn = count_colour(img, g.color), without = count_colour(bare, g.color);
+    EXPECT_GT(drawn - without, 1000) << g.method << " (" << g.color << "): " << drawn << " pixels, "
+                                     << without << " without the curves";
   }
 }
 
