@@ -23,8 +23,9 @@ std::mt19937_64 generator(uint64_t seed, uint64_t purpose, uint64_t index) {
 std::string method_label(const RunData& run, const AnalysisOptions& options) {
   std::string label = run.method;
   for (const auto& key : options.split_by) {
+    // A run without the key (SAC has no flow profile) keeps its plain method name.
     const auto it = run.parameters.find(key);
-    label += " " + key + "=" + (it == run.parameters.end() ? "(unset)" : it->second);
+    if (it != run.parameters.end()) label += " " + key + "=" + it->second;
   }
   return label;
 }

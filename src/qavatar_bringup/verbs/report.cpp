@@ -34,7 +34,7 @@ Groups the runs by (task, robot, method) from each run's config.yaml (qavatar.me
                          baselines_task_v2.jsonl): motionless and random reference lines, the
                          relative threshold, the normalised scores and the IQM need it
   --split-by KEY         a config.yaml parameter whose value also separates groups (e.g.
-                         qavatar.flow_profile); repeatable
+                         qavatar.flow_profile; runs without it keep their method); repeatable
   --resamples N          bootstrap resamples (default 5000)
   --seed S               seed of the bootstrap generators (default 0)
   --relative-fraction F  relative threshold = motionless + F (best final - motionless) (0.1)
