@@ -55,6 +55,8 @@ qm::msg::Observation known_observation() {
   o.episode(7);
   o.step(42);
   o.values({0.5f, -1.25f, 0.1f});
+  o.evaluation(true);
+  o.min_policy_version(9);
   return o;
 }
 
@@ -68,7 +70,9 @@ const char* kKnownObservationYaml =
     "values:\n"
     "- 0.5\n"
     "- -1.25\n"
-    "- 0.1\n";
+    "- 0.1\n"
+    "evaluation: true\n"
+    "min_policy_version: 9\n";
 
 TEST(Printer, KnownObservationPrintsAsRos2StyleYaml) {
   EXPECT_EQ(yaml(known_observation()), kKnownObservationYaml);
