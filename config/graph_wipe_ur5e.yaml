@@ -23,7 +23,7 @@ learner_node:
       namespaces: [ur5e]
       eval_namespace: ur5e_eval
       credit_window: 8
-      publish_every: 8
+      publish_every: 1
     sac:
       learning_rate: 0.0003
       batch_size: 256

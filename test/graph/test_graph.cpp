@@ -144,9 +144,9 @@ TEST(Graph, SimPolicyLearnerTrainEvaluateAndWriteTheRunDirectory) {
   EXPECT_GE(l.at("received"), 2000u);
   EXPECT_LE(l.at("received"), s[0].at("transitions_sent"));
   EXPECT_GT(s[0].at("credit_waits"), 0u);  // the learner throttled the sim
-  // Policy versions advanced (first at learning_starts, then every 8 updates, and before
+  // Policy versions advanced (first at learning_starts, then after every update, and before
   // each evaluation) and the training policy node used them.
-  EXPECT_GE(l.at("policy_version"), (2000u - 100u) / 8u);
+  EXPECT_GE(l.at("policy_version"), 2000u - 100u);
   EXPECT_GT(s[2].at("answered"), 1900u);
   EXPECT_GE(s[2].at("random"), 95u);  // SAC's uniform warm-up before the first weights
   EXPECT_GT(s[2].at("policy_version"), 100u);

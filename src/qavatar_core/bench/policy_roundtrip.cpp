@@ -1,7 +1,8 @@
 // qavatar bench policy_roundtrip [N]: observation -> action round trip through a policy_node
 // process (deploy mode, the Door/UR5e actor shape 46 -> 256 -> 256 -> 2 * 7 with random
 // weights), N sequential requests (default 5000) after 200 warm-up ones: p50, p99 and max in
-// microseconds, with the load average (the aim, p99 <= 0.5 ms, is for an idle machine).
+// microseconds, with the load average (the aim, p99 <= 0.5 ms, is for an idle machine); then
+// the median cost of publishing those weights (the learner's side of learner.publish_every).
 #include <unistd.h>
 
 #include <algorithm>
@@ -86,6 +87,16 @@ int main(int argc, char** argv) {
     if (i >= 200)
       us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
   }
+  // What one weights publication costs the learner (the message built from the actor and
+  // written: the learner's share of learner.publish_every), with the policy node receiving.
+  std::vector<double> publish_us;
+  for (int i = 0; i < 200; ++i) {
+    const auto start = Clock::now();
+    weights->publish(qc::to_message(w, static_cast<uint64_t>(2 + i)));
+    publish_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+    std::this_thread::sleep_for(20ms);  // about the learner's update time at publish_every 1
+  }
+  std::sort(publish_us.begin(), publish_us.end());
   policy.signal(SIGINT);
   policy.wait(10s);
   std::sort(us.begin(), us.end());
@@ -94,7 +105,8 @@ int main(int argc, char** argv) {
   const auto at = [&](double q) { return us[static_cast<size_t>(q * (us.size() - 1))]; };
   std::printf(
       "{\"bench\":\"policy_roundtrip\",\"metric\":\"p50_us\",\"value\":%.4g,\"p99_us\":%.4g,"
-      "\"max_us\":%.4g,\"requests\":%d,\"loadavg_1min\":%.2f}\n",
-      at(0.5), at(0.99), us.back(), n, load);
+      "\"max_us\":%.4g,\"requests\":%d,\"weights_publish_p50_us\":%.4g,"
+      "\"loadavg_1min\":%.2f}\n",
+      at(0.5), at(0.99), us.back(), n, publish_us[publish_us.size() / 2], load);
   return 0;
 }

@@ -611,7 +611,10 @@ int main(int argc, char** argv) {
               "namespace of the evaluation sim (empty: no evaluations)");
     p.declare_range("learner.credit_window", int64_t{8}, 1, 1e9,
                     "transitions a lockstep sim may run ahead of the learner");
-    p.declare_range("learner.publish_every", int64_t{8}, 1, 1e9,
+    // 1: the policy node acts with the newest actor, as SAC in-process does. Measured
+    // (bench policy_roundtrip): a publication of the Door actor costs the learner ~0.5 ms,
+    // about 1 % of a QAvatar update here.
+    p.declare_range("learner.publish_every", int64_t{1}, 1, 1e9,
                     "updates between policy weight publications");
     p.declare_range("learner.max_backlog", int64_t{10000}, 1, 1e9,
                     "waiting transitions beyond which updates are skipped (realtime sims)");

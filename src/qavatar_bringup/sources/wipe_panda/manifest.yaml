@@ -55,3 +55,35 @@ flows:
       accuracy: 0.8889
       fit_seconds: 38.1533
       skipped_steps: 0
+  paper:
+    kind: separate
+    couplings: 6
+    hidden: 256
+    fit_dtype: float32
+    samples: 60000
+    rollout_episodes: 71
+    rollout_mean_return: 148.708
+    learning_rate: 0.0001
+    batch_size: 512
+    patience: 30
+    seed: 0
+    state:
+      file: flow_paper_state.ckpt
+      dim: 37
+      epochs: 35
+      best_epoch: 5
+      val_nll: 304.514
+      recall: 0.997
+      accuracy: 0
+      fit_seconds: 369.154
+      skipped_steps: 0
+    action:
+      file: flow_paper_action.ckpt
+      dim: 7
+      epochs: 41
+      best_epoch: 11
+      val_nll: 2.80947
+      recall: 0.998667
+      accuracy: 0.695
+      fit_seconds: 362.763
+      skipped_steps: 0
