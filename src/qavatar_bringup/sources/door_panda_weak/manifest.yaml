@@ -55,3 +55,35 @@ flows:
       accuracy: 0.8294
       fit_seconds: 29.8333
       skipped_steps: 0
+  paper:
+    kind: separate
+    couplings: 6
+    hidden: 256
+    fit_dtype: float32
+    samples: 60000
+    rollout_episodes: 60
+    rollout_mean_return: 38.6253
+    learning_rate: 0.0001
+    batch_size: 512
+    patience: 30
+    seed: 0
+    state:
+      file: flow_paper_state.ckpt
+      dim: 46
+      epochs: 31
+      best_epoch: 1
+      val_nll: 40.297
+      recall: 0.999
+      accuracy: 0
+      fit_seconds: 324.755
+      skipped_steps: 0
+    action:
+      file: flow_paper_action.ckpt
+      dim: 8
+      epochs: 65
+      best_epoch: 35
+      val_nll: 8.08614
+      recall: 0.997333
+      accuracy: 0.7528
+      fit_seconds: 512.743
+      skipped_steps: 0
