@@ -71,7 +71,7 @@ add_library(qavatar_core_inference src/inference/eigen_actor.cpp)
 target_include_directories(qavatar_core_inference PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(qavatar_core_inference PUBLIC Eigen3::Eigen)
+target_link_libraries(qavatar_core_inference PRIVATE Eigen3::Eigen)
 target_compile_options(qavatar_core_inference PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_core_inference PROPERTIES EXPORT_NAME inference)
 add_library(qavatar_core::inference ALIAS qavatar_core_inference)

@@ -1,9 +1,11 @@
 #include "qavatar_core/inference/eigen_actor.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace qavatar_core {
 
@@ -13,7 +15,34 @@ constexpr float kLogStdMin = -20.0f;
 constexpr float kLogStdMax = 2.0f;
 }  // namespace
 
-EigenActor::EigenActor(const ActorWeights& w) : obs_dim_(w.obs_dim), act_dim_(w.act_dim) {
+struct EigenActor::Network {
+  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  std::vector<RowMajor> weights;         // [out, in]
+  std::vector<Eigen::VectorXf> biases;   // [out]
+  std::vector<Eigen::VectorXf> buffers;  // one per layer output
+
+  // Runs the network on obs [in]; the output (mean, then log-std) is in buffers.back().
+  void forward(const float* obs, int64_t in) {
+    const Eigen::Map<const Eigen::VectorXf> x(obs, in);
+    for (size_t l = 0; l < weights.size(); ++l) {
+      Eigen::VectorXf& y = buffers[l];
+      if (l == 0) {
+        y.noalias() = weights[l] * x;
+      } else {
+        y.noalias() = weights[l] * buffers[l - 1];
+      }
+      y += biases[l];
+      if (l + 1 < weights.size()) y = y.cwiseMax(0.0f);  // ReLU between layers
+    }
+  }
+};
+
+EigenActor::~EigenActor() = default;
+EigenActor::EigenActor(EigenActor&&) noexcept = default;
+EigenActor& EigenActor::operator=(EigenActor&&) noexcept = default;
+
+EigenActor::EigenActor(const ActorWeights& w)
+    : obs_dim_(w.obs_dim), act_dim_(w.act_dim), net_(std::make_unique<Network>()) {
   if (w.obs_dim <= 0 || w.act_dim <= 0) {
     throw std::invalid_argument("actor weights: obs_dim " + std::to_string(w.obs_dim) +
                                 " and act_dim " + std::to_string(w.act_dim) + " must be positive");
@@ -35,9 +64,10 @@ EigenActor::EigenActor(const ActorWeights& w) : obs_dim_(w.obs_dim), act_dim_(w.
                                   " biases for a " + std::to_string(layer.out) + "x" +
                                   std::to_string(layer.in) + " layer");
     }
-    weights_.emplace_back(Eigen::Map<const RowMajor>(layer.weight.data(), layer.out, layer.in));
-    biases_.emplace_back(Eigen::Map<const Eigen::VectorXf>(layer.bias.data(), layer.out));
-    buffers_.emplace_back(Eigen::VectorXf::Zero(layer.out));
+    net_->weights.emplace_back(
+        Eigen::Map<const Network::RowMajor>(layer.weight.data(), layer.out, layer.in));
+    net_->biases.emplace_back(Eigen::Map<const Eigen::VectorXf>(layer.bias.data(), layer.out));
+    net_->buffers.emplace_back(Eigen::VectorXf::Zero(layer.out));
     in = layer.out;
   }
   if (in != 2 * w.act_dim) {
@@ -47,29 +77,15 @@ EigenActor::EigenActor(const ActorWeights& w) : obs_dim_(w.obs_dim), act_dim_(w.
   }
 }
 
-void EigenActor::forward(const float* obs) {
-  const Eigen::Map<const Eigen::VectorXf> x(obs, obs_dim_);
-  for (size_t l = 0; l < weights_.size(); ++l) {
-    Eigen::VectorXf& y = buffers_[l];
-    if (l == 0) {
-      y.noalias() = weights_[l] * x;
-    } else {
-      y.noalias() = weights_[l] * buffers_[l - 1];
-    }
-    y += biases_[l];
-    if (l + 1 < weights_.size()) y = y.cwiseMax(0.0f);  // ReLU between layers
-  }
-}
-
 void EigenActor::deterministic(const float* obs, float* action) {
-  forward(obs);
-  const Eigen::VectorXf& out = buffers_.back();
+  net_->forward(obs, obs_dim_);
+  const Eigen::VectorXf& out = net_->buffers.back();
   for (int64_t i = 0; i < act_dim_; ++i) action[i] = std::tanh(out[i]);
 }
 
 void EigenActor::sample(const float* obs, const float* noise, float* action) {
-  forward(obs);
-  const Eigen::VectorXf& out = buffers_.back();
+  net_->forward(obs, obs_dim_);
+  const Eigen::VectorXf& out = net_->buffers.back();
   for (int64_t i = 0; i < act_dim_; ++i) {
     const float log_std = std::clamp(out[act_dim_ + i], kLogStdMin, kLogStdMax);
     action[i] = std::tanh(out[i] + std::exp(log_std) * noise[i]);

@@ -3,9 +3,11 @@
 // The policy node's actor: the tanh-Gaussian MLP of nn/tanh_gaussian_actor.hpp evaluated with
 // Eigen on one observation, without LibTorch and without allocating after construction (the
 // buffers are sized once), so that an action costs microseconds and no page faults.
-#include <Eigen/Core>
+//
+// No Eigen type appears in this header (the network is private to the library), so callers
+// need no Eigen flags of their own and the library's build settings stay its own.
 #include <cstdint>
-#include <vector>
+#include <memory>
 
 #include "qavatar_core/nn/actor_weights.hpp"
 
@@ -17,6 +19,9 @@ class EigenActor {
   // obs_dim and the last gives 2 * act_dim, weight and bias sizes match): std::invalid_argument
   // naming the layer otherwise.
   explicit EigenActor(const ActorWeights& weights);
+  ~EigenActor();
+  EigenActor(EigenActor&&) noexcept;
+  EigenActor& operator=(EigenActor&&) noexcept;
 
   int64_t obs_dim() const { return obs_dim_; }
   int64_t act_dim() const { return act_dim_; }
@@ -28,15 +33,10 @@ class EigenActor {
   void sample(const float* obs, const float* noise, float* action);
 
  private:
-  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  // Runs the network; the output (mean, then log-std) is in buffers_.back().
-  void forward(const float* obs);
-
+  struct Network;
   int64_t obs_dim_;
   int64_t act_dim_;
-  std::vector<RowMajor> weights_;         // [out, in]
-  std::vector<Eigen::VectorXf> biases_;   // [out]
-  std::vector<Eigen::VectorXf> buffers_;  // one per layer output
+  std::unique_ptr<Network> net_;
 };
 
 }  // namespace qavatar_core
