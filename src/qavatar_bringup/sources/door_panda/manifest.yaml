@@ -55,3 +55,35 @@ flows:
       accuracy: 0.7879
       fit_seconds: 39.8734
       skipped_steps: 0
+  paper:
+    kind: separate
+    couplings: 6
+    hidden: 256
+    fit_dtype: float32
+    samples: 60000
+    rollout_episodes: 60
+    rollout_mean_return: 792.624
+    learning_rate: 0.0001
+    batch_size: 512
+    patience: 30
+    seed: 0
+    state:
+      file: flow_paper_state.ckpt
+      dim: 46
+      epochs: 44
+      best_epoch: 14
+      val_nll: 67.1058
+      recall: 0.996667
+      accuracy: 0
+      fit_seconds: 399.052
+      skipped_steps: 0
+    action:
+      file: flow_paper_action.ckpt
+      dim: 8
+      epochs: 35
+      best_epoch: 5
+      val_nll: 2.28185
+      recall: 0.999
+      accuracy: 0.5764
+      fit_seconds: 259.593
+      skipped_steps: 0

@@ -55,3 +55,35 @@ flows:
       accuracy: 0.5224
       fit_seconds: 27.7225
       skipped_steps: 0
+  paper:
+    kind: separate
+    couplings: 6
+    hidden: 256
+    fit_dtype: float32
+    samples: 60000
+    rollout_episodes: 75
+    rollout_mean_return: 171.602
+    learning_rate: 0.0001
+    batch_size: 512
+    patience: 30
+    seed: 0
+    state:
+      file: flow_paper_state.ckpt
+      dim: 37
+      epochs: 73
+      best_epoch: 43
+      val_nll: 123.531
+      recall: 0.997667
+      accuracy: 0
+      fit_seconds: 550.409
+      skipped_steps: 0
+    action:
+      file: flow_paper_action.ckpt
+      dim: 7
+      epochs: 36
+      best_epoch: 6
+      val_nll: 6.72039
+      recall: 0.997667
+      accuracy: 0.6692
+      fit_seconds: 183.558
+      skipped_steps: 0
