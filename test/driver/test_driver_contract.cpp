@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "../hostile/hostile_client.hpp"
+#include "driver_check_output.hpp"
 #include "qavatar_msgs/messages.hpp"
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/serialization.hpp"
@@ -104,19 +105,7 @@ TEST(DriverContract, MockArmRos2ControlUnderANamespacePassesDriverCheck) {
   stop(*mock, "mock_arm_node");
 }
 
-// The lines of driver-check's table whose result is FAIL.
-std::vector<std::string> failed_rows(const std::string& output) {
-  std::vector<std::string> rows;
-  size_t start = 0;
-  while (start < output.size()) {
-    size_t end = output.find('\n', start);
-    if (end == std::string::npos) end = output.size();
-    const std::string line = output.substr(start, end - start);
-    if (line.find(" FAIL ") != std::string::npos) rows.push_back(line);
-    start = end + 1;
-  }
-  return rows;
-}
+using qavatar_system_tests::failed_rows;
 
 // sim_node meets the contract except one check: with the action at the limit (|a| = 1) the sim's
 // joint-velocity controller lets the joint run past 0.5 rad/s (the error uses the measured

@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "../hostile/hostile_client.hpp"
+#include "driver_check_output.hpp"
 #include "qavatar_msgs/messages.hpp"
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/serialization.hpp"
@@ -89,18 +90,7 @@ struct JointStates {
   }
 };
 
-std::vector<std::string> failed_rows(const std::string& output) {
-  std::vector<std::string> rows;
-  size_t start = 0;
-  while (start < output.size()) {
-    size_t end = output.find('\n', start);
-    if (end == std::string::npos) end = output.size();
-    const std::string line = output.substr(start, end - start);
-    if (line.find(" FAIL ") != std::string::npos) rows.push_back(line);
-    start = end + 1;
-  }
-  return rows;
-}
+using qavatar_system_tests::failed_rows;
 
 TEST(Ros2Control, SimNodeNeedsRealtime) {
   const int domain = qm::testing::private_domain(11);
