@@ -272,11 +272,19 @@ TEST(Graph, LearnerKilledWithSigkillResumesAndNoTransitionIsLost) {
   qm::Node watcher("graph_test", qm::NodeOptions{g.domain});
   StatusWatch status(watcher);
   auto learner = std::make_unique<Child>(QAVATAR_LEARNER_NODE, base, g.domain);
-  // Past the checkpoint at 1000, before the next one.
-  ASSERT_TRUE(eventually([&] { return status.steps >= 1500; }, 120s)) << status.steps;
+  // Kill it past the checkpoint at 1000 and before the next one, at any machine speed: once
+  // the checkpoint is on disk, let it train briefly, then freeze the sim (the learner stalls
+  // within the credit window, as it has no data), read where it stands, kill it.
+  const std::string latest = dir + "/run/checkpoints/latest";
+  ASSERT_TRUE(eventually([&] { return std::filesystem::exists(latest); }, 120s));
+  std::this_thread::sleep_for(100ms);
+  g.sims[0]->signal(SIGSTOP);
+  std::this_thread::sleep_for(1500ms);  // TrainingStatus comes once a second
+  const uint64_t killed_at = status.steps;
   learner->signal(SIGKILL);
   EXPECT_EQ(learner->wait(10s), 128 + SIGKILL);
-  const uint64_t killed_at = status.steps;
+  g.sims[0]->signal(SIGCONT);
+  ASSERT_GT(killed_at, 1000u);
   ASSERT_LT(killed_at, 2000u);
   std::this_thread::sleep_for(1s);  // the sim waits for credit meanwhile
 
