@@ -1,10 +1,27 @@
 #pragma once
 
-// Reading `qavatar driver-check`'s pass/fail table in the system tests.
+// Running `qavatar driver-check` and reading its pass/fail table in the system tests.
+#include <chrono>
 #include <string>
 #include <vector>
 
+#include "qavatar_msgs/testing/child_process.hpp"
+
 namespace qavatar_system_tests {
+
+struct CheckResult {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+// Runs driver-check (the QAVATAR_DRIVER_CHECK executable) with `args` on `domain` to its end.
+inline CheckResult driver_check(int domain, const std::vector<std::string>& args) {
+  qavatar_msgs::testing::Child check(QAVATAR_DRIVER_CHECK, args, domain, /*merge_stderr=*/true);
+  std::string out;
+  for (std::string line = check.read_line(); !line.empty(); line = check.read_line())
+    out += line + "\n";
+  return {check.wait(std::chrono::seconds(30)), out};
+}
 
 // The lines of driver-check's table whose result is FAIL.
 inline std::vector<std::string> failed_rows(const std::string& output) {

@@ -53,18 +53,8 @@ std::map<std::string, uint64_t> stop(Child& node, const std::string& name) {
   return parse_stats(line);
 }
 
-struct CheckResult {
-  int exit_code;
-  std::string output;
-};
-
-CheckResult driver_check(int domain, const std::vector<std::string>& args) {
-  Child check(QAVATAR_DRIVER_CHECK, args, domain, /*merge_stderr=*/true);
-  std::string out;
-  for (std::string line = check.read_line(); !line.empty(); line = check.read_line())
-    out += line + "\n";
-  return {check.wait(30s), out};
-}
+using qavatar_system_tests::CheckResult;
+using qavatar_system_tests::driver_check;
 
 TEST(DriverContract, MockArmQavatarInterfacePassesDriverCheck) {
   const int domain = qm::testing::private_domain(1);
@@ -128,6 +118,21 @@ TEST(DriverContract, SimNodeRealtimePassesDriverCheckExceptTheVelocityLimit) {
   EXPECT_EQ(stats.at("stale_actions"), 0u);  // driver-check followed the episode
 }
 
+// With the tracking arm controller (`arm_controller:=tracking`: the velocity loop uses the
+// measured velocity, as an arm's own controller does) sim_node meets the whole contract.
+TEST(DriverContract, SimNodeWithTheTrackingArmControllerPassesDriverCheck) {
+  const int domain = qm::testing::private_domain(8);
+  auto sim = start(QAVATAR_SIM_NODE,
+                   {"mode:=realtime", "task:=door", "robot:=ur5e", "arm_controller:=tracking"},
+                   domain, "sim_node ready");
+  const CheckResult r = driver_check(domain, {"ur5e", "--duration", "3"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("all 12 checks passed"), std::string::npos) << r.output;
+  const auto stats = stop(*sim, "sim_node");
+  EXPECT_GE(stats.at("rejected_actions"), 4u);
+  EXPECT_GT(stats.at("watchdog_holds"), 0u);
+}
+
 TEST(DriverContract, DriverCheckFailsADriverThatMissesTheRate) {
   const int domain = qm::testing::private_domain(5);
   auto mock = start(QAVATAR_MOCK_ARM_NODE, {"rate_hz:=8"}, domain, "mock_arm_node ready");
@@ -143,6 +148,15 @@ TEST(DriverContract, DriverCheckUsageErrorsExit2) {
   EXPECT_EQ(driver_check(domain, {}).exit_code, 2);
   EXPECT_EQ(driver_check(domain, {"ur5e", "--interface", "canopen"}).exit_code, 2);
   EXPECT_EQ(driver_check(domain, {"ur5e", "--duration", "-1"}).exit_code, 2);
+  // A speed limit is the ros2_control interface's (the qavatar one's is the action scale).
+  const CheckResult limit = driver_check(domain, {"ur5e", "--velocity-limit", "0.5"});
+  EXPECT_EQ(limit.exit_code, 2);
+  EXPECT_NE(limit.output.find("--velocity-limit applies to --interface ros2_control"),
+            std::string::npos)
+      << limit.output;
+  EXPECT_EQ(
+      driver_check(domain, {"/", "--interface", "ros2_control", "--velocity-limit", "0"}).exit_code,
+      2);
   EXPECT_EQ(driver_check(domain, {"--help"}).exit_code, 0);
 }
 

@@ -102,6 +102,23 @@ TEST(Ros2Control, SimNodeNeedsRealtime) {
   EXPECT_NE(out.find("needs mode 'realtime'"), std::string::npos) << out;
 }
 
+// sim_node's setpoint saturates at 0.5 rad/s: checked at that limit (`--velocity-limit 0.5`, as
+// for a UR in a reduced-speed mode) and with the tracking arm controller, it meets every check.
+TEST(Ros2Control, SimNodeWithTheTrackingArmControllerPassesDriverCheckAtItsLimit) {
+  const int domain = qm::testing::private_domain(16);
+  std::vector<std::string> params = kSimRos2;
+  params.push_back("arm_controller:=tracking");
+  auto sim = start(QAVATAR_SIM_NODE, params, domain, "sim_node ready");
+  const auto [code, out] = qavatar_system_tests::driver_check(
+      domain, {"/", "--interface", "ros2_control", "--duration", "3", "--velocity-limit", "0.5"});
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("velocity limit 0.500 rad/s"), std::string::npos) << out;
+  EXPECT_NE(out.find("all 12 checks passed"), std::string::npos) << out;
+  const auto stats = stop(*sim, "sim_node");
+  EXPECT_GE(stats.at("rejected_actions"), 4u);
+  EXPECT_GT(stats.at("commands_received"), 40u);
+}
+
 // What holds: every check but "out-of-range command clamped". sim_node turns rad/s into its
 // normalised action (/ 0.5 rad/s) and clips that to [-1, 1], so the joint's setpoint never
 // exceeds 0.5 rad/s: commanded at the UR's limit (pi rad/s) or at 4x it, wrist 3 reaches about
@@ -110,12 +127,9 @@ TEST(Ros2Control, SimNodeNeedsRealtime) {
 TEST(Ros2Control, SimNodePassesDriverCheckExceptTheClampAtTheUrLimit) {
   const int domain = qm::testing::private_domain(12);
   auto sim = start(QAVATAR_SIM_NODE, kSimRos2, domain, "sim_node ready");
-  Child check(QAVATAR_DRIVER_CHECK, {"/", "--interface", "ros2_control", "--duration", "3"}, domain,
-              /*merge_stderr=*/true);
-  std::string out;
-  for (std::string line = check.read_line(); !line.empty(); line = check.read_line())
-    out += line + "\n";
-  EXPECT_EQ(check.wait(30s), 1) << out;
+  const auto [code, out] = qavatar_system_tests::driver_check(
+      domain, {"/", "--interface", "ros2_control", "--duration", "3"});
+  EXPECT_EQ(code, 1) << out;
   EXPECT_NE(out.find("state on /joint_states"), std::string::npos) << out;
   EXPECT_NE(out.find("commands of 6 values"), std::string::npos) << out;
   const std::vector<std::string> failed = failed_rows(out);

@@ -192,7 +192,9 @@ class SimNode {
     transition_size_ = transition_bytes(sample);
     log().info(
         "env ", env_id_, ": ", s.task, "/", s.robot, " obs ", s.observation_space.dim(), " act ",
-        s.action_space.dim(), ", ", lockstep_ ? "lockstep" : "realtime", ", topics under ", prefix,
+        s.action_space.dim(), ", ", lockstep_ ? "lockstep" : "realtime",
+        p.get<std::string>("arm_controller") == "tracking" ? ", tracking arm controller" : "",
+        ", topics under ", prefix,
         interface_ == dc::Interface::kRos2Control
             ? ", ros2_control: state on " + ros2_topics.state + ", commands (rad/s, " +
                   std::to_string(arm_joints_) + " values) on " + ros2_topics.command

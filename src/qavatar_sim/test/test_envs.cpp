@@ -251,20 +251,78 @@ TEST(Controller, ClipsTorqueAndCompensatesGravity) {
   EXPECT_NEAR(tau[1], 3.0, 1e-12);  // zero error: pure bias compensation
 }
 
+namespace {
+
+// The first torque of a fresh one-joint controller (torque range +-1e5, so kp = 6e5) with
+// setpoint 0.45 rad/s, for a joint measured at `velocity` (bias 0).
+double first_torque(qs::VelocityFeedback feedback, double velocity) {
+  qs::JointVelocityController c({-1e5}, {1e5}, 0.5, feedback);
+  const double target[1] = {0.45}, bias[1] = {0.0}, qvel[1] = {velocity};
+  c.set_target(target);
+  double tau[1];
+  c.update(qvel, bias, tau);
+  return tau[0];
+}
+
+// First step: de = e, so tau = (kp + ki + kd) e.
+constexpr double kFirstStepGain = 6e5 + 3000.0 + 600.0;
+
+}  // namespace
+
 // robosuite clips the MEASURED velocity to the output limits before forming the error: a joint
 // at 2 rad/s is braked exactly as hard as one at 0.5 rad/s.
 TEST(Controller, MeasuredVelocityIsClippedBeforeTheError) {
-  qs::JointVelocityController fast({-1e5}, {1e5}, 0.5), limit({-1e5}, {1e5}, 0.5);
-  const double target[1] = {0.45}, bias[1] = {0.0};
-  fast.set_target(target);
-  limit.set_target(target);
-  const double v_fast[1] = {2.0}, v_limit[1] = {0.5};
-  double tau_fast[1], tau_limit[1];
-  fast.update(v_fast, bias, tau_fast);
-  limit.update(v_limit, bias, tau_limit);
-  // kp = 6e5: e = 0.45 - 0.5, first step de = e (one filled entry): (6e5 + 3000 + 600) (-0.05).
-  EXPECT_DOUBLE_EQ(tau_fast[0], tau_limit[0]);
-  EXPECT_NEAR(tau_fast[0], -0.05 * (6e5 + 3000.0 + 600.0), 1e-6);
+  const auto robosuite = qs::VelocityFeedback::kClippedToLimit;
+  EXPECT_DOUBLE_EQ(first_torque(robosuite, 2.0), first_torque(robosuite, 0.5));
+  EXPECT_NEAR(first_torque(robosuite, 2.0), -0.05 * kFirstStepGain, 1e-6);
+}
+
+// The tracking loop (VelocityFeedback::kMeasured) forms the error from the velocity as measured:
+// a joint past the setpoint is braked in proportion to how far past it is (robosuite's loop
+// gives -0.05 for both below).
+TEST(Controller, TrackingFeedbackBrakesAJointPastTheSetpoint) {
+  const auto tracking = qs::VelocityFeedback::kMeasured;
+  EXPECT_NEAR(first_torque(tracking, 0.6), -0.15 * kFirstStepGain, 1e-6);
+  EXPECT_NEAR(first_torque(tracking, 0.5), -0.05 * kFirstStepGain, 1e-6);
+}
+
+// On the UR5e model, a = +1 on wrist 3 held for 4 s: robosuite's loop lets the joint run past
+// the 0.5 rad/s setpoint and keep accelerating (docs/real_arm.md measured about 1.9 rad/s); the
+// tracking loop holds it at the setpoint, as a driver must (|v| <= 0.5 * 1.05 + 0.01).
+TEST(Controller, TrackingArmHoldsTheSetpointWhereRobosuitesRunsPastIt) {
+  auto peak_after = [](qs::VelocityFeedback feedback) {
+    qs::TaskConfig c;
+    c.arm_controller = feedback;
+    auto env = make("door", "ur5e", c);
+    env->reset(0);
+    std::vector<double> action(env->spec().action_space.dim(), 0.0);
+    action[5] = 1.0;  // wrist 3; the gripper (last) holds
+    double peak = 0.0;
+    qs::ArmState state;
+    for (int k = 0; k < 80; ++k) {
+      env->step(action);
+      env->arm().read(&state);
+      peak = std::max(peak, std::abs(state.velocity[5]));
+    }
+    return std::pair<double, double>(peak, std::abs(state.velocity[5]));
+  };
+  const auto robosuite = peak_after(qs::VelocityFeedback::kClippedToLimit);
+  const auto tracking = peak_after(qs::VelocityFeedback::kMeasured);
+  EXPECT_GT(robosuite.first, 1.0) << "robosuite's loop no longer overshoots: update real_arm.md";
+  EXPECT_LE(tracking.first, 0.5 * 1.05 + 0.01);
+  EXPECT_NEAR(tracking.second, 0.5, 0.02) << "the tracking arm must reach its setpoint";
+}
+
+TEST(Controller, ArmControllerParameterSelectsTheLoopAndRejectsOthers) {
+  qavatar_msgs::Parameters p("test");
+  qs::declare_task_parameters(p, "env.");
+  EXPECT_EQ(qs::task_config_from_parameters(p, "env.").arm_controller,
+            qs::VelocityFeedback::kClippedToLimit);
+  p.set_override("env.arm_controller:=tracking");
+  EXPECT_EQ(qs::task_config_from_parameters(p, "env.").arm_controller,
+            qs::VelocityFeedback::kMeasured);
+  const std::string e = config_error([&] { p.set_override("env.arm_controller:=pid"); });
+  EXPECT_NE(e.find("env.arm_controller"), std::string::npos) << e;
 }
 
 // The derivative term averages only the entries filled since the reset: after k steps

@@ -31,7 +31,7 @@ namespace {
 
 const char* kUsage =
     "usage: qavatar driver-check NAMESPACE [--interface qavatar|ros2_control] [--duration S]\n"
-    "                            [--rate HZ] [--robot R] [--env-id N]\n"
+    "                            [--rate HZ] [--robot R] [--env-id N] [--velocity-limit V]\n"
     "Checks a running arm driver against docs/real_arm.md and prints a pass/fail table.\n"
     "It moves the arm's last joint (up to its velocity limit, about 1 s).\n"
     "  NAMESPACE     topic namespace (ur5e: /ur5e/robot_state); '/' for none\n"
@@ -41,6 +41,9 @@ const char* kUsage =
     "  --rate HZ     the control rate the driver must keep (default 20)\n"
     "  --robot R     ros2_control: the arm (default: found from the joint names)\n"
     "  --env-id N    qavatar: env_id of the actions sent (default 0)\n"
+    "  --velocity-limit V  ros2_control: the driver's joint speed limit, rad/s (default: the\n"
+    "                robot's datasheet limit; lower for an arm in a reduced-speed safety mode,\n"
+    "                0.5 for sim_node, whose setpoint saturates at the action scale)\n"
     "Exit: 0 all checks passed, 1 a check failed, 2 usage error.\n";
 
 // Generous limits (docs/real_arm.md, "driver-check").
@@ -62,6 +65,7 @@ struct Options {
   double rate_hz = 20.0;
   std::string robot;  // "" : from the state
   uint32_t env_id = 0;
+  double velocity_limit = 0.0;  // rad/s; 0: the robot's datasheet limit (ros2_control only)
 };
 
 double number(const std::string& flag, const std::string& text, double min, double max) {
@@ -106,12 +110,19 @@ bool parse(int argc, char** argv, Options* o) {
       o->robot = v;
     } else if (a == "--env-id") {
       o->env_id = static_cast<uint32_t>(number(a, v, 0, 1e6));
+    } else if (a == "--velocity-limit") {
+      o->velocity_limit = number(a, v, 0.01, 100.0);
     } else {
       throw qm::ConfigError("unknown option '" + a + "'\n" + kUsage);
     }
   }
   if (positional.size() != 1)
     throw qm::ConfigError(std::string("expected one NAMESPACE\n") + kUsage);
+  if (o->velocity_limit > 0 && o->interface != dc::Interface::kRos2Control) {
+    throw qm::ConfigError(
+        "--velocity-limit applies to --interface ros2_control (the qavatar interface's limit is "
+        "the action scale, 0.5 rad/s)");
+  }
   std::string ns = positional[0];
   while (!ns.empty() && ns.front() == '/') ns.erase(ns.begin());
   while (!ns.empty() && ns.back() == '/') ns.pop_back();
@@ -306,8 +317,8 @@ class DriverCheck {
       limit_ = qs::kActionVelocityScale;
     } else {
       command_size_ = n_;
-      unit_ = spec.velocity_limit[test_joint_];
-      limit_ = spec.velocity_limit[test_joint_];
+      limit_ = o_.velocity_limit > 0 ? o_.velocity_limit : spec.velocity_limit[test_joint_];
+      unit_ = limit_;
     }
     std::printf(
         "robot %s: %zu arm joints, %zu joints in the state, commands of %zu values; "

@@ -7,10 +7,11 @@ namespace qavatar_sim {
 
 JointVelocityController::JointVelocityController(std::vector<double> torque_min,
                                                  std::vector<double> torque_max,
-                                                 double velocity_limit)
+                                                 double velocity_limit, VelocityFeedback feedback)
     : torque_min_(std::move(torque_min)),
       torque_max_(std::move(torque_max)),
-      velocity_limit_(velocity_limit) {
+      velocity_limit_(velocity_limit),
+      feedback_(feedback) {
   if (torque_min_.size() != torque_max_.size() || torque_min_.empty()) {
     throw std::invalid_argument(
         "JointVelocityController: torque ranges must be non-empty and equal in size");
@@ -49,7 +50,10 @@ void JointVelocityController::update(const double* qvel, const double* bias, dou
   bool saturated = false;
   delta_count_ = std::min(delta_count_ + 1, kDerivativeWindow);
   for (size_t i = 0; i < kp_.size(); ++i) {
-    const double error = target_[i] - std::clamp(qvel[i], -velocity_limit_, velocity_limit_);
+    const double measured = feedback_ == VelocityFeedback::kClippedToLimit
+                                ? std::clamp(qvel[i], -velocity_limit_, velocity_limit_)
+                                : qvel[i];
+    const double error = target_[i] - measured;
     error_deltas_[i][delta_head_] = error - last_error_[i];
     last_error_[i] = error;
     if (!saturated_) summed_error_[i] += error;

@@ -48,7 +48,8 @@ SimEnv::SimEnv(const std::string& task, const RobotSpec& robot, const TaskConfig
                                     std::to_string(kTimestep_s));
   }
   data_.reset(mj_makeData(model_.get()));
-  arm_ = std::make_unique<MujocoArm>(model_.get(), data_.get(), robot, with_gripper, eef_site);
+  arm_ = std::make_unique<MujocoArm>(model_.get(), data_.get(), robot, with_gripper, eef_site,
+                                     config.arm_controller);
   if (arm_->on_configure() != ReturnType::kOk) {
     throw qavatar_msgs::ConfigError("scene '" + scene + "' for robot '" + robot.name +
                                     "': " + arm_->last_error());

@@ -44,6 +44,9 @@ void declare_task_parameters(qavatar_msgs::Parameters& p, const std::string& pre
                   "reward multiplier");
   p.declare(prefix + "models_dir", d.models_dir,
             "MJCF directory (empty: the installed share/qavatar_sim/models)");
+  p.declare_choice(prefix + "arm_controller", "robosuite", {"robosuite", "tracking"},
+                   "joint-velocity loop: robosuite (measured velocity clipped to 0.5 rad/s, "
+                   "the trained tasks) or tracking (a real arm's controller)");
 }
 
 TaskConfig task_config_from_parameters(const qavatar_msgs::Parameters& p,
@@ -55,6 +58,9 @@ TaskConfig task_config_from_parameters(const qavatar_msgs::Parameters& p,
   c.reward_shaping = p.get<bool>(prefix + "reward_shaping");
   c.reward_scale = p.get<double>(prefix + "reward_scale");
   c.models_dir = p.get<std::string>(prefix + "models_dir");
+  c.arm_controller = p.get<std::string>(prefix + "arm_controller") == "tracking"
+                         ? VelocityFeedback::kMeasured
+                         : VelocityFeedback::kClippedToLimit;
   validate(c);
   return c;
 }

@@ -9,11 +9,20 @@
 // one at v_max; the derivative averages only the de entries filled since the reset (the first
 // step after a reset uses de = e); anti-windup: the error is integrated only while the previous
 // output was not clipped.
+// With that clip a joint past v_max is not braked: with v_des = v_max the error is zero and the
+// integral keeps pushing (robosuite's behaviour, which the tasks and sources are trained on).
+// VelocityFeedback::kMeasured uses the measured velocity as it is, a plain velocity loop that
+// tracks the setpoint like an arm's own controller (for sim_node standing in for a driver).
 #include <array>
 #include <cstddef>
 #include <vector>
 
 namespace qavatar_sim {
+
+enum class VelocityFeedback {
+  kClippedToLimit,  // robosuite: e = v_des - clip(qdot, -v_max, v_max)
+  kMeasured,        // e = v_des - qdot
+};
 
 class JointVelocityController {
  public:
@@ -21,7 +30,8 @@ class JointVelocityController {
 
   // torque_min/max: [n] N m, the actuator control ranges; velocity_limit: v_max, rad/s.
   JointVelocityController(std::vector<double> torque_min, std::vector<double> torque_max,
-                          double velocity_limit);
+                          double velocity_limit,
+                          VelocityFeedback feedback = VelocityFeedback::kClippedToLimit);
 
   size_t size() const { return kp_.size(); }
   const std::vector<double>& kp() const { return kp_; }
@@ -42,6 +52,7 @@ class JointVelocityController {
   std::vector<double> last_error_;                                   // [n] rad/s
   std::vector<std::array<double, kDerivativeWindow>> error_deltas_;  // [n][5] ring buffer
   double velocity_limit_;
+  VelocityFeedback feedback_;
   size_t delta_head_ = 0;
   size_t delta_count_ = 0;  // filled entries of the ring, <= kDerivativeWindow
   bool saturated_ = false;

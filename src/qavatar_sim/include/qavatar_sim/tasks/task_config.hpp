@@ -5,6 +5,8 @@
 // defaults and ranges exist once.
 #include <string>
 
+#include "qavatar_sim/controllers/joint_velocity_controller.hpp"
+
 namespace qavatar_msgs {
 class Parameters;
 }
@@ -19,14 +21,18 @@ struct TaskConfig {
   bool reward_shaping = true;        // false: sparse task reward only
   double reward_scale = 1.0;
   std::string models_dir;  // empty: default_models_dir()
+  // "robosuite" (kClippedToLimit, what the tasks and sources are trained with) or "tracking"
+  // (kMeasured: the setpoint is tracked, as by a real arm's controller; for sim_node as a
+  // driver stand-in). Not part of the task version: the default is the task.
+  VelocityFeedback arm_controller = VelocityFeedback::kClippedToLimit;
 };
 
 // ConfigError naming the first field out of range.
 void validate(const TaskConfig& config);
 
 // Declares `<prefix>horizon`, `<prefix>horizon_is_terminal`, `<prefix>initial_noise`,
-// `<prefix>reward_shaping`, `<prefix>reward_scale` and `<prefix>models_dir` with the defaults
-// above and their ranges.
+// `<prefix>reward_shaping`, `<prefix>reward_scale`, `<prefix>models_dir` and
+// `<prefix>arm_controller` with the defaults above and their ranges.
 void declare_task_parameters(qavatar_msgs::Parameters& params, const std::string& prefix);
 TaskConfig task_config_from_parameters(const qavatar_msgs::Parameters& params,
                                        const std::string& prefix);
