@@ -126,8 +126,8 @@ class SimNode {
       throw qm::ConfigError(
           "interface 'ros2_control' needs mode 'realtime' (its commands carry "
           "no step ids to answer a lockstep step with)");
-    env_ = qs::make_env(p.get<std::string>("task"), p.get<std::string>("robot"),
-                        qs::task_config_from_parameters(p, ""));
+    const qs::TaskConfig task = qs::task_config_from_parameters(p, "");
+    env_ = qs::make_env(p.get<std::string>("task"), p.get<std::string>("robot"), task);
     std::string ns = p.get<std::string>("namespace");
     // The UR driver's topics have no namespace (/joint_states) unless one is asked for.
     const dc::Topics ros2_topics =
@@ -193,7 +193,7 @@ class SimNode {
     log().info(
         "env ", env_id_, ": ", s.task, "/", s.robot, " obs ", s.observation_space.dim(), " act ",
         s.action_space.dim(), ", ", lockstep_ ? "lockstep" : "realtime",
-        p.get<std::string>("arm_controller") == "tracking" ? ", tracking arm controller" : "",
+        task.arm_controller == qs::VelocityFeedback::kMeasured ? ", tracking arm controller" : "",
         ", topics under ", prefix,
         interface_ == dc::Interface::kRos2Control
             ? ", ros2_control: state on " + ros2_topics.state + ", commands (rad/s, " +
