@@ -88,33 +88,39 @@ add_executable(weights_node nodes/weights_node.cpp)
 target_link_libraries(weights_node PRIVATE qavatar_core_core qavatar_msgs::runtime)
 target_compile_options(weights_node PRIVATE ${QAVATAR_WARNINGS})
 install(TARGETS policy_node learner_node weights_node DESTINATION lib/${PROJECT_NAME})
-add_executable(bench_policy_roundtrip bench/policy_roundtrip.cpp)
-target_link_libraries(bench_policy_roundtrip PRIVATE qavatar_msgs::runtime Eigen3::Eigen)
-target_include_directories(bench_policy_roundtrip PRIVATE include)
-target_compile_options(bench_policy_roundtrip PRIVATE ${QAVATAR_WARNINGS})
-install(TARGETS bench_policy_roundtrip DESTINATION lib/qavatar/bench)
-
-# --- benchmark: `qavatar bench sac_update` ---------------------------------------------------
-add_executable(bench_sac_update bench/sac_update.cpp)
-target_link_libraries(bench_sac_update PRIVATE qavatar_core_core)
-target_compile_options(bench_sac_update PRIVATE ${QAVATAR_WARNINGS})
 # Reusing the library's PCH needs the library's code model (-fPIC, not -fPIE).
 function(qavatar_core_reuse_pch target)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE OFF)
   target_compile_options(${target} PRIVATE -fPIC)
   target_precompile_headers(${target} REUSE_FROM qavatar_core_core)
 endfunction()
-qavatar_core_reuse_pch(bench_sac_update)
 qavatar_core_reuse_pch(learner_node)
 qavatar_core_reuse_pch(weights_node)
-add_executable(bench_qavatar_update bench/qavatar_update.cpp)
-target_link_libraries(bench_qavatar_update PRIVATE qavatar_core_core)
-target_compile_options(bench_qavatar_update PRIVATE ${QAVATAR_WARNINGS})
-qavatar_core_reuse_pch(bench_qavatar_update)
-add_executable(bench_inference bench/inference.cpp)
-target_link_libraries(bench_inference PRIVATE qavatar_core_core qavatar_core_inference)
-target_compile_options(bench_inference PRIVATE ${QAVATAR_WARNINGS})
-qavatar_core_reuse_pch(bench_inference)
+
+# --- benchmarks: `qavatar bench policy_roundtrip | sac_update | qavatar_update | inference` ---
+# Off in builds that only test (scripts/sanitize): four more LibTorch programs to compile.
+option(QAVATAR_BENCHMARKS "build the benchmark programs" ON)
+if(QAVATAR_BENCHMARKS)
+  add_executable(bench_policy_roundtrip bench/policy_roundtrip.cpp)
+  target_link_libraries(bench_policy_roundtrip PRIVATE qavatar_msgs::runtime Eigen3::Eigen)
+  target_include_directories(bench_policy_roundtrip PRIVATE include)
+  target_compile_options(bench_policy_roundtrip PRIVATE ${QAVATAR_WARNINGS})
+  install(TARGETS bench_policy_roundtrip DESTINATION lib/qavatar/bench)
+
+  add_executable(bench_sac_update bench/sac_update.cpp)
+  target_link_libraries(bench_sac_update PRIVATE qavatar_core_core)
+  target_compile_options(bench_sac_update PRIVATE ${QAVATAR_WARNINGS})
+  qavatar_core_reuse_pch(bench_sac_update)
+  add_executable(bench_qavatar_update bench/qavatar_update.cpp)
+  target_link_libraries(bench_qavatar_update PRIVATE qavatar_core_core)
+  target_compile_options(bench_qavatar_update PRIVATE ${QAVATAR_WARNINGS})
+  qavatar_core_reuse_pch(bench_qavatar_update)
+  add_executable(bench_inference bench/inference.cpp)
+  target_link_libraries(bench_inference PRIVATE qavatar_core_core qavatar_core_inference)
+  target_compile_options(bench_inference PRIVATE ${QAVATAR_WARNINGS})
+  qavatar_core_reuse_pch(bench_inference)
+  install(TARGETS bench_sac_update bench_qavatar_update bench_inference DESTINATION lib/qavatar/bench)
+endif()
 
 # --- install and export -------------------------------------------------------------------
 include(CMakePackageConfigHelpers)
@@ -124,7 +130,6 @@ install(DIRECTORY include/ DESTINATION include)
 install(TARGETS qavatar_core_env EXPORT qavatar_core_envTargets)
 install(TARGETS qavatar_core_core qavatar_core_tabular qavatar_core_inference EXPORT qavatar_core_coreTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
-install(TARGETS bench_sac_update bench_qavatar_update bench_inference DESTINATION lib/qavatar/bench)
 install(EXPORT qavatar_core_envTargets NAMESPACE qavatar_core:: DESTINATION share/qavatar_core/cmake)
 install(EXPORT qavatar_core_coreTargets NAMESPACE qavatar_core:: DESTINATION share/qavatar_core/cmake)
 configure_package_config_file(cmake/qavatar_coreConfig.cmake.in
@@ -166,10 +171,14 @@ if(BUILD_TESTING)
   target_link_libraries(test_qavatar PRIVATE qavatar_core_core GTest::gtest_main)
   target_compile_options(test_qavatar PRIVATE ${QAVATAR_WARNINGS})
   qavatar_core_reuse_pch(test_qavatar)
-  add_test(NAME test_qavatar COMMAND test_qavatar --gtest_filter=-*AdversarialSource*
+  # Exactly that one case: a pattern such as *AdversarialSource* would also take
+  # WithAGoodAndAnAdversarialSourceTheGoodAlphaDominates, a check that must pass, into the
+  # expected failure, where its result is never seen.
+  set(qavatar_expected_failure QAvatarTest.AnAdversarialSourceKeepsAlphaSmallAndReturnsNearSac)
+  add_test(NAME test_qavatar COMMAND test_qavatar --gtest_filter=-${qavatar_expected_failure}
            --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_qavatar.gtest.xml)
   set_tests_properties(test_qavatar PROPERTIES TIMEOUT 900)
   add_test(NAME test_qavatar_adversarial_source COMMAND test_qavatar
-           --gtest_filter=*AdversarialSource*)
+           --gtest_filter=${qavatar_expected_failure})
   set_tests_properties(test_qavatar_adversarial_source PROPERTIES TIMEOUT 900 WILL_FAIL TRUE)
 endif()
