@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <limits>
 #include <sstream>
 #include <thread>
@@ -346,13 +347,16 @@ class RatePublisher {
     if (thread_.joinable()) thread_.join();
   }
   qm::Node& node() { return node_; }
-  // Starts the thread; `publish_once` runs once per period (sleep_until, so a late period is
-  // caught up and the average rate holds on a loaded machine).
-  void start(std::function<void()> publish_once) {
-    thread_ = std::thread([this, f = std::move(publish_once)] {
+  // Starts the thread, which publishes `sample` with `writer` once per period (sleep_until, so
+  // a late period is caught up and the average rate holds on a loaded machine). The thread owns
+  // both: a test's locals, destroyed before this object, must not be what it publishes with.
+  template <class T>
+  void start(std::unique_ptr<qm::Publisher<T>> writer, T sample) {
+    std::shared_ptr<qm::Publisher<T>> w(std::move(writer));
+    thread_ = std::thread([this, w, sample = std::move(sample)] {
       auto next = std::chrono::steady_clock::now();
       while (!stop_) {
-        f();
+        w->publish(sample);
         next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period_);
         std::this_thread::sleep_until(next);
       }
@@ -402,7 +406,7 @@ TEST(TopicVerb, EchoOncePrintsTheFieldsOfAKnownSample) {
   auto obs =
       pub.node().create_publisher<qm::msg::Observation>("/probe/observation", qm::Qos::reliable());
   const auto sample = known_observation();
-  pub.start([&] { obs->publish(sample); });
+  pub.start(std::move(obs), sample);
   const VerbRun r = run_verb(kTopicVerb, {"echo", "/probe/observation", "--once", "--wait", "15"},
                              domain, /*merge_stderr=*/false);
   EXPECT_EQ(r.exit_code, 0);
@@ -421,7 +425,7 @@ TEST(TopicVerb, EchoMatchesBestEffortAndLatchedPublishers) {
   qm::msg::RobotState s;
   s.robot("ur5e");
   s.joint_names({"shoulder_pan_joint"});
-  pub.start([&] { state->publish(s); });
+  pub.start(std::move(state), s);
   // Published once, before the echo starts: only a transient-local reader gets it.
   auto policy =
       pub.node().create_publisher<qm::msg::PolicyWeights>("/qavatar/policy", qm::Qos::latched());
@@ -455,7 +459,7 @@ TEST(TopicVerb, HzReportsTheRateOfA50HzPublisherAndStopsOnCtrlC) {
   auto obs =
       pub.node().create_publisher<qm::msg::Observation>("/probe/observation", qm::Qos::reliable());
   const auto sample = known_observation();
-  pub.start([&] { obs->publish(sample); });
+  pub.start(std::move(obs), sample);
   qm::testing::Child hz(kTopicVerb, {"hz", "/probe/observation", "--window", "50", "--wait", "15"},
                         domain);
   std::vector<double> rates;
@@ -580,7 +584,7 @@ TEST(TopicVerb, EchoOfATopicWithOnlySubscribersWaitsForItsFirstPublisher) {
   auto pub = policy.node().create_publisher<qm::msg::Action>("/probe/action", qm::Qos::reliable());
   qm::msg::Action a;
   a.policy_version(5);
-  policy.start([&] { pub->publish(a); });
+  policy.start(std::move(pub), a);
   while (true) {
     const std::string line = echo.read_line();
     if (line.empty() && echo.at_end()) break;
