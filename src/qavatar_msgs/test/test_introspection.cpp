@@ -352,8 +352,7 @@ class RatePublisher {
   // both: a test's locals, destroyed before this object, must not be what it publishes with.
   template <class T>
   void start(std::unique_ptr<qm::Publisher<T>> writer, T sample) {
-    std::shared_ptr<qm::Publisher<T>> w(std::move(writer));
-    thread_ = std::thread([this, w, sample = std::move(sample)] {
+    thread_ = std::thread([this, w = std::move(writer), sample = std::move(sample)] {
       auto next = std::chrono::steady_clock::now();
       while (!stop_) {
         w->publish(sample);
