@@ -42,6 +42,11 @@ grep -q "resumed $tmp/runs/door_sac_s1 at step 100" "$tmp/runs/door_sac_s1.log" 
   && [ "$(last_step "$tmp/runs/door_sac_s1")" = 200 ] && pass=$((pass + 1)) \
   || { fail=$((fail + 1)); echo "FAIL resume: $(tail -5 "$tmp/runs/door_sac_s1.log")"; }
 check "dry run" 0 "done" "$experiment" --config "$tmp/grid.yaml" --dry-run
+out=$("$experiment" --config "$tmp/grid.yaml" --dry-run --only 'door_*_s1' 2>&1)
+[[ "$out" == *"--out $tmp/runs/door_sac_s1 "* && "$out" != *"door_sac_s0"* ]] \
+  && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL --only keeps the matching run: $out"; }
+check "--only matching nothing" 2 "'door_sac_s7' matches no run" \
+  "$experiment" --config "$tmp/grid.yaml" --dry-run --only 'door_*_s1,door_sac_s7'
 printf 'experiment:\n  runs:\n  - {task: door, config: x.yaml, methods: [sac], seeds: [0], colour: red}\n' \
   > "$tmp/bad.yaml"
 check "unknown key" 2 "unknown key 'colour'" "$experiment" --config "$tmp/bad.yaml"

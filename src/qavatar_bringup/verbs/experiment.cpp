@@ -1,9 +1,11 @@
-// qavatar experiment --config F [--jobs N] [--dry-run]: runs a grid of (task, method, seed)
-// transfer runs, one run directory each, at most N at a time (default: the file's jobs, else
-// 2 — one per core here), printing a progress table. Resumable: a finished run (final/sac.ckpt)
-// is skipped, an interrupted one (checkpoints/latest) continues with --resume. Ctrl-C stops the
-// runs (each writes its checkpoint) and the next call continues them. Exit 0 when every run
-// finished, 1 when one failed, 2 for a bad grid file.
+// qavatar experiment --config F [--jobs N] [--only PATTERNS] [--dry-run]: runs a grid of
+// (task, method, seed) transfer runs, one run directory each, at most N at a time (default: the
+// file's jobs, else 2 — one per core here), printing a progress table. --only keeps the runs
+// whose names match one of its comma-separated shell patterns (`'*_s2'`, `door_sac_s1`): a
+// part of the grid on this machine, the rest elsewhere or later. Resumable: a finished run
+// (final/sac.ckpt) is skipped, an interrupted one (checkpoints/latest) continues with --resume.
+// Ctrl-C stops the runs (each writes its checkpoint) and the next call continues them. Exit 0 when
+// every run finished, 1 when one failed, 2 for a bad grid file.
 //
 // Grid file (YAML):
 //   experiment:
@@ -23,6 +25,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fcntl.h>
+#include <fnmatch.h>
 
 #include <chrono>
 #include <cstdio>
@@ -162,6 +165,35 @@ std::vector<Run> read_grid(const std::string& file, const std::string& qavatar, 
   return runs;
 }
 
+// The runs whose names match one of the comma-separated shell patterns; a pattern that matches
+// none is a usage error (a typo would otherwise run nothing, or silently less).
+std::vector<Run> select_runs(std::vector<Run> runs, const std::string& patterns) {
+  std::vector<std::string> globs;
+  std::stringstream in(patterns);
+  for (std::string g; std::getline(in, g, ',');) {
+    if (!g.empty()) globs.push_back(g);
+  }
+  if (globs.empty()) throw qm::ConfigError("--only needs run names or patterns, e.g. '*_s2'");
+  std::vector<Run> kept;
+  std::set<std::string> used;
+  for (Run& r : runs) {
+    bool keep = false;
+    for (const std::string& g : globs) {
+      if (fnmatch(g.c_str(), r.name.c_str(), 0) == 0) {
+        keep = true;
+        used.insert(g);
+      }
+    }
+    if (keep) kept.push_back(std::move(r));
+  }
+  for (const std::string& g : globs) {
+    if (!used.count(g))
+      throw qm::ConfigError("--only: '" + g +
+                            "' matches no run of the grid (--dry-run lists them)");
+  }
+  return kept;
+}
+
 pid_t start(Run& r) {
   fs::create_directories(r.dir);
   std::vector<std::string> args = r.argv;
@@ -226,19 +258,26 @@ int main(int argc, char** argv) {
     std::string config;
     int jobs = 0;
     bool dry_run = false;
+    std::string only;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "-h" || a == "--help") {
-        std::cout << "usage: qavatar experiment --config F [--jobs N] [--dry-run]\n\n"
+        std::cout << "usage: qavatar experiment --config F [--jobs N] [--only PATTERNS] "
+                     "[--dry-run]\n\n"
                      "Runs the grid of F (see config/experiments/): finished runs are skipped,\n"
                      "interrupted ones resumed, at most N at a time; a progress table every\n"
-                     "60 s; each run's output in <out>/<run>.log.\n";
+                     "60 s; each run's output in <out>/<run>.log. --only keeps the runs whose\n"
+                     "names (<task>_<method>[_<name>]_s<seed>) match one of the comma-separated\n"
+                     "shell patterns, e.g. --only '*_s2,door_qavatar_graph_s0'.\n";
         return 0;
       } else if (a == "--config" && i + 1 < argc) {
         config = argv[++i];
       } else if (a == "--jobs" && i + 1 < argc) {
         jobs = std::atoi(argv[++i]);
         if (jobs <= 0) throw qm::ConfigError("--jobs needs a positive number");
+      } else if (a == "--only" && i + 1 < argc) {
+        only = argv[++i];
+        if (only.empty()) throw qm::ConfigError("--only needs run names or patterns, e.g. '*_s2'");
       } else if (a == "--dry-run") {
         dry_run = true;
       } else {
@@ -247,6 +286,7 @@ int main(int argc, char** argv) {
     }
     if (config.empty()) throw qm::ConfigError("--config F is required (see --help)");
     std::vector<Run> runs = read_grid(config, find_qavatar(argv[0]), &jobs);
+    if (!only.empty()) runs = select_runs(std::move(runs), only);
     if (jobs <= 0) jobs = 2;
     for (Run& r : runs) {
       if (finished(r)) r.state = Run::kDone;
