@@ -3,6 +3,7 @@
 # seed through the launched node graph. Two runs at a time (one per core on the 2-core machine).
 #   qavatar experiment --config config/experiments/ur5e_transfer.yaml
 # Resumable: run the same command again after an interruption.
+# A part of it (one seed here, another on a second machine): add --only '*_s2' (run-name patterns).
 experiment:
   out: runs/experiment_ur5e
   jobs: 2
