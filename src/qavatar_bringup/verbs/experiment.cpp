@@ -32,12 +32,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
 
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/shutdown.hpp"
+#include "qavatar_msgs/text.hpp"
 
 extern char** environ;
 
@@ -168,11 +170,7 @@ std::vector<Run> read_grid(const std::string& file, const std::string& qavatar, 
 // The runs whose names match one of the comma-separated shell patterns; a pattern that matches
 // none is a usage error (a typo would otherwise run nothing, or silently less).
 std::vector<Run> select_runs(std::vector<Run> runs, const std::string& patterns) {
-  std::vector<std::string> globs;
-  std::stringstream in(patterns);
-  for (std::string g; std::getline(in, g, ',');) {
-    if (!g.empty()) globs.push_back(g);
-  }
+  const std::vector<std::string> globs = qm::split_list(patterns);
   if (globs.empty()) throw qm::ConfigError("--only needs run names or patterns, e.g. '*_s2'");
   std::vector<Run> kept;
   std::set<std::string> used;
@@ -258,7 +256,7 @@ int main(int argc, char** argv) {
     std::string config;
     int jobs = 0;
     bool dry_run = false;
-    std::string only;
+    std::optional<std::string> only;  // --only PATTERNS
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "-h" || a == "--help") {
@@ -277,7 +275,6 @@ int main(int argc, char** argv) {
         if (jobs <= 0) throw qm::ConfigError("--jobs needs a positive number");
       } else if (a == "--only" && i + 1 < argc) {
         only = argv[++i];
-        if (only.empty()) throw qm::ConfigError("--only needs run names or patterns, e.g. '*_s2'");
       } else if (a == "--dry-run") {
         dry_run = true;
       } else {
@@ -286,7 +283,7 @@ int main(int argc, char** argv) {
     }
     if (config.empty()) throw qm::ConfigError("--config F is required (see --help)");
     std::vector<Run> runs = read_grid(config, find_qavatar(argv[0]), &jobs);
-    if (!only.empty()) runs = select_runs(std::move(runs), only);
+    if (only) runs = select_runs(std::move(runs), *only);
     if (jobs <= 0) jobs = 2;
     for (Run& r : runs) {
       if (finished(r)) r.state = Run::kDone;

@@ -14,6 +14,7 @@
 #include "qavatar_core/tabular/policy_evaluation.hpp"
 #include "qavatar_core/tabular/qavatar.hpp"
 #include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/text.hpp"
 #include "verb_support.hpp"
 
 namespace qm = qavatar_msgs;
@@ -158,15 +159,6 @@ void declare_run(qm::Parameters& p) {
   p.declare("json", false, "print one JSON object instead of tables");
 }
 
-std::vector<std::string> split(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream in(list);
-  for (std::string item; std::getline(in, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 // "0.123,0.456" with `format` per value; "-" when empty.
 std::string text_list(const std::vector<double>& v, const char* format) {
   std::string out;
@@ -282,7 +274,7 @@ int run(int argc, const char* const* argv) {
     std::cout << kUsage << "\n" << qavatar_bringup::flags_help(kRunFlags) << "\n" << params.help();
     return 0;
   }
-  const auto kinds = split(params.get<std::string>("sources"));
+  const auto kinds = qm::split_list(params.get<std::string>("sources"));
   const int seeds = static_cast<int>(params.get<int64_t>("seeds"));
   const int64_t mdp_seed = params.get<int64_t>("mdp_seed");
   const auto methods = selected_methods(params.get<std::string>("method"), kinds.size());

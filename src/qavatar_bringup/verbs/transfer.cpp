@@ -12,6 +12,7 @@
 #include "qavatar_core/rl/sac_config.hpp"
 #include "qavatar_core/rl/trainer.hpp"
 #include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/text.hpp"
 #include "qavatar_sim/registry.hpp"
 #include "verb_support.hpp"
 
@@ -28,15 +29,6 @@ const std::vector<Flag> kFlags = [] {
                "sac | qavatar | dqt | fixed_alpha | identity_mapping | ft"});
   return f;
 }();
-
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -70,7 +62,7 @@ int main(int argc, char** argv) {
     const auto env_config = qavatar_sim::task_config_from_parameters(params, "env.");
     auto train_env = qavatar_sim::make_env(task, robot, env_config);
     auto eval_env = qavatar_sim::make_env(task, robot, env_config);
-    const std::vector<std::string> dirs = split_list(params.get<std::string>("source"));
+    const std::vector<std::string> dirs = qm::split_list(params.get<std::string>("source"));
     if (qc::method_uses_source(qconfig.method) && dirs.empty())
       throw qm::ConfigError("method '" + qconfig.method + "' needs --source DIR");
     for (const std::string& dir : dirs) {

@@ -42,6 +42,7 @@
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_msgs/shutdown.hpp"
+#include "qavatar_msgs/text.hpp"
 
 namespace qm = qavatar_msgs;
 namespace qc = qavatar_core;
@@ -66,17 +67,6 @@ uint64_t random_session() {
   uint64_t s = 0;
   while (s == 0) s = (static_cast<uint64_t>(rd()) << 32) ^ rd();
   return s;
-}
-
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  size_t at = 0;
-  while (at <= s.size()) {
-    const size_t comma = std::min(s.find(',', at), s.size());
-    if (comma > at) out.push_back(s.substr(at, comma - at));
-    at = comma + 1;
-  }
-  return out;
 }
 
 bool finite(const std::vector<float>& v) {
@@ -105,7 +95,7 @@ class LearnerNode {
     sac_config_.seed = qconfig_.seed;
     trainer_config_ = qc::trainer_config_from_parameters(p, "train.");
     trainer_config_.seed = qconfig_.seed;
-    sources_ = split_list(p.get<std::string>("source"));
+    sources_ = qm::split_list(p.get<std::string>("source"));
     if (qc::method_uses_source(qconfig_.method) && sources_.empty())
       throw qm::ConfigError("method '" + qconfig_.method + "' needs -p source:=DIR");
     if (out_.empty()) throw qm::ConfigError("parameter 'out' (the run directory) is empty");
