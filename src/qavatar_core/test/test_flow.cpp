@@ -73,15 +73,20 @@ TEST(Flow, MollifiedUniformPriorIsFlatInsideTheBoxAndSteepOutside) {
 }
 
 TEST(Flow, FitToABoxUniformSampleMapsTheLatentBoxInsideTheData) {
-  // Data: uniform on the box [-0.5, 1.5] x [0, 2]. (In 3-D the same short fit reaches only
-  // 0.96-0.98: the stiff prior makes the flow approach the box from inside, slowly; see
-  // docs/benchmarks.md, flows.)
+  // Data: uniform on the box [-0.5, 1.5] x [0, 2]. The stiff prior makes the flow approach the
+  // box from inside, slowly, and which epoch has the best validation NLL depends on rounding:
+  // measured accuracy at 300 epochs under six OpenBLAS kernels 0.985 (Haswell, Zen), 0.989
+  // (Sandybridge, Nehalem, Prescott), 0.9985 (SkylakeX); untrained 0.31. Hence 0.97, not the
+  // 0.99 of one kernel. (In 3-D the same short fit reaches 0.96-0.98.)
   torch::Generator g = gen(5);
   const torch::Tensor u = torch::rand({4000, 2}, g, torch::TensorOptions());
   const torch::Tensor lo = torch::tensor({-0.5, 0.0}).to(torch::kFloat32);
   const torch::Tensor data = lo + 2.0 * u;
   torch::Generator init = gen(6);
   qc::RealNvp flow({2, 6, 32}, init);
+  torch::Generator probe = gen(7);
+  const qc::FlowValidity untrained = qc::flow_validity(flow, data, data, 10000, probe);
+  ASSERT_LT(untrained.accuracy, 0.5) << "the check would pass without a fit";
   qc::FlowFitConfig config;
   config.learning_rate = 1e-3;
   config.batch_size = 256;
@@ -90,7 +95,7 @@ TEST(Flow, FitToABoxUniformSampleMapsTheLatentBoxInsideTheData) {
   const qc::FlowFitResult r = qc::fit_flow(flow, data, config);
   ASSERT_EQ(r.curve.size(), 300u);
   EXPECT_LT(r.curve[r.best_epoch - 1].val_nll, r.curve.front().val_nll) << "the fit did not learn";
-  EXPECT_GE(r.validity.accuracy, 0.99) << "latent box samples outside the data's bounding box";
+  EXPECT_GE(r.validity.accuracy, 0.97) << "latent box samples outside the data's bounding box";
   EXPECT_GE(r.validity.recall, 0.95);
   EXPECT_EQ(r.val_size + r.train_size, 4000);
   EXPECT_EQ(r.val_size, 200);  // the 95/5 split
