@@ -4,7 +4,6 @@
 // --resume). α, ε_td, ε_cd and the mapping loss go into progress.csv and the progress line.
 #include <cstdio>
 #include <iostream>
-#include <sstream>
 
 #include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/rl/qavatar.hpp"
