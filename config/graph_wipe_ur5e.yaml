@@ -9,7 +9,7 @@ sim_node:
     mode: lockstep
     learner_protocol: true
     horizon: 1000
-    horizon_is_terminal: false
+    horizon_is_terminal: true    # as the paper's code stored the horizon step (task version 3)
     reward_shaping: true
 policy_node:
   ros__parameters:

@@ -8,7 +8,7 @@ train:
     seed: 0
     env:
       horizon: 1000
-      horizon_is_terminal: false   # the paper's code treated the horizon as terminal
+      horizon_is_terminal: true    # robosuite v1.3 ends the episode with done at the horizon; the paper's code stored it as terminal
       reward_shaping: true
     sac:
       learning_rate: 0.0003

@@ -9,7 +9,7 @@ transfer:
     seed: 0
     env:
       horizon: 1000
-      horizon_is_terminal: false
+      horizon_is_terminal: true    # as the paper's code stored the horizon step (task version 3)
       reward_shaping: true
     sac:
       learning_rate: 0.0003

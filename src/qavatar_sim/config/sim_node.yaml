@@ -10,7 +10,7 @@ sim_node:
     episodes: 0           # stop after this many episodes; 0: run until SIGINT/SIGTERM
     seed: 0               # episode k resets with seed + k
     horizon: 1000         # control steps per episode
-    horizon_is_terminal: false   # true: the horizon step is also `terminated` (paper's treatment)
+    horizon_is_terminal: true    # the horizon step is also `terminated` (robosuite v1.3, the paper)
     models_dir: ""        # empty: the installed share/qavatar_sim/models
     observation_resend_s: 1.0    # lockstep: re-send the pending observation after this long
     wait_for_subscribers: 0      # wait for this many transition readers before the first step

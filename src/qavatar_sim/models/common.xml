@@ -1,17 +1,22 @@
 <!-- Shared by every qavatar scene: compiler, physics options, memory, materials.
+     Physics options as robosuite v1.3.1's base.xml (robosuite_v131.md section 1): 0.002 s Euler,
+     elliptic friction cones with impratio 20, air density 1.2 and viscosity 2e-5 (MuJoCo's
+     inertia-box drag; tiny).
      Collision bits used by all models (MuJoCo collides two geoms when
      (contype1 & conaffinity2) || (contype2 & conaffinity1)):
-       objects (floor, table, door, pedestal): contype 1, conaffinity 1
-       robot links, gripper, tool:             contype 2, conaffinity 1
-     so the robot collides with objects but not with itself (see README: self-collision
-     is not modelled); visual-only geoms use contype 0, conaffinity 0. -->
+       objects (floor, table, door, mount): contype 1, conaffinity 1
+       robot links, gripper, tool:          contype 2, conaffinity 3
+     so the robot collides with objects and with itself, as robosuite's arms do (MuJoCo
+     filters parent-child pairs; the few pairs our primitives make touch at rest are excluded
+     in the arm files, see the sim README); visual-only geoms use contype 0, conaffinity 0. -->
 <mujoco>
   <compiler angle="radian" inertiafromgeom="false" coordinate="local"/>
   <!-- 0.002 s physics step; 25 steps per 20 Hz control period -->
-  <option timestep="0.002" integrator="Euler" cone="pyramidal" gravity="0 0 -9.81"/>
+  <option timestep="0.002" integrator="Euler" cone="elliptic" impratio="20" density="1.2"
+          viscosity="0.00002" gravity="0 0 -9.81"/>
   <!-- contact/constraint capacity: the scenes have tens of contacts; larger sizes cost
        load time (MuJoCo 2.2 preallocates its stack from these) -->
-  <size njmax="800" nconmax="200"/>
+  <size njmax="1500" nconmax="400"/>
   <visual>
     <global offwidth="1280" offheight="960"/>
     <quality shadowsize="2048"/>
@@ -41,7 +46,7 @@
       <geom contype="1" conaffinity="1" condim="3" friction="1 0.005 0.0001"/>
     </default>
     <default class="robot">
-      <geom contype="2" conaffinity="1" condim="3" friction="1 0.005 0.0001"/>
+      <geom contype="2" conaffinity="3" condim="3" friction="1 0.005 0.0001"/>
       <joint limited="true"/>
     </default>
     <default class="visual">

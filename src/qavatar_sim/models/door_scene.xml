@@ -3,6 +3,7 @@
      ${eef_extras} and the mount variables, then expands the includes. -->
 <mujoco model="door_${robot}">
   <include file="common.xml"/>
+  <include file="mount.xml"/>
   <include file="${arm_file}"/>
   <include file="${eef_extras}"/>
   <include file="door.xml"/>

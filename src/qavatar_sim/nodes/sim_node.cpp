@@ -193,7 +193,7 @@ class SimNode {
     log().info(
         "env ", env_id_, ": ", s.task, "/", s.robot, " obs ", s.observation_space.dim(), " act ",
         s.action_space.dim(), ", ", lockstep_ ? "lockstep" : "realtime",
-        task.arm_controller == qs::VelocityFeedback::kMeasured ? ", tracking arm controller" : "",
+        ", ", qs::arm_controller_name(task.arm_controller), " arm controller",
         ", topics under ", prefix,
         interface_ == dc::Interface::kRos2Control
             ? ", ros2_control: state on " + ros2_topics.state + ", commands (rad/s, " +

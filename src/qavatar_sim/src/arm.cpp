@@ -6,13 +6,13 @@
 namespace qavatar_sim {
 
 MujocoArm::MujocoArm(const mjModel* model, mjData* data, RobotSpec spec, bool with_gripper,
-                     std::string eef_site, VelocityFeedback feedback)
+                     std::string eef_site, ArmController controller)
     : m_(model),
       d_(data),
       spec_(std::move(spec)),
       with_gripper_(with_gripper),
       eef_site_name_(std::move(eef_site)),
-      feedback_(feedback) {}
+      controller_(controller) {}
 
 ReturnType MujocoArm::fail(const std::string& message) {
   error_ = message;
@@ -90,7 +90,7 @@ ReturnType MujocoArm::on_configure() {
   }
   if (arm_bodies_.back() != base)
     return fail("expected body '" + spec_.hand_body + "' below '" + spec_.base_body + "'");
-  velocity_ = std::make_unique<JointVelocityController>(tmin, tmax, kMaxJointVelocity, feedback_);
+  velocity_ = std::make_unique<JointVelocityController>(tmin, tmax, kMaxJointVelocity, controller_);
   qvel_.assign(n, 0.0);
   bias_.assign(n, 0.0);
   torque_.assign(n, 0.0);

@@ -7,8 +7,9 @@
 namespace qavatar_sim {
 namespace {
 
-// Base origin height of both arms: robosuite mounts them on a pedestal whose top is ~0.91 m.
-constexpr double kMountHeight_m = 0.91;
+// Base origin height of both arms: robosuite's mount puts the arm's root body at z 0.912
+// (bottom_offset -0.922 + 0.01; robosuite_v131.md section 4).
+constexpr double kMountHeight_m = 0.912;
 
 RobotSpec make_panda() {
   RobotSpec r;
@@ -35,6 +36,7 @@ RobotSpec make_panda() {
   r.gripper.closed_ctrl = {0.0, 0.0};
   r.gripper.open_qpos = {0.04, -0.04};
   r.gripper.closed_qpos = {0.0, 0.0};
+  r.gripper.initial_qpos = {0.020833, -0.020833};  // panda_gripper.py init_qpos
   return r;
 }
 
@@ -48,22 +50,28 @@ RobotSpec make_ur5e() {
               "ur5e_wrist_1",      "ur5e_wrist_2",       "ur5e_wrist_3"};
   for (const auto& j : r.joints) r.actuators.push_back(j + "_motor");
   r.rest_pose = {-0.470, -1.735, 2.480, -2.275, -1.590, -1.991};
-  r.position_min = {-2 * M_PI, -2 * M_PI, -M_PI, -2 * M_PI, -2 * M_PI, -2 * M_PI};
-  r.position_max = {2 * M_PI, 2 * M_PI, M_PI, 2 * M_PI, 2 * M_PI, 2 * M_PI};
+  // robosuite's ur5e/robot.xml ranges, as written there (+-6.28319, elbow +-3.14159).
+  r.position_min = {-6.28319, -6.28319, -3.14159, -6.28319, -6.28319, -6.28319};
+  r.position_max = {6.28319, 6.28319, 3.14159, 6.28319, 6.28319, 6.28319};
   r.velocity_limit.assign(6, M_PI);  // 180 deg/s on every joint
   r.ros2_joints = {"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
                    "wrist_2_joint",      "wrist_3_joint"};  // ur_robot_driver
   r.mount_height_m = kMountHeight_m;
   r.gripper.bodies_file = "robotiq85.xml";
   r.gripper.extras_file = "robotiq85_actuators.xml";
-  r.gripper.joints = {"robotiq_left_outer_knuckle",  "robotiq_left_inner_knuckle",
-                      "robotiq_left_inner_finger",   "robotiq_right_outer_knuckle",
-                      "robotiq_right_inner_knuckle", "robotiq_right_inner_finger"};
-  r.gripper.actuators = {"robotiq_servo"};
-  r.gripper.open_ctrl = {0.0};
-  r.gripper.closed_ctrl = {0.8};
+  // robosuite's order (gripper_qpos / gripper_qvel): finger_joint, left inner finger, left
+  // inner knuckle, right outer knuckle, right inner finger, right inner knuckle.
+  r.gripper.joints = {"robotiq_finger_joint",        "robotiq_left_inner_finger",
+                      "robotiq_left_inner_knuckle",  "robotiq_right_outer_knuckle",
+                      "robotiq_right_inner_finger",  "robotiq_right_inner_knuckle"};
+  r.gripper.actuators = {"robotiq_finger_1", "robotiq_finger_2"};  // both get the same c
+  r.gripper.open_ctrl = {0.0, 0.0};
+  r.gripper.closed_ctrl = {0.8, 0.8};
+  // The parallel-finger pose (inner fingers -theta) the linkage takes at each end.
   r.gripper.open_qpos = {0, 0, 0, 0, 0, 0};
-  r.gripper.closed_qpos = {0.8, 0.8, -0.8, 0.8, 0.8, -0.8};  // the joint equalities' signs
+  r.gripper.closed_qpos = {0.8, -0.8, 0.8, 0.8, -0.8, 0.8};
+  // robotiq_85_gripper.py init_qpos: the knuckles start just outside their lower limit of 0.
+  r.gripper.initial_qpos = {-0.026, -0.267, -0.200, -0.026, -0.267, -0.200};
   return r;
 }
 

@@ -102,13 +102,13 @@ TEST(GripperController, CommandAfterKControlStepsOfAConstantAction) {
 }
 
 // Finger signs are robosuite's: Panda finger 1 opens toward +0.04, finger 2 toward -0.04; the
-// reset state is half open (robosuite's gripper command starts at 0).
+// reset state is robosuite's init_qpos (+-0.020833), near where c = 0 holds them (+-0.02).
 TEST(GripperController, PandaFingerSignsAndHalfOpenReset) {
   auto env = qs::make_env("door", "panda", {}, QAVATAR_SIM_SOURCE_MODELS);
   env->reset(0);
   const auto& adr = env->arm().gripper_qpos_address();
-  EXPECT_NEAR(env->data()->qpos[adr[0]], 0.02, 1e-12);
-  EXPECT_NEAR(env->data()->qpos[adr[1]], -0.02, 1e-12);
+  EXPECT_NEAR(env->data()->qpos[adr[0]], 0.020833, 1e-12);
+  EXPECT_NEAR(env->data()->qpos[adr[1]], -0.020833, 1e-12);
   std::vector<double> open(env->spec().action_space.dim(), 0.0);
   open.back() = -1.0;
   for (int t = 0; t < 20; ++t) env->step(open);

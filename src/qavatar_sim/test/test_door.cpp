@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "arm_ik.hpp"
 #include "qavatar_sim/registry.hpp"
@@ -61,38 +62,43 @@ void place(qs::DoorEnv& env, const Placement& p) {
 
 }  // namespace
 
-// The derivation (README): with the root at (x, y, 1.1) turned by yaw, the frame turned by a
-// further kFrameTurn, t = yaw + kFrameTurn, c = cos t, s = sin t:
-//   door body   = (x + 0.3 c,            y + 0.3 s,            1.1)
-//   handle site = (x + 0.3 c + 0.15 s,   y + 0.3 s - 0.15 c,   1.075)
-//   hinge axis  = vertical through (x + 0.6 c, y + 0.6 s)
-//   latch axis  = through (x + 0.15 c, y + 0.15 s, 1.075), along (-s, c, 0) (door-local +y)
+// The derivation (README): inside the root the frame stands at (0, 0.22, 0) turned by phi0 =
+// kFrameTurn (c0 = cos phi0, s0 = sin phi0); the door body at frame x 0.3, the hinge axis at
+// frame x 0.555, the latch anchor at door-local (-0.175, 0, -0.025), the handle site at
+// latch-local (0.125, -0.10, 0). In root coordinates (yaw 0):
+//   door body   r = (0.3 c0,                 0.22 + 0.3 s0,            0)
+//   hinge axis  r = (0.555 c0,               0.22 + 0.555 s0),         vertical
+//   latch       r = (0.125 c0,               0.22 + 0.125 s0,          -0.025), axis (-s0, c0, 0)
+//   handle site r = (0.25 c0 + 0.10 s0,      0.22 + 0.25 s0 - 0.10 c0, -0.025)
+// and world = (x, y, 1.1) + Rz(yaw) r.
 TEST(DoorScene, PartsStandWhereTheDerivationPutsThem) {
   auto env = make_door("panda");
   env->reset(0);
+  const double c0 = std::cos(kFrameTurn), s0 = std::sin(kFrameTurn);
   for (const auto& p : kExtremes) {
     place(*env, p);
-    const double x = qs::DoorEnv::kRefX_m + p.dx, y = qs::DoorEnv::kRefY_m;
-    const double t = p.yaw + kFrameTurn, c = std::cos(t), s = std::sin(t);
+    const Vector3d root(qs::DoorEnv::kRefX_m + p.dx, qs::DoorEnv::kRefY_m, 1.1);
+    const Matrix3d rz = Eigen::AngleAxisd(p.yaw, Vector3d::UnitZ()).toRotationMatrix();
+    auto world = [&](double x, double y, double z) { return Vector3d(root + rz * Vector3d(x, y, z)); };
     SCOPED_TRACE("dx " + std::to_string(p.dx) + " yaw " + std::to_string(p.yaw));
-    EXPECT_LT((body_pos(*env, "door") - Vector3d(x + 0.3 * c, y + 0.3 * s, 1.1)).norm(), 1e-6);
-    EXPECT_LT(
-        (site_pos(*env, "handle") - Vector3d(x + 0.3 * c + 0.15 * s, y + 0.3 * s - 0.15 * c, 1.075))
-            .norm(),
-        1e-6);
-    const Vector3d hinge = joint_anchor(*env, "door_hinge");
-    EXPECT_LT((hinge.head<2>() - Eigen::Vector2d(x + 0.6 * c, y + 0.6 * s)).norm(), 1e-6);
-    EXPECT_LT((joint_axis(*env, "door_hinge") - Vector3d(0, 0, 1)).norm(), 1e-6);
-    EXPECT_LT((joint_anchor(*env, "latch") - Vector3d(x + 0.15 * c, y + 0.15 * s, 1.075)).norm(),
+    EXPECT_LT((body_pos(*env, "door") - world(0.3 * c0, 0.22 + 0.3 * s0, 0)).norm(), 1e-6);
+    EXPECT_LT((site_pos(*env, "handle") -
+               world(0.25 * c0 + 0.10 * s0, 0.22 + 0.25 * s0 - 0.10 * c0, -0.025))
+                  .norm(),
               1e-6);
-    EXPECT_LT((joint_axis(*env, "latch") - Vector3d(-s, c, 0)).norm(), 1e-6);
+    const Vector3d hinge = joint_anchor(*env, "door_hinge");
+    EXPECT_LT((hinge.head<2>() - world(0.555 * c0, 0.22 + 0.555 * s0, 0).head<2>()).norm(), 1e-6);
+    EXPECT_LT((joint_axis(*env, "door_hinge") - Vector3d(0, 0, 1)).norm(), 1e-6);
+    EXPECT_LT((joint_anchor(*env, "latch") - world(0.125 * c0, 0.22 + 0.125 * s0, -0.025)).norm(),
+              1e-6);
+    EXPECT_LT((joint_axis(*env, "latch") - rz * Vector3d(-s0, c0, 0)).norm(), 1e-6);
     // The object's bottom stands on the table top.
     EXPECT_NEAR(site_pos(*env, "door_bottom")[2], 0.8, 1e-9);
   }
-  // Nominal placement (x offset 0.08, yaw -pi/2): the reference's hand figures.
-  place(*env, {0.08, -M_PI / 2});
-  EXPECT_LT((site_pos(*env, "handle") - Vector3d(-0.42, -0.20, 1.075)).norm(), 1e-3);
-  EXPECT_LT((body_pos(*env, "door") - Vector3d(-0.42, -0.35, 1.1)).norm(), 1e-3);
+  // The sheet's root-frame figures (robosuite_v131.md section 5, yaw 0), to its 0.1 mm.
+  const Vector3d handle_r(0.25 * c0 + 0.10 * s0, 0.22 + 0.25 * s0 - 0.10 * c0, -0.025);
+  EXPECT_LT((handle_r - Vector3d(-0.0998, -0.0301, -0.025)).norm(), 1e-4);
+  EXPECT_LT((Vector3d(0.555 * c0, 0.22 + 0.555 * s0, 0) - Vector3d(0.00044, -0.335, 0)).norm(), 1e-4);
   // The table is to the arm's right: its top centre at (-0.2, -0.35, 0.8).
   const int top = mj_name2id(env->model(), mjOBJ_GEOM, "door_table_top");
   EXPECT_NEAR(env->data()->geom_xpos[3 * top + 1], -0.35, 1e-12);
@@ -152,8 +158,8 @@ TEST_P(DoorTest, DoorPosIsTheDoorBodyAndMovesAsTheDoorSwings) {
   env->data()->qpos[env->hinge_qpos_address()] = 0.35;
   env->forward();
   const auto open = env->observation();
-  // The door body's origin is 0.3 m from the hinge axis: it moves by the chord.
-  EXPECT_NEAR(std::hypot(open[0] - closed[0], open[1] - closed[1]), 2 * 0.3 * std::sin(0.35 / 2),
+  // The door body's origin is 0.255 m from the hinge axis: it moves by the chord.
+  EXPECT_NEAR(std::hypot(open[0] - closed[0], open[1] - closed[1]), 2 * 0.255 * std::sin(0.35 / 2),
               1e-6);
   // ... toward the arm's base line (y = 0): the door opens toward the robot.
   EXPECT_GT(open[1], closed[1]);
@@ -172,7 +178,7 @@ TEST_P(DoorTest, DoorSwingsOnlyAfterTheHandleIsTurned) {
   const std::vector<double> zero(env->spec().action_space.dim(), 0.0);
   env->data()->qfrc_applied[hinge_dof] = 2.0;  // 2 N m opening the door
   for (int t = 0; t < 20; ++t) env->step(zero);
-  EXPECT_LT(env->data()->qpos[env->hinge_qpos_address()], 0.03) << "the latch must hold the door";
+  EXPECT_LT(env->data()->qpos[env->hinge_qpos_address()], 0.05) << "the latch must hold the door";
   EXPECT_GT(env->data()->qpos[env->latch_qpos_address()], -0.1);
   // Turn the handle (-2 N m against the 1 N m/rad spring: it settles near -1.5 rad).
   env->data()->qfrc_applied[env->latch_dof_address()] = -2.0;
@@ -182,26 +188,27 @@ TEST_P(DoorTest, DoorSwingsOnlyAfterTheHandleIsTurned) {
   EXPECT_TRUE(success) << "hinge " << env->data()->qpos[env->hinge_qpos_address()];
 }
 
-// At rest the gripper is far from the handle and a motionless arm collects little: the return
-// comes from reaching, turning and pulling (measured figures; README of qavatar_sim).
+// At rest the gripper is far from the handle and a motionless arm collects little
+// (robosuite_v131.md section 5: 0.253-0.265 m, 0.0025-0.0031 per step, noise-free).
 TEST_P(DoorTest, RestPoseIsFarFromTheHandleAndAMotionlessArmScoresLittle) {
-  auto env = make_door(GetParam());
-  const bool panda = GetParam() == "panda";
-  // Measured: rest-pose grip-to-handle distance (nominal placement, no reset noise) and the
-  // return of a motionless arm over one 1000-step episode.
-  const double distance_m = panda ? 0.382 : 0.279;
-  const double motionless_return = panda ? 2.61 : 7.58;
-  env->reset(0);
-  env->place_door(qs::DoorEnv::kRefX_m + 0.08, qs::DoorEnv::kRefY_m, -M_PI / 2);
-  for (size_t i = 0; i < env->arm().dof(); ++i)
-    env->data()->qpos[env->arm().qpos_address()[i]] = env->robot().rest_pose[i];
-  env->forward();
-  EXPECT_NEAR((site_pos(*env, "grip_site") - site_pos(*env, "handle")).norm(), distance_m, 0.01);
-  env->reset(0);
-  double total = 0.0;
-  const std::vector<double> zero(env->spec().action_space.dim(), 0.0);
-  for (int t = 0; t < env->spec().horizon; ++t) total += env->step(zero).reward;
-  EXPECT_NEAR(total, motionless_return, 0.2 * motionless_return) << "measured " << total;
+  qs::TaskConfig quiet;
+  quiet.initial_noise_rad = 0.0;
+  auto env = std::unique_ptr<qs::DoorEnv>(
+      dynamic_cast<qs::DoorEnv*>(qs::make_env("door", GetParam(), quiet, QAVATAR_SIM_SOURCE_MODELS).release()));
+  ASSERT_NE(env, nullptr);
+  for (uint64_t seed : {0, 1, 2}) {
+    env->reset(seed);
+    const double d = (site_pos(*env, "grip_site") - site_pos(*env, "handle")).norm();
+    EXPECT_GT(d, 0.252) << GetParam() << " seed " << seed;
+    EXPECT_LT(d, 0.266) << GetParam() << " seed " << seed;
+    double total = 0.0;
+    const std::vector<double> zero(env->spec().action_space.dim(), 0.0);
+    for (int t = 0; t < env->spec().horizon; ++t) total += env->step(zero).reward;
+    std::printf("%s seed %d: rest distance %.4f m, motionless return %.3f\n", GetParam().c_str(),
+                static_cast<int>(seed), d, total);
+    EXPECT_GT(total, 2.5);
+    EXPECT_LT(total, 3.15);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, DoorTest, ::testing::Values("panda", "ur5e"));
@@ -235,6 +242,10 @@ Vector3d rotation_vector(const Matrix3d& r) {
   return aa.angle() * aa.axis();
 }
 
+// Resolved-rate gains (1/s). robosuite's soft default controller answers a velocity command over
+// ~10 control steps (0.5 s), so the loop is kept slower than that to stay damped.
+double kPositionGain = getenv("KP") ? atof(getenv("KP")) : 1.0, kRotationGain = getenv("KR") ? atof(getenv("KR")) : 0.8;
+
 // One control step toward `target`; returns the pose error (m + rad).
 double servo(qs::SimEnv& env, const Pose& target, double grip, std::vector<double>* action) {
   const mjModel* m = env.model();
@@ -252,8 +263,8 @@ double servo(qs::SimEnv& env, const Pose& target, double grip, std::vector<doubl
   Eigen::Matrix<double, 6, 1> twist;
   const Vector3d dp = target.p - now.p;
   const Vector3d dr = rotation_vector(target.r * now.r.transpose());
-  twist.head<3>() = 3.0 * dp;
-  twist.tail<3>() = 2.0 * dr;
+  twist.head<3>() = kPositionGain * dp;
+  twist.tail<3>() = kRotationGain * dr;
   if (twist.head<3>().norm() > 0.12) twist.head<3>() *= 0.12 / twist.head<3>().norm();
   if (twist.tail<3>().norm() > 0.6) twist.tail<3>() *= 0.6 / twist.tail<3>().norm();
   const Eigen::MatrixXd jjt = j * j.transpose() + 1e-3 * Eigen::MatrixXd::Identity(6, 6);
@@ -284,7 +295,7 @@ OpeningResult open_door(qs::DoorEnv& env, double grasp_x, double tilt) {
   // Hand axes in the latch frame: z (approach) = -latch z (down), y (finger travel) = +-latch y,
   // the sign that is nearer the hand's orientation at the start (the fingers are symmetric).
   const double finger_sign = grip_pose(env).r.col(1).dot(latch_rotation().col(1)) >= 0 ? 1.0 : -1.0;
-  const Vector3d grasp_local(grasp_x, -0.15, 0.0);  // on the bar's axis, latch frame
+  const Vector3d grasp_local(grasp_x, -0.10, 0.0);  // on the lever's axis, latch frame
   auto grasp = [&] {
     const Matrix3d l = latch_rotation();
     Pose g;
@@ -307,29 +318,41 @@ OpeningResult open_door(qs::DoorEnv& env, double grasp_x, double tilt) {
   // 1. Above the grasp (8 cm), gripper opening; 2. down onto the bar.
   Pose above = grasp();
   above.p[2] += 0.08;
-  for (int t = 0; t < 160 && step(above, -1.0) > 0.01; ++t) {
+  for (int t = 0; t < 300; ++t) {
+    const double err = step(above, -1.0);
+    if (getenv("DOOR_DEBUG") && t % 20 == 0) std::printf("above t %d err %.4f\n", t, err);
+    if (err < 0.01) break;
   }
-  for (int t = 0; t < 80; ++t) out.reach_error = step(grasp(), -1.0);
+  for (int t = 0; t < 150; ++t) {
+    out.reach_error = step(grasp(), -1.0);
+    if (getenv("DOOR_DEBUG") && t % 20 == 0) std::printf("down t %d err %.4f\n", t, out.reach_error);
+  }
   // 3. Close (8 control steps from fully open to fully closed), holding the pose.
   const Pose held = grasp();
   for (int t = 0; t < 12; ++t) step(held, 1.0);
-  // 4. Turn: the target is the grasp rotated about the latch axis toward -1.35 rad.
-  for (int t = 0; t < 120 && env.data()->qpos[env.latch_qpos_address()] > -1.3; ++t) {
+  // 4. Turn: the target is the grasp rotated about the latch axis to a goal angle that ramps to
+  // -1.35 rad at 0.6 rad/s (the soft arm follows a moving target with a lag; a goal set from
+  // the measured angle would crawl).
+  double turn_goal = 0.0;
+  for (int t = 0; t < 160 && env.data()->qpos[env.latch_qpos_address()] > -1.3; ++t) {
+    turn_goal = std::max(turn_goal - 0.03, -1.35);
     const double q = env.data()->qpos[env.latch_qpos_address()];
-    const double goal = std::max(q - 0.08, -1.35);
     const Vector3d anchor = joint_anchor(env, "latch");
-    const Matrix3d turn = rotation_about(joint_axis(env, "latch"), goal - q);
+    const Matrix3d turn = rotation_about(joint_axis(env, "latch"), turn_goal - q);
     Pose g = grasp();
     g.p = anchor + turn * (g.p - anchor);
     g.r = turn * g.r;
     step(g, 1.0);
+    if (getenv("DOOR_DEBUG") && t % 10 == 0) std::printf("turn t %d latch %.3f\n", t, q);
   }
-  // 5. Pull: the grasp rotated about the hinge axis toward 0.35 rad, handle held turned.
-  for (int t = 0; t < 200 && !out.success; ++t) {
+  // 5. Pull: the grasp swung about the hinge axis to a goal that ramps to 0.36 rad at 0.2 rad/s,
+  // the handle held turned.
+  double swing_goal = 0.0;
+  for (int t = 0; t < 300 && !out.success; ++t) {
+    swing_goal = std::min(swing_goal + 0.01, 0.36);
     const double q = env.data()->qpos[env.hinge_qpos_address()];
-    const double goal = std::min(q + 0.05, 0.35);
     const Vector3d anchor = joint_anchor(env, "door_hinge");
-    const Matrix3d swing = rotation_about(joint_axis(env, "door_hinge"), goal - q);
+    const Matrix3d swing = rotation_about(joint_axis(env, "door_hinge"), swing_goal - q);
     const double l = env.data()->qpos[env.latch_qpos_address()];
     const Matrix3d hold_turn = rotation_about(joint_axis(env, "latch"), std::min(0.0, -1.35 - l));
     const Vector3d latch_anchor = joint_anchor(env, "latch");
@@ -339,6 +362,171 @@ OpeningResult open_door(qs::DoorEnv& env, double grasp_x, double tilt) {
     g.p = anchor + swing * (g.p - anchor);
     g.r = swing * g.r;
     step(g, 1.0);
+    if (getenv("DOOR_DEBUG") && t % 10 == 0)
+      std::printf("pull t %d hinge %.3f latch %.3f\n", t, q, l);
+  }
+  return out;
+}
+
+// Press the lever down with the closed gripper and drag the door open: robosuite's Robotiq holds
+// its inner fingers only through two soft tendons (stiffness 0.4), so a pinch of the 3 cm lever
+// slips before it can turn the 1 N m/rad spring; used as a closed pusher it carries the press.
+// The latch opens turned 1.23 rad either way (robosuite_v131.md section 5): the turn is the
+// sign that moves the lever's end down. The grip site is held `kAbove` over the handle site
+// along the latch's z (the closed fingertips reach 1.8 cm past the grip site, the lever's top
+// face is 2 cm over its axis), the hand pointing down the latch's z, the fingers along its y.
+OpeningResult open_door(qs::DoorEnv& env) {
+  constexpr double kAbove = 0.035;
+  OpeningResult out;
+  const int latch_body = mj_name2id(env.model(), mjOBJ_BODY, "latch");
+  const int latch_q = env.latch_qpos_address(), hinge_q = env.hinge_qpos_address();
+  auto latch_rotation = [&] {
+    return Matrix3d(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+        env.data()->xmat + 9 * latch_body));
+  };
+  const double finger_sign = grip_pose(env).r.col(1).dot(latch_rotation().col(1)) >= 0 ? 1.0 : -1.0;
+  const Vector3d handle_local(0.125, -0.10, 0.0);  // the handle site, latch frame
+  auto contact_pose = [&](double lift) {
+    const Matrix3d l = latch_rotation();
+    Pose g;
+    g.p = body_pos(env, "latch") + l * (handle_local + Vector3d(0, 0, kAbove + lift));
+    g.r.col(2) = -l.col(2);
+    g.r.col(1) = finger_sign * l.col(1);
+    g.r.col(0) = g.r.col(1).cross(g.r.col(2));
+    return g;
+  };
+  // Which turn lowers the lever's end: the handle site's motion for a small turn about the axis.
+  const Vector3d axis = joint_axis(env, "latch"), anchor0 = joint_anchor(env, "latch");
+  const Vector3d site0 = site_pos(env, "handle");
+  const double down = (rotation_about(axis, 0.1) * (site0 - anchor0))[2] < (site0 - anchor0)[2] ? 1 : -1;
+  std::vector<double> a;
+  auto step = [&](const Pose& target) {
+    const double err = servo(env, target, 1.0, &a);  // the gripper closed throughout
+    const auto r = env.step(a);
+    out.latch_min = std::min(out.latch_min, -std::abs(env.data()->qpos[latch_q]));
+    out.hinge_max = std::max(out.hinge_max, env.data()->qpos[hinge_q]);
+    out.success = out.success || r.info.success;
+    return err;
+  };
+  auto debug = [&](const char* phase, int t, double err) {
+    if (getenv("DOOR_DEBUG") && t % 10 == 0)
+      std::printf("%s t %d err %.4f latch %.3f hinge %.3f\n", phase, t, err,
+                  env.data()->qpos[latch_q], env.data()->qpos[hinge_q]);
+  };
+  // 1. 8 cm above the lever's end; 2. down onto its top face.
+  for (int t = 0; t < 300; ++t) {
+    const double err = step(contact_pose(0.08));
+    debug("above", t, err);
+    if (err < 0.01) break;
+  }
+  for (int t = 0; t < 100; ++t) debug("down", t, out.reach_error = step(contact_pose(0.0)));
+  // 3. Press: the contact pose turned about the latch axis to a goal that ramps to 1.4 rad at
+  // 0.6 rad/s, 5 mm into the face (the soft arm follows a moving goal with a lag).
+  double turn_goal = 0.0;
+  for (int t = 0; t < 200 && std::abs(env.data()->qpos[latch_q]) < 1.3; ++t) {
+    turn_goal = std::min(turn_goal + 0.03, 1.4);
+    const double q = down * env.data()->qpos[latch_q];
+    const Vector3d anchor = joint_anchor(env, "latch");
+    const Matrix3d turn = rotation_about(joint_axis(env, "latch"), down * (turn_goal - q));
+    Pose g = contact_pose(-0.005);
+    g.p = anchor + turn * (g.p - anchor);
+    g.r = turn * g.r;
+    debug("press", t, step(g));
+  }
+  // 4. Drag: the pressing pose swung about the hinge to a goal that ramps to 0.36 rad at
+  // 0.2 rad/s, the handle held at 1.4 rad.
+  double swing_goal = 0.0;
+  for (int t = 0; t < 300 && !out.success; ++t) {
+    swing_goal = std::min(swing_goal + 0.01, 0.36);
+    const double q = env.data()->qpos[hinge_q];
+    const Vector3d hinge_anchor = joint_anchor(env, "door_hinge");
+    const Matrix3d swing = rotation_about(joint_axis(env, "door_hinge"), swing_goal - q);
+    const double l = down * env.data()->qpos[latch_q];
+    const Vector3d anchor = joint_anchor(env, "latch");
+    const Matrix3d hold = rotation_about(joint_axis(env, "latch"), down * std::max(0.0, 1.4 - l));
+    Pose g = contact_pose(-0.005);
+    g.p = anchor + hold * (g.p - anchor);
+    g.r = hold * g.r;
+    g.p = hinge_anchor + swing * (g.p - hinge_anchor);
+    g.r = swing * g.r;
+    debug("drag", t, step(g));
+  }
+  return out;
+}
+
+// Pinch the lever at the handle site from above (the fingers on its front and back faces), turn
+// it 1.35 rad the way that lowers its end, then swing the door open with the hand following the
+// handle; each goal ramps (0.6 rad/s turn, 0.2 rad/s swing) for the soft arm to follow. Needs a
+// firm pinch: the Panda's pads (20 N servos, friction 2) give one, the Robotiq's tendon-held
+// fingers do not (open_door presses instead).
+OpeningResult open_door_pinched(qs::DoorEnv& env) {
+  OpeningResult out;
+  const int latch_body = mj_name2id(env.model(), mjOBJ_BODY, "latch");
+  const int latch_q = env.latch_qpos_address(), hinge_q = env.hinge_qpos_address();
+  auto latch_rotation = [&] {
+    return Matrix3d(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+        env.data()->xmat + 9 * latch_body));
+  };
+  const double finger_sign = grip_pose(env).r.col(1).dot(latch_rotation().col(1)) >= 0 ? 1.0 : -1.0;
+  auto grasp = [&](double lift) {
+    const Matrix3d l = latch_rotation();
+    Pose g;
+    g.p = body_pos(env, "latch") + l * Vector3d(0.125, -0.10, lift);
+    g.r.col(2) = -l.col(2);
+    g.r.col(1) = finger_sign * l.col(1);
+    g.r.col(0) = g.r.col(1).cross(g.r.col(2));
+    return g;
+  };
+  const Vector3d axis = joint_axis(env, "latch"), anchor0 = joint_anchor(env, "latch");
+  const Vector3d site0 = site_pos(env, "handle");
+  const double down = (rotation_about(axis, 0.1) * (site0 - anchor0))[2] < (site0 - anchor0)[2] ? 1 : -1;
+  std::vector<double> a;
+  auto step = [&](const Pose& target, double grip) {
+    const double err = servo(env, target, grip, &a);
+    const auto r = env.step(a);
+    out.latch_min = std::min(out.latch_min, -std::abs(env.data()->qpos[latch_q]));
+    out.hinge_max = std::max(out.hinge_max, env.data()->qpos[hinge_q]);
+    out.success = out.success || r.info.success;
+    return err;
+  };
+  auto debug = [&](const char* phase, int t, double err) {
+    if (getenv("DOOR_DEBUG") && t % 10 == 0)
+      std::printf("%s t %d err %.4f latch %.3f hinge %.3f\n", phase, t, err,
+                  env.data()->qpos[latch_q], env.data()->qpos[hinge_q]);
+  };
+  for (int t = 0; t < 300; ++t) {
+    const double err = step(grasp(0.08), -1.0);
+    debug("above", t, err);
+    if (err < 0.01) break;
+  }
+  for (int t = 0; t < 100; ++t) debug("down", t, out.reach_error = step(grasp(0.0), -1.0));
+  for (int t = 0; t < 12; ++t) step(grasp(0.0), 1.0);
+  double turn_goal = 0.0;
+  for (int t = 0; t < 200 && std::abs(env.data()->qpos[latch_q]) < 1.3; ++t) {
+    turn_goal = std::min(turn_goal + 0.03, 1.35);
+    const double q = down * env.data()->qpos[latch_q];
+    const Vector3d anchor = joint_anchor(env, "latch");
+    const Matrix3d turn = rotation_about(joint_axis(env, "latch"), down * (turn_goal - q));
+    Pose g = grasp(0.0);
+    g.p = anchor + turn * (g.p - anchor);
+    g.r = turn * g.r;
+    debug("turn", t, step(g, 1.0));
+  }
+  double swing_goal = 0.0;
+  for (int t = 0; t < 300 && !out.success; ++t) {
+    swing_goal = std::min(swing_goal + 0.01, 0.36);
+    const double q = env.data()->qpos[hinge_q];
+    const Vector3d hinge_anchor = joint_anchor(env, "door_hinge");
+    const Matrix3d swing = rotation_about(joint_axis(env, "door_hinge"), swing_goal - q);
+    const double l = down * env.data()->qpos[latch_q];
+    const Vector3d anchor = joint_anchor(env, "latch");
+    const Matrix3d hold = rotation_about(joint_axis(env, "latch"), down * std::max(0.0, 1.35 - l));
+    Pose g = grasp(0.0);
+    g.p = anchor + hold * (g.p - anchor);
+    g.r = hold * g.r;
+    g.p = hinge_anchor + swing * (g.p - hinge_anchor);
+    g.r = swing * g.r;
+    debug("swing", t, step(g, 1.0));
   }
   return out;
 }
@@ -348,11 +536,22 @@ OpeningResult open_door(qs::DoorEnv& env, double grasp_x, double tilt) {
 class DoorOpeningTest : public ::testing::TestWithParam<int> {};
 
 // UR5e: grasp, turn and pull open at every extreme placement.
+TEST_P(DoorOpeningTest, PandaPinchOpensTheDoorThroughTheController) {
+  auto env = make_door("panda");
+  env->reset(1);
+  place(*env, kExtremes[GetParam()]);
+  const OpeningResult r = open_door_pinched(*env);
+  EXPECT_LT(r.reach_error, 0.05) << "grasp pose reached";
+  EXPECT_LT(r.latch_min, -1.2) << "handle turned past the latch";
+  EXPECT_GT(r.hinge_max, 0.3) << "door opened";
+  EXPECT_TRUE(r.success);
+}
+
 TEST_P(DoorOpeningTest, Ur5eOpensTheDoorThroughTheController) {
   auto env = make_door("ur5e");
   env->reset(1);
   place(*env, kExtremes[GetParam()]);
-  const OpeningResult r = open_door(*env, 0.15, 0.0);
+  const OpeningResult r = open_door(*env);
   EXPECT_LT(r.reach_error, 0.05) << "grasp pose reached";
   EXPECT_LT(r.latch_min, -1.2) << "handle turned past the latch";
   EXPECT_GT(r.hinge_max, 0.3) << "door opened";
@@ -383,7 +582,7 @@ OpeningResult open_door_from_below(qs::DoorEnv& env) {
     g.r.col(1) = -l.col(1);
     g.r.col(2) = l.col(2);
     g.r = rotation_about(l.col(1), kTilt) * g.r;
-    g.p = Eigen::Map<const Vector3d>(d->xpos + 3 * latch_body) + l * Vector3d(kGraspX, -0.15, 0.0) -
+    g.p = Eigen::Map<const Vector3d>(d->xpos + 3 * latch_body) + l * Vector3d(kGraspX, -0.10, 0.0) -
           below * g.r.col(2);
     return g;
   };

@@ -180,6 +180,7 @@ TEST(Envs, BadActionsAreRejectedNeverThrown) {
 TEST(Envs, HorizonTruncatesAndTheTerminalTreatmentIsASetting) {
   qs::TaskConfig three;
   three.horizon = 3;
+  three.horizon_is_terminal = false;
   auto env = make("door", "panda", three);
   env->reset(0);
   const std::vector<double> zero(8, 0.0);
@@ -188,9 +189,10 @@ TEST(Envs, HorizonTruncatesAndTheTerminalTreatmentIsASetting) {
   auto r = env->step(zero);
   EXPECT_TRUE(r.truncated);
   EXPECT_FALSE(r.terminated);
+  // The default is robosuite v1.3's (done at the horizon), what the paper's code stored.
   qs::TaskConfig one_terminal;
+  EXPECT_TRUE(one_terminal.horizon_is_terminal);
   one_terminal.horizon = 1;
-  one_terminal.horizon_is_terminal = true;
   auto env2 = make("door", "panda", one_terminal);
   env2->reset(0);
   r = env2->step(zero);
@@ -198,11 +200,14 @@ TEST(Envs, HorizonTruncatesAndTheTerminalTreatmentIsASetting) {
   EXPECT_TRUE(r.terminated);
 }
 
-// A constant joint-velocity command is tracked within 10% after 0.5 s, for every joint, with
-// gravity on (the door is moved out of reach so nothing is touched).
-TEST(Controller, TracksConstantVelocityOnEveryJoint) {
+// The tracking loop (a stiff arm's controller) follows a constant joint-velocity command within
+// 10 % after 0.5 s, for every joint, with gravity on; the other joints hold still (the door is
+// moved out of reach so nothing is touched).
+TEST(Controller, TrackingLoopTracksConstantVelocityOnEveryJoint) {
   for (const std::string robot : {"panda", "ur5e"}) {
-    auto env = make("door", robot);
+    qs::TaskConfig c;
+    c.arm_controller = qs::ArmController::kTracking;
+    auto env = make("door", robot, c);
     auto* door = dynamic_cast<qs::DoorEnv*>(env.get());
     ASSERT_NE(door, nullptr);
     ASSERT_LT(env->model()->opt.gravity[2], -9.0);
@@ -217,7 +222,6 @@ TEST(Controller, TracksConstantVelocityOnEveryJoint) {
         for (int t = 0; t < 10; ++t) env->step(a);  // 0.5 s
         const double v = env->data()->qvel[env->arm().dof_address()[j]];
         EXPECT_NEAR(v, 0.3 * sign, 0.03) << robot << " joint " << j;
-        // The other joints hold still.
         for (size_t k = 0; k < n; ++k) {
           if (k != j) {
             EXPECT_NEAR(env->data()->qvel[env->arm().dof_address()[k]], 0.0, 0.03)
@@ -229,34 +233,38 @@ TEST(Controller, TracksConstantVelocityOnEveryJoint) {
   }
 }
 
-TEST(Controller, GainsFollowRobosuite) {
+// kp = g x torque range: g = 0.03 for robosuite's default controller, 3 for the stiff loops.
+TEST(Controller, GainFactorPerLoop) {
   auto panda = make("door", "panda");
-  const auto& kp = panda->arm().velocity_controller().kp();
-  EXPECT_DOUBLE_EQ(kp[0], 480.0);
-  EXPECT_DOUBLE_EQ(kp[6], 72.0);
-  auto ur = make("door", "ur5e");
+  EXPECT_DOUBLE_EQ(panda->arm().velocity_controller().kp()[0], 0.03 * 160.0);
+  qs::TaskConfig tracking;
+  tracking.arm_controller = qs::ArmController::kTracking;
+  auto ur = make("door", "ur5e", tracking);
   EXPECT_DOUBLE_EQ(ur->arm().velocity_controller().kp()[2], 900.0);
   EXPECT_DOUBLE_EQ(ur->arm().velocity_controller().kp()[3], 168.0);
+  qs::TaskConfig v2;
+  v2.arm_controller = qs::ArmController::kStiffClipped;
+  EXPECT_DOUBLE_EQ(make("door", "panda", v2)->arm().velocity_controller().kp()[6], 72.0);
 }
 
 TEST(Controller, ClipsTorqueAndCompensatesGravity) {
-  qs::JointVelocityController c({-10, -10}, {10, 10}, 0.5);
-  const double target[2] = {0.5, 0.0};
+  qs::JointVelocityController c({-0.01, -10}, {0.01, 10}, 0.5);
+  const double target[2] = {1000.0, 0.0};
   c.set_target(target);
   const double qvel[2] = {0.0, 0.0};
   const double bias[2] = {0.0, 3.0};
   double tau[2];
   c.update(qvel, bias, tau);
-  EXPECT_EQ(tau[0], 10.0);          // 60 * 0.5 + ... clipped to the range
+  EXPECT_EQ(tau[0], 0.01);          // 0.03 * 0.02 * 1000 * 1.006 > 0.01: clipped to the range
   EXPECT_NEAR(tau[1], 3.0, 1e-12);  // zero error: pure bias compensation
 }
 
 namespace {
 
-// The first torque of a fresh one-joint controller (torque range +-1e5, so kp = 6e5) with
-// setpoint 0.45 rad/s, for a joint measured at `velocity` (bias 0).
-double first_torque(qs::VelocityFeedback feedback, double velocity) {
-  qs::JointVelocityController c({-1e5}, {1e5}, 0.5, feedback);
+// The first torque of a fresh one-joint controller (torque range +-1e5) with setpoint 0.45 rad/s,
+// for a joint measured at `velocity` (bias 0). First step: de = e, so tau = (kp + ki + kd) e.
+double first_torque(qs::ArmController kind, double velocity) {
+  qs::JointVelocityController c({-1e5}, {1e5}, 0.5, kind);
   const double target[1] = {0.45}, bias[1] = {0.0}, qvel[1] = {velocity};
   c.set_target(target);
   double tau[1];
@@ -264,74 +272,77 @@ double first_torque(qs::VelocityFeedback feedback, double velocity) {
   return tau[0];
 }
 
-// First step: de = e, so tau = (kp + ki + kd) e.
-constexpr double kFirstStepGain = 6e5 + 3000.0 + 600.0;
+double first_step_gain(double g) { return 1.006 * g * 2e5; }
 
 }  // namespace
 
-// robosuite clips the MEASURED velocity to the output limits before forming the error: a joint
-// at 2 rad/s is braked exactly as hard as one at 0.5 rad/s.
-TEST(Controller, MeasuredVelocityIsClippedBeforeTheError) {
-  const auto robosuite = qs::VelocityFeedback::kClippedToLimit;
-  EXPECT_DOUBLE_EQ(first_torque(robosuite, 2.0), first_torque(robosuite, 0.5));
-  EXPECT_NEAR(first_torque(robosuite, 2.0), -0.05 * kFirstStepGain, 1e-6);
+// robosuite v1.3's default controller forms the error from the raw measured velocity: a joint
+// at 2 rad/s is braked harder than one at 0.5 rad/s. Task version 2's loop (stiff_clipped)
+// clipped the measured velocity to +-0.5 first, so it braked both alike.
+TEST(Controller, RobosuiteUsesTheRawVelocityTheVersion2LoopClippedIt) {
+  const auto robosuite = qs::ArmController::kRobosuite;
+  EXPECT_NEAR(first_torque(robosuite, 2.0), -1.55 * first_step_gain(0.03), 1e-6);
+  EXPECT_NEAR(first_torque(robosuite, 0.5), -0.05 * first_step_gain(0.03), 1e-6);
+  const auto v2 = qs::ArmController::kStiffClipped;
+  EXPECT_DOUBLE_EQ(first_torque(v2, 2.0), first_torque(v2, 0.5));
+  EXPECT_NEAR(first_torque(v2, 2.0), -0.05 * first_step_gain(3.0), 1e-6);
+  EXPECT_NEAR(first_torque(qs::ArmController::kTracking, 0.6), -0.15 * first_step_gain(3.0), 1e-6);
 }
 
-// The tracking loop (VelocityFeedback::kMeasured) forms the error from the velocity as measured:
-// a joint past the setpoint is braked in proportion to how far past it is (robosuite's loop
-// gives -0.05 for both below).
-TEST(Controller, TrackingFeedbackBrakesAJointPastTheSetpoint) {
-  const auto tracking = qs::VelocityFeedback::kMeasured;
-  EXPECT_NEAR(first_torque(tracking, 0.6), -0.15 * kFirstStepGain, 1e-6);
-  EXPECT_NEAR(first_torque(tracking, 0.5), -0.05 * kFirstStepGain, 1e-6);
-}
-
-// On the UR5e model, a = +1 on wrist 3 held for 4 s: robosuite's loop lets the joint run past
-// the 0.5 rad/s setpoint and keep accelerating (docs/real_arm.md measured about 1.9 rad/s); the
-// tracking loop holds it at the setpoint, as a driver must (|v| <= 0.5 * 1.05 + 0.01).
-TEST(Controller, TrackingArmHoldsTheSetpointWhereRobosuitesRunsPastIt) {
-  auto peak_after = [](qs::VelocityFeedback feedback) {
+// On the UR5e, a = +1 on wrist 3 held for 4 s: the tracking loop holds the joint at its
+// 0.5 rad/s setpoint, as a driver must (|v| <= 0.5 * 1.05 + 0.01), and gets there within
+// 3 control steps; robosuite's soft loop is still below 90 % of it after one control step
+// (robosuite_v131.md section 2: an arm that answers over ~10 control steps).
+TEST(Controller, TrackingArmHoldsTheSetpointRobosuitesRisesSlowly) {
+  auto run = [](qs::ArmController kind, std::vector<double>* speeds) {
     qs::TaskConfig c;
-    c.arm_controller = feedback;
+    c.arm_controller = kind;
     auto env = make("door", "ur5e", c);
     env->reset(0);
     std::vector<double> action(env->spec().action_space.dim(), 0.0);
     action[5] = 1.0;  // wrist 3; the gripper (last) holds
-    double peak = 0.0;
     qs::ArmState state;
     for (int k = 0; k < 80; ++k) {
       env->step(action);
       env->arm().read(&state);
-      peak = std::max(peak, std::abs(state.velocity[5]));
+      speeds->push_back(std::abs(state.velocity[5]));
     }
-    return std::pair<double, double>(peak, std::abs(state.velocity[5]));
   };
-  const auto robosuite = peak_after(qs::VelocityFeedback::kClippedToLimit);
-  const auto tracking = peak_after(qs::VelocityFeedback::kMeasured);
-  EXPECT_GT(robosuite.first, 1.0) << "robosuite's loop no longer overshoots: update real_arm.md";
-  EXPECT_LE(tracking.first, 0.5 * 1.05 + 0.01);
-  EXPECT_NEAR(tracking.second, 0.5, 0.02) << "the tracking arm must reach its setpoint";
+  std::vector<double> robosuite, tracking;
+  run(qs::ArmController::kRobosuite, &robosuite);
+  run(qs::ArmController::kTracking, &tracking);
+  EXPECT_LT(robosuite[0], 0.45);
+  EXPECT_GT(tracking[2], 0.45);
+  EXPECT_LE(*std::max_element(tracking.begin(), tracking.end()), 0.5 * 1.05 + 0.01);
+  EXPECT_NEAR(tracking.back(), 0.5, 0.02) << "the tracking arm must reach its setpoint";
+  std::printf("wrist 3 after 1 / 3 / 80 control steps: robosuite %.3f / %.3f / %.3f, tracking "
+              "%.3f / %.3f / %.3f rad/s\n",
+              robosuite[0], robosuite[2], robosuite.back(), tracking[0], tracking[2],
+              tracking.back());
 }
 
 TEST(Controller, ArmControllerParameterSelectsTheLoopAndRejectsOthers) {
   qavatar_msgs::Parameters p("test");
   qs::declare_task_parameters(p, "env.");
   EXPECT_EQ(qs::task_config_from_parameters(p, "env.").arm_controller,
-            qs::VelocityFeedback::kClippedToLimit);
+            qs::ArmController::kRobosuite);
   p.set_override("env.arm_controller:=tracking");
   EXPECT_EQ(qs::task_config_from_parameters(p, "env.").arm_controller,
-            qs::VelocityFeedback::kMeasured);
+            qs::ArmController::kTracking);
+  p.set_override("env.arm_controller:=stiff_clipped");
+  EXPECT_EQ(qs::task_config_from_parameters(p, "env.").arm_controller,
+            qs::ArmController::kStiffClipped);
   const std::string e = config_error([&] { p.set_override("env.arm_controller:=pid"); });
   EXPECT_NE(e.find("env.arm_controller"), std::string::npos) << e;
 }
 
-// The derivative term averages only the entries filled since the reset: after k steps
-// (k <= 5) it is the mean of k differences, not their sum over 5.
+// The integral sums the error per physics step (no dt) and the derivative averages only the
+// entries filled since the reset: after k steps (k <= 5) it is the mean of k differences.
 TEST(Controller, DerivativeAveragesOnlyFilledEntriesAfterAReset) {
   qs::JointVelocityController c({-1e9}, {1e9}, 0.5);
   const double target[1] = {0.04}, bias[1] = {0.0};
   c.set_target(target);
-  const double kp = 3.0 * 2e9, ki = 0.005 * kp, kd = 0.001 * kp;
+  const double kp = 0.03 * 2e9, ki = 0.005 * kp, kd = 0.001 * kp;
   // Measured velocities 0, 0.01, 0.02, 0.03 in the first 4 physics steps: errors 0.04 .. 0.01
   // and differences 0.04 (from the reset's 0), -0.01, -0.01, -0.01.
   const double measured[4] = {0.0, 0.01, 0.02, 0.03};
@@ -353,6 +364,19 @@ TEST(Controller, DerivativeAveragesOnlyFilledEntriesAfterAReset) {
   const double zero[1] = {0.0};
   c.update(zero, bias, tau);
   EXPECT_NEAR(tau[0], kp * 0.04 + ki * 0.04 + kd * 0.04, 1e-6 * tau[0]);
+}
+
+// Anti-windup: once any joint's torque is clipped, no joint integrates on the next step.
+TEST(Controller, AClippedJointFreezesEveryJointsIntegral) {
+  qs::JointVelocityController c({-1e-3, -1e9}, {1e-3, 1e9}, 0.5);
+  const double target[2] = {100.0, 0.1}, bias[2] = {0.0, 0.0}, qvel[2] = {0.0, 0.0};
+  c.set_target(target);
+  const double kp1 = 0.03 * 2e9, ki1 = 0.005 * kp1;
+  double tau[2];
+  c.update(qvel, bias, tau);  // joint 0 saturates; joint 1 integrates 0.1 on this step
+  ASSERT_EQ(tau[0], 1e-3);
+  c.update(qvel, bias, tau);  // frozen: joint 1's sum stays 0.1 (de = 0 now)
+  EXPECT_NEAR(tau[1], kp1 * 0.1 + ki1 * 0.1 + 0.001 * kp1 * 0.05, 1e-6 * tau[1]);
 }
 
 namespace {

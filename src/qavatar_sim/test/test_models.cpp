@@ -1,5 +1,6 @@
-// Models: forward kinematics against the DH tables (<= 1 mm at 20 random configurations),
-// published masses, and the errors for missing or invalid MJCF.
+// Models: robosuite's inertials, joint parameters and gripper actuation (task version 3; the
+// kinematics are checked by test_robosuite_facts' rest-pose grip sites), and the errors for
+// missing or invalid MJCF.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -20,141 +21,48 @@ using Eigen::Matrix3d;
 using Eigen::Matrix4d;
 using Eigen::Vector3d;
 
-namespace {
-
-Matrix4d rot_x(double a) {
-  Matrix4d t = Matrix4d::Identity();
-  t(1, 1) = std::cos(a);
-  t(1, 2) = -std::sin(a);
-  t(2, 1) = std::sin(a);
-  t(2, 2) = std::cos(a);
-  return t;
-}
-Matrix4d rot_z(double a) {
-  Matrix4d t = Matrix4d::Identity();
-  t(0, 0) = std::cos(a);
-  t(0, 1) = -std::sin(a);
-  t(1, 0) = std::sin(a);
-  t(1, 1) = std::cos(a);
-  return t;
-}
-Matrix4d trans(double x, double y, double z) {
-  Matrix4d t = Matrix4d::Identity();
-  t(0, 3) = x;
-  t(1, 3) = y;
-  t(2, 3) = z;
-  return t;
-}
-
-// UR5e, standard DH: T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); returns base -> flange (frame 6).
-Matrix4d ur5e_dh(const std::vector<double>& q) {
-  const double d[6] = {0.1625, 0, 0, 0.1333, 0.0997, 0.0996};
-  const double a[6] = {0, -0.425, -0.3922, 0, 0, 0};
-  const double alpha[6] = {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0};
-  Matrix4d t = Matrix4d::Identity();
-  for (int i = 0; i < 6; ++i)
-    t = t * rot_z(q[i]) * trans(0, 0, d[i]) * trans(a[i], 0, 0) * rot_x(alpha[i]);
-  return t;
-}
-
-// Panda, modified (Craig) DH: T_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(q_i) Tz(d_i); flange d = 0.107.
-Matrix4d panda_dh(const std::vector<double>& q) {
-  const double a[7] = {0, 0, 0, 0.0825, -0.0825, 0, 0.088};
-  const double d[7] = {0.333, 0, 0.316, 0, 0.384, 0, 0};
-  const double alpha[7] = {0, -M_PI / 2, M_PI / 2, M_PI / 2, -M_PI / 2, M_PI / 2, M_PI / 2};
-  Matrix4d t = Matrix4d::Identity();
-  for (int i = 0; i < 7; ++i)
-    t = t * rot_x(alpha[i]) * trans(a[i], 0, 0) * rot_z(q[i]) * trans(0, 0, d[i]);
-  return t * trans(0, 0, 0.107);
-}
-
-// Base -> flange pose in the model (flange site; base body frame).
-Matrix4d model_fk(qs::SimEnv& env, const std::vector<double>& q) {
-  mjModel* m = env.model();
-  mjData* d = env.data();
-  for (size_t i = 0; i < q.size(); ++i) d->qpos[env.arm().qpos_address()[i]] = q[i];
-  mj_kinematics(m, d);
-  const int base = mj_name2id(m, mjOBJ_BODY, env.robot().base_body.c_str());
-  const int site = mj_name2id(m, mjOBJ_SITE, "flange");
-  Matrix4d tb = Matrix4d::Identity(), ts = Matrix4d::Identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
-      tb(r, c) = d->xmat[9 * base + 3 * r + c];
-      ts(r, c) = d->site_xmat[9 * site + 3 * r + c];
-    }
-    tb(r, 3) = d->xpos[3 * base + r];
-    ts(r, 3) = d->site_xpos[3 * site + r];
-  }
-  return tb.inverse() * ts;
-}
-
-void check_fk(const std::string& robot, const Matrix4d& base_dh_to_model,
-              Matrix4d (*dh)(const std::vector<double>&)) {
-  auto env = qs::make_env("door", robot, {}, QAVATAR_SIM_SOURCE_MODELS);
-  const mjModel* m = env->model();
-  std::mt19937_64 rng(123);
-  double worst_mm = 0.0;
-  Matrix3d first_offset = Matrix3d::Zero();
-  for (int k = 0; k < 20; ++k) {
-    std::vector<double> q;
-    for (int j : env->arm().joint_ids()) {
-      std::uniform_real_distribution<double> u(std::max(m->jnt_range[2 * j], -M_PI),
-                                               std::min(m->jnt_range[2 * j + 1], M_PI));
-      q.push_back(u(rng));
-    }
-    const Matrix4d expected = base_dh_to_model * dh(q);
-    const Matrix4d actual = model_fk(*env, q);
-    const double err_mm = 1000.0 * (expected.block<3, 1>(0, 3) - actual.block<3, 1>(0, 3)).norm();
-    worst_mm = std::max(worst_mm, err_mm);
-    EXPECT_LE(err_mm, 1.0) << robot << " configuration " << k;
-    // The flange orientation differs from the DH tool frame by one constant rotation.
-    const Matrix3d offset = expected.block<3, 3>(0, 0).transpose() * actual.block<3, 3>(0, 0);
-    if (k == 0) first_offset = offset;
-    EXPECT_LE((offset - first_offset).norm(), 1e-6) << robot << " configuration " << k;
-  }
-  std::printf("%s: worst FK position error %.6f mm over 20 configurations\n", robot.c_str(),
-              worst_mm);
-}
-
-}  // namespace
-
-TEST(Kinematics, Ur5eMatchesStandardDh) {
-  // The model's base is the DH base turned by pi about z (ROS-Industrial convention).
-  check_fk("ur5e", rot_z(M_PI), &ur5e_dh);
-}
-
-TEST(Kinematics, PandaMatchesModifiedDh) { check_fk("panda", Matrix4d::Identity(), &panda_dh); }
-
-TEST(Kinematics, DetectsAWrongOffset) {
-  // The check itself is sensitive: a 2 mm change of d4 is caught.
-  std::vector<double> q = {0.3, -1.0, 1.2, -0.5, 0.7, 0.1};
-  auto env = qs::make_env("door", "ur5e", {}, QAVATAR_SIM_SOURCE_MODELS);
-  env->model()->body_pos[3 * mj_name2id(env->model(), mjOBJ_BODY, "ur5e_wrist_2") + 1] += 0.002;
-  const Matrix4d expected = rot_z(M_PI) * ur5e_dh(q);
-  const Matrix4d actual = model_fk(*env, q);
-  EXPECT_GT(1000.0 * (expected.block<3, 1>(0, 3) - actual.block<3, 1>(0, 3)).norm(), 1.0);
-}
-
-TEST(Models, PublishedMasses) {
+TEST(Models, RobosuiteInertialsAndJointParameters) {
   auto ur = qs::make_env("door", "ur5e", {}, QAVATAR_SIM_SOURCE_MODELS);
   auto mass = [](qs::SimEnv& e, const char* body) {
     return e.model()->body_mass[mj_name2id(e.model(), mjOBJ_BODY, body)];
   };
+  auto dof = [](qs::SimEnv& e, const char* joint) {
+    return e.model()->jnt_dofadr[mj_name2id(e.model(), mjOBJ_JOINT, joint)];
+  };
+  EXPECT_DOUBLE_EQ(mass(*ur, "ur5e_base"), 0.0);
   EXPECT_DOUBLE_EQ(mass(*ur, "ur5e_upper_arm"), 8.393);
   EXPECT_DOUBLE_EQ(mass(*ur, "ur5e_wrist_3"), 0.1889);
   const int ua = mj_name2id(ur->model(), mjOBJ_BODY, "ur5e_upper_arm");
   EXPECT_DOUBLE_EQ(ur->model()->body_inertia[3 * ua], 0.133886);
   EXPECT_DOUBLE_EQ(ur->model()->body_ipos[3 * ua + 2], 0.2125);
+  // UR5e: the XML's damping 0.001 and frictionloss 0.01 are kept; armature 5/(i+1).
+  EXPECT_DOUBLE_EQ(ur->model()->dof_damping[dof(*ur, "ur5e_elbow")], 0.001);
+  EXPECT_DOUBLE_EQ(ur->model()->dof_frictionloss[dof(*ur, "ur5e_elbow")], 0.01);
+  EXPECT_NEAR(ur->model()->dof_armature[dof(*ur, "ur5e_wrist_3")], 5.0 / 6.0, 1e-6);
+  // The Robotiq: 0.158 kg in all.
+  double robotiq = 0.0;
+  for (int b = 0; b < ur->model()->nbody; ++b)
+    if (std::string(mj_id2name(ur->model(), mjOBJ_BODY, b)).rfind("robotiq", 0) == 0)
+      robotiq += ur->model()->body_mass[b];
+  EXPECT_NEAR(robotiq, 0.158, 5e-4);
   auto pa = qs::make_env("door", "panda", {}, QAVATAR_SIM_SOURCE_MODELS);
-  EXPECT_DOUBLE_EQ(mass(*pa, "panda_link1"), 4.9707);
-  EXPECT_DOUBLE_EQ(mass(*pa, "panda_link7"), 0.7355);
-  EXPECT_DOUBLE_EQ(mass(*pa, "panda_hand"), 0.73);
-  EXPECT_DOUBLE_EQ(mass(*pa, "panda_leftfinger"), 0.015);
-  // Armature 5/(i+1) and robosuite damping.
-  const int j4 = mj_name2id(pa->model(), mjOBJ_JOINT, "panda_joint4");
-  EXPECT_NEAR(pa->model()->dof_armature[pa->model()->jnt_dofadr[j4]], 5.0 / 4.0, 1e-9);
-  const int j7 = mj_name2id(pa->model(), mjOBJ_JOINT, "panda_joint7");
-  EXPECT_DOUBLE_EQ(pa->model()->dof_damping[pa->model()->jnt_dofadr[j7]], 0.01);
+  // robosuite's simplified Panda inertials (isotropic diagonals).
+  EXPECT_DOUBLE_EQ(mass(*pa, "panda_link1"), 3.0);
+  EXPECT_DOUBLE_EQ(mass(*pa, "panda_link7"), 0.5);
+  EXPECT_DOUBLE_EQ(mass(*pa, "panda_hand"), 0.5);
+  EXPECT_DOUBLE_EQ(mass(*pa, "panda_gripper"), 0.3);
+  EXPECT_DOUBLE_EQ(mass(*pa, "panda_leftfinger"), 0.1);
+  EXPECT_DOUBLE_EQ(mass(*pa, "panda_leftfinger_tip"), 0.01);
+  const int l1 = mj_name2id(pa->model(), mjOBJ_BODY, "panda_link1");
+  EXPECT_DOUBLE_EQ(pa->model()->body_ipos[3 * l1 + 2], -0.07);
+  EXPECT_DOUBLE_EQ(pa->model()->body_inertia[3 * l1 + 1], 0.3);
+  // Armature 5/(i+1), robosuite's damping and frictionloss; the fingers' own parameters.
+  EXPECT_NEAR(pa->model()->dof_armature[dof(*pa, "panda_joint4")], 5.0 / 4.0, 1e-6);
+  EXPECT_DOUBLE_EQ(pa->model()->dof_damping[dof(*pa, "panda_joint7")], 0.01);
+  EXPECT_DOUBLE_EQ(pa->model()->dof_frictionloss[dof(*pa, "panda_joint2")], 0.1);
+  EXPECT_DOUBLE_EQ(pa->model()->dof_damping[dof(*pa, "panda_finger_joint1")], 100.0);
+  EXPECT_DOUBLE_EQ(pa->model()->dof_armature[dof(*pa, "panda_finger_joint1")], 1.0);
+  EXPECT_DOUBLE_EQ(pa->model()->dof_frictionloss[dof(*pa, "panda_finger_joint2")], 1.0);
 }
 
 // The robot table's joint limits (used without MuJoCo, e.g. by mock_arm_node) are the MJCF's.
@@ -176,26 +84,31 @@ TEST(Models, RobotTableJointRangesAreTheModels) {
   }
 }
 
-TEST(Models, RobotiqSixJointsOneActuator) {
+// robosuite's Robotiq: two position servos (kp 20, 0..0.8 rad, no force limit) on the two outer
+// knuckles, and per side a fixed tendon (+1, -3, +1; stiffness 0.4; springlength 0.001) whose
+// range is not enforced; no equality constraints.
+TEST(Models, RobotiqTwoServosAndTwoSoftTendons) {
   auto ur = qs::make_env("door", "ur5e", {}, QAVATAR_SIM_SOURCE_MODELS);
-  ur->reset(0);
-  // Close the gripper and let the coupling settle: every joint follows the driver.
-  std::vector<double> a(7, 0.0);
-  a[6] = 1.0;
-  for (int i = 0; i < 20; ++i) ur->step(a);
-  const mjData* d = ur->data();
-  const auto& adr = ur->arm().gripper_qpos_address();
-  const double theta = d->qpos[adr[0]];
-  EXPECT_GT(theta, 0.6);
-  const double sign[6] = {1, 1, -1, 1, 1, -1};
-  for (int i = 0; i < 6; ++i)
-    EXPECT_NEAR(d->qpos[adr[i]], sign[i] * theta, 0.02) << "gripper joint " << i;
-  int robotiq_actuators = 0;
-  for (int a_id = 0; a_id < ur->model()->nu; ++a_id) {
-    if (std::string(mj_id2name(ur->model(), mjOBJ_ACTUATOR, a_id)).rfind("robotiq", 0) == 0)
-      ++robotiq_actuators;
+  const mjModel* m = ur->model();
+  EXPECT_EQ(m->neq, 0);
+  int servos = 0;
+  for (int a = 0; a < m->nu; ++a) {
+    if (std::string(mj_id2name(m, mjOBJ_ACTUATOR, a)).rfind("robotiq", 0) != 0) continue;
+    ++servos;
+    EXPECT_DOUBLE_EQ(m->actuator_gainprm[a * mjNGAIN], 20.0);
+    EXPECT_DOUBLE_EQ(m->actuator_ctrlrange[2 * a + 1], 0.8);
+    EXPECT_FALSE(m->actuator_forcelimited[a]);
   }
-  EXPECT_EQ(robotiq_actuators, 1);
+  EXPECT_EQ(servos, 2);
+  ASSERT_EQ(m->ntendon, 2);
+  for (int t = 0; t < 2; ++t) {
+    EXPECT_DOUBLE_EQ(m->tendon_stiffness[t], 0.4);
+    EXPECT_DOUBLE_EQ(m->tendon_lengthspring[t], 0.001);
+    EXPECT_FALSE(m->tendon_limited[t]);
+    ASSERT_EQ(m->tendon_num[t], 3);
+    const double coef[3] = {1, -3, 1};
+    for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(m->wrap_prm[m->tendon_adr[t] + k], coef[k]);
+  }
 }
 
 TEST(Models, MissingModelFileIsAConfigError) {
@@ -227,8 +140,7 @@ TEST(Models, InvalidMjcfIsAConfigError) {
   // A well-formed model that lacks a joint the arm needs: "expected ... found none".
   {
     std::ofstream out(dir / "ur5e.xml");
-    out << "<mujoco><worldbody><geom name=\"pedestal\" type=\"sphere\" size=\"0.1\" "
-           "pos=\"${pedestal_pos}\"/>"
+    out << "<mujoco><worldbody>"
            "<body name=\"ur5e_base\" pos=\"${base_pos}\"><body name=\"ur5e_flange\">${eef_bodies}"
            "</body></body></worldbody></mujoco>";
   }

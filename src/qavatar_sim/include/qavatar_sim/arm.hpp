@@ -56,10 +56,10 @@ class MujocoArm : public ArmInterface {
  public:
   static constexpr double kMaxJointVelocity = kActionVelocityScale;  // rad/s
 
-  // eef_site: the site reported as eef_position ("grip_site" or "wipe_site"); feedback: see
+  // eef_site: the site reported as eef_position ("grip_site" or "wipe_site"); controller: see
   // JointVelocityController (robosuite's by default).
   MujocoArm(const mjModel* model, mjData* data, RobotSpec spec, bool with_gripper,
-            std::string eef_site, VelocityFeedback feedback = VelocityFeedback::kClippedToLimit);
+            std::string eef_site, ArmController controller = ArmController::kRobosuite);
 
   ReturnType on_configure() override;
   ReturnType on_activate() override;
@@ -99,7 +99,7 @@ class MujocoArm : public ArmInterface {
   RobotSpec spec_;
   bool with_gripper_;
   std::string eef_site_name_;
-  VelocityFeedback feedback_;
+  ArmController controller_;
   std::string error_;
   bool configured_ = false;
   bool active_ = false;

@@ -9,7 +9,7 @@
 namespace qavatar_sim {
 
 // rad/s per unit of normalised action: the joint-velocity controller's v_des = 0.5 a, a in
-// [-1, 1] (robosuite's JOINT_VELOCITY output limits; tasks_and_robots.md section 3).
+// [-1, 1] (robosuite's JOINT_VELOCITY output limits; robosuite_v131.md section 2).
 constexpr double kActionVelocityScale = 0.5;
 
 // A position-servo gripper driven by one normalised command (see GripperController).
@@ -22,6 +22,7 @@ struct GripperSpec {
   std::vector<double> closed_ctrl;     // [k] servo setpoints when fully closed
   std::vector<double> open_qpos;       // [g] joint positions when fully open
   std::vector<double> closed_qpos;     // [g] joint positions when fully closed
+  std::vector<double> initial_qpos;    // [g] joint positions at every reset (robosuite's)
 };
 
 struct RobotSpec {
@@ -38,7 +39,7 @@ struct RobotSpec {
   // [n] the joint names the vendor's ROS 2 driver uses (same order as `joints`), e.g. UR's
   // shoulder_pan_joint; ros2_control topics carry these (docs/real_arm.md).
   std::vector<std::string> ros2_joints;
-  // Height (m) of the arm's base origin above the floor = pedestal height (robosuite's mount).
+  // Height (m) of the arm's base origin above the floor (robosuite's RethinkMount: 0.912).
   double mount_height_m = 0.0;
   GripperSpec gripper;  // used by Door; Wipe mounts the wiping tool instead
 };

@@ -5,13 +5,25 @@
 
 namespace qavatar_sim {
 
+const char* arm_controller_name(ArmController c) {
+  switch (c) {
+    case ArmController::kRobosuite:
+      return "robosuite";
+    case ArmController::kTracking:
+      return "tracking";
+    case ArmController::kStiffClipped:
+      return "stiff_clipped";
+  }
+  return "?";
+}
+
 JointVelocityController::JointVelocityController(std::vector<double> torque_min,
                                                  std::vector<double> torque_max,
-                                                 double velocity_limit, VelocityFeedback feedback)
+                                                 double velocity_limit, ArmController kind)
     : torque_min_(std::move(torque_min)),
       torque_max_(std::move(torque_max)),
       velocity_limit_(velocity_limit),
-      feedback_(feedback) {
+      kind_(kind) {
   if (torque_min_.size() != torque_max_.size() || torque_min_.empty()) {
     throw std::invalid_argument(
         "JointVelocityController: torque ranges must be non-empty and equal in size");
@@ -20,8 +32,9 @@ JointVelocityController::JointVelocityController(std::vector<double> torque_min,
   kp_.resize(n);
   ki_.resize(n);
   kd_.resize(n);
+  const double gain = kind_ == ArmController::kRobosuite ? kRobosuiteGain : kStiffGain;
   for (size_t i = 0; i < n; ++i) {
-    kp_[i] = 3.0 * (torque_max_[i] - torque_min_[i]);
+    kp_[i] = gain * (torque_max_[i] - torque_min_[i]);
     ki_[i] = 0.005 * kp_[i];
     kd_[i] = 0.001 * kp_[i];
   }
@@ -50,7 +63,7 @@ void JointVelocityController::update(const double* qvel, const double* bias, dou
   bool saturated = false;
   delta_count_ = std::min(delta_count_ + 1, kDerivativeWindow);
   for (size_t i = 0; i < kp_.size(); ++i) {
-    const double measured = feedback_ == VelocityFeedback::kClippedToLimit
+    const double measured = kind_ == ArmController::kStiffClipped
                                 ? std::clamp(qvel[i], -velocity_limit_, velocity_limit_)
                                 : qvel[i];
     const double error = target_[i] - measured;

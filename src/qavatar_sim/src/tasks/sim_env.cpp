@@ -39,8 +39,6 @@ SimEnv::SimEnv(const std::string& task, const RobotSpec& robot, const TaskConfig
                          "\"/>"},
       {"eef_extras", with_gripper ? robot.gripper.extras_file : "wipe_pad_sensors.xml"},
       {"base_pos", vec3(base_x_m, 0.0, mount_height_m)},
-      {"pedestal_pos", vec3(base_x_m, 0.0, 0.5 * mount_height_m)},
-      {"pedestal_size", std::to_string(0.11) + " " + std::to_string(0.5 * mount_height_m)},
   };
   model_ = load_scene(dir, scene, vars);
   if (std::abs(model_->opt.timestep - kTimestep_s) > 1e-12) {
@@ -114,10 +112,8 @@ std::vector<double> SimEnv::reset(uint64_t seed) {
     d->qpos[qadr[i]] = q;
   }
   const auto& gadr = arm_->gripper_qpos_address();
-  // Half open, where the gripper controller's reset command (c = 0) holds it.
-  for (size_t i = 0; i < gadr.size(); ++i) {
-    d->qpos[gadr[i]] = 0.5 * (robot_.gripper.open_qpos[i] + robot_.gripper.closed_qpos[i]);
-  }
+  // robosuite's initial gripper qpos (no noise); the command starts at c = 0 (on_activate).
+  for (size_t i = 0; i < gadr.size(); ++i) d->qpos[gadr[i]] = robot_.gripper.initial_qpos[i];
   randomize(rng);
   mj_forward(m, d);
   arm_->on_activate();
@@ -141,8 +137,9 @@ void SimEnv::physics_step() {
     arm_->apply_control();
     mj_step2(m, d);
   }
-  // Positions advanced in mj_step2; bring kinematics, contacts and sensors up to date.
-  mj_forward(m, d);
+  // No mj_forward after the last substep, as in robosuite: qpos and qvel are the integrated
+  // ones, while positions, contacts and sensors are from the last substep's mj_step1/mj_step2,
+  // one 2 ms substep behind (what robosuite's observations and rewards read).
 }
 
 qavatar_core::StepResult SimEnv::step(const std::vector<double>& action) {
@@ -158,6 +155,7 @@ qavatar_core::StepResult SimEnv::step(const std::vector<double>& action) {
     cmd.joint_velocity[i] = MujocoArm::kMaxJointVelocity * applied_action_[i];
   if (arm_->has_gripper()) cmd.gripper = applied_action_[n];
   arm_->write(cmd);
+  before_control_step();
   physics_step();
   return finish_step();
 }
@@ -167,6 +165,7 @@ qavatar_core::StepResult SimEnv::hold() {
   const size_t n = arm_->dof();
   for (size_t i = 0; i < n; ++i) applied_action_[i] = 0.0;
   if (arm_->has_gripper()) applied_action_[n] = 0.0;
+  before_control_step();
   physics_step();
   return finish_step();
 }
@@ -188,6 +187,7 @@ qavatar_core::StepResult SimEnv::finish_step() {
   r.info.success = e.success;
   r.info.metrics = std::move(e.metrics);
   success_seen_ = success_seen_ || e.success;
+  after_control_step();
   for (double v : r.observation) {
     if (!std::isfinite(v)) {  // diverged physics: end the episode rather than feed NaNs on
       r.terminated = true;

@@ -44,9 +44,11 @@ void declare_task_parameters(qavatar_msgs::Parameters& p, const std::string& pre
                   "reward multiplier");
   p.declare(prefix + "models_dir", d.models_dir,
             "MJCF directory (empty: the installed share/qavatar_sim/models)");
-  p.declare_choice(prefix + "arm_controller", "robosuite", {"robosuite", "tracking"},
-                   "joint-velocity loop: robosuite (measured velocity clipped to 0.5 rad/s, "
-                   "the trained tasks) or tracking (a real arm's controller)");
+  p.declare_choice(prefix + "arm_controller", "robosuite",
+                   {"robosuite", "tracking", "stiff_clipped"},
+                   "joint-velocity loop: robosuite (its default controller, kp 0.03 x torque "
+                   "range: the trained tasks), tracking (kp 3 x range: a real arm's stiff loop) "
+                   "or stiff_clipped (task version 2's loop, for ablations)");
 }
 
 TaskConfig task_config_from_parameters(const qavatar_msgs::Parameters& p,
@@ -58,9 +60,10 @@ TaskConfig task_config_from_parameters(const qavatar_msgs::Parameters& p,
   c.reward_shaping = p.get<bool>(prefix + "reward_shaping");
   c.reward_scale = p.get<double>(prefix + "reward_scale");
   c.models_dir = p.get<std::string>(prefix + "models_dir");
-  c.arm_controller = p.get<std::string>(prefix + "arm_controller") == "tracking"
-                         ? VelocityFeedback::kMeasured
-                         : VelocityFeedback::kClippedToLimit;
+  const std::string controller = p.get<std::string>(prefix + "arm_controller");
+  c.arm_controller = controller == "tracking"        ? ArmController::kTracking
+                     : controller == "stiff_clipped" ? ArmController::kStiffClipped
+                                                     : ArmController::kRobosuite;
   validate(c);
   return c;
 }

@@ -27,7 +27,7 @@ double norm3(const double* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2
 WipeEnv::WipeEnv(const RobotSpec& robot, const TaskConfig& config)
     : SimEnv("wipe", robot, config, "wipe_scene.xml", false, "wipe_site", robot.mount_height_m,
              kBaseX_m, wipe_object_names()) {
-  pad_geom_ = id(mjOBJ_GEOM, "wipe_pad_geom");
+  for (int c = 0; c < 4; ++c) corner_geom_[c] = id(mjOBJ_GEOM, "wipe_corner" + std::to_string(c + 1));
   const int sensor = id(mjOBJ_SENSOR, "tool_force");
   force_sensor_adr_ = model_->sensor_adr[sensor];
   first_marker_geom_ = id(mjOBJ_GEOM, "dirt_00");
@@ -80,33 +80,49 @@ void WipeEnv::set_marker(int i, const std::array<double, 3>& world) {
 }
 
 void WipeEnv::randomize(std::mt19937_64& rng) {
+  // robosuite's wipe_arena path: a start point and heading, then 0.005 m steps; with
+  // probability 0.3 the heading turns by N(0, 0.5); a step that would leave the area turns the
+  // heading by N(0, 0.5) again (cumulatively) until it stays inside.
   const double hx = kTableHalfX_m * 0.6 - 0.02;  // sampling area half-sizes (m)
   const double hy = kTableHalfY_m * 0.6 - 0.02;
   std::uniform_real_distribution<double> ux(-hx, hx), uy(-hy, hy), heading_u(-M_PI, M_PI),
       unit(0.0, 1.0);
   std::normal_distribution<double> turn(0.0, 0.5);
   double x = ux(rng), y = uy(rng), heading = heading_u(rng);
-  const double z = kTableTop_m + kMarkerHalfHeight_m;
   for (int i = 0; i < kMarkers; ++i) {
     if (i > 0) {
-      if (unit(rng) < 0.3) heading += turn(rng);
-      double nx = x + kMarkerStep_m * std::cos(heading), ny = y + kMarkerStep_m * std::sin(heading);
-      while (std::abs(nx) > hx || std::abs(ny) > hy) {
-        heading = heading_u(rng);
-        nx = x + kMarkerStep_m * std::cos(heading);
-        ny = y + kMarkerStep_m * std::sin(heading);
+      if (unit(rng) > 0.7) heading += turn(rng);
+      double nx = x + kMarkerStep_m * std::sin(heading), ny = y + kMarkerStep_m * std::cos(heading);
+      while (std::abs(nx) >= hx || std::abs(ny) >= hy) {
+        heading += turn(rng);
+        nx = x + kMarkerStep_m * std::sin(heading);
+        ny = y + kMarkerStep_m * std::cos(heading);
       }
       x = nx;
       y = ny;
     }
-    set_marker(i, {kTableX_m + x, y, z});
+    set_marker(i, {kTableX_m + x, y, kTableTop_m});  // centred on the table-top plane
   }
 }
 
 void WipeEnv::after_reset() {
-  // The reset state is unactuated (every ctrl is 0), so its sensor reading is not the tool's
-  // resting load; like robosuite, take the bias after the first controlled step.
+  force_bias_ = {0.0, 0.0, 0.0};
   force_bias_pending_ = true;
+}
+
+void WipeEnv::before_control_step() {
+  // robosuite reads the force on the first substep, after an mj_forward of the state the step
+  // starts from: the raw |F| of the penalty and pressing terms.
+  forward();
+  step_start_force_ = norm3(data_->sensordata + force_sensor_adr_);
+}
+
+void WipeEnv::after_control_step() {
+  // robosuite takes the bias once the first step's reward and observation are done.
+  if (!force_bias_pending_) return;
+  const double* f = data_->sensordata + force_sensor_adr_;
+  for (int k = 0; k < 3; ++k) force_bias_[k] = f[k];
+  force_bias_pending_ = false;
 }
 
 WipeEnv::ContactSummary WipeEnv::contacts() const {
@@ -124,14 +140,36 @@ WipeEnv::ContactSummary WipeEnv::contacts() const {
 bool WipeEnv::tool_in_contact() const { return contacts().tool > 0; }
 
 void WipeEnv::pad_face(double centre[3], double normal[3]) const {
-  const mjData* d = data_.get();
-  const double* c = d->geom_xpos + 3 * pad_geom_;
-  const double* r = d->geom_xmat + 9 * pad_geom_;  // row-major; column 2 = local z in world
-  const double half_thickness = model_->geom_size[3 * pad_geom_ + 2];
+  const double* c1 = data_->geom_xpos + 3 * corner_geom_[0];
+  const double* c2 = data_->geom_xpos + 3 * corner_geom_[1];
+  const double* c4 = data_->geom_xpos + 3 * corner_geom_[3];
+  const double e1[3] = {c1[0] - c2[0], c1[1] - c2[1], c1[2] - c2[2]};
+  const double e2[3] = {c4[0] - c2[0], c4[1] - c2[1], c4[2] - c2[2]};
+  normal[0] = e1[1] * e2[2] - e1[2] * e2[1];
+  normal[1] = e1[2] * e2[0] - e1[0] * e2[2];
+  normal[2] = e1[0] * e2[1] - e1[1] * e2[0];
+  const double len = norm3(normal);
+  for (int k = 0; k < 3; ++k) normal[k] /= len;
   for (int k = 0; k < 3; ++k) {
-    normal[k] = r[3 * k + 2];
-    centre[k] = c[k] + half_thickness * normal[k];
+    centre[k] = 0.0;
+    for (int c = 0; c < 4; ++c) centre[k] += 0.25 * data_->geom_xpos[3 * corner_geom_[c] + k];
   }
+}
+
+// robosuite's test: the marker centre strictly between 0 and 0.02 m above the face plane (along
+// the normal toward the hand) and its projection strictly inside the corner rectangle.
+bool WipeEnv::inside_face(const double n[3], const std::array<double, 3>& marker) const {
+  const double* c2 = data_->geom_xpos + 3 * corner_geom_[1];
+  const double v[3] = {marker[0] - c2[0], marker[1] - c2[1], marker[2] - c2[2]};
+  const double height = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+  if (!(height > 0.0 && height < kWipeDepth_m)) return false;
+  const double* c1 = data_->geom_xpos + 3 * corner_geom_[0];
+  const double* c4 = data_->geom_xpos + 3 * corner_geom_[3];
+  const double e1[3] = {c1[0] - c2[0], c1[1] - c2[1], c1[2] - c2[2]};
+  const double e2[3] = {c4[0] - c2[0], c4[1] - c2[1], c4[2] - c2[2]};
+  const double t1 = (v[0] * e1[0] + v[1] * e1[1] + v[2] * e1[2]) / norm3(e1) / norm3(e1);
+  const double t2 = (v[0] * e2[0] + v[1] * e2[1] + v[2] * e2[2]) / norm3(e2) / norm3(e2);
+  return t1 > 0.0 && t1 < 1.0 && t2 > 0.0 && t2 < 1.0;
 }
 
 bool WipeEnv::unwiped_stats(double centroid[3], double* radius) const {
@@ -159,45 +197,30 @@ Evaluation WipeEnv::evaluate() {
   const mjData* d = data_.get();
   Evaluation e;
   const ContactSummary con = contacts();
+  const int ncon = d->ncon;  // robosuite counts the whole scene's contacts
   bool near_limit = false;
   for (int j : arm_->joint_ids()) {
     const double q = d->qpos[m->jnt_qposadr[j]];
-    if (q - m->jnt_range[2 * j] < kJointLimitMargin_rad ||
-        m->jnt_range[2 * j + 1] - q < kJointLimitMargin_rad) {
+    if (!(q - m->jnt_range[2 * j] > kJointLimitMargin_rad &&
+          m->jnt_range[2 * j + 1] - q > kJointLimitMargin_rad)) {
       near_limit = true;
     }
   }
-  const double* f = d->sensordata + force_sensor_adr_;
-  const double force = norm3(f);
-  if (force_bias_pending_) {
-    for (int k = 0; k < 3; ++k) force_bias_[k] = f[k];
-    force_bias_pending_ = false;
-  }
-  const double df[3] = {f[0] - force_bias_[0], f[1] - force_bias_[1], f[2] - force_bias_[2]};
+  const double force = step_start_force_;  // raw |F| at the start of the step
   int new_wiped = 0;
   double r = 0.0;
   if (con.arm || near_limit) {
     r = kArmPenalty;
     e.terminated = true;
   } else {
-    if (con.tool > 0) {
+    if (ncon != 0) {
       double face[3], n[3];
       pad_face(face, n);
-      const double* xm = d->geom_xmat + 9 * pad_geom_;
-      const double ax[3] = {xm[0], xm[3], xm[6]}, ay[3] = {xm[1], xm[4], xm[7]};
-      const double hx = m->geom_size[3 * pad_geom_], hy = m->geom_size[3 * pad_geom_ + 1];
       for (int i = 0; i < kMarkers; ++i) {
-        if (wiped_[i]) continue;
-        const double v[3] = {markers_[i][0] - face[0], markers_[i][1] - face[1],
-                             markers_[i][2] - face[2]};
-        const double height = -(v[0] * n[0] + v[1] * n[1] + v[2] * n[2]);  // into the pad
-        const double u = v[0] * ax[0] + v[1] * ax[1] + v[2] * ax[2];
-        const double w = v[0] * ay[0] + v[1] * ay[1] + v[2] * ay[2];
-        if (height >= 0.0 && height <= kWipeDepth_m && std::abs(u) <= hx && std::abs(w) <= hy) {
-          wiped_[i] = true;
-          show_marker(i, false);
-          ++new_wiped;
-        }
+        if (wiped_[i] || !inside_face(n, markers_[i])) continue;
+        wiped_[i] = true;
+        show_marker(i, false);
+        ++new_wiped;
       }
     }
     r += kUnitWipedReward * new_wiped;
@@ -210,12 +233,12 @@ Evaluation WipeEnv::evaluate() {
     }
     double force_reward = 0.0;
     if (config_.reward_shaping) {
-      if (con.tool > 0 && norm3(df) > kContactForce_n) force_reward += 0.01;
-      if (force > 60.0) {
+      if (ncon != 0 && force_contact()) force_reward += 0.01;
+      if (force > kMaxForce_n) {
         force_reward -= 0.05 * force;
-      } else if (force > 0.5 && con.tool > 1) {
+      } else if (force > kPressureForce_n && ncon > 1) {
         force_reward += 0.01 + 0.01 * force;
-        if (con.tool > 50) force_reward += 0.1;
+        if (ncon > 50) force_reward += 0.1;
       }
     }
     r += force_reward;
@@ -232,6 +255,7 @@ Evaluation WipeEnv::evaluate() {
   e.metrics["wiped"] = wiped_count();
   e.metrics["arm_contact"] = con.arm ? 1.0 : 0.0;
   e.metrics["joint_limit"] = near_limit ? 1.0 : 0.0;
+  e.metrics["contacts"] = ncon;
   e.metrics["tool_contacts"] = con.tool;
   e.metrics["force_n"] = force;
   return e;
@@ -250,7 +274,6 @@ void WipeEnv::object_observation(double* out) const {
 }
 
 bool WipeEnv::force_contact() const {
-  if (force_bias_pending_) return false;  // no bias yet: the reset observation reads no contact
   const double* f = data_->sensordata + force_sensor_adr_;
   const double df[3] = {f[0] - force_bias_[0], f[1] - force_bias_[1], f[2] - force_bias_[2]};
   return norm3(df) > kContactForce_n;

@@ -1,40 +1,50 @@
 #pragma once
 
-// Joint-velocity controller with robosuite's JOINT_VELOCITY semantics, run at every physics
-// step on torque-motor actuators:
-//   e = v_des - clip(qdot, -v_max, v_max);
+// Joint-velocity controller with robosuite v1.3's JOINT_VELOCITY semantics (default_*.json),
+// run at every physics step on torque-motor actuators:
+//   e = v_des - qdot;
 //   tau = kp e + ki sum(e) + kd mean(last 5 de) + qfrc_bias;  tau clipped to the actuator range
-// with kp_i = 3 (tau_max_i - tau_min_i), ki = 0.005 kp, kd = 0.001 kp. The measured velocity is
-// clipped to the output limits (v_max = 0.5 rad/s) so that a fast joint is braked no harder than
-// one at v_max; the derivative averages only the de entries filled since the reset (the first
-// step after a reset uses de = e); anti-windup: the error is integrated only while the previous
-// output was not clipped.
-// With that clip a joint past v_max is not braked: with v_des = v_max the error is zero and the
-// integral keeps pushing (robosuite's behaviour, which the tasks and sources are trained on).
-// VelocityFeedback::kMeasured uses the measured velocity as it is, a plain velocity loop that
-// tracks the setpoint like an arm's own controller (for sim_node standing in for a driver).
+// with kp_i = g (tau_max_i - tau_min_i), ki = 0.005 kp, kd = 0.001 kp. The gain factor g is
+// robosuite's kp: 0.03 in the default controller the paper's environments load. The integral
+// sums e per physics step (no dt); the derivative averages the de entries filled since the
+// reset (the first step after a reset has de = e); anti-windup: after any joint's torque was
+// clipped, no joint's error is integrated on the next step.
+// The other loops are for comparison and for a real arm's stand-in:
+//   kTracking:   g = 3, e from the measured velocity: a stiff loop that tracks its setpoint the
+//                way a real arm's own controller does (sim_node standing in for a driver);
+//   kStiffClipped: task version 2's loop (g = 3, measured velocity clipped to +-0.5 rad/s
+//                before the error), kept so its effect can be measured apart (ablation).
 #include <array>
 #include <cstddef>
 #include <vector>
 
 namespace qavatar_sim {
 
-enum class VelocityFeedback {
-  kClippedToLimit,  // robosuite: e = v_des - clip(qdot, -v_max, v_max)
-  kMeasured,        // e = v_des - qdot
+enum class ArmController {
+  kRobosuite,      // robosuite v1.3 default: g = 0.03, e = v_des - qdot
+  kTracking,       // g = 3, e = v_des - qdot
+  kStiffClipped,   // task version 2: g = 3, e = v_des - clip(qdot, -0.5, 0.5)
 };
+
+// "robosuite", "tracking", "stiff_clipped".
+const char* arm_controller_name(ArmController c);
 
 class JointVelocityController {
  public:
   static constexpr size_t kDerivativeWindow = 5;
+  static constexpr double kRobosuiteGain = 0.03;  // default_panda.json / default_ur5e.json kp
+  static constexpr double kStiffGain = 3.0;       // joint_velocity.json kp (not the default)
 
-  // torque_min/max: [n] N m, the actuator control ranges; velocity_limit: v_max, rad/s.
+  // torque_min/max: [n] N m, the actuator control ranges; velocity_limit: the clip of
+  // kStiffClipped, rad/s (unused by the other loops).
   JointVelocityController(std::vector<double> torque_min, std::vector<double> torque_max,
-                          double velocity_limit,
-                          VelocityFeedback feedback = VelocityFeedback::kClippedToLimit);
+                          double velocity_limit, ArmController kind = ArmController::kRobosuite);
 
   size_t size() const { return kp_.size(); }
   const std::vector<double>& kp() const { return kp_; }
+  const std::vector<double>& ki() const { return ki_; }
+  const std::vector<double>& kd() const { return kd_; }
+  ArmController kind() const { return kind_; }
   // Clears the integral and derivative history and sets the target to zero.
   void reset();
   // Desired joint velocities, [n] rad/s (held until the next call).
@@ -52,7 +62,7 @@ class JointVelocityController {
   std::vector<double> last_error_;                                   // [n] rad/s
   std::vector<std::array<double, kDerivativeWindow>> error_deltas_;  // [n][5] ring buffer
   double velocity_limit_;
-  VelocityFeedback feedback_;
+  ArmController kind_;
   size_t delta_head_ = 0;
   size_t delta_count_ = 0;  // filled entries of the ring, <= kDerivativeWindow
   bool saturated_ = false;

@@ -33,8 +33,11 @@ class SimEnv : public qavatar_core::Env {
   static constexpr double kControlPeriod_s = 0.05;  // 20 Hz
   // Version of the Door and Wipe tasks (EnvSpec::task_version). 1: the first re-creation
   // (door head-on in front of the arm); 2: Door composed as robosuite composes it, robosuite's
-  // controller/gripper semantics, force-based Wipe contact, 0.91 m mounts.
-  static constexpr int kTaskVersion = 2;
+  // controller/gripper semantics, force-based Wipe contact, 0.91 m mounts (tag task-v2);
+  // 3: robosuite v1.3.1 as the paper ran it (robosuite_v131.md): the default controller
+  // (kp 0.03 x torque range, no velocity clip), its grippers, arms, mount, door_lock.xml,
+  // wiping tool, physics options and observation timing.
+  static constexpr int kTaskVersion = 3;
 
   ~SimEnv() override;
 
@@ -67,7 +70,8 @@ class SimEnv : public qavatar_core::Env {
   // Evaluates the current state: reward, termination, success (may update task state, e.g.
   // mark wiped markers). step() calls it once after the physics.
   virtual Evaluation evaluate() = 0;
-  // Physics only: `kSubsteps` x (mj_step1, control, mj_step2) with the current command.
+  // Physics only: `kSubsteps` x (mj_step1, control, mj_step2) with the current command; no
+  // mj_forward after the last one (robosuite's observation timing, see sim_env.cpp).
   void physics_step();
 
  protected:
@@ -80,6 +84,10 @@ class SimEnv : public qavatar_core::Env {
   virtual void randomize(std::mt19937_64& rng) = 0;
   // After the reset state is computed (mj_forward done).
   virtual void after_reset() {}
+  // At the start of every control step, before its first substep (the command is set).
+  virtual void before_control_step() {}
+  // At the end of every control step, after evaluate() and the observation.
+  virtual void after_control_step() {}
   // Object-state block, [object_dim].
   virtual void object_observation(double* out) const = 0;
   // Proprio tail after eef_quat: Door writes gripper qpos/qvel, Wipe the contact flag.

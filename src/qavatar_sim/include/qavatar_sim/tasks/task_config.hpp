@@ -15,16 +15,17 @@ namespace qavatar_sim {
 
 struct TaskConfig {
   int horizon = 1000;                // control steps per episode, then truncation
-  bool horizon_is_terminal = false;  // also mark the last step terminated (what the paper's
-                                     // code did); truncated stays set
+  bool horizon_is_terminal = true;  // also mark the last step terminated (what the paper's
+                                    // code did, robosuite v1.3's done); truncated stays set
   double initial_noise_rad = 0.02;   // sigma of the rest-pose noise
   bool reward_shaping = true;        // false: sparse task reward only
   double reward_scale = 1.0;
   std::string models_dir;  // empty: default_models_dir()
-  // "robosuite" (kClippedToLimit, what the tasks and sources are trained with) or "tracking"
-  // (kMeasured: the setpoint is tracked, as by a real arm's controller; for sim_node as a
-  // driver stand-in). Not part of the task version: the default is the task.
-  VelocityFeedback arm_controller = VelocityFeedback::kClippedToLimit;
+  // "robosuite" (robosuite's default controller: what the tasks and sources are trained with),
+  // "tracking" (a stiff loop that tracks its setpoint as a real arm's controller does; for
+  // sim_node as a driver stand-in) or "stiff_clipped" (task version 2's loop, for ablations).
+  // Not part of the task version: the default is the task.
+  ArmController arm_controller = ArmController::kRobosuite;
 };
 
 // ConfigError naming the first field out of range.
