@@ -64,7 +64,7 @@ if(BUILD_TESTING)
   # One ctest per case (each well under 60 s), so that `ctest -R` can pick one.
   foreach(case MockArmQavatarInterfacePassesDriverCheck MockArmRos2ControlInterfacePassesDriverCheck
           MockArmRos2ControlUnderANamespacePassesDriverCheck
-          SimNodeRealtimePassesDriverCheckExceptTheVelocityLimit
+          SimNodeWithRobosuitesSoftArmFailsOnlyResponseRows
           DriverCheckFailsADriverThatMissesTheRate DriverCheckUsageErrorsExit2
           Ros2WritersWithoutOurHashDriveTheMockAndOtherLayoutsAreRefused MockArmNodeLinksNoMujoco)
     add_test(NAME test_driver_contract.${case} COMMAND test_driver_contract
@@ -100,7 +100,7 @@ if(BUILD_TESTING)
     QAVATAR_SIM_NODE="${QAVATAR_SIM_NODE}"
     QAVATAR_POLICY_NODE="${QAVATAR_POLICY_NODE}"
     QAVATAR_DRIVER_CHECK="${QAVATAR_DRIVER_CHECK}")
-  foreach(case SimNodeNeedsRealtime SimNodePassesDriverCheckExceptTheClampAtTheUrLimit
+  foreach(case SimNodeNeedsRealtime SimNodeWithRobosuitesSoftArmFailsOnlyResponseRowsAtTheUrLimit
           PolicyNodeDrivesSimNodeThroughForwardVelocityCommands
           Ros2WritersWithoutOurHashCommandSimNodeAndBadCommandsAreRejected
           AnExplicitNamespacePrefixesBothNodesRos2Topics)

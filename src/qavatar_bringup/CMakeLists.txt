@@ -83,10 +83,11 @@ if(BUILD_TESTING)
            $<TARGET_FILE:qavatar_verb_train> $<TARGET_FILE:qavatar_verb_eval>
            ${CMAKE_CURRENT_SOURCE_DIR}/../../config)
   set_tests_properties(test_train_eval PROPERTIES TIMEOUT 600)
-  # `qavatar fit-flow` and `qavatar transfer` end to end on a copy of the shipped Door source.
+  # `qavatar fit-flow` and `qavatar transfer` end to end on a tiny Door source the test trains
+  # (a source of the current task version; the shipped ones may be of an older one).
   add_test(NAME test_transfer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_transfer.sh
            $<TARGET_FILE:qavatar_verb_fit_flow> $<TARGET_FILE:qavatar_verb_transfer>
-           ${CMAKE_CURRENT_SOURCE_DIR}/../../config ${CMAKE_CURRENT_SOURCE_DIR}/sources)
+           ${CMAKE_CURRENT_SOURCE_DIR}/../../config $<TARGET_FILE:qavatar_verb_train>)
   set_tests_properties(test_transfer PROPERTIES TIMEOUT 600)
   # The grid runner: its children are `qavatar transfer` from the installed command line.
   add_test(NAME test_experiment COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_experiment.sh

@@ -97,21 +97,27 @@ TEST(DriverContract, MockArmRos2ControlUnderANamespacePassesDriverCheck) {
 
 using qavatar_system_tests::failed_rows;
 
-// sim_node meets the contract except one check: with the action at the limit (|a| = 1) the sim's
-// joint-velocity controller lets the joint run past 0.5 rad/s (the error uses the measured
-// velocity clipped to 0.5 rad/s, so above it nothing brakes and the integral keeps pushing;
-// docs/real_arm.md, "sim_node against the contract"). This test pins that: when the controller
-// is fixed, it fails and must expect every check to pass.
-TEST(DriverContract, SimNodeRealtimePassesDriverCheckExceptTheVelocityLimit) {
+// sim_node with robosuite's default controller (the trained tasks' soft arm: kp 0.03 x torque
+// range, an answer over ~10 control periods, the integral overshooting 0.5 rad/s to ~0.65) is
+// not a driver stand-in: it passes every structural check (subscriber, rate, jitter, finite
+// state, idle hold, malformed commands) but fails response rows: the joint runs past the
+// 0.5 rad/s limit, and it does not stop within the watchdog's 0.6 s (docs/real_arm.md, "sim_node
+// against the contract"). This test pins that; the tracking loop below meets the contract.
+TEST(DriverContract, SimNodeWithRobosuitesSoftArmFailsOnlyResponseRows) {
   const int domain = qm::testing::private_domain(4);
   auto sim = start(QAVATAR_SIM_NODE, {"mode:=realtime", "task:=door", "robot:=ur5e"}, domain,
                    "sim_node ready");
   const CheckResult r = driver_check(domain, {"ur5e", "--duration", "3"});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   const std::vector<std::string> failed = failed_rows(r.output);
-  ASSERT_EQ(failed.size(), 1u) << r.output;
-  EXPECT_EQ(failed[0].rfind("velocity within the limit", 0), 0u) << r.output;
-  EXPECT_NE(r.output.find("1 of 12 checks failed"), std::string::npos) << r.output;
+  bool watchdog = false, limit = false;
+  for (const auto& row : failed) {
+    EXPECT_TRUE(qavatar_system_tests::is_response_row(row)) << row << "\n" << r.output;
+    watchdog = watchdog || row.rfind("watchdog hold after commands stop", 0) == 0;
+    limit = limit || row.rfind("velocity within the limit", 0) == 0;
+  }
+  EXPECT_TRUE(watchdog) << r.output;
+  EXPECT_TRUE(limit) << r.output;
   const auto stats = stop(*sim, "sim_node");
   EXPECT_GE(stats.at("rejected_actions"), 4u);  // NaN, Inf, oversized, undersized
   EXPECT_GT(stats.at("watchdog_holds"), 0u);

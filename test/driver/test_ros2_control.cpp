@@ -119,12 +119,12 @@ TEST(Ros2Control, SimNodeWithTheTrackingArmControllerPassesDriverCheckAtItsLimit
   EXPECT_GT(stats.at("commands_received"), 40u);
 }
 
-// What holds: every check but "out-of-range command clamped". sim_node turns rad/s into its
-// normalised action (/ 0.5 rad/s) and clips that to [-1, 1], so the joint's setpoint never
-// exceeds 0.5 rad/s: commanded at the UR's limit (pi rad/s) or at 4x it, wrist 3 reaches about
-// 0.9 rad/s (the controller overshoot of docs/real_arm.md), below the half of pi the check asks
-// for. "velocity within the limit" passes here: the limit of this interface is pi rad/s.
-TEST(Ros2Control, SimNodePassesDriverCheckExceptTheClampAtTheUrLimit) {
+// With robosuite's default controller (the trained tasks' soft arm) at the UR's limit (pi
+// rad/s): the structural checks pass, and only response rows fail. sim_node turns rad/s into its
+// normalised action (/ 0.5 rad/s) clipped to [-1, 1], so commanded at the UR's limit or at 4x it
+// wrist 3 reaches about 0.68 rad/s (the integral's overshoot of 0.5), below the half of pi the
+// clamp check asks for; and the soft arm does not stop within the watchdog's 0.6 s.
+TEST(Ros2Control, SimNodeWithRobosuitesSoftArmFailsOnlyResponseRowsAtTheUrLimit) {
   const int domain = qm::testing::private_domain(12);
   auto sim = start(QAVATAR_SIM_NODE, kSimRos2, domain, "sim_node ready");
   const auto [code, out] = qavatar_system_tests::driver_check(
@@ -133,9 +133,14 @@ TEST(Ros2Control, SimNodePassesDriverCheckExceptTheClampAtTheUrLimit) {
   EXPECT_NE(out.find("state on /joint_states"), std::string::npos) << out;
   EXPECT_NE(out.find("commands of 6 values"), std::string::npos) << out;
   const std::vector<std::string> failed = failed_rows(out);
-  ASSERT_EQ(failed.size(), 1u) << out;
-  EXPECT_EQ(failed[0].rfind("out-of-range command clamped", 0), 0u) << out;
-  EXPECT_NE(out.find("1 of 12 checks failed"), std::string::npos) << out;
+  bool clamp = false, watchdog = false;
+  for (const auto& row : failed) {
+    EXPECT_TRUE(qavatar_system_tests::is_response_row(row)) << row << "\n" << out;
+    clamp = clamp || row.rfind("out-of-range command clamped", 0) == 0;
+    watchdog = watchdog || row.rfind("watchdog hold after commands stop", 0) == 0;
+  }
+  EXPECT_TRUE(clamp) << out;
+  EXPECT_TRUE(watchdog) << out;
   const auto stats = stop(*sim, "sim_node");
   EXPECT_GE(stats.at("rejected_actions"), 4u);  // NaN, Inf, oversized, undersized
   EXPECT_GT(stats.at("watchdog_holds"), 0u);

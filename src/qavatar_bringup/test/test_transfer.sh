@@ -1,17 +1,31 @@
 #!/usr/bin/env bash
-# `qavatar fit-flow` and `qavatar transfer` end to end on the shipped Door source (a copy): a tiny
-# flow fit, a short QAvatar run on Door/UR5e with alpha in progress.csv, resume, other methods,
-# and the exit codes of bad sources.
+# `qavatar fit-flow` and `qavatar transfer` end to end on a tiny Door source trained here (300
+# SAC steps on Door/Panda: a source of the current task version, as scripts/ship-source lays it
+# out): a tiny flow fit, a short QAvatar run on Door/UR5e with alpha in progress.csv, resume,
+# other methods, and the exit codes of bad sources.
 set -u
-fit=$1 transfer=$2 config=$3 sources=$4
+fit=$1 transfer=$2 config=$3 train=$4
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "$0")/check.sh"
 src="$tmp/door_panda"
 mkdir -p "$src"
-cp "$sources/door_panda/sac.ckpt" "$src/"
-# The manifest without any fitted flows (the shipped one may carry some).
-sed '/^flows:/,$d' "$sources/door_panda/manifest.yaml" > "$src/manifest.yaml"
+"$train" --config "$config/train_door_panda.yaml" --steps 300 --out "$tmp/source_run" \
+  -p env.horizon:=50 -p sac.batch_size:=32 -p train.eval_interval:=300 -p train.eval_episodes:=1 \
+  -p train.log_interval:=300 > "$tmp/train.log" 2>&1 || { cat "$tmp/train.log"; exit 1; }
+cp "$tmp/source_run/final/sac.ckpt" "$src/sac.ckpt"
+meta() { strings "$src/sac.ckpt" | grep -m1 "^$1: " | sed "s/^$1: //"; }
+version=$(meta task_version)
+cat > "$src/manifest.yaml" <<YAML
+task: door
+robot: panda
+task_version: $version
+algorithm: sac
+obs_dim: $(meta obs_dim)
+act_dim: $(meta act_dim)
+gamma: 0.9
+checkpoint: sac.ckpt
+YAML
 small=(-p env.horizon:=50 -p sac.batch_size:=32 -p qavatar.mapping_batch_size:=32
        -p qavatar.alpha_interval:=50 -p qavatar.alpha_samples:=500 -p train.eval_interval:=100
        -p train.eval_episodes:=1 -p train.log_interval:=100 -p train.checkpoint_interval:=100)
@@ -47,7 +61,7 @@ check "no source" 2 "needs --source" "$transfer" --config "$config/transfer_door
 sed -i 's/^task_version: .*/task_version: 1/' "$src/manifest.yaml"
 check "source of another task version" 2 "task version" \
   "$transfer" --config "$config/transfer_door_ur5e_cpu.yaml" --source "$src" --steps 10 --out "$tmp/b"
-sed -i 's/^task_version: .*/task_version: 2/; s/^obs_dim: .*/obs_dim: 45/' "$src/manifest.yaml"
+sed -i "s/^task_version: .*/task_version: $version/; s/^obs_dim: .*/obs_dim: 45/" "$src/manifest.yaml"
 check "source whose dims disagree" 2 "manifest.yaml says obs/act 45/8" \
   "$transfer" --config "$config/transfer_door_ur5e_cpu.yaml" --source "$src" --steps 10 --out "$tmp/c"
 check "unknown method" 2 "method" "$transfer" --method magic --source "$src" --out "$tmp/d"

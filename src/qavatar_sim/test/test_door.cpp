@@ -188,26 +188,44 @@ TEST_P(DoorTest, DoorSwingsOnlyAfterTheHandleIsTurned) {
   EXPECT_TRUE(success) << "hinge " << env->data()->qpos[env->hinge_qpos_address()];
 }
 
-// At rest the gripper is far from the handle and a motionless arm collects little
-// (robosuite_v131.md section 5: 0.253-0.265 m, 0.0025-0.0031 per step, noise-free).
+// At rest the gripper is far from the handle and a motionless arm collects little. At the
+// nominal placement the distance is the sheet's rest grip site to its handle site (section 4 and
+// 5 replica figures: Panda 0.2626 m, UR5e 0.2558 m); a motionless arm earns the reach term
+// 0.25 (1 - tanh(10 d)) (0.0025-0.0034 per step) plus the handle term of a latch that creeps,
+// through MuJoCo's soft frictionloss, to where its 1 N m/rad spring balances its own weight
+// (0.1 kg x 9.81 x 0.01776 m = 0.0174 rad): a return of a few units against the 1000 of a door
+// held open.
 TEST_P(DoorTest, RestPoseIsFarFromTheHandleAndAMotionlessArmScoresLittle) {
   qs::TaskConfig quiet;
   quiet.initial_noise_rad = 0.0;
-  auto env = std::unique_ptr<qs::DoorEnv>(
-      dynamic_cast<qs::DoorEnv*>(qs::make_env("door", GetParam(), quiet, QAVATAR_SIM_SOURCE_MODELS).release()));
+  auto env = std::unique_ptr<qs::DoorEnv>(dynamic_cast<qs::DoorEnv*>(
+      qs::make_env("door", GetParam(), quiet, QAVATAR_SIM_SOURCE_MODELS).release()));
   ASSERT_NE(env, nullptr);
+  env->reset(0);
+  env->place_door(qs::DoorEnv::kRefX_m + 0.08, qs::DoorEnv::kRefY_m, -M_PI / 2);
+  env->forward();
+  const double nominal = GetParam() == "panda" ? 0.2626 : 0.2558;
+  EXPECT_NEAR((site_pos(*env, "grip_site") - site_pos(*env, "handle")).norm(), nominal, 1e-3);
   for (uint64_t seed : {0, 1, 2}) {
     env->reset(seed);
     const double d = (site_pos(*env, "grip_site") - site_pos(*env, "handle")).norm();
-    EXPECT_GT(d, 0.252) << GetParam() << " seed " << seed;
-    EXPECT_LT(d, 0.266) << GetParam() << " seed " << seed;
+    EXPECT_GT(d, 0.24) << GetParam() << " seed " << seed;
+    EXPECT_LT(d, 0.27) << GetParam() << " seed " << seed;
     double total = 0.0;
     const std::vector<double> zero(env->spec().action_space.dim(), 0.0);
-    for (int t = 0; t < env->spec().horizon; ++t) total += env->step(zero).reward;
-    std::printf("%s seed %d: rest distance %.4f m, motionless return %.3f\n", GetParam().c_str(),
-                static_cast<int>(seed), d, total);
-    EXPECT_GT(total, 2.5);
-    EXPECT_LT(total, 3.15);
+    qavatar_core::StepResult r;
+    for (int t = 0; t < env->spec().horizon; ++t) {
+      r = env->step(zero);
+      total += r.reward;
+      const double dist = r.info.metrics.at("handle_distance");
+      EXPECT_NEAR(r.info.metrics.at("reach_reward"), 0.25 * (1 - std::tanh(10 * dist)), 1e-12);
+    }
+    const double handle = r.info.metrics.at("handle_qpos");
+    std::printf("%s seed %d: rest distance %.4f m, motionless return %.3f, handle %.4f rad\n",
+                GetParam().c_str(), static_cast<int>(seed), d, total, handle);
+    EXPECT_GT(std::abs(handle), 0.01);
+    EXPECT_LT(std::abs(handle), 0.0175);
+    EXPECT_LT(total, 6.5);
   }
 }
 

@@ -146,7 +146,7 @@ TEST(SimNode, LockstepTwoEpisodesWithAScriptedPolicy) {
       for (size_t i = 0; i < kActDim; ++i)
         EXPECT_FLOAT_EQ(t.action()[i], std::clamp(a[i], -1.0f, 1.0f));
       EXPECT_EQ(t.truncated(), s == kHorizon - 1);
-      EXPECT_FALSE(t.terminated());
+      EXPECT_EQ(t.terminated(), s == kHorizon - 1);  // horizon_is_terminal: robosuite's default
       if (s + 1 < kHorizon) {
         EXPECT_EQ(t.next_obs(), by_id.at({ep, s + 1}).obs());
       }
