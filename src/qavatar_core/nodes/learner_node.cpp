@@ -209,6 +209,16 @@ class LearnerNode {
     if (evaluation_namespace) {
       if (s.role() == "evaluation") eval_sim_seen_ = true;
     } else if (s.role() == "train") {
+      // The networks are sized from the first train spec: one of impossible sizes (a hostile or
+      // broken peer) is refused, not adopted, so that it cannot make the learner allocate
+      // networks of its choosing or publish weights no policy node accepts.
+      if (const std::string why = spec_problem(s); !why.empty()) {
+        ++rejected_specs_;
+        log().warn_throttled(spec_throttle_, "rejected an env spec of env ", s.env_id(), " (", why,
+                             "; ", rejected_specs_, " rejected)");
+        inbox_wake_.notify_one();
+        return;
+      }
       if (!train_spec_) train_spec_ = s;
       if (s.obs_dim() != train_spec_->obs_dim() || s.act_dim() != train_spec_->act_dim() ||
           s.task() != train_spec_->task() || s.robot() != train_spec_->robot()) {
@@ -216,6 +226,21 @@ class LearnerNode {
       }
     }
     inbox_wake_.notify_one();
+  }
+
+  // Why the sizes of a train spec cannot be trained on ("" when they can): obs_dim and
+  // 2 * act_dim are the actor's input and output widths, bounded as from_message bounds them.
+  static std::string spec_problem(const qm::msg::EnvSpec& s) {
+    if (s.obs_dim() == 0 || s.obs_dim() > qc::kMaxLayerWidth) {
+      return "obs_dim " + std::to_string(s.obs_dim()) + ", expected 1.." +
+             std::to_string(qc::kMaxLayerWidth);
+    }
+    if (s.act_dim() == 0 || s.act_dim() > qc::kMaxLayerWidth / 2) {
+      return "act_dim " + std::to_string(s.act_dim()) + ", expected 1.." +
+             std::to_string(qc::kMaxLayerWidth / 2);
+    }
+    if (!(s.gamma() > 0 && s.gamma() < 1)) return "gamma " + std::to_string(s.gamma());
+    return "";
   }
 
   void setup(const qm::msg::EnvSpec& spec) {
@@ -557,6 +582,7 @@ class LearnerNode {
   std::atomic<uint64_t> received_{0};  // transitions that arrived (inserted or not)
   std::optional<qm::msg::EnvSpec> train_spec_;
   uint64_t mismatched_specs_ = 0;
+  uint64_t rejected_specs_ = 0;
   bool eval_sim_seen_ = false;
   uint64_t eval_version_ = 0;  // the version evaluated by the request under way
   qc::EvaluationResult eval_;
@@ -577,7 +603,8 @@ class LearnerNode {
   uint64_t evaluations_ = 0, eval_request_ = 0;
   std::vector<uint64_t> eval_seeds_;
   bool paused_ = false, eval_warned_ = false;
-  qm::Throttle reject_throttle_{2.0}, gap_throttle_{2.0}, lag_throttle_{2.0}, eval_throttle_{30.0};
+  qm::Throttle reject_throttle_{2.0}, gap_throttle_{2.0}, lag_throttle_{2.0}, eval_throttle_{30.0},
+      spec_throttle_{2.0};
 };
 
 }  // namespace

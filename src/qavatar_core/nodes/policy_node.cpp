@@ -17,8 +17,9 @@
 // only the arm joints). The observation side is unchanged; the sim (or the real driver) must
 // run at the control rate (sim_node mode:=realtime), since such commands carry no step ids.
 // Bad input never stops the node: an observation of the wrong size or with NaN/Inf, and
-// weights that do not fit (architecture, layer sizes, value count, observation size) are
-// rejected, counted and logged (throttled). Prints "policy_node ready" and, at the end, one
+// weights that do not fit (architecture, a layer size of 0 or above 65536, a value count that
+// overflows or does not match, NaN/Inf values, observation size: from_message) are rejected,
+// counted and logged (throttled). Prints "policy_node ready" and, at the end, one
 // "policy_node stats ..." line.
 #include <cmath>
 #include <iostream>
