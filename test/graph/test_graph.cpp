@@ -256,9 +256,12 @@ TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
 struct StatusWatch {
   explicit StatusWatch(qm::Node& node)
       : sub(node.create_subscription<qm::msg::TrainingStatus>(
-            "/qavatar/status", qm::Qos::reliable(),
-            [this](const qm::msg::TrainingStatus& s) { steps = s.env_steps(); })) {}
+            "/qavatar/status", qm::Qos::reliable(), [this](const qm::msg::TrainingStatus& s) {
+              steps = s.env_steps();
+              ++samples;
+            })) {}
   std::atomic<uint64_t> steps{0};
+  std::atomic<uint64_t> samples{0};
   std::unique_ptr<qm::Subscription<qm::msg::TrainingStatus>> sub;
 };
 
@@ -273,18 +276,33 @@ TEST(Graph, LearnerKilledWithSigkillResumesAndNoTransitionIsLost) {
   StatusWatch status(watcher);
   auto learner = std::make_unique<Child>(QAVATAR_LEARNER_NODE, base, g.domain);
   // Kill it past the checkpoint at 1000 and before the next one, at any machine speed: once
-  // the checkpoint is on disk, let it train briefly, then freeze the sim (the learner stalls
-  // within the credit window, as it has no data), read where it stands, kill it.
+  // the checkpoint is on disk, freeze the sim (the learner stalls within the credit window, as
+  // it has no data) and read where the learner stands from a TrainingStatus sent after the
+  // stall. Until that reports a step past 1000, let the sim run in 100 ms bursts (bounded: 120
+  // s), never long enough to reach 2000. (A fixed 1.5 s wait here once read env_steps 0 on a
+  // loaded machine: no TrainingStatus had arrived yet.)
   const std::string latest = dir + "/run/checkpoints/latest";
   ASSERT_TRUE(eventually([&] { return std::filesystem::exists(latest); }, 120s));
   std::this_thread::sleep_for(100ms);
   g.sims[0]->signal(SIGSTOP);
-  std::this_thread::sleep_for(1500ms);  // TrainingStatus comes once a second
-  const uint64_t killed_at = status.steps;
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  uint64_t killed_at = 0;
+  while (true) {
+    const uint64_t seen = status.samples;
+    // Two new samples: the second was sent a second after the first, after the stall.
+    ASSERT_TRUE(eventually([&] { return status.samples >= seen + 2; }, 30s))
+        << "no TrainingStatus from the learner for 30 s (newest env_steps " << status.steps << ", "
+        << status.samples << " samples)";
+    killed_at = status.steps;
+    if (killed_at > 1000u || std::chrono::steady_clock::now() > deadline) break;
+    g.sims[0]->signal(SIGCONT);
+    std::this_thread::sleep_for(100ms);
+    g.sims[0]->signal(SIGSTOP);
+  }
   learner->signal(SIGKILL);
   EXPECT_EQ(learner->wait(10s), 128 + SIGKILL);
   g.sims[0]->signal(SIGCONT);
-  ASSERT_GT(killed_at, 1000u);
+  ASSERT_GT(killed_at, 1000u) << "the learner reported no step past 1000 within 120 s";
   ASSERT_LT(killed_at, 2000u);
   std::this_thread::sleep_for(1s);  // the sim waits for credit meanwhile
 
