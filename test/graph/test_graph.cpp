@@ -375,8 +375,10 @@ TEST(Graph, RestartedPolicyNodeGetsTheLatestWeightsAndBadInputIsCounted) {
       std::lock_guard<std::mutex> lock(m);
       actions.clear();
     }
-    auto policy = std::make_unique<Child>(QAVATAR_POLICY_NODE,
-                                          with_params({"namespace:=ns", "mode:=deploy"}), g.domain);
+    // Its log in the second round: the test waits for each rejection of bad weights.
+    auto policy =
+        std::make_unique<Child>(QAVATAR_POLICY_NODE, with_params({"namespace:=ns", "mode:=deploy"}),
+                                g.domain, /*merge_stderr=*/round == 1);
     ASSERT_EQ(read_until(*policy, "policy_node ready"), "policy_node ready");
     ASSERT_TRUE(obs->wait_for_matched(1, 20s));
     ASSERT_TRUE(sub->wait_for_matched(1, 20s));
@@ -398,10 +400,24 @@ TEST(Graph, RestartedPolicyNodeGetsTheLatestWeightsAndBadInputIsCounted) {
       policy->wait(10s);
       continue;
     }
-    // Bad input: weights that do not fit, observations of the wrong size and with NaN.
-    auto bad = small_weights(8);
+    // Bad input: weights that do not fit, observations of the wrong size and with NaN. The
+    // first weights are the sample that once killed every policy node (SIGSEGV): layer sizes
+    // whose value count wraps in size_t to the 19 998 values it carries.
+    auto wrapping = small_weights(8);
+    wrapping.layer_sizes({10000u, 10000u, 4294967296u - 10000u, 4294967294u});
+    wrapping.values(std::vector<float>(19998, 0.0f));
+    auto not_finite = small_weights(9);
+    not_finite.values()[5] = NAN;
+    auto bad = small_weights(10);
     bad.layer_sizes({3, 5, 4});
-    weights->publish(bad);
+    for (const auto* w : {&wrapping, &not_finite, &bad}) {
+      // One at a time (latched, depth 1: a sample not yet taken would be replaced), each
+      // after the log throttle's 2 s so that its rejection is logged.
+      ASSERT_TRUE(weights->publish(*w));
+      const std::string v = std::to_string(w->version());
+      ASSERT_NE(read_until(*policy, "rejected policy weights version " + v), "") << v;
+      std::this_thread::sleep_for(2100ms);
+    }
     obs->publish(observation(0, 1, {0.1f, 0.2f}));
     obs->publish(observation(0, 1, {0.1f, NAN, 0.3f}));
     obs->publish(observation(0, 1, {0.1f, 0.2f, 0.3f}));
@@ -418,10 +434,39 @@ TEST(Graph, RestartedPolicyNodeGetsTheLatestWeightsAndBadInputIsCounted) {
     policy->signal(SIGINT);
     const Stats p = parse_stats(read_until(*policy, "policy_node stats"));
     EXPECT_EQ(policy->wait(20s), 0);
-    EXPECT_EQ(p.at("rejected_weights"), 1u);
+    EXPECT_EQ(p.at("rejected_weights"), 3u);
     EXPECT_EQ(p.at("rejected_observations"), 2u);
     EXPECT_EQ(p.at("policy_version"), 7u);
   }
+}
+
+// A train EnvSpec of sizes no actor can have (a broken or hostile peer) is refused, logged and
+// not adopted: the learner sizes no networks from it and keeps waiting for a sim.
+TEST(Graph, LearnerRefusesAnEnvSpecOfImpossibleSizes) {
+  const std::string dir = temp_dir("spec");
+  const int domain = qm::testing::private_domain();
+  qm::Node test("graph_test", qm::NodeOptions{domain});
+  auto specs = test.create_publisher<qm::msg::EnvSpec>("/ur5e/env_spec", qm::Qos::latched());
+  qm::msg::EnvSpec spec;
+  spec.role("train");
+  spec.task("door");
+  spec.robot("ur5e");
+  spec.task_version(1);
+  spec.obs_dim(1u << 20);
+  spec.act_dim(7);
+  spec.gamma(0.99);
+  spec.control_period_s(0.05);
+  ASSERT_TRUE(specs->publish(spec));
+  Child learner(QAVATAR_LEARNER_NODE,
+                {"--params-file", learner_params(dir, 2000, 0), "-p", "out:=" + dir + "/run"},
+                domain,
+                /*merge_stderr=*/true);
+  std::string log;
+  const std::string line = read_until(learner, "rejected an env spec of env 0", &log);
+  ASSERT_NE(line.find("obs_dim 1048576, expected 1..65536"), std::string::npos) << line << log;
+  learner.signal(SIGINT);
+  EXPECT_EQ(learner.wait(30s), 0);  // stopped while waiting for a sim: nothing was set up
+  EXPECT_FALSE(fs::exists(dir + "/run/config.yaml"));
 }
 
 qm::msg::Transition transition(uint64_t session, uint64_t seq, uint32_t step,
