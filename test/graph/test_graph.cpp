@@ -256,9 +256,12 @@ TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
 struct StatusWatch {
   explicit StatusWatch(qm::Node& node)
       : sub(node.create_subscription<qm::msg::TrainingStatus>(
-            "/qavatar/status", qm::Qos::reliable(),
-            [this](const qm::msg::TrainingStatus& s) { steps = s.env_steps(); })) {}
+            "/qavatar/status", qm::Qos::reliable(), [this](const qm::msg::TrainingStatus& s) {
+              steps = s.env_steps();
+              ++samples;
+            })) {}
   std::atomic<uint64_t> steps{0};
+  std::atomic<uint64_t> samples{0};
   std::unique_ptr<qm::Subscription<qm::msg::TrainingStatus>> sub;
 };
 
@@ -273,18 +276,33 @@ TEST(Graph, LearnerKilledWithSigkillResumesAndNoTransitionIsLost) {
   StatusWatch status(watcher);
   auto learner = std::make_unique<Child>(QAVATAR_LEARNER_NODE, base, g.domain);
   // Kill it past the checkpoint at 1000 and before the next one, at any machine speed: once
-  // the checkpoint is on disk, let it train briefly, then freeze the sim (the learner stalls
-  // within the credit window, as it has no data), read where it stands, kill it.
+  // the checkpoint is on disk, freeze the sim (the learner stalls within the credit window, as
+  // it has no data) and read where the learner stands from a TrainingStatus sent after the
+  // stall. Until that reports a step past 1000, let the sim run in 100 ms bursts (bounded: 120
+  // s), never long enough to reach 2000. (A fixed 1.5 s wait here once read env_steps 0 on a
+  // loaded machine: no TrainingStatus had arrived yet.)
   const std::string latest = dir + "/run/checkpoints/latest";
   ASSERT_TRUE(eventually([&] { return std::filesystem::exists(latest); }, 120s));
   std::this_thread::sleep_for(100ms);
   g.sims[0]->signal(SIGSTOP);
-  std::this_thread::sleep_for(1500ms);  // TrainingStatus comes once a second
-  const uint64_t killed_at = status.steps;
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  uint64_t killed_at = 0;
+  while (true) {
+    const uint64_t seen = status.samples;
+    // Two new samples: the second was sent a second after the first, after the stall.
+    ASSERT_TRUE(eventually([&] { return status.samples >= seen + 2; }, 30s))
+        << "no TrainingStatus from the learner for 30 s (newest env_steps " << status.steps << ", "
+        << status.samples << " samples)";
+    killed_at = status.steps;
+    if (killed_at > 1000u || std::chrono::steady_clock::now() > deadline) break;
+    g.sims[0]->signal(SIGCONT);
+    std::this_thread::sleep_for(100ms);
+    g.sims[0]->signal(SIGSTOP);
+  }
   learner->signal(SIGKILL);
   EXPECT_EQ(learner->wait(10s), 128 + SIGKILL);
   g.sims[0]->signal(SIGCONT);
-  ASSERT_GT(killed_at, 1000u);
+  ASSERT_GT(killed_at, 1000u) << "the learner reported no step past 1000 within 120 s";
   ASSERT_LT(killed_at, 2000u);
   std::this_thread::sleep_for(1s);  // the sim waits for credit meanwhile
 
@@ -357,8 +375,10 @@ TEST(Graph, RestartedPolicyNodeGetsTheLatestWeightsAndBadInputIsCounted) {
       std::lock_guard<std::mutex> lock(m);
       actions.clear();
     }
-    auto policy = std::make_unique<Child>(QAVATAR_POLICY_NODE,
-                                          with_params({"namespace:=ns", "mode:=deploy"}), g.domain);
+    // Its log in the second round: the test waits for each rejection of bad weights.
+    auto policy =
+        std::make_unique<Child>(QAVATAR_POLICY_NODE, with_params({"namespace:=ns", "mode:=deploy"}),
+                                g.domain, /*merge_stderr=*/round == 1);
     ASSERT_EQ(read_until(*policy, "policy_node ready"), "policy_node ready");
     ASSERT_TRUE(obs->wait_for_matched(1, 20s));
     ASSERT_TRUE(sub->wait_for_matched(1, 20s));
@@ -380,10 +400,24 @@ TEST(Graph, RestartedPolicyNodeGetsTheLatestWeightsAndBadInputIsCounted) {
       policy->wait(10s);
       continue;
     }
-    // Bad input: weights that do not fit, observations of the wrong size and with NaN.
-    auto bad = small_weights(8);
+    // Bad input: weights that do not fit, observations of the wrong size and with NaN. The
+    // first weights are the sample that once killed every policy node (SIGSEGV): layer sizes
+    // whose value count wraps in size_t to the 19 998 values it carries.
+    auto wrapping = small_weights(8);
+    wrapping.layer_sizes({10000u, 10000u, 4294967296u - 10000u, 4294967294u});
+    wrapping.values(std::vector<float>(19998, 0.0f));
+    auto not_finite = small_weights(9);
+    not_finite.values()[5] = NAN;
+    auto bad = small_weights(10);
     bad.layer_sizes({3, 5, 4});
-    weights->publish(bad);
+    for (const auto* w : {&wrapping, &not_finite, &bad}) {
+      // One at a time (latched, depth 1: a sample not yet taken would be replaced), each
+      // after the log throttle's 2 s so that its rejection is logged.
+      ASSERT_TRUE(weights->publish(*w));
+      const std::string v = std::to_string(w->version());
+      ASSERT_NE(read_until(*policy, "rejected policy weights version " + v), "") << v;
+      std::this_thread::sleep_for(2100ms);
+    }
     obs->publish(observation(0, 1, {0.1f, 0.2f}));
     obs->publish(observation(0, 1, {0.1f, NAN, 0.3f}));
     obs->publish(observation(0, 1, {0.1f, 0.2f, 0.3f}));
@@ -400,10 +434,39 @@ TEST(Graph, RestartedPolicyNodeGetsTheLatestWeightsAndBadInputIsCounted) {
     policy->signal(SIGINT);
     const Stats p = parse_stats(read_until(*policy, "policy_node stats"));
     EXPECT_EQ(policy->wait(20s), 0);
-    EXPECT_EQ(p.at("rejected_weights"), 1u);
+    EXPECT_EQ(p.at("rejected_weights"), 3u);
     EXPECT_EQ(p.at("rejected_observations"), 2u);
     EXPECT_EQ(p.at("policy_version"), 7u);
   }
+}
+
+// A train EnvSpec of sizes no actor can have (a broken or hostile peer) is refused, logged and
+// not adopted: the learner sizes no networks from it and keeps waiting for a sim.
+TEST(Graph, LearnerRefusesAnEnvSpecOfImpossibleSizes) {
+  const std::string dir = temp_dir("spec");
+  const int domain = qm::testing::private_domain();
+  qm::Node test("graph_test", qm::NodeOptions{domain});
+  auto specs = test.create_publisher<qm::msg::EnvSpec>("/ur5e/env_spec", qm::Qos::latched());
+  qm::msg::EnvSpec spec;
+  spec.role("train");
+  spec.task("door");
+  spec.robot("ur5e");
+  spec.task_version(1);
+  spec.obs_dim(1u << 20);
+  spec.act_dim(7);
+  spec.gamma(0.99);
+  spec.control_period_s(0.05);
+  ASSERT_TRUE(specs->publish(spec));
+  Child learner(QAVATAR_LEARNER_NODE,
+                {"--params-file", learner_params(dir, 2000, 0), "-p", "out:=" + dir + "/run"},
+                domain,
+                /*merge_stderr=*/true);
+  std::string log;
+  const std::string line = read_until(learner, "rejected an env spec of env 0", &log);
+  ASSERT_NE(line.find("obs_dim 1048576, expected 1..65536"), std::string::npos) << line << log;
+  learner.signal(SIGINT);
+  EXPECT_EQ(learner.wait(30s), 0);  // stopped while waiting for a sim: nothing was set up
+  EXPECT_FALSE(fs::exists(dir + "/run/config.yaml"));
 }
 
 qm::msg::Transition transition(uint64_t session, uint64_t seq, uint32_t step,
