@@ -247,9 +247,14 @@ TEST(Ros2Control, PolicyNodeDrivesSimNodeThroughForwardVelocityCommands) {
 // A ROS 2 controller's writer: plain Fast DDS, our CDR of Float64MultiArray, no qavatar hash in
 // USER_DATA (none, or ROS 2's own key) -> sim_node takes it (wrist 3 moves); NaN and wrong-size
 // commands are rejected and counted, and the arm holds.
+// (With the tracking arm controller, sim_node as a driver stand-in: robosuite's soft default arm
+// takes seconds to settle under 0.05 rad/s after a command stops, which would blur "nothing
+// applied" below.)
 TEST(Ros2Control, Ros2WritersWithoutOurHashCommandSimNodeAndBadCommandsAreRejected) {
   const int domain = qm::testing::private_domain(14);
-  auto sim = start(QAVATAR_SIM_NODE, kSimRos2, domain, "sim_node ready");
+  std::vector<std::string> params = kSimRos2;
+  params.push_back("arm_controller:=tracking");
+  auto sim = start(QAVATAR_SIM_NODE, params, domain, "sim_node ready");
   qm::Node node("observer", qm::NodeOptions{domain});
   JointStates js(node);
   const char* type = qm::TypeSupportOf<std_msgs::msg::Float64MultiArray>::kName;

@@ -229,6 +229,11 @@ TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
   Graph g;
   g.add_sim("ur5e_a", 0);
   g.add_sim("ur5e_b", 1);
+  // Both sims and both policy nodes up before the learner: on a loaded machine a policy node
+  // that starts late leaves its sim without actions for the whole 2000-step run.
+  for (auto& sim : g.sims) ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  for (auto& policy : g.policies)
+    ASSERT_EQ(read_until(*policy, "policy_node ready"), "policy_node ready");
   auto learner = std::make_unique<Child>(
       QAVATAR_LEARNER_NODE,
       std::vector<std::string>{"--params-file", learner_params(dir, 2000, 0), "-p",

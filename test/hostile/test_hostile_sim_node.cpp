@@ -226,7 +226,9 @@ TEST_F(HostileSimNode, SecondPublisherOnTheNamespaceIsCountedAndExclusiveRefuses
   // Without it, it runs, and the first one counts it.
   auto third = start_sim(domain, {"mode:=realtime"});
   ASSERT_EQ(read_until(*third, "sim_node ready"), "sim_node ready");
-  std::this_thread::sleep_for(2500ms);  // the first node polls once per second
+  // The first node polls once per second; discovery of the third can take seconds on a loaded
+  // machine (two full-suite runs beside a training run missed it at 2.5 s).
+  std::this_thread::sleep_for(6s);
   const auto stats = stop(*first);
   EXPECT_GE(stats.at("other_publishers"), 1u);
   const auto third_stats = stop(*third);
