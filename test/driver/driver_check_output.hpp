@@ -41,9 +41,9 @@ inline std::vector<std::string> failed_rows(const std::string& output) {
 // control periods (robosuite's soft default controller, task version 3) fails some of them,
 // and which ones depends on where the previous check left the arm.
 inline bool is_response_row(const std::string& row) {
-  for (const char* name : {"out-of-range command clamped", "velocity within the limit",
-                           "watchdog hold after commands stop", "NaN command rejected",
-                           "Inf command rejected"}) {
+  for (const char* name :
+       {"out-of-range command clamped", "velocity within the limit",
+        "watchdog hold after commands stop", "NaN command rejected", "Inf command rejected"}) {
     if (row.rfind(name, 0) == 0) return true;
   }
   return false;

@@ -192,9 +192,8 @@ class SimNode {
     transition_size_ = transition_bytes(sample);
     log().info(
         "env ", env_id_, ": ", s.task, "/", s.robot, " obs ", s.observation_space.dim(), " act ",
-        s.action_space.dim(), ", ", lockstep_ ? "lockstep" : "realtime",
-        ", ", qs::arm_controller_name(task.arm_controller), " arm controller",
-        ", topics under ", prefix,
+        s.action_space.dim(), ", ", lockstep_ ? "lockstep" : "realtime", ", ",
+        qs::arm_controller_name(task.arm_controller), " arm controller", ", topics under ", prefix,
         interface_ == dc::Interface::kRos2Control
             ? ", ros2_control: state on " + ros2_topics.state + ", commands (rad/s, " +
                   std::to_string(arm_joints_) + " values) on " + ros2_topics.command

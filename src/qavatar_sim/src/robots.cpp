@@ -61,9 +61,9 @@ RobotSpec make_ur5e() {
   r.gripper.extras_file = "robotiq85_actuators.xml";
   // robosuite's order (gripper_qpos / gripper_qvel): finger_joint, left inner finger, left
   // inner knuckle, right outer knuckle, right inner finger, right inner knuckle.
-  r.gripper.joints = {"robotiq_finger_joint",        "robotiq_left_inner_finger",
-                      "robotiq_left_inner_knuckle",  "robotiq_right_outer_knuckle",
-                      "robotiq_right_inner_finger",  "robotiq_right_inner_knuckle"};
+  r.gripper.joints = {"robotiq_finger_joint",       "robotiq_left_inner_finger",
+                      "robotiq_left_inner_knuckle", "robotiq_right_outer_knuckle",
+                      "robotiq_right_inner_finger", "robotiq_right_inner_knuckle"};
   r.gripper.actuators = {"robotiq_finger_1", "robotiq_finger_2"};  // both get the same c
   r.gripper.open_ctrl = {0.0, 0.0};
   r.gripper.closed_ctrl = {0.8, 0.8};

@@ -78,7 +78,9 @@ TEST(DoorScene, PartsStandWhereTheDerivationPutsThem) {
     place(*env, p);
     const Vector3d root(qs::DoorEnv::kRefX_m + p.dx, qs::DoorEnv::kRefY_m, 1.1);
     const Matrix3d rz = Eigen::AngleAxisd(p.yaw, Vector3d::UnitZ()).toRotationMatrix();
-    auto world = [&](double x, double y, double z) { return Vector3d(root + rz * Vector3d(x, y, z)); };
+    auto world = [&](double x, double y, double z) {
+      return Vector3d(root + rz * Vector3d(x, y, z));
+    };
     SCOPED_TRACE("dx " + std::to_string(p.dx) + " yaw " + std::to_string(p.yaw));
     EXPECT_LT((body_pos(*env, "door") - world(0.3 * c0, 0.22 + 0.3 * s0, 0)).norm(), 1e-6);
     EXPECT_LT((site_pos(*env, "handle") -
@@ -97,7 +99,8 @@ TEST(DoorScene, PartsStandWhereTheDerivationPutsThem) {
   // The sheet's root-frame figures (robosuite_v131.md section 5, yaw 0), to its 0.1 mm.
   const Vector3d handle_r(0.25 * c0 + 0.10 * s0, 0.22 + 0.25 * s0 - 0.10 * c0, -0.025);
   EXPECT_LT((handle_r - Vector3d(-0.0998, -0.0301, -0.025)).norm(), 1e-4);
-  EXPECT_LT((Vector3d(0.555 * c0, 0.22 + 0.555 * s0, 0) - Vector3d(0.00044, -0.335, 0)).norm(), 1e-4);
+  EXPECT_LT((Vector3d(0.555 * c0, 0.22 + 0.555 * s0, 0) - Vector3d(0.00044, -0.335, 0)).norm(),
+            1e-4);
   // The table is to the arm's right: its top centre at (-0.2, -0.35, 0.8).
   const int top = mj_name2id(env->model(), mjOBJ_GEOM, "door_table_top");
   EXPECT_NEAR(env->data()->geom_xpos[3 * top + 1], -0.35, 1e-12);
@@ -247,8 +250,8 @@ Pose grip_pose(const qs::SimEnv& env) {
   const int s = env.arm().eef_site();
   Pose g;
   g.p = Eigen::Map<const Vector3d>(env.data()->site_xpos + 3 * s);
-  g.r = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
-      env.data()->xmat + 9 * env.arm().hand_body());
+  g.r = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(env.data()->xmat +
+                                                                       9 * env.arm().hand_body());
   return g;
 }
 
@@ -335,7 +338,8 @@ OpeningResult open_door(qs::DoorEnv& env) {
   // Which turn lowers the lever's end: the handle site's motion for a small turn about the axis.
   const Vector3d axis = joint_axis(env, "latch"), anchor0 = joint_anchor(env, "latch");
   const Vector3d site0 = site_pos(env, "handle");
-  const double down = (rotation_about(axis, 0.1) * (site0 - anchor0))[2] < (site0 - anchor0)[2] ? 1 : -1;
+  const double down =
+      (rotation_about(axis, 0.1) * (site0 - anchor0))[2] < (site0 - anchor0)[2] ? 1 : -1;
   std::vector<double> a;
   auto step = [&](const Pose& target) {
     const double err = servo(env, target, 1.0, &a);  // the gripper closed throughout

@@ -315,10 +315,10 @@ TEST(Controller, TrackingArmHoldsTheSetpointRobosuitesRisesSlowly) {
   EXPECT_GT(tracking[2], 0.45);
   EXPECT_LE(*std::max_element(tracking.begin(), tracking.end()), 0.5 * 1.05 + 0.01);
   EXPECT_NEAR(tracking.back(), 0.5, 0.02) << "the tracking arm must reach its setpoint";
-  std::printf("wrist 3 after 1 / 3 / 80 control steps: robosuite %.3f / %.3f / %.3f, tracking "
-              "%.3f / %.3f / %.3f rad/s\n",
-              robosuite[0], robosuite[2], robosuite.back(), tracking[0], tracking[2],
-              tracking.back());
+  std::printf(
+      "wrist 3 after 1 / 3 / 80 control steps: robosuite %.3f / %.3f / %.3f, tracking "
+      "%.3f / %.3f / %.3f rad/s\n",
+      robosuite[0], robosuite[2], robosuite.back(), tracking[0], tracking[2], tracking.back());
 }
 
 TEST(Controller, ArmControllerParameterSelectsTheLoopAndRejectsOthers) {

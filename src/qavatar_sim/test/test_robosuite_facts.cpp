@@ -138,10 +138,11 @@ TEST(RobosuiteController, ZeroActionHoldsTheArm) {
     for (int t = 0; t < 100; ++t) {
       env->step(zero);
       for (size_t i = 0; i < start.size(); ++i)
-        worst = std::max(worst, std::abs(env->data()->qpos[env->arm().qpos_address()[i]] - start[i]));
+        worst =
+            std::max(worst, std::abs(env->data()->qpos[env->arm().qpos_address()[i]] - start[i]));
     }
-    std::printf("%s/%s: largest joint drift over 100 zero-action steps %.5f rad\n",
-                e.task.c_str(), e.robot.c_str(), worst);
+    std::printf("%s/%s: largest joint drift over 100 zero-action steps %.5f rad\n", e.task.c_str(),
+                e.robot.c_str(), worst);
     EXPECT_LT(worst, 0.01) << e.task << "/" << e.robot;
   }
 }
@@ -166,7 +167,9 @@ TEST(RobosuiteGripper, CommandStartsAtZeroAndJointsAtTheInitialQpos) {
     env->step(std::vector<double>(env->spec().action_space.dim(), 0.0));  // g = 0 keeps c
     for (const auto& name : spec.actuators) {
       const int id = mj_name2id(env->model(), mjOBJ_ACTUATOR, name.c_str());
-      const double want = std::string(robot) == "ur5e" ? 0.4 : (name.find("finger1") != std::string::npos ? 0.02 : -0.02);
+      const double want = std::string(robot) == "ur5e"
+                              ? 0.4
+                              : (name.find("finger1") != std::string::npos ? 0.02 : -0.02);
       EXPECT_NEAR(env->data()->ctrl[id], want, 1e-12) << name;
     }
   }
@@ -226,11 +229,13 @@ TEST(RobosuiteGripper, RobotiqDoesNotChangeTheArmsResponse) {
     const auto rigid = response(joint, 100.0, 1e4);
     const auto raw = response(joint, 0.0, 0.0);
     for (size_t k = 0; k < ours.size(); ++k) {
-      std::printf("ur5e j%zu read-out %zu: %.4f ours, %.4f rigid gripper, %.4f robosuite's "
-                  "undamped linkage\n",
-                  joint + 1, k, ours[k], rigid[k], raw[k]);
+      std::printf(
+          "ur5e j%zu read-out %zu: %.4f ours, %.4f rigid gripper, %.4f robosuite's "
+          "undamped linkage\n",
+          joint + 1, k, ours[k], rigid[k], raw[k]);
       const double tolerance = k == 0 ? 0.10 : 0.03;
-      EXPECT_NEAR(ours[k], rigid[k], tolerance * std::abs(rigid[k])) << "j" << joint + 1 << " " << k;
+      EXPECT_NEAR(ours[k], rigid[k], tolerance * std::abs(rigid[k]))
+          << "j" << joint + 1 << " " << k;
     }
   }
 }
@@ -256,7 +261,8 @@ TEST(RobosuiteRobots, BaseHeightAndRestPoseGripSites) {
     const int base = mj_name2id(env->model(), mjOBJ_BODY, env->robot().base_body.c_str());
     const Vector3d b = Eigen::Map<const Vector3d>(env->data()->xpos + 3 * base);
     EXPECT_LT((b - Vector3d(r.base_x, 0, 0.912)).norm(), 1e-9) << r.task << "/" << r.robot;
-    const Vector3d eef = Eigen::Map<const Vector3d>(env->data()->site_xpos + 3 * env->arm().eef_site());
+    const Vector3d eef =
+        Eigen::Map<const Vector3d>(env->data()->site_xpos + 3 * env->arm().eef_site());
     std::printf("%s/%s rest eef (%.4f, %.4f, %.4f), sheet (%.4f, %.4f, %.4f)\n", r.task, r.robot,
                 eef[0], eef[1], eef[2], r.eef[0], r.eef[1], r.eef[2]);
     EXPECT_LT((eef - r.eef).norm(), 1e-3) << r.task << "/" << r.robot;
@@ -407,7 +413,8 @@ TEST(RobosuiteTiming, ObservationLagsTheIntegratedStateByOneSubstep) {
   EXPECT_DOUBLE_EQ(r.observation[cos0], std::cos(env->data()->qpos[env->arm().qpos_address()[0]]));
   const Vector3d observed(r.observation[eef], r.observation[eef + 1], r.observation[eef + 2]);
   env->forward();
-  const Vector3d now = Eigen::Map<const Vector3d>(env->data()->site_xpos + 3 * env->arm().eef_site());
+  const Vector3d now =
+      Eigen::Map<const Vector3d>(env->data()->site_xpos + 3 * env->arm().eef_site());
   // The arm turns at ~0.4 rad/s about the base, the grip site ~0.3 m out: ~0.25 mm per substep.
   const double lag = (now - observed).norm();
   std::printf("eef observation lag: %.6f m\n", lag);
@@ -426,7 +433,8 @@ TEST(RobosuiteWipe, ToolFaceCornersAndSensorSite) {
     const Vector3d hp = Eigen::Map<const Vector3d>(d->xpos + 3 * hand);
     const Eigen::Matrix3d hr =
         Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * hand);
-    EXPECT_LT((hr.transpose() * (site(*env, "wipe_site") - hp) - Vector3d(0, 0, 0.03)).norm(), 1e-9);
+    EXPECT_LT((hr.transpose() * (site(*env, "wipe_site") - hp) - Vector3d(0, 0, 0.03)).norm(),
+              1e-9);
     EXPECT_LT((hr.transpose() * (site(*env, "ft_site") - hp) - Vector3d(0, 0, 0.015)).norm(), 1e-9);
     double centre[3], n[3];
     env->pad_face(centre, n);
@@ -434,8 +442,8 @@ TEST(RobosuiteWipe, ToolFaceCornersAndSensorSite) {
     EXPECT_LT((Eigen::Map<Vector3d>(n) + hr.col(2)).norm(), 1e-9) << "normal toward the hand";
     auto corner = [&](int i) {
       return Vector3d(Eigen::Map<const Vector3d>(
-          d->geom_xpos + 3 * mj_name2id(env->model(), mjOBJ_GEOM,
-                                        ("wipe_corner" + std::to_string(i)).c_str())));
+          d->geom_xpos +
+          3 * mj_name2id(env->model(), mjOBJ_GEOM, ("wipe_corner" + std::to_string(i)).c_str())));
     };
     EXPECT_NEAR((corner(1) - corner(2)).norm(), 0.12, 1e-9);
     EXPECT_NEAR((corner(4) - corner(2)).norm(), 0.05, 1e-9);

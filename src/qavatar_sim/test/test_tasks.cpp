@@ -287,8 +287,10 @@ TEST_P(WipeTest, PressingThePadThroughTheControllerWipesTheMarkerUnderIt) {
     // turning the face normal toward +z.
     Eigen::Matrix<double, 6, 1> twist;
     twist << 2.0 * (env->marker(0)[0] - pad[0]), 2.0 * (env->marker(0)[1] - pad[1]), -0.06, 0, 0, 0;
-    twist.tail<3>() = 2.0 * Eigen::Vector3d(normal[0], normal[1], normal[2]).cross(Eigen::Vector3d::UnitZ());
-    const Eigen::VectorXd dq = j.transpose() *
+    twist.tail<3>() =
+        2.0 * Eigen::Vector3d(normal[0], normal[1], normal[2]).cross(Eigen::Vector3d::UnitZ());
+    const Eigen::VectorXd dq =
+        j.transpose() *
         (j * j.transpose() + 1e-4 * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(twist);
     std::vector<double> a(n);
     for (size_t i = 0; i < n; ++i) a[i] = std::clamp(dq[i] / 0.5, -1.0, 1.0);

@@ -27,7 +27,8 @@ double norm3(const double* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2
 WipeEnv::WipeEnv(const RobotSpec& robot, const TaskConfig& config)
     : SimEnv("wipe", robot, config, "wipe_scene.xml", false, "wipe_site", robot.mount_height_m,
              kBaseX_m, wipe_object_names()) {
-  for (int c = 0; c < 4; ++c) corner_geom_[c] = id(mjOBJ_GEOM, "wipe_corner" + std::to_string(c + 1));
+  for (int c = 0; c < 4; ++c)
+    corner_geom_[c] = id(mjOBJ_GEOM, "wipe_corner" + std::to_string(c + 1));
   const int sensor = id(mjOBJ_SENSOR, "tool_force");
   force_sensor_adr_ = model_->sensor_adr[sensor];
   first_marker_geom_ = id(mjOBJ_GEOM, "dirt_00");

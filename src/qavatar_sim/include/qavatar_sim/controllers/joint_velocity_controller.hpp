@@ -21,9 +21,9 @@
 namespace qavatar_sim {
 
 enum class ArmController {
-  kRobosuite,      // robosuite v1.3 default: g = 0.03, e = v_des - qdot
-  kTracking,       // g = 3, e = v_des - qdot
-  kStiffClipped,   // task version 2: g = 3, e = v_des - clip(qdot, -0.5, 0.5)
+  kRobosuite,     // robosuite v1.3 default: g = 0.03, e = v_des - qdot
+  kTracking,      // g = 3, e = v_des - qdot
+  kStiffClipped,  // task version 2: g = 3, e = v_des - clip(qdot, -0.5, 0.5)
 };
 
 // "robosuite", "tracking", "stiff_clipped".

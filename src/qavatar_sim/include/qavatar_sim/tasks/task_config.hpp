@@ -14,11 +14,11 @@ class Parameters;
 namespace qavatar_sim {
 
 struct TaskConfig {
-  int horizon = 1000;                // control steps per episode, then truncation
+  int horizon = 1000;               // control steps per episode, then truncation
   bool horizon_is_terminal = true;  // also mark the last step terminated (what the paper's
                                     // code did, robosuite v1.3's done); truncated stays set
-  double initial_noise_rad = 0.02;   // sigma of the rest-pose noise
-  bool reward_shaping = true;        // false: sparse task reward only
+  double initial_noise_rad = 0.02;  // sigma of the rest-pose noise
+  bool reward_shaping = true;       // false: sparse task reward only
   double reward_scale = 1.0;
   std::string models_dir;  // empty: default_models_dir()
   // "robosuite" (robosuite's default controller: what the tasks and sources are trained with),
