@@ -173,12 +173,18 @@ TEST_P(WipeTest, AllMarkersWipedIsSuccessAndTerminates) {
   EXPECT_DOUBLE_EQ(env->observation()[0], 1.0);
 }
 
-TEST_P(WipeTest, CentroidOffsetIsZeroOnceEveryMarkerIsWiped) {
+// robosuite: wipe_centroid is 0 once no marker remains, and gripper_to_wipe_centroid is
+// centroid - eef_pos, so -eef_pos.
+TEST_P(WipeTest, CentroidOffsetIsMinusTheEefOnceEveryMarkerIsWiped) {
   auto env = make<qs::WipeEnv>("wipe", GetParam());
   put_every_marker_under_the_pressed_pad(*env);
   env->evaluate();
   const auto obs = env->observation();
-  for (int k = 5; k < 8; ++k) EXPECT_EQ(obs[k], 0.0) << "gripper_to_wipe_centroid[" << k - 5 << "]";
+  const double* eef = env->data()->site_xpos + 3 * env->arm().eef_site();
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(obs[2 + k], 0.0) << "wipe_centroid[" << k << "]";
+    EXPECT_EQ(obs[5 + k], -eef[k]) << "gripper_to_wipe_centroid[" << k << "]";
+  }
 }
 
 TEST_P(WipeTest, ToolFrictionLeavesTheTableFrictionInForce) {
@@ -299,7 +305,11 @@ TEST_P(WipeTest, PressingThePadThroughTheControllerWipesTheMarkerUnderIt) {
                                << r.info.metrics.at("arm_contact") << " joint limit "
                                << r.info.metrics.at("joint_limit");
     wiped_total += r.info.metrics.at("new_wiped");
-    if (r.info.metrics.at("new_wiped") > 0) ++wiped_steps;
+    if (r.info.metrics.at("new_wiped") > 0) {
+      ++wiped_steps;
+      // Observed before the reward, as robosuite's observables: the wipe shows next step.
+      EXPECT_EQ(r.observation[0], 0.0) << "proportion_wiped in the step that wiped";
+    }
     pressed = env->wiped(0);
   }
   double face[3], normal[3];
@@ -311,9 +321,10 @@ TEST_P(WipeTest, PressingThePadThroughTheControllerWipesTheMarkerUnderIt) {
   EXPECT_EQ(wiped_total, 1.0);
   EXPECT_EQ(wiped_steps, 1);
   EXPECT_FALSE(env->wiped(1));
-  // Keep pressing: the marker is not counted again.
+  // Keep pressing: the marker is not counted again, and the observation now shows it.
   for (int t = 0; t < 5; ++t) {
     const auto r = env->step(std::vector<double>(n, 0.0));
     EXPECT_EQ(r.info.metrics.at("new_wiped"), 0.0);
+    EXPECT_DOUBLE_EQ(r.observation[0], 0.01);
   }
 }

@@ -178,9 +178,11 @@ qavatar_core::StepResult SimEnv::hold_impl_rejected() {
 
 qavatar_core::StepResult SimEnv::finish_step() {
   ++elapsed_steps_;
-  Evaluation e = evaluate();
+  // robosuite samples the observables after the last substep, before the reward: what the
+  // reward changes (Wipe's wiped markers) shows in the next step's observation.
   qavatar_core::StepResult r;
   r.observation = observation();
+  Evaluation e = evaluate();
   r.reward = e.reward;
   r.truncated = elapsed_steps_ >= spec_.horizon;
   r.terminated = e.terminated || (r.truncated && config_.horizon_is_terminal);

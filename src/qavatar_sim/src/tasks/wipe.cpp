@@ -264,13 +264,13 @@ Evaluation WipeEnv::evaluate() {
 
 void WipeEnv::object_observation(double* out) const {
   double centroid[3], radius;
-  const bool remaining = unwiped_stats(centroid, &radius);
+  unwiped_stats(centroid, &radius);
   out[0] = static_cast<double>(wiped_count()) / kMarkers;
   out[1] = radius;
   const double* eef = data_->site_xpos + 3 * arm_->eef_site();
   for (int k = 0; k < 3; ++k) {
     out[2 + k] = centroid[k];
-    out[5 + k] = remaining ? centroid[k] - eef[k] : 0.0;  // robosuite: zeros once all are wiped
+    out[5 + k] = centroid[k] - eef[k];  // the centroid is 0 once all are wiped: -eef_pos
   }
 }
 
