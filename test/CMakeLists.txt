@@ -65,6 +65,7 @@ if(BUILD_TESTING)
   foreach(case MockArmQavatarInterfacePassesDriverCheck MockArmRos2ControlInterfacePassesDriverCheck
           MockArmRos2ControlUnderANamespacePassesDriverCheck
           SimNodeWithRobosuitesSoftArmFailsOnlyResponseRows
+          SimNodeWithTheTrackingArmControllerPassesDriverCheck
           DriverCheckFailsADriverThatMissesTheRate DriverCheckUsageErrorsExit2
           Ros2WritersWithoutOurHashDriveTheMockAndOtherLayoutsAreRefused MockArmNodeLinksNoMujoco)
     add_test(NAME test_driver_contract.${case} COMMAND test_driver_contract
@@ -101,6 +102,7 @@ if(BUILD_TESTING)
     QAVATAR_POLICY_NODE="${QAVATAR_POLICY_NODE}"
     QAVATAR_DRIVER_CHECK="${QAVATAR_DRIVER_CHECK}")
   foreach(case SimNodeNeedsRealtime SimNodeWithRobosuitesSoftArmFailsOnlyResponseRowsAtTheUrLimit
+          SimNodeWithTheTrackingArmControllerPassesDriverCheckAtItsLimit
           PolicyNodeDrivesSimNodeThroughForwardVelocityCommands
           Ros2WritersWithoutOurHashCommandSimNodeAndBadCommandsAreRejected
           AnExplicitNamespacePrefixesBothNodesRos2Topics)
