@@ -12,8 +12,11 @@
 <mujoco>
   <compiler angle="radian" inertiafromgeom="false" coordinate="local"/>
   <!-- 0.002 s physics step; 25 steps per 20 Hz control period -->
-  <option timestep="0.002" integrator="Euler" cone="elliptic" impratio="20" density="1.2"
-          viscosity="0.00002" gravity="0 0 -9.81"/>
+  <!-- ${cone}, ${impratio}, ${density}, ${viscosity} and ${robot_conaffinity} are robosuite's
+       (elliptic, 20, 1.2, 2e-5, 3) unless the task's contact_model is v2 (task version 2's
+       pyramidal cone, impratio 1, no air, no self-collision: src/tasks/sim_env.cpp). -->
+  <option timestep="0.002" integrator="Euler" cone="${cone}" impratio="${impratio}" density="${density}"
+          viscosity="${viscosity}" gravity="0 0 -9.81"/>
   <!-- contact/constraint capacity: the scenes have tens of contacts; larger sizes cost
        load time (MuJoCo 2.2 preallocates its stack from these) -->
   <size njmax="1500" nconmax="400"/>
@@ -46,7 +49,13 @@
       <geom contype="1" conaffinity="1" condim="3" friction="1 0.005 0.0001"/>
     </default>
     <default class="robot">
-      <geom contype="2" conaffinity="3" condim="3" friction="1 0.005 0.0001"/>
+      <geom contype="2" conaffinity="${robot_conaffinity}" condim="3" friction="1 0.005 0.0001"/>
+      <joint limited="true"/>
+    </default>
+    <!-- the version-2 grippers (models/v2/): their links touch objects and the arm, not each
+         other (version 2 had no self-collision; their primitives overlap inside the linkage) -->
+    <default class="robot_v2">
+      <geom contype="2" conaffinity="1" condim="3" friction="1 0.005 0.0001"/>
       <joint limited="true"/>
     </default>
     <default class="visual">

@@ -77,6 +77,25 @@ RobotSpec make_ur5e() {
 
 }  // namespace
 
+GripperSpec version2_gripper(const std::string& robot_name) {
+  GripperSpec g = robot_spec(robot_name).gripper;
+  g.bodies_file = "v2/" + g.bodies_file;
+  g.extras_file = "v2/" + g.extras_file;
+  if (robot_name == "ur5e") {
+    g.joints = {"robotiq_left_outer_knuckle", "robotiq_left_inner_finger",
+                "robotiq_left_inner_knuckle", "robotiq_right_outer_knuckle",
+                "robotiq_right_inner_finger", "robotiq_right_inner_knuckle"};
+    g.actuators = {"robotiq_servo"};
+    g.open_ctrl = {0.0};
+    g.closed_ctrl = {0.8};
+    g.closed_qpos = {0.8, -0.8, 0.8, 0.8, -0.8, 0.8};  // the equalities' signs, in this order
+  }
+  g.initial_qpos.resize(g.joints.size());
+  for (size_t i = 0; i < g.joints.size(); ++i)
+    g.initial_qpos[i] = 0.5 * (g.open_qpos[i] + g.closed_qpos[i]);
+  return g;
+}
+
 std::vector<std::string> robot_names() { return {"panda", "ur5e"}; }
 
 const RobotSpec& robot_spec(const std::string& name) {

@@ -44,6 +44,11 @@ struct RobotSpec {
   GripperSpec gripper;  // used by Door; Wipe mounts the wiping tool instead
 };
 
+// Task version 2's gripper of the robot (models/v2/): the same joints in the same order, so
+// observations keep their size; the Robotiq's six joints follow one servo through joint
+// equalities. It starts half open, as version 2 reset it. For the version-2 ablation only.
+GripperSpec version2_gripper(const std::string& robot_name);
+
 // "panda" or "ur5e"; throws qavatar_msgs::ConfigError naming the unknown robot and the known ones.
 const RobotSpec& robot_spec(const std::string& name);
 std::vector<std::string> robot_names();

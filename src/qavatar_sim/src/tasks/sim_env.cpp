@@ -24,6 +24,8 @@ SimEnv::SimEnv(const std::string& task, const RobotSpec& robot, const TaskConfig
                const std::string& scene, bool with_gripper, const std::string& eef_site,
                double mount_height_m, double base_x_m, std::vector<std::string> object_names)
     : robot_(robot), config_(config), object_names_(std::move(object_names)) {
+  if (config.gripper_model == PartModel::kVersion2) robot_.gripper = version2_gripper(robot.name);
+  const bool v2_contact = config.contact_model == PartModel::kVersion2;
   spec_.task = task;
   spec_.robot = robot.name;
   spec_.horizon = config.horizon;
@@ -35,10 +37,17 @@ SimEnv::SimEnv(const std::string& task, const RobotSpec& robot, const TaskConfig
       {"robot", robot.name},
       {"arm_file", robot.arm_file},
       {"eef_bodies", "<include file=\"" +
-                         std::string(with_gripper ? robot.gripper.bodies_file : "wipe_pad.xml") +
+                         std::string(with_gripper ? robot_.gripper.bodies_file : "wipe_pad.xml") +
                          "\"/>"},
-      {"eef_extras", with_gripper ? robot.gripper.extras_file : "wipe_pad_sensors.xml"},
+      {"eef_extras", with_gripper ? robot_.gripper.extras_file : "wipe_pad_sensors.xml"},
       {"base_pos", vec3(base_x_m, 0.0, mount_height_m)},
+      {"door_file", config.door_model == PartModel::kVersion2 ? "v2/door.xml" : "door.xml"},
+      // robosuite's options (robosuite_v131.md section 1) or task version 2's
+      {"cone", v2_contact ? "pyramidal" : "elliptic"},
+      {"impratio", v2_contact ? "1" : "20"},
+      {"density", v2_contact ? "0" : "1.2"},
+      {"viscosity", v2_contact ? "0" : "0.00002"},
+      {"robot_conaffinity", v2_contact ? "1" : "3"},
   };
   model_ = load_scene(dir, scene, vars);
   if (std::abs(model_->opt.timestep - kTimestep_s) > 1e-12) {
@@ -46,7 +55,7 @@ SimEnv::SimEnv(const std::string& task, const RobotSpec& robot, const TaskConfig
                                     std::to_string(kTimestep_s));
   }
   data_.reset(mj_makeData(model_.get()));
-  arm_ = std::make_unique<MujocoArm>(model_.get(), data_.get(), robot, with_gripper, eef_site,
+  arm_ = std::make_unique<MujocoArm>(model_.get(), data_.get(), robot_, with_gripper, eef_site,
                                      config.arm_controller);
   if (arm_->on_configure() != ReturnType::kOk) {
     throw qavatar_msgs::ConfigError("scene '" + scene + "' for robot '" + robot.name +

@@ -12,7 +12,13 @@ constexpr int kMaxHorizon = 1000000;
 constexpr double kMaxNoise_rad = 0.5;
 constexpr double kMinRewardScale = 1e-9, kMaxRewardScale = 1e6;
 
+PartModel part_model(const qavatar_msgs::Parameters& p, const std::string& key) {
+  return p.get<std::string>(key) == "v2" ? PartModel::kVersion2 : PartModel::kRobosuite;
+}
+
 }  // namespace
+
+const char* part_model_name(PartModel m) { return m == PartModel::kVersion2 ? "v2" : "robosuite"; }
 
 void validate(const TaskConfig& c) {
   auto fail = [](const std::string& what) {
@@ -49,6 +55,15 @@ void declare_task_parameters(qavatar_msgs::Parameters& p, const std::string& pre
                    "joint-velocity loop: robosuite (its default controller, kp 0.03 x torque "
                    "range: the trained tasks), tracking (kp 3 x range: a real arm's stiff loop) "
                    "or stiff_clipped (task version 2's loop, for ablations)");
+  p.declare_choice(prefix + "gripper_model", "robosuite", {"robosuite", "v2"},
+                   "Door's gripper: robosuite (task version 3) or v2 (task version 2's, for the "
+                   "ablation)");
+  p.declare_choice(prefix + "door_model", "robosuite", {"robosuite", "v2"},
+                   "Door's door: robosuite (door_lock.xml, task version 3) or v2 (task version "
+                   "2's, for the ablation)");
+  p.declare_choice(prefix + "contact_model", "robosuite", {"robosuite", "v2"},
+                   "contact options: robosuite (elliptic cone, impratio 20, air, self-collision) "
+                   "or v2 (pyramidal, impratio 1, no air, no self-collision; for the ablation)");
 }
 
 TaskConfig task_config_from_parameters(const qavatar_msgs::Parameters& p,
@@ -64,6 +79,9 @@ TaskConfig task_config_from_parameters(const qavatar_msgs::Parameters& p,
   c.arm_controller = controller == "tracking"        ? ArmController::kTracking
                      : controller == "stiff_clipped" ? ArmController::kStiffClipped
                                                      : ArmController::kRobosuite;
+  c.gripper_model = part_model(p, prefix + "gripper_model");
+  c.door_model = part_model(p, prefix + "door_model");
+  c.contact_model = part_model(p, prefix + "contact_model");
   validate(c);
   return c;
 }
