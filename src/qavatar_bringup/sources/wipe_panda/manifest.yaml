@@ -22,3 +22,36 @@ evaluation:
   std_return: 32.8060
   success_rate: 0.0000
   in_training_eval_of_best: "146.3521324 over 5 episodes"
+flows:
+  cpu:
+    kind: separate
+    couplings: 6
+    hidden: 64
+    fit_dtype: float32
+    samples: 60000
+    rollout_episodes: 252
+    rollout_mean_return: 113.019
+    learning_rate: 0.0001
+    batch_size: 512
+    patience: 30
+    seed: 0
+    state:
+      file: flow_cpu_state.ckpt
+      dim: 37
+      epochs: 172
+      best_epoch: 142
+      val_nll: -2.00706
+      recall: 0.997
+      accuracy: 0
+      fit_seconds: 181.174
+      skipped_steps: 0
+    action:
+      file: flow_cpu_action.ckpt
+      dim: 7
+      epochs: 43
+      best_epoch: 13
+      val_nll: 1.28133
+      recall: 0.999333
+      accuracy: 0.8642
+      fit_seconds: 21.0628
+      skipped_steps: 0
