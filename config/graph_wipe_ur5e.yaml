@@ -22,6 +22,8 @@ learner_node:
     learner:
       namespaces: [ur5e]
       eval_namespace: ur5e_eval
+      obs_dim: 34      # the sizes a sim must announce to be admitted (docs/node_graph.md)
+      act_dim: 6
       credit_window: 8
       publish_every: 1
     sac:
@@ -45,5 +47,5 @@ learner_node:
       eval_interval: 2000
       eval_episodes: 5
       log_interval: 2000
-      checkpoint_interval: 20000
+      checkpoint_interval: 2000      # a resumed learner redoes at most 2000 steps (about 3 min of QAvatar here)
       checkpoint_replay_buffer: true

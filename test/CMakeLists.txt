@@ -71,7 +71,7 @@ if(BUILD_TESTING)
     add_test(NAME test_driver_contract.${case} COMMAND test_driver_contract
              --gtest_filter=DriverContract.${case}
              --gtest_output=xml:${results}/test_driver_contract.${case}.gtest.xml)
-    set_tests_properties(test_driver_contract.${case} PROPERTIES TIMEOUT 60)
+    set_tests_properties(test_driver_contract.${case} PROPERTIES TIMEOUT 60 RESOURCE_LOCK timing)
   endforeach()
   set_tests_properties(test_hostile_runtime PROPERTIES TIMEOUT 120)
 
@@ -82,15 +82,22 @@ if(BUILD_TESTING)
   endforeach()
   find_program(QAVATAR_POLICY_NODE policy_node HINTS ${core_hints} NO_DEFAULT_PATH REQUIRED)
   find_program(QAVATAR_LEARNER_NODE learner_node HINTS ${core_hints} NO_DEFAULT_PATH REQUIRED)
-  add_executable(test_graph graph/test_graph.cpp)
-  target_link_libraries(test_graph PRIVATE qavatar_msgs::runtime GTest::gtest_main)
-  target_compile_options(test_graph PRIVATE -Wall -Wextra -Wpedantic)
-  target_compile_definitions(test_graph PRIVATE QAVATAR_SIM_NODE="${QAVATAR_SIM_NODE}"
-                             QAVATAR_POLICY_NODE="${QAVATAR_POLICY_NODE}"
-                             QAVATAR_LEARNER_NODE="${QAVATAR_LEARNER_NODE}")
-  add_test(NAME test_graph COMMAND test_graph --gtest_output=xml:${results}/test_graph.gtest.xml)
-  set_tests_properties(test_graph PROPERTIES TIMEOUT 600)
-  set_tests_properties(test_hostile_sim_node PROPERTIES TIMEOUT 600)
+  # The graph's tests (graph/) and the forging and faulty participants against a running graph
+  # (hostile/, on the graph harness). Tests whose processes are timing- or load-sensitive
+  # (driver checks, the graph, the launcher, hostile peers) share one RESOURCE_LOCK: under
+  # `ctest -j2` never two of them at once.
+  foreach(t graph/test_graph hostile/test_hostile_learner)
+    get_filename_component(name ${t} NAME)
+    add_executable(${name} ${t}.cpp)
+    target_link_libraries(${name} PRIVATE qavatar_msgs::runtime GTest::gtest_main)
+    target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)
+    target_compile_definitions(${name} PRIVATE QAVATAR_SIM_NODE="${QAVATAR_SIM_NODE}"
+                               QAVATAR_POLICY_NODE="${QAVATAR_POLICY_NODE}"
+                               QAVATAR_LEARNER_NODE="${QAVATAR_LEARNER_NODE}")
+    add_test(NAME ${name} COMMAND ${name} --gtest_output=xml:${results}/${name}.gtest.xml)
+    set_tests_properties(${name} PROPERTIES TIMEOUT 600 RESOURCE_LOCK timing)
+  endforeach()
+  set_tests_properties(test_hostile_sim_node PROPERTIES TIMEOUT 600 RESOURCE_LOCK timing)
 
   # sim_node's ros2_control arm face (docs/real_arm.md): driver-check, the loop with
   # policy_node commanding through it, and a ROS 2-style writer without our type hash.
@@ -109,7 +116,7 @@ if(BUILD_TESTING)
     add_test(NAME test_ros2_control.${case} COMMAND test_ros2_control
              --gtest_filter=Ros2Control.${case}
              --gtest_output=xml:${results}/test_ros2_control.${case}.gtest.xml)
-    set_tests_properties(test_ros2_control.${case} PROPERTIES TIMEOUT 90)
+    set_tests_properties(test_ros2_control.${case} PROPERTIES TIMEOUT 90 RESOURCE_LOCK timing)
   endforeach()
 
   # `qavatar launch` (qavatar_bringup) on real processes, through the installed command line: a
@@ -125,5 +132,5 @@ if(BUILD_TESTING)
   target_compile_definitions(test_launcher PRIVATE QAVATAR_CLI="${QAVATAR_CLI}"
                              LAUNCH_TEST_NODE="$<TARGET_FILE:launch_test_node>")
   add_test(NAME test_launcher COMMAND test_launcher --gtest_output=xml:${results}/test_launcher.gtest.xml)
-  set_tests_properties(test_launcher PROPERTIES TIMEOUT 120)
+  set_tests_properties(test_launcher PROPERTIES TIMEOUT 180 RESOURCE_LOCK timing)
 endif()

@@ -12,6 +12,7 @@ launch:
     name: sim_0
     namespace: ur5e_0
     param:
+    - {name: run, value: $(var out)}   # the learner admits the sims of its own run
     - from: $(dirname)/../graph_door_ur5e.yaml
     - {name: env_id, value: 0}
     - {name: seed, value: $(var seed)}
@@ -28,6 +29,7 @@ launch:
     name: sim_1
     namespace: ur5e_1
     param:
+    - {name: run, value: $(var out)}   # the learner admits the sims of its own run
     - from: $(dirname)/../graph_door_ur5e.yaml
     - {name: env_id, value: 1}
     - {name: seed, value: "1$(var seed)"}
@@ -44,6 +46,7 @@ launch:
     name: eval_sim
     namespace: ur5e_eval
     param:
+    - {name: run, value: $(var out)}   # the learner admits the sims of its own run
     - from: $(dirname)/../graph_door_ur5e.yaml
     - {name: role, value: evaluation}
     - {name: env_id, value: 100}
@@ -58,11 +61,16 @@ launch:
     pkg: qavatar_core
     exec: learner_node
     name: learner
+    # Restarted when it fails (kill -9, a crash): it resumes from its newest checkpoint and the
+    # sims, which keep what no checkpoint holds, re-send it. Its clean end ends the launch.
     required: true
+    respawn: true
+    respawn_delay: 2
     param:
     - from: $(dirname)/../graph_door_ur5e.yaml
     - {name: learner.namespaces, value: "[ur5e_0, ur5e_1]"}
     - {name: source, value: $(var source)}
     - {name: out, value: $(var out)}
+    - {name: resume_if_present, value: true}
     - {name: seed, value: $(var seed)}
     - {name: train.total_steps, value: $(var steps)}

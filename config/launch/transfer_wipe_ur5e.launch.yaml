@@ -16,6 +16,7 @@ launch:
     name: sim
     namespace: ur5e
     param:
+    - {name: run, value: $(var out)}   # the learner admits the sims of its own run
     - from: $(dirname)/../graph_$(var task)_ur5e.yaml
     - {name: seed, value: $(var seed)}
 - node:
@@ -32,6 +33,7 @@ launch:
     name: eval_sim
     namespace: ur5e_eval
     param:
+    - {name: run, value: $(var out)}   # the learner admits the sims of its own run
     - from: $(dirname)/../graph_$(var task)_ur5e.yaml
     - {name: role, value: evaluation}
     - {name: env_id, value: 100}
@@ -46,12 +48,17 @@ launch:
     pkg: qavatar_core
     exec: learner_node
     name: learner
+    # Restarted when it fails (kill -9, a crash): it resumes from its newest checkpoint and the
+    # sims, which keep what no checkpoint holds, re-send it. Its clean end ends the launch.
     required: true
+    respawn: true
+    respawn_delay: 2
     param:
     - from: $(dirname)/../graph_$(var task)_ur5e.yaml
     - {name: source, value: $(var source)}
     - {name: out, value: $(var out)}
     - {name: seed, value: $(var seed)}
     - {name: resume, value: $(var resume)}
+    - {name: resume_if_present, value: true}
     - {name: qavatar.method, value: $(var method)}
     - {name: train.total_steps, value: $(var steps)}

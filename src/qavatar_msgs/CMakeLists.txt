@@ -136,6 +136,9 @@ add_library(qavatar_msgs_runtime
   src/wire.cpp)
 target_link_libraries(qavatar_msgs_runtime PUBLIC qavatar_msgs_base qavatar_msgs_types)
 target_compile_options(qavatar_msgs_runtime PRIVATE ${QAVATAR_WARNINGS})
+# The QoS profiles every node loads (dds/qavatar_qos.xml; config/dds/ links to it).
+target_compile_definitions(qavatar_msgs_runtime PRIVATE
+  QAVATAR_MSGS_QOS_PROFILES="${CMAKE_INSTALL_PREFIX}/share/qavatar_msgs/dds/qavatar_qos.xml")
 set_target_properties(qavatar_msgs_runtime PROPERTIES EXPORT_NAME runtime)
 # --- introspection: message printers and the type table behind `qavatar topic` / `node` ------
 add_library(qavatar_msgs_introspection
@@ -184,6 +187,7 @@ install(FILES ${gen_headers} DESTINATION include/qavatar_msgs/generated/qavatar_
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/qavatar_msgs/type_support.hpp
         DESTINATION include/qavatar_msgs/generated/qavatar_msgs)
 install(DIRECTORY msg/ DESTINATION share/qavatar_msgs/msg)
+install(FILES dds/qavatar_qos.xml DESTINATION share/qavatar_msgs/dds)
 # Two export sets, one per component (see cmake/qavatar_msgsConfig.cmake.in): a project that
 # asks for `base` never looks for Fast DDS.
 install(TARGETS qavatar_msgs_base EXPORT qavatar_msgs_baseTargets
@@ -220,6 +224,15 @@ if(BUILD_TESTING)
     add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
     set_tests_properties(${t} PROPERTIES TIMEOUT 120)
   endforeach()
+  # A user's profiles file named by FASTRTPS_DEFAULT_PROFILES_FILE (its own process: Fast DDS
+  # reads the variable once).
+  add_executable(test_qos_override test/test_qos_override.cpp)
+  target_link_libraries(test_qos_override PRIVATE qavatar_msgs_runtime GTest::gtest_main)
+  target_compile_options(test_qos_override PRIVATE ${QAVATAR_WARNINGS})
+  add_test(NAME test_qos_override COMMAND test_qos_override
+           --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_qos_override.gtest.xml)
+  set_tests_properties(test_qos_override PROPERTIES TIMEOUT 60 ENVIRONMENT
+    "FASTRTPS_DEFAULT_PROFILES_FILE=${CMAKE_CURRENT_SOURCE_DIR}/test/data/override_qos.xml")
   # The introspection library and the `topic` / `node` verbs as separate processes.
   add_executable(test_introspection test/test_introspection.cpp)
   target_link_libraries(test_introspection PRIVATE qavatar_msgs_introspection GTest::gtest_main)

@@ -5,109 +5,30 @@
 
 #include <atomic>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
+#include "graph_harness.hpp"
 #include "qavatar_msgs/messages.hpp"
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/testing/child_process.hpp"
 
-namespace qm = qavatar_msgs;
-namespace fs = std::filesystem;
-using qm::testing::Child;
-using qm::testing::parse_stats;
-using Stats = std::map<std::string, uint64_t>;
-using namespace std::chrono_literals;
+using namespace qavatar_graph_test;
 
 namespace {
 
-bool eventually(const std::function<bool()>& ok, std::chrono::duration<double> timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (ok()) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return ok();
-}
-
-// Reads lines until one starts with `prefix` (returned; "" at end of output); the others are
-// appended to `*seen` when given.
-std::string read_until(Child& c, const std::string& prefix, std::string* seen = nullptr) {
-  for (std::string line = c.read_line(); !line.empty(); line = c.read_line()) {
-    if (line.find(prefix) != std::string::npos) return line;
-    if (seen != nullptr) *seen += line + "\n";
-  }
-  return "";
-}
-
-std::vector<std::string> with_params(const std::vector<std::string>& params) {
-  std::vector<std::string> args;
-  for (const auto& p : params) {
-    args.push_back("-p");
-    args.push_back(p);
-  }
-  return args;
-}
-
-// A fresh directory under the system temp dir.
-std::string temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("qavatar_graph_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d.string();
-}
-
-// The learner's parameters: tiny networks, 100-step episodes, evaluation and checkpoints
-// every `interval` steps.
-std::string learner_params(const std::string& dir, int64_t total, int64_t interval) {
-  std::ostringstream y;
-  y << "learner_node:\n  ros__parameters:\n"
-    << "    sac: {hidden_sizes: [32, 32], batch_size: 32, learning_starts: 100,"
-       " buffer_size: 20000}\n"
-    << "    train: {total_steps: " << total << ", eval_interval: " << interval
-    << ", eval_episodes: 2, log_interval: 500, checkpoint_interval: " << interval << "}\n"
-    << "    qavatar: {method: sac}\n";
-  const std::string path = dir + "/learner.yaml";
-  std::ofstream(path) << y.str();
-  return path;
-}
-
-struct Graph {
-  int domain = qm::testing::private_domain();
-  std::vector<std::unique_ptr<Child>> sims, policies;
-
-  void add_sim(const std::string& ns, int env_id, const std::string& role = "train") {
-    sims.push_back(std::make_unique<Child>(
-        QAVATAR_SIM_NODE,
-        with_params({"task:=door", "robot:=ur5e", "horizon:=100", "namespace:=" + ns,
-                     "env_id:=" + std::to_string(env_id), "learner_protocol:=true", "role:=" + role,
-                     "seed:=" + std::to_string(10 + env_id)}),
-        domain));
-    policies.push_back(std::make_unique<Child>(
-        QAVATAR_POLICY_NODE,
-        with_params({"namespace:=" + ns, role == "train" ? "mode:=training" : "mode:=deploy"}),
-        domain));
-  }
-  // SIGINT to every sim and policy node; their stats lines in start order.
-  std::vector<Stats> stop_all() {
-    std::vector<Stats> out;
-    for (auto* group : {&sims, &policies}) {
-      for (auto& c : *group) c->signal(SIGINT);
-    }
-    for (auto* group : {&sims, &policies}) {
-      for (auto& c : *group) {
-        const std::string line = read_until(*c, " stats ");
-        EXPECT_EQ(c->wait(30s), 0) << line;
-        out.push_back(parse_stats(line));
-      }
-    }
-    return out;
-  }
-};
+// A launch file's training sim (Door, 100-step episodes, for the run `out`) and its policy node.
+const char* kTrainingSimAndPolicy = R"(- arg: {name: out}
+- node: {pkg: qavatar_sim, exec: sim_node, name: sim, namespace: ur5e,
+         param: [{name: task, value: door}, {name: horizon, value: 100},
+                 {name: learner_protocol, value: true}, {name: run, value: $(var out)}]}
+- node: {pkg: qavatar_core, exec: policy_node, name: policy, namespace: ur5e}
+)";
 
 size_t count_lines(const std::string& path) {
   std::ifstream in(path);
@@ -119,6 +40,7 @@ size_t count_lines(const std::string& path) {
 TEST(Graph, SimPolicyLearnerTrainEvaluateAndWriteTheRunDirectory) {
   const std::string dir = temp_dir("full");
   Graph g;
+  g.run = dir + "/run";
   g.add_sim("ur5e", 0);
   g.add_sim("ur5e_eval", 100, "evaluation");
   auto learner = std::make_unique<Child>(
@@ -176,19 +98,17 @@ TEST(Graph, SimPolicyLearnerTrainEvaluateAndWriteTheRunDirectory) {
 TEST(Graph, LaunchedGraphRunsToTheEnd) {
   const std::string dir = temp_dir("launched");
   const std::string params = learner_params(dir, 2000, 1000);
-  std::ofstream(dir + "/graph.launch.yaml") << R"(launch:
-- arg: {name: out}
-- node: {pkg: qavatar_sim, exec: sim_node, name: sim, namespace: ur5e,
-         param: [{name: task, value: door}, {name: horizon, value: 100},
-                 {name: learner_protocol, value: true}]}
-- node: {pkg: qavatar_core, exec: policy_node, name: policy, namespace: ur5e}
-- node: {pkg: qavatar_sim, exec: sim_node, name: eval_sim, namespace: ur5e_eval,
+  std::ofstream(dir + "/graph.launch.yaml")
+      << "launch:\n"
+      << kTrainingSimAndPolicy
+      << R"(- node: {pkg: qavatar_sim, exec: sim_node, name: eval_sim, namespace: ur5e_eval,
          param: [{name: horizon, value: 100}, {name: role, value: evaluation},
-                 {name: env_id, value: 100}]}
+                 {name: env_id, value: 100}, {name: run, value: $(var out)}]}
 - node: {pkg: qavatar_core, exec: policy_node, name: eval_policy, namespace: ur5e_eval,
          param: [{name: mode, value: deploy}]}
 - node: {pkg: qavatar_core, exec: learner_node, name: learner, required: true,
-         param: [{from: )" + params + R"(}, {name: out, value: $(var out)},
+         param: [{from: )" +
+             params + R"(}, {name: out, value: $(var out)},
                  {name: learner.eval_namespace, value: ur5e_eval}]}
 )";
   Child launch(QAVATAR_CLI,
@@ -224,9 +144,68 @@ TEST(Graph, LaunchedGraphRunsToTheEnd) {
   }
 }
 
+// The shipped launch files' learner: respawned when it fails, resuming from its checkpoint
+// (resume_if_present), while the sims keep running and re-send what no checkpoint holds.
+TEST(Graph, LaunchedLearnerKilledWithSigkillIsRespawnedAndTheRunLosesNothing) {
+  const std::string dir = temp_dir("respawn");
+  const std::string params = learner_params(dir, 3000, 1000);
+  std::ofstream(dir + "/graph.launch.yaml")
+      << "launch:\n"
+      << kTrainingSimAndPolicy
+      << R"(- node: {pkg: qavatar_core, exec: learner_node, name: learner, required: true, respawn: true,
+         respawn_delay: 0.5,
+         param: [{from: )" +
+             params + R"(}, {name: out, value: $(var out)},
+                 {name: resume_if_present, value: true}, {name: train.eval_interval, value: 0}]}
+)";
+  Child launch(QAVATAR_CLI,
+               {"launch", dir + "/graph.launch.yaml", "out:=" + dir + "/run", "--grace", "5"},
+               qm::testing::private_domain(), /*merge_stderr=*/true);
+  std::mutex m;
+  std::vector<std::string> lines;
+  std::thread reader([&] {
+    for (std::string line = launch.read_line(); !line.empty(); line = launch.read_line()) {
+      std::lock_guard<std::mutex> lock(m);
+      lines.push_back(line);
+    }
+  });
+  auto learner_pid = [&]() -> pid_t {
+    std::lock_guard<std::mutex> lock(m);
+    for (const auto& l : lines) {
+      const size_t at = l.find("[launch] started learner (pid ");
+      if (at != std::string::npos) return std::stoi(l.substr(at + 30));
+    }
+    return 0;
+  };
+  const bool checkpointed =
+      eventually([&] { return fs::exists(dir + "/run/checkpoints/latest"); }, 180s);
+  const pid_t pid = learner_pid();
+  if (checkpointed && pid > 0) ::kill(pid, SIGKILL);
+  const int rc = launch.wait(300s);
+  reader.join();
+  std::string log;
+  Stats l;
+  size_t starts = 0;
+  for (const auto& line : lines) {
+    log += line + "\n";
+    if (line.find("[launch] started learner") != std::string::npos) ++starts;
+    if (line.rfind("[learner] learner_node stats", 0) == 0) l = parse_stats(line);
+  }
+  ASSERT_TRUE(checkpointed) << log;
+  ASSERT_GT(pid, 0) << log;
+  EXPECT_EQ(rc, 0) << log;
+  EXPECT_EQ(starts, 2u) << log;
+  EXPECT_NE(log.find("learner killed by signal 9 (SIGKILL); respawning"), std::string::npos) << log;
+  ASSERT_FALSE(l.empty()) << log;
+  EXPECT_EQ(l.at("steps"), 3000u);
+  EXPECT_EQ(l.at("inserted"), 3000u);
+  EXPECT_EQ(l.at("gaps"), 0u) << "the sims re-sent what no checkpoint held";
+}
+
 TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
   const std::string dir = temp_dir("two");
   Graph g;
+  g.run = dir + "/run";
   g.add_sim("ur5e_a", 0);
   g.add_sim("ur5e_b", 1);
   // Both sims and both policy nodes up before the learner: on a loaded machine a policy node
@@ -257,22 +236,10 @@ TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
   EXPECT_LE(s[1].at("steps"), l.at("inserted_env1") + 8u);
 }
 
-// Counts TrainingStatus samples and keeps the newest env_steps.
-struct StatusWatch {
-  explicit StatusWatch(qm::Node& node)
-      : sub(node.create_subscription<qm::msg::TrainingStatus>(
-            "/qavatar/status", qm::Qos::reliable(), [this](const qm::msg::TrainingStatus& s) {
-              steps = s.env_steps();
-              ++samples;
-            })) {}
-  std::atomic<uint64_t> steps{0};
-  std::atomic<uint64_t> samples{0};
-  std::unique_ptr<qm::Subscription<qm::msg::TrainingStatus>> sub;
-};
-
 TEST(Graph, LearnerKilledWithSigkillResumesAndNoTransitionIsLost) {
   const std::string dir = temp_dir("kill");
   Graph g;
+  g.run = dir + "/run";
   g.add_sim("ur5e", 0);
   const std::string params = learner_params(dir, 3000, 1000);
   const std::vector<std::string> base = {"--params-file",        params, "-p",
@@ -506,23 +473,40 @@ TEST(Graph, LearnerCountsForeignTransitionsAndKeepsTraining) {
   e.act_dim(2);
   e.gamma(0.9);
   e.control_period_s(0.05);
+  e.run(dir + "/run");
   spec->publish(e);
+  std::atomic<bool> admitted{false};
+  auto feedback = test.create_subscription<qm::msg::LearnerFeedback>(
+      "/qavatar/learner_feedback", qm::Qos::latched(), [&](const qm::msg::LearnerFeedback& f) {
+        for (size_t i = 0; i < f.sessions().size(); ++i)
+          admitted = admitted || f.sessions()[i] == 9;
+      });
   auto learner =
       std::make_unique<Child>(QAVATAR_LEARNER_NODE,
                               std::vector<std::string>{"--params-file", learner_params(dir, 150, 0),
                                                        "-p", "out:=" + dir + "/run"},
                               g.domain);
   ASSERT_TRUE(tr->wait_for_matched(1, 30s));
+  // As a sim does: send once the learner's feedback lists (admitted) this session.
+  ASSERT_TRUE(eventually([&] { return admitted.load(); }, 30s));
   tr->publish(transition(9, 1, 0, {1.f, 2.f}));       // wrong observation size
   tr->publish(transition(9, 1, 0, {1.f, NAN, 2.f}));  // non-finite
-  tr->publish(transition(0, 1, 0, {1.f, 2.f, 3.f}));  // no session
+  tr->publish(transition(0, 1, 0, {1.f, 2.f, 3.f}));  // no session: not admitted
+  // An invented sim session (no env spec of this run announced it): never trained on.
+  for (uint32_t i = 1; i <= 20; ++i) {
+    qm::msg::Transition forged = transition(7777, i, i - 1, {1.f, 2.f, 3.f});
+    forged.reward(1000.f);
+    tr->publish(forged);
+  }
   for (uint32_t i = 1; i <= 100; ++i) tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
   tr->publish(transition(9, 50, 49, {1.f, 2.f, 3.f}));  // a duplicate
   for (uint32_t i = 101; i <= 150; ++i) tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
   const std::string line = read_until(*learner, "learner_node stats");
   ASSERT_EQ(learner->wait(60s), 0) << line;
   const Stats l = parse_stats(line);
-  EXPECT_EQ(l.at("rejected"), 3u);
+  EXPECT_EQ(l.at("rejected"), 2u);
+  EXPECT_EQ(l.at("not_admitted"), 21u);
+  EXPECT_EQ(l.at("steps"), 150u);  // a run's steps are the transitions it trained on
   EXPECT_EQ(l.at("duplicates"), 1u);
   EXPECT_EQ(l.at("inserted"), 150u);
   EXPECT_EQ(l.at("gaps"), 0u);

@@ -235,6 +235,32 @@ TEST_F(Launcher, ARequiredNodeThatEndsShutsTheLaunchDown) {
   for (pid_t pid : node_pids()) EXPECT_TRUE(gone(pid)) << "pid " << pid;
 }
 
+// Both flags: a failure restarts it (the learner after a crash), a clean exit ends the launch.
+TEST_F(Launcher, ARespawningRequiredNodeIsRestartedOnFailureAndEndsTheLaunchWhenItSucceeds) {
+  auto failing = launch("launch:\n" +
+                        node("learner", "--exit-after 0.05 --code 3",
+                             ", respawn: true, respawn_delay: 0.2, required: true") +
+                        node("sim", ""));
+  for (int i = 0; i < 3; ++i)
+    ASSERT_TRUE(read_until(*failing, "[launch] started learner")) << log();
+  failing->signal(SIGINT);
+  read_all(*failing);
+  failing->wait(10s);
+  EXPECT_GE(count("[launch] learner exited with code 3; respawning in 0.2 s"), 2u) << log();
+  EXPECT_EQ(count("it is required: shutting down"), 0u) << log();
+  log_.clear();
+  auto succeeding = launch(
+      "launch:\n" +
+      node("learner", "--exit-after 0.3", ", respawn: true, respawn_delay: 0.2, required: true") +
+      node("sim", ""));
+  read_all(*succeeding);
+  EXPECT_EQ(succeeding->wait(10s), 0) << log();
+  EXPECT_EQ(count("[launch] learner exited with code 0; it is required: shutting down"), 1u)
+      << log();
+  EXPECT_EQ(count("[launch] started learner"), 1u) << log();
+  for (pid_t pid : node_pids()) EXPECT_TRUE(gone(pid)) << "pid " << pid;
+}
+
 TEST_F(Launcher, RunsTheRealSimNodeWithParamsFromFileInlineAndNamespace) {
   std::ofstream(dir_ / "sim.yaml") << "sim_node:\n  ros__parameters:\n    mode: realtime\n";
   const std::string ns = "launch_test_" + std::to_string(::getpid());

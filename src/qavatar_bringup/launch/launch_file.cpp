@@ -213,9 +213,6 @@ class Parser {
       n.respawn_delay_s = v;
     }
     if (map["required"]) n.required = boolean(map, "required");
-    if (n.respawn && n.required) {
-      fail(line, "node '" + n.name + "': respawn and required contradict each other");
-    }
     if (map["output"]) {
       const std::string output = scalar(map, "output");
       if (output != "screen") {

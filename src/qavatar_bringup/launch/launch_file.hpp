@@ -15,6 +15,8 @@
 //       args: "--extra words"     # split like a shell would, appended
 //       respawn: false            # restart it when it exits (after respawn_delay s, default 1)
 //       required: false           # when it exits, the launch shuts every node down
+//                                 # (both: restarted when it fails, the launch ends when it
+//                                 # exits 0: a learner that resumes after a crash)
 //       output: screen            # the only output supported
 //
 // Substitutions: $(var NAME), $(env NAME), $(env NAME default text), $(find-pkg-share PKG),

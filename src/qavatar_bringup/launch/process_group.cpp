@@ -220,7 +220,9 @@ void ProcessGroup::reap() {
 
 void ProcessGroup::ended(Child& c, const std::string& how) {
   std::string text = c.spec.name + " " + how;
-  if (stop_stage_ == 0 && c.spec.respawn) {
+  // Respawning and required: restarted after a failure, and a clean end ends the launch.
+  const bool respawn = c.spec.respawn && !(c.spec.required && c.ok);
+  if (stop_stage_ == 0 && respawn) {
     c.waiting_respawn = true;
     c.respawn_at = Clock::now() + after(c.spec.respawn_delay_s);
     text += "; respawning in " + seconds(c.spec.respawn_delay_s);
@@ -228,7 +230,7 @@ void ProcessGroup::ended(Child& c, const std::string& how) {
     text += "; it is required: shutting down";
   }
   report(text);
-  if (stop_stage_ == 0 && c.spec.required) stop_all(SIGINT);
+  if (stop_stage_ == 0 && c.spec.required && !respawn) stop_all(SIGINT);
 }
 
 void ProcessGroup::stop_all(int sig) {

@@ -118,9 +118,8 @@ TEST(LaunchFile, FlagErrorsNameKeyAndLine) {
             "/cfg/demo.launch.yaml:2: 'respawn' must be true or false, found 'yes'");
   EXPECT_EQ(error_of("launch:\n- node:\n    pkg: p\n    exec: e\n    respawn_delay: -1\n"),
             "/cfg/demo.launch.yaml:5: respawn_delay must be seconds >= 0, found '-1'");
-  EXPECT_NE(error_of("launch:\n- node: {pkg: p, exec: e, respawn: true, required: true}\n")
-                .find(":2: node 'e': respawn and required contradict"),
-            std::string::npos);
+  EXPECT_EQ(error_of("launch:\n- node: {pkg: p, exec: e, respawn: true, required: true}\n"), "")
+      << "respawn with required: restarted on failure, the launch ends on a clean exit";
 }
 
 TEST(LaunchFile, VarSubstitutionUsesDefaultOrCommandLine) {

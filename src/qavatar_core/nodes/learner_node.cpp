@@ -11,11 +11,17 @@
 //   - weights are published (latched) when learning starts, every `learner.publish_every`
 //     updates and before each evaluation; evaluations run on the evaluation sim of
 //     `learner.eval_namespace` while training pauses, as in-process;
+//   - admission (docs/node_graph.md, "Admission"): a sim's transitions are trained on only
+//     after its EnvSpec on one of learner.namespaces named this task, robot and run (the run is
+//     `out`) with the sizes of the first admitted sim; the feedback lists the admitted sims,
+//     which is what a sim binds to before it sends. Everything else is counted per cause in
+//     TrainingStatus (rejected_specs, not_admitted) and never counted as an environment step;
+//   - feedback and status are published at least every second, during evaluations too;
 //   - the run directory is the trainer's (progress.csv, checkpoints/, best/, final/); after
 //     each checkpoint the sims hear what it holds and release it; `resume:=true` continues
 //     from the newest checkpoint and the sims re-send what it lacks.
 // Stops at train.total_steps, on SIGINT/SIGTERM (a checkpoint first, exit 0); exits 2 on bad
-// parameters and 1 when the sims do not match the configuration.
+// parameters.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -62,6 +68,11 @@ struct Stream {
 };
 using StreamKey = std::pair<uint32_t, uint64_t>;  // (env_id, session)
 
+// Sessions admitted per namespace: a restarted sim brings a new session and its old one may
+// still have transitions in flight; beyond this the oldest admission is withdrawn, so no peer
+// can grow the feedback without bound.
+constexpr size_t kMaxSessionsPerNamespace = 4;
+
 uint64_t random_session() {
   std::random_device rd;
   uint64_t s = 0;
@@ -83,11 +94,16 @@ class LearnerNode {
         task_(p.get<std::string>("task")),
         robot_(p.get<std::string>("robot")),
         out_(p.get<std::string>("out")),
-        resume_(p.get<bool>("resume")),
+        resume_(p.get<bool>("resume") ||
+                (p.get<bool>("resume_if_present") &&
+                 std::filesystem::exists(p.get<std::string>("out") + "/checkpoints/latest"))),
         window_(static_cast<uint64_t>(p.get<int64_t>("learner.credit_window"))),
         publish_every_(p.get<int64_t>("learner.publish_every")),
         max_backlog_(static_cast<size_t>(p.get<int64_t>("learner.max_backlog"))),
         eval_ns_(p.get<std::string>("learner.eval_namespace")),
+        eval_timeout_(p.get<double>("learner.eval_timeout_s")),
+        expected_obs_(static_cast<uint32_t>(p.get<int64_t>("learner.obs_dim"))),
+        expected_act_(static_cast<uint32_t>(p.get<int64_t>("learner.act_dim"))),
         session_(random_session()) {
     qconfig_ = qc::qavatar_config_from_parameters(p, "qavatar.");
     qconfig_.seed = static_cast<uint64_t>(p.get<int64_t>("seed"));
@@ -119,23 +135,20 @@ class LearnerNode {
                                                                       qm::Qos::latched());
     status_pub_ =
         node_->create_publisher<qm::msg::TrainingStatus>("/qavatar/status", qm::Qos::reliable());
-    for (const auto& ns : namespaces_) {
+    admitted_.resize(namespaces_.size());
+    for (size_t i = 0; i < namespaces_.size(); ++i) {
+      const std::string& ns = namespaces_[i];
       transition_subs_.push_back(node_->create_subscription<qm::msg::Transition>(
           "/" + ns + "/transition", qm::Qos::reliable_keep_all(),
-          [this](const qm::msg::Transition& t) {
-            std::lock_guard<std::mutex> lock(inbox_mutex_);
-            ++received_;
-            inbox_.push_back(t);
-            inbox_wake_.notify_one();
-          }));
+          [this, i](const qm::msg::Transition& t) { on_transition(t, i); }));
       spec_subs_.push_back(node_->create_subscription<qm::msg::EnvSpec>(
           "/" + ns + "/env_spec", qm::Qos::latched(),
-          [this](const qm::msg::EnvSpec& s) { on_spec(s, false); }));
+          [this, i](const qm::msg::EnvSpec& s) { on_spec(s, i); }));
     }
     if (!eval_ns_.empty()) {
       spec_subs_.push_back(node_->create_subscription<qm::msg::EnvSpec>(
           "/" + eval_ns_ + "/env_spec", qm::Qos::latched(),
-          [this](const qm::msg::EnvSpec& s) { on_spec(s, true); }));
+          [this](const qm::msg::EnvSpec& s) { on_eval_spec(s); }));
       eval_sub_ = node_->create_subscription<qm::msg::EpisodeSummary>(
           "/" + eval_ns_ + "/episode", qm::Qos::reliable(),
           [this](const qm::msg::EpisodeSummary& e) {
@@ -150,6 +163,16 @@ class LearnerNode {
     }
   }
 
+  // The listener threads touch members declared after the subscriptions (the inbox, the
+  // admissions): stop them first, before those are destroyed.
+  ~LearnerNode() {
+    transition_subs_.clear();
+    spec_subs_.clear();
+    eval_sub_.reset();
+  }
+  LearnerNode(const LearnerNode&) = delete;
+  LearnerNode& operator=(const LearnerNode&) = delete;
+
   int run() {
     log().info("waiting for a sim on /", namespaces_.front(), "/env_spec (", qconfig_.method,
                " on ", task_, "/", robot_, ", run directory ", out_, ")");
@@ -160,23 +183,22 @@ class LearnerNode {
       if (!train_spec_) return qm::kExitSuccess;
       spec = *train_spec_;
     }
-    if (spec.task() != task_ || spec.robot() != robot_) {
-      log().error("the sim runs ", spec.task(), "/", spec.robot(),
-                  " but this learner is set up for ", task_, "/", robot_);
-      return qm::kExitFailure;
-    }
     setup(spec);
     publish_feedback();
     train();
     trainer_->end();
     mark_checkpointed();
     publish_feedback();
+    phase_ = "done";
     publish_status();
     feedback_pub_->wait_for_acknowledgments(2s);
     line_->finish();
     std::cout << "learner_node stats steps=" << sac_->env_steps()
               << " updates=" << sac_->n_updates() << " inserted=" << inserted_
               << " duplicates=" << duplicates_ << " gaps=" << gaps_ << " rejected=" << rejected_
+              << " not_admitted=" << not_admitted_.load()
+              << " rejected_specs=" << rejected_specs_.load()
+              << " evaluations_abandoned=" << evaluations_abandoned_
               << " lag_skipped_updates=" << lag_skipped_ << " policy_version=" << version_
               << " evaluations=" << evaluations_ << " received=" << received_.load()
               << " buffer=" << sac_->replay_buffer().size()
@@ -203,28 +225,73 @@ class LearnerNode {
  private:
   const qm::Logger& log() const { return node_->logger(); }
 
-  // DDS listener thread.
-  void on_spec(const qm::msg::EnvSpec& s, bool evaluation_namespace) {
+  // DDS listener thread: the evaluation sim's spec (it only has to exist).
+  void on_eval_spec(const qm::msg::EnvSpec& s) {
     std::lock_guard<std::mutex> lock(inbox_mutex_);
-    if (evaluation_namespace) {
-      if (s.role() == "evaluation") eval_sim_seen_ = true;
-    } else if (s.role() == "train") {
-      // The networks are sized from the first train spec: one of impossible sizes (a hostile or
-      // broken peer) is refused, not adopted, so that it cannot make the learner allocate
-      // networks of its choosing or publish weights no policy node accepts.
-      if (const std::string why = spec_problem(s); !why.empty()) {
-        ++rejected_specs_;
-        log().warn_throttled(spec_throttle_, "rejected an env spec of env ", s.env_id(), " (", why,
-                             "; ", rejected_specs_, " rejected)");
-        inbox_wake_.notify_one();
-        return;
-      }
-      if (!train_spec_) train_spec_ = s;
-      if (s.obs_dim() != train_spec_->obs_dim() || s.act_dim() != train_spec_->act_dim() ||
-          s.task() != train_spec_->task() || s.robot() != train_spec_->robot()) {
-        ++mismatched_specs_;
-      }
+    if (s.role() == "evaluation") eval_sim_seen_ = true;
+    inbox_wake_.notify_one();
+  }
+
+  // DDS listener thread: a training sim's spec on namespace `ns`. Admitted when it is for this
+  // task, robot and run and has the sizes of the first admitted sim (which sizes the
+  // networks); refused and counted otherwise, never adopted.
+  void on_spec(const qm::msg::EnvSpec& s, size_t ns) {
+    if (s.role() != "train") return;  // an evaluation sim on a training namespace: not ours
+    std::lock_guard<std::mutex> lock(inbox_mutex_);
+    std::string why = spec_problem(s);
+    if (why.empty() && (s.task() != task_ || s.robot() != robot_)) {
+      why =
+          "it runs " + s.task() + "/" + s.robot() + ", this learner trains " + task_ + "/" + robot_;
     }
+    if (why.empty() && s.run() != out_)
+      why = "its run is '" + s.run() + "', this learner's is '" + out_ + "'";
+    if (why.empty() && s.session() == 0) why = "no session";
+    if (why.empty() && ((expected_obs_ != 0 && s.obs_dim() != expected_obs_) ||
+                        (expected_act_ != 0 && s.act_dim() != expected_act_))) {
+      why = "obs/act " + std::to_string(s.obs_dim()) + "/" + std::to_string(s.act_dim()) +
+            ", this learner is configured for " + std::to_string(expected_obs_) + "/" +
+            std::to_string(expected_act_);
+    }
+    if (why.empty() && train_spec_ &&
+        (s.obs_dim() != train_spec_->obs_dim() || s.act_dim() != train_spec_->act_dim())) {
+      why = "obs/act " + std::to_string(s.obs_dim()) + "/" + std::to_string(s.act_dim()) +
+            ", the admitted sims have " + std::to_string(train_spec_->obs_dim()) + "/" +
+            std::to_string(train_spec_->act_dim());
+    }
+    if (!why.empty()) {
+      ++rejected_specs_;
+      log().warn_throttled(spec_throttle_, "rejected an env spec of env ", s.env_id(), " on /",
+                           namespaces_[ns], " (", why, "; ", rejected_specs_.load(), " rejected)");
+      inbox_wake_.notify_one();
+      return;
+    }
+    auto& sessions = admitted_[ns];
+    const StreamKey key{s.env_id(), s.session()};
+    if (std::find(sessions.begin(), sessions.end(), key) == sessions.end()) {
+      sessions.push_back(key);
+      if (sessions.size() > kMaxSessionsPerNamespace) sessions.erase(sessions.begin());
+      log().info("admitted env ", s.env_id(), " (session ", s.session(), ") on /", namespaces_[ns]);
+    }
+    if (!train_spec_) train_spec_ = s;
+    inbox_wake_.notify_one();
+  }
+
+  // DDS listener thread: a transition on namespace `ns` enters the inbox only from a sim
+  // admitted there, so that no peer can fill the inbox or the replay buffer with its own.
+  void on_transition(const qm::msg::Transition& t, size_t ns) {
+    std::lock_guard<std::mutex> lock(inbox_mutex_);
+    ++received_;
+    const auto& sessions = admitted_[ns];
+    if (std::find(sessions.begin(), sessions.end(), StreamKey{t.env_id(), t.session()}) ==
+        sessions.end()) {
+      ++not_admitted_;
+      log().warn_throttled(admit_throttle_, "ignored a transition of env ", t.env_id(), " session ",
+                           t.session(), " on /", namespaces_[ns],
+                           " (not admitted: no env spec of this run for it; ", not_admitted_.load(),
+                           " so far)");
+      return;
+    }
+    inbox_.push_back(t);
     inbox_wake_.notify_one();
   }
 
@@ -355,8 +422,9 @@ class LearnerNode {
         backlog = inbox_.size();
       }
       const auto now = Clock::now();
-      if (now - last_status >= 1s) {
+      if (now - last_status >= 1s) {  // the heartbeat the sims check their binding by
         publish_status();
+        publish_feedback();
         last_status = now;
       }
       if (now - last_progress >= 2s) {
@@ -450,16 +518,30 @@ class LearnerNode {
           qc::episode_seed(trainer_config_.seed, trainer_->evaluation_stream(), i));
     }
     paused_ = true;  // no credit while evaluating: training waits, as in-process
+    phase_ = "evaluating";
     publish_feedback();
     const auto start = Clock::now();
+    auto last_status = start;
     qc::EvaluationResult result;
     bool complete = false;
     while (!shutdown_.requested()) {
+      if (Clock::now() - last_status >= 1s) {  // heartbeat and status go on while we wait
+        publish_status();
+        publish_feedback();
+        last_status = Clock::now();
+      }
       std::unique_lock<std::mutex> lock(inbox_mutex_);
       inbox_wake_.wait_for(lock, 100ms);
       if (static_cast<int>(eval_.returns.size()) >= episodes) {
         result = eval_;
         complete = true;
+        break;
+      }
+      if (Clock::now() - start > eval_timeout_) {
+        ++evaluations_abandoned_;
+        log().warn("evaluation at step ", sac_->env_steps(), ": ", eval_.returns.size(), " of ",
+                   episodes, " episodes after ", eval_timeout_.count(),
+                   " s: abandoned, training goes on (", evaluations_abandoned_, " abandoned)");
         break;
       }
       if (!eval_sim_seen_ && Clock::now() - start > 10s) {
@@ -475,6 +557,7 @@ class LearnerNode {
       }
     }
     paused_ = false;
+    phase_ = "training";
     publish_feedback();
     if (!complete) return;
     ++evaluations_;
@@ -497,9 +580,16 @@ class LearnerNode {
     qm::msg::LearnerFeedback f;
     f.stamp(qm::now_stamp());
     f.learner_session(session_);
+    f.run(out_);
     std::vector<uint32_t> envs;
     std::vector<uint64_t> sessions, credit, held;
-    for (const auto& [key, s] : streams_) {
+    std::vector<StreamKey> admitted;
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex_);
+      for (const auto& ns : admitted_) admitted.insert(admitted.end(), ns.begin(), ns.end());
+    }
+    for (const StreamKey& key : admitted) {
+      Stream& s = streams_[key];  // a sim admitted but not heard from yet starts at seq 0
       envs.push_back(key.first);
       sessions.push_back(key.second);
       const uint64_t c = paused_ ? s.last_seq : s.last_seq + window_;
@@ -548,6 +638,9 @@ class LearnerNode {
     s.duplicates(duplicates_);
     s.gaps(gaps_);
     s.rejected(rejected_);
+    s.not_admitted(not_admitted_);
+    s.rejected_specs(rejected_specs_);
+    s.phase(phase_);
     status_pub_->publish(s);
   }
 
@@ -561,6 +654,8 @@ class LearnerNode {
   const int64_t publish_every_;
   const size_t max_backlog_;
   const std::string eval_ns_;
+  const std::chrono::duration<double> eval_timeout_;
+  const uint32_t expected_obs_, expected_act_;  // 0: the first admitted sim's
   const uint64_t session_;
   std::vector<std::string> namespaces_, sources_;
   qc::QAvatarConfig qconfig_;
@@ -581,8 +676,8 @@ class LearnerNode {
   std::deque<qm::msg::Transition> inbox_;
   std::atomic<uint64_t> received_{0};  // transitions that arrived (inserted or not)
   std::optional<qm::msg::EnvSpec> train_spec_;
-  uint64_t mismatched_specs_ = 0;
-  uint64_t rejected_specs_ = 0;
+  std::vector<std::vector<StreamKey>> admitted_;  // per namespace, oldest first
+  std::atomic<uint64_t> rejected_specs_{0}, not_admitted_{0};
   bool eval_sim_seen_ = false;
   uint64_t eval_version_ = 0;  // the version evaluated by the request under way
   qc::EvaluationResult eval_;
@@ -600,11 +695,12 @@ class LearnerNode {
   uint64_t version_ = 0;
   int64_t updates_since_publish_ = 0;
   uint64_t inserted_ = 0, duplicates_ = 0, gaps_ = 0, rejected_ = 0, lag_skipped_ = 0;
-  uint64_t evaluations_ = 0, eval_request_ = 0;
+  uint64_t evaluations_ = 0, evaluations_abandoned_ = 0, eval_request_ = 0;
+  std::string phase_ = "training";
   std::vector<uint64_t> eval_seeds_;
   bool paused_ = false, eval_warned_ = false;
   qm::Throttle reject_throttle_{2.0}, gap_throttle_{2.0}, lag_throttle_{2.0}, eval_throttle_{30.0},
-      spec_throttle_{2.0};
+      spec_throttle_{2.0}, admit_throttle_{2.0};
 };
 
 }  // namespace
@@ -618,6 +714,9 @@ int main(int argc, char** argv) {
     p.declare_range("seed", int64_t{0}, 0, 1e15, "seed of the agent and the evaluation episodes");
     p.declare("out", std::string(), "run directory");
     p.declare("resume", false, "continue from the newest checkpoint in the run directory");
+    p.declare("resume_if_present", false,
+              "resume when the run directory has a checkpoint, else start the run (a learner "
+              "the launcher respawns after a crash)");
     p.declare_range("threads", int64_t{1}, 1, 64, "LibTorch and BLAS threads");
     p.declare("source", std::string(),
               "source directory with manifest.yaml (several: comma-separated)");
@@ -626,6 +725,13 @@ int main(int argc, char** argv) {
               "namespaces of the training sims (/<ns>/transition, /<ns>/env_spec)");
     p.declare("learner.eval_namespace", std::string(),
               "namespace of the evaluation sim (empty: no evaluations)");
+    p.declare_range("learner.obs_dim", int64_t{0}, 0, 65536,
+                    "observation size the sims must have (0: that of the first admitted sim)");
+    p.declare_range("learner.act_dim", int64_t{0}, 0, 32768,
+                    "action size the sims must have (0: that of the first admitted sim)");
+    p.declare_range("learner.eval_timeout_s", 600.0, 1.0, 1e6,
+                    "an evaluation not complete after this long is abandoned and training goes "
+                    "on (a real arm's 5 episodes of 1000 steps at 20 Hz take 250 s)");
     p.declare_range("learner.credit_window", int64_t{8}, 1, 1e9,
                     "transitions a lockstep sim may run ahead of the learner");
     // 1: the policy node acts with the newest actor, as SAC in-process does. Measured

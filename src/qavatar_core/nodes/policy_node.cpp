@@ -21,6 +21,7 @@
 // overflows or does not match, NaN/Inf values, observation size: from_message) are rejected,
 // counted and logged (throttled). Prints "policy_node ready" and, at the end, one
 // "policy_node stats ..." line.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <mutex>
@@ -68,9 +69,15 @@ class PolicyNode {
     }
     spec_sub_ = node_->create_subscription<qm::msg::EnvSpec>(
         prefix + "/env_spec", qm::Qos::latched(), [this](const qm::msg::EnvSpec& s) {
+          // Sizes are taken per sim session: a spec another participant publishes on this
+          // namespace (an earlier sim, a forger) sizes nothing unless observations of its
+          // session arrive.
           std::lock_guard<std::mutex> lock(mutex_);
-          obs_dim_ = s.obs_dim();
-          act_dim_ = s.act_dim();
+          specs_.erase(std::remove_if(specs_.begin(), specs_.end(),
+                                      [&](const SpecDims& d) { return d.session == s.session(); }),
+                       specs_.end());
+          specs_.push_back({s.session(), s.obs_dim(), s.act_dim()});
+          if (specs_.size() > kMaxSpecs) specs_.erase(specs_.begin());
         });
     weights_sub_ = node_->create_subscription<qm::msg::PolicyWeights>(
         "/qavatar/policy", qm::Qos::latched(),
@@ -112,10 +119,11 @@ class PolicyNode {
       problem = e.what();
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    if (actor && obs_dim_ != 0 && (actor->obs_dim() != obs_dim_ || actor->act_dim() != act_dim_)) {
+    const SpecDims env = dims_locked();
+    if (actor && env.obs != 0 && (actor->obs_dim() != env.obs || actor->act_dim() != env.act)) {
       problem = "actor for obs " + std::to_string(actor->obs_dim()) + " act " +
-                std::to_string(actor->act_dim()) + ", the env has obs " + std::to_string(obs_dim_) +
-                " act " + std::to_string(act_dim_);
+                std::to_string(actor->act_dim()) + ", the env has obs " + std::to_string(env.obs) +
+                " act " + std::to_string(env.act);
     }
     if (!problem.empty()) {
       ++rejected_weights_;
@@ -145,7 +153,8 @@ class PolicyNode {
       staged_.reset();
       version_ = staged_version_;
     }
-    const uint32_t expected = actor_ ? static_cast<uint32_t>(actor_->obs_dim()) : obs_dim_;
+    session_ = o.session();
+    const uint32_t expected = actor_ ? static_cast<uint32_t>(actor_->obs_dim()) : dims_locked().obs;
     std::string problem;
     if (expected != 0 && o.values().size() != expected) {
       problem =
@@ -185,12 +194,13 @@ class PolicyNode {
     a.episode(o.episode());
     a.step(o.step());
     if (!actor_) {
-      if (act_dim_ == 0) {  // nothing says the action size yet (no env_spec, no weights)
+      const uint32_t act_dim = dims_locked().act;
+      if (act_dim == 0) {  // nothing says the action size yet (no env_spec, no weights)
         ++held_;
         return;
       }
       std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
-      action_.resize(act_dim_);
+      action_.resize(act_dim);
       for (float& v : action_) v = uniform(rng_);
       ++random_;
       a.policy_version(0);
@@ -246,7 +256,20 @@ class PolicyNode {
   std::normal_distribution<float> normal_;
   std::optional<qc::EigenActor> actor_, staged_;
   uint64_t version_ = 0, staged_version_ = 0;
-  uint32_t obs_dim_ = 0, act_dim_ = 0;  // from the env spec (0: not seen yet)
+  // The env specs seen on the namespace, newest last, and the session of the observations:
+  // the sizes are those of the spec of that session (0: none seen yet).
+  struct SpecDims {
+    uint64_t session;
+    uint32_t obs, act;
+  };
+  static constexpr size_t kMaxSpecs = 8;
+  std::vector<SpecDims> specs_;
+  uint64_t session_ = 0;
+  SpecDims dims_locked() const {
+    for (const SpecDims& d : specs_)
+      if (d.session == session_) return d;
+    return {0, 0, 0};
+  }
   std::optional<qm::msg::Observation> waiting_;
   std::vector<float> action_, noise_;
   std::vector<double> command_;  // ros2_control: rad/s

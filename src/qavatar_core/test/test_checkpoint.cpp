@@ -1,6 +1,7 @@
 // Checkpoints: exact resume, corruption and truncation, interrupted writes, manifest checks,
 // the on-disk format (byte for byte, and the shipped source models still load), atomic files.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -328,7 +329,9 @@ TEST(CheckpointReader, ASectionSizeThatWrapsAroundIsRefused) {
   body.append(reinterpret_cast<const char*>(&length), 8);
   const uint32_t crc = qc::crc32(body.data(), body.size());
   body.append(reinterpret_cast<const char*>(&crc), 4);
-  const std::string path = (fs::temp_directory_path() / "qavatar_wrap.ckpt").string();
+  const std::string path =
+      (fs::temp_directory_path() / ("qavatar_wrap." + std::to_string(::getpid()) + ".ckpt"))
+          .string();
   std::ofstream(path, std::ios::binary) << body;
   EXPECT_THROW(qc::CheckpointReader{path}, qc::CheckpointError);
   fs::remove(path);

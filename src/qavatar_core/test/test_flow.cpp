@@ -2,6 +2,7 @@
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -24,7 +25,9 @@ qc::RealNvp perturbed_flow(int64_t dim, torch::Dtype dtype, uint64_t seed) {
 }
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("qavatar_test_flow_" + name)).string();
+  return (std::filesystem::temp_directory_path() /
+          ("qavatar_test_flow_" + name + "." + std::to_string(::getpid())))
+      .string();
 }
 
 }  // namespace

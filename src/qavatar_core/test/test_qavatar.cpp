@@ -3,6 +3,7 @@
 // negated reward as a useless (adversarial) source.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -78,7 +79,9 @@ double eval_return(qc::Sac& sac, qc::Env& env) {
 
 // A source directory as scripts/ship-source writes one, with flows of profile "test".
 std::string make_source(const std::string& name, bool negate) {
-  const std::string dir = (fs::temp_directory_path() / ("qavatar_test_source_" + name)).string();
+  const std::string dir = (fs::temp_directory_path() /
+                           ("qavatar_test_source_" + name + "." + std::to_string(::getpid())))
+                              .string();
   fs::remove_all(dir);
   fs::create_directories(dir);
   PointMass2dEnv env(negate);
@@ -321,7 +324,9 @@ TEST_F(QAvatarTest, AnInterruptedAndResumedRunEqualsAnUninterruptedOne) {
 }
 
 TEST_F(QAvatarTest, BadSourceDirectoriesAreRefusedNamingTheFileAndBothSides) {
-  const std::string dir = (fs::temp_directory_path() / "qavatar_test_bad_source").string();
+  const std::string dir =
+      (fs::temp_directory_path() / ("qavatar_test_bad_source." + std::to_string(::getpid())))
+          .string();
   fs::remove_all(dir);
   fs::create_directories(dir);
   fs::copy_file(*good_ + "/sac.ckpt", dir + "/sac.ckpt");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -108,6 +109,58 @@ void apply(const Qos& q, EntityQos* qos) {
   // Unbounded sequences (observations, weights): let Fast DDS grow payloads as needed.
   qos->endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+}
+
+// The XML profiles behind the presets, loaded once per process: the shipped file, unless
+// FASTRTPS_DEFAULT_PROFILES_FILE names the user's (which Fast DDS loaded itself). False when
+// neither is there: the presets then use their fields (the same values).
+bool presets_from_xml(fdds::DomainParticipantFactory* factory) {
+  static const bool loaded = [factory] {
+    const char* user = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+    if (user != nullptr && *user != '\0') return true;
+    const char* shipped = QAVATAR_MSGS_QOS_PROFILES;
+    return std::filesystem::exists(shipped) &&
+           factory->load_XML_profiles_file(shipped) == ReturnCode_t::RETCODE_OK;
+  }();
+  return loaded;
+}
+
+// An endpoint's QoS: its named XML profile (an error when missing), else its preset's profile
+// when the loaded files have it, else its fields. `source` says which.
+template <typename EntityQos, typename FromProfile>
+EntityQos resolve(const Qos& qos, EntityQos defaults, FromProfile from_profile, const char* kind,
+                  std::string* source) {
+  EntityQos out = defaults;
+  if (!qos.xml_profile.empty()) {
+    if (!from_profile(qos.xml_profile, out)) {
+      throw ConfigError("unknown QoS profile '" + qos.xml_profile + "' (no such " + kind +
+                        " profile in the loaded XML files)");
+    }
+    *source = "profile " + qos.xml_profile;
+    return out;
+  }
+  if (!qos.preset.empty() && presets_from_xml(fdds::DomainParticipantFactory::get_instance()) &&
+      from_profile("qavatar_" + qos.preset, out)) {
+    *source = "profile qavatar_" + qos.preset;
+    return out;
+  }
+  out = defaults;
+  apply(qos, &out);
+  *source = "code";
+  return out;
+}
+
+template <typename EntityQos>
+EffectiveQos summarize(const EntityQos& q, std::string source) {
+  EffectiveQos e;
+  e.reliable = q.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS;
+  e.transient_local = q.durability().kind == fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  e.keep_all = q.history().kind == fdds::KEEP_ALL_HISTORY_QOS;
+  e.depth = e.keep_all ? 0 : q.history().depth;
+  e.max_blocking_time_s = static_cast<double>(q.reliability().max_blocking_time.seconds) +
+                          1e-9 * q.reliability().max_blocking_time.nanosec;
+  e.source = std::move(source);
+  return e;
 }
 
 }  // namespace
@@ -546,18 +599,46 @@ GraphSnapshot Node::graph() const {
   return g;
 }
 
+namespace {
+
+fdds::DataWriterQos writer_qos(const detail::NodeImpl& node, const Qos& qos, std::string* source) {
+  auto* pub = node.publisher;
+  return detail::resolve(
+      qos, pub->get_default_datawriter_qos(),
+      [pub](const std::string& name, fdds::DataWriterQos& q) {
+        return pub->get_datawriter_qos_from_profile(name, q) == ReturnCode_t::RETCODE_OK;
+      },
+      "data_writer", source);
+}
+
+fdds::DataReaderQos reader_qos(const detail::NodeImpl& node, const Qos& qos, std::string* source) {
+  auto* sub = node.subscriber;
+  return detail::resolve(
+      qos, sub->get_default_datareader_qos(),
+      [sub](const std::string& name, fdds::DataReaderQos& q) {
+        return sub->get_datareader_qos_from_profile(name, q) == ReturnCode_t::RETCODE_OK;
+      },
+      "data_reader", source);
+}
+
+}  // namespace
+
+EffectiveQos Node::effective_writer_qos(const Qos& qos) const {
+  std::string source;
+  const fdds::DataWriterQos q = writer_qos(*impl_, qos, &source);
+  return detail::summarize(q, source);
+}
+
+EffectiveQos Node::effective_reader_qos(const Qos& qos) const {
+  std::string source;
+  const fdds::DataReaderQos q = reader_qos(*impl_, qos, &source);
+  return detail::summarize(q, source);
+}
+
 std::unique_ptr<detail::Writer> Node::make_writer(const std::string& topic, const TypeInfo& type,
                                                   const Qos& qos) {
-  fdds::DataWriterQos wqos = impl_->publisher->get_default_datawriter_qos();
-  if (!qos.xml_profile.empty()) {
-    if (impl_->publisher->get_datawriter_qos_from_profile(qos.xml_profile, wqos) !=
-        ReturnCode_t::RETCODE_OK) {
-      throw ConfigError("unknown QoS profile '" + qos.xml_profile +
-                        "' (no such data_writer profile in the loaded XML files)");
-    }
-  } else {
-    detail::apply(qos, &wqos);
-  }
+  std::string source;
+  fdds::DataWriterQos wqos = writer_qos(*impl_, qos, &source);
   wqos.user_data().data_vec(detail::user_data_bytes(type.hash));
   fdds::Topic* t = impl_->acquire_topic(topic, type.name, type.factory);
   auto writer = std::make_unique<detail::DdsWriter>(impl_, topic, t);
@@ -572,16 +653,8 @@ std::unique_ptr<detail::Writer> Node::make_writer(const std::string& topic, cons
 
 std::unique_ptr<detail::Reader> Node::make_reader(const std::string& topic, const TypeInfo& type,
                                                   const Qos& qos, detail::SampleHandler on_sample) {
-  fdds::DataReaderQos rqos = impl_->subscriber->get_default_datareader_qos();
-  if (!qos.xml_profile.empty()) {
-    if (impl_->subscriber->get_datareader_qos_from_profile(qos.xml_profile, rqos) !=
-        ReturnCode_t::RETCODE_OK) {
-      throw ConfigError("unknown QoS profile '" + qos.xml_profile +
-                        "' (no such data_reader profile in the loaded XML files)");
-    }
-  } else {
-    detail::apply(qos, &rqos);
-  }
+  std::string source;
+  fdds::DataReaderQos rqos = reader_qos(*impl_, qos, &source);
   rqos.user_data().data_vec(detail::user_data_bytes(type.hash));
   fdds::Topic* t = impl_->acquire_topic(topic, type.name, type.factory);
   auto reader = std::make_unique<detail::DdsReader>(impl_, topic, t, type.hash,

@@ -8,18 +8,21 @@ Qos Qos::sensor_data() {
   Qos q;
   q.reliability = Reliability::kBestEffort;
   q.depth = 5;
+  q.preset = "sensor_data";
   return q;
 }
 
 Qos Qos::reliable(int32_t depth) {
   Qos q;
   q.depth = depth;
+  if (depth == Qos().depth) q.preset = "reliable";  // another depth is a QoS of its own
   return q;
 }
 
 Qos Qos::reliable_keep_all() {
   Qos q;
   q.history = History::kKeepAll;
+  q.preset = "reliable_keep_all";
   return q;
 }
 
@@ -27,6 +30,7 @@ Qos Qos::latched() {
   Qos q;
   q.durability = Durability::kTransientLocal;
   q.depth = 1;
+  q.preset = "latched";
   return q;
 }
 

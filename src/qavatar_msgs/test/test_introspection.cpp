@@ -53,6 +53,7 @@ qm::msg::Observation known_observation() {
   o.stamp().sec(12);
   o.stamp().nanosec(500);
   o.env_id(3);
+  o.session(77);
   o.episode(7);
   o.step(42);
   o.values({0.5f, -1.25f, 0.1f});
@@ -66,6 +67,7 @@ const char* kKnownObservationYaml =
     "  sec: 12\n"
     "  nanosec: 500\n"
     "env_id: 3\n"
+    "session: 77\n"
     "episode: 7\n"
     "step: 42\n"
     "values:\n"

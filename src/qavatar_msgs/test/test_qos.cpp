@@ -48,6 +48,29 @@ TEST(TopicNames, InvalidNamesAreRejected) {
   }
 }
 
+// The shipped dds/qavatar_qos.xml (installed, loaded by every node) holds each preset's values:
+// a node's endpoints get them from the file, and they are the values in code.
+TEST(XmlProfiles, ShippedProfilesHoldThePresetsValuesAndNodesUseThem) {
+  qm::Node node("n", {qavatar_msgs::testing::private_domain()});
+  for (const std::string& name : qm::Qos::preset_names()) {
+    const qm::Qos preset = qm::Qos::from_name(name);
+    for (const qm::EffectiveQos& e :
+         {node.effective_writer_qos(preset), node.effective_reader_qos(preset)}) {
+      EXPECT_EQ(e.source, "profile qavatar_" + name);
+      EXPECT_EQ(e.reliable, preset.reliability == qm::Qos::Reliability::kReliable) << name;
+      EXPECT_EQ(e.transient_local, preset.durability == qm::Qos::Durability::kTransientLocal)
+          << name;
+      EXPECT_EQ(e.keep_all, preset.history == qm::Qos::History::kKeepAll) << name;
+      EXPECT_EQ(e.depth, preset.history == qm::Qos::History::kKeepAll ? 0 : preset.depth) << name;
+      EXPECT_DOUBLE_EQ(e.max_blocking_time_s, preset.max_blocking_time_s) << name;
+    }
+  }
+  // A QoS of one's own (another depth) is not a preset: its fields, not a profile.
+  const qm::EffectiveQos own = node.effective_writer_qos(qm::Qos::reliable(100));
+  EXPECT_EQ(own.source, "code");
+  EXPECT_EQ(own.depth, 100);
+}
+
 TEST(XmlProfiles, MissingProfilesFileIsAConfigError) {
   EXPECT_THROW(
       qm::Node("n", {qavatar_msgs::testing::private_domain(), "/nonexistent/profiles.xml"}),

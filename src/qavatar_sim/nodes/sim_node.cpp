@@ -30,7 +30,13 @@
 //            carries this process's random session and a sequence number; it leaves the queue
 //            only when the learner's feedback says a checkpoint holds it, everything still
 //            held is re-sent to a restarted learner, and in lockstep a step waits for the
-//            learner's credit. role:=evaluation publishes no transitions and runs the
+//            learner's credit. The sim binds to one learner (docs/node_graph.md, "Admission"):
+//            the first of its `run` whose feedback lists this sim's session (it admitted our
+//            env_spec); transitions are sent only when bound, feedback of other runs or other
+//            learner sessions is counted and ignored while the bound learner is heard (a
+//            restarted learner re-binds once it has been silent learner_timeout_s), and
+//            credit or acknowledgements beyond what this sim produced are counted and ignored.
+//            role:=evaluation publishes no transitions and runs the
 //            learner's evaluation requests (episodes flagged evaluation, given seeds, weights
 //            of at least the requested version). /<ns>/env_spec (latched) says what runs here.
 // Stops on SIGINT/SIGTERM (exit 0), after `episodes` episodes when > 0 (exit 0), and exits 2 on
@@ -73,7 +79,7 @@ struct Counters {
   uint64_t queue_full_pauses = 0;  // control periods paused/held because the queue was full
   uint64_t overruns = 0;           // realtime: a step that took longer than the period
   uint64_t credit_waits = 0;       // lockstep periods waited for the learner's credit
-  uint64_t learner_restarts = 0;   // new learner sessions seen (everything held re-sent)
+  uint64_t learner_restarts = 0;   // re-bindings to a new learner session (everything held re-sent)
   uint64_t evaluations = 0;        // evaluation requests completed
 };
 
@@ -115,6 +121,9 @@ class SimNode {
         wait_for_subscribers_(static_cast<size_t>(p.get<int64_t>("wait_for_subscribers"))),
         exclusive_(p.get<bool>("exclusive")),
         learner_protocol_(p.get<bool>("learner_protocol")),
+        run_(p.get<std::string>("run")),
+        learner_timeout_(p.get<double>("learner_timeout_s")),
+        credit_window_(static_cast<uint64_t>(p.get<int64_t>("credit_window"))),
         evaluation_role_(p.get<std::string>("role") == "evaluation"),
         session_(random_session()),
         queue_(static_cast<size_t>(p.get<double>("transition_queue_mib") * 1024 * 1024),
@@ -260,6 +269,9 @@ class SimNode {
               << " transition_retries=" << transition_retries_.load()
               << " transitions_unsent=" << queue_.size() << " overruns=" << c_.overruns
               << " credit_waits=" << c_.credit_waits << " learner_restarts=" << c_.learner_restarts
+              << " feedback_foreign=" << feedback_foreign_
+              << " feedback_other_learner=" << feedback_other_learner_
+              << " feedback_implausible=" << feedback_implausible_
               << " evaluations=" << c_.evaluations << " session=" << session_ << std::endl;
     log().info("stopped after ", c_.steps, " steps, ", c_.episodes, " episodes",
                shutdown_.signal_number() ? " (signal)" : "");
@@ -320,7 +332,8 @@ class SimNode {
         if (!learner_protocol_) queue_.release_through(confirmed.front().seq);
         confirmed.pop_front();
       }
-      if (transition_pub_->matched() == 0) {  // nobody to deliver to: keep them queued
+      // nobody to deliver to, or (learner protocol) no learner has admitted us yet: keep them
+      if (transition_pub_->matched() == 0 || (learner_protocol_ && !bound_.load())) {
         std::this_thread::sleep_for(20ms);
         continue;
       }
@@ -446,27 +459,70 @@ class SimNode {
     rejected_command_.clear();
   }
 
-  // DDS listener thread. Our entry of the feedback: credit, and what a checkpoint holds.
+  // DDS listener thread. The learner's feedback, from the learner this sim is bound to: our
+  // entry's credit and what a checkpoint holds, and the evaluation request. Each kind of
+  // feedback this sim cannot verify is counted and ignored, and stalls nothing.
   void on_feedback(const qm::msg::LearnerFeedback& f) {
     std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = Clock::now();
+    if (f.run() != run_) {
+      ++feedback_foreign_;
+      log().warn_throttled(feedback_throttle_, "ignored learner feedback of run '", f.run(),
+                           "' (this sim's run is '", run_, "'; ", feedback_foreign_, " so far)");
+      return;
+    }
+    const size_t n = std::min({f.env_ids().size(), f.sessions().size(), f.credit_through().size(),
+                               f.checkpointed_through().size()});
+    size_t ours = n;
+    for (size_t i = 0; i < n && ours == n; ++i)
+      if (f.env_ids()[i] == env_id_ && f.sessions()[i] == session_) ours = i;
+    // A training sim binds to a learner that admitted it; the evaluation sim to the run's.
+    const bool admits_us = evaluation_role_ || ours < n;
     if (f.learner_session() != learner_session_) {
+      const bool bound_is_heard = learner_session_ != 0 && now - learner_heard_ < learner_timeout_;
+      if (bound_is_heard || !admits_us || f.learner_session() == 0) {
+        if (learner_session_ != 0) {
+          ++feedback_other_learner_;
+          log().warn_throttled(feedback_throttle_, "ignored feedback of learner session ",
+                               f.learner_session(), " (bound to ", learner_session_, "; ",
+                               feedback_other_learner_, " so far)");
+        }
+        return;
+      }
       if (learner_session_ != 0) {  // a restarted learner: re-send everything still held
         ++learner_restarts_in_callback_;
         transitions_resent_ += queue_.requeue_in_flight();
       }
       learner_session_ = f.learner_session();
+      bound_.store(true);
+      eval_request_seen_ = 0;  // the new learner's requests, whatever its counter says
     }
-    const size_t n = std::min({f.env_ids().size(), f.sessions().size(), f.credit_through().size(),
-                               f.checkpointed_through().size()});
-    for (size_t i = 0; i < n; ++i) {
-      if (f.env_ids()[i] != env_id_ || f.sessions()[i] != session_) continue;
-      credit_through_ = std::max(credit_through_, f.credit_through()[i]);
-      queue_.release_through(f.checkpointed_through()[i]);
+    learner_heard_ = now;
+    if (ours < n) {
+      // Credit beyond what was produced plus our window, or an acknowledgement of what was
+      // never produced, is nothing our learner sends: ignore it (a forged or broken sample).
+      const uint64_t credit = f.credit_through()[ours], held = f.checkpointed_through()[ours];
+      if (credit > produced_ + credit_window_ || held > produced_) {
+        ++feedback_implausible_;
+        log().warn_throttled(feedback_throttle_, "ignored implausible feedback (credit ", credit,
+                             ", checkpointed ", held, " after ", produced_, " produced; ",
+                             feedback_implausible_, " so far)");
+      } else {
+        credit_through_ = std::max(credit_through_, credit);
+        queue_.release_through(held);
+      }
     }
     if (evaluation_role_ && f.eval_request() > eval_request_seen_) {
-      eval_request_seen_ = f.eval_request();
-      eval_seeds_.assign(f.eval_seeds().begin(), f.eval_seeds().end());
-      eval_version_ = f.eval_policy_version();
+      if (f.eval_seeds().empty() || f.eval_seeds().size() > kMaxEvalEpisodes) {
+        ++feedback_implausible_;
+        log().warn_throttled(feedback_throttle_, "ignored evaluation request ", f.eval_request(),
+                             " with ", f.eval_seeds().size(), " episodes (expected 1..",
+                             kMaxEvalEpisodes, "; ", feedback_implausible_, " so far)");
+      } else {
+        eval_request_seen_ = f.eval_request();
+        eval_seeds_.assign(f.eval_seeds().begin(), f.eval_seeds().end());
+        eval_version_ = f.eval_policy_version();
+      }
     }
     wake_.notify_all();
   }
@@ -688,6 +744,7 @@ class SimNode {
 
   void publish_observation() {
     qm::msg::Observation o;
+    o.session(session_);
     o.stamp(qm::now_stamp());
     o.env_id(env_id_);
     o.episode(episode_);
@@ -772,6 +829,7 @@ class SimNode {
     m.act_dim(static_cast<uint32_t>(s.action_space.dim()));
     m.gamma(s.gamma);
     m.control_period_s(s.control_period_s);
+    m.run(run_);
     spec_pub_->publish(m);
   }
 
@@ -801,6 +859,10 @@ class SimNode {
   const size_t wait_for_subscribers_;
   const bool exclusive_;
   const bool learner_protocol_;
+  const std::string run_;
+  const std::chrono::duration<double> learner_timeout_;
+  const uint64_t credit_window_;
+  static constexpr size_t kMaxEvalEpisodes = 1000;
   const bool evaluation_role_;
   const uint64_t session_;
   qs::TransitionQueue<qm::msg::Transition> queue_;
@@ -838,9 +900,12 @@ class SimNode {
   uint64_t wrong_env_in_callback_ = 0;
   uint32_t last_wrong_env_ = 0;
   // the learner protocol (also guarded by mutex_)
-  uint64_t produced_ = 0;        // transitions produced (the last seq)
-  uint64_t credit_through_ = 0;  // a lockstep step may produce seq <= this
-  uint64_t learner_session_ = 0;
+  uint64_t produced_ = 0;         // transitions produced (the last seq)
+  uint64_t credit_through_ = 0;   // a lockstep step may produce seq <= this
+  uint64_t learner_session_ = 0;  // the learner this sim is bound to (0: none yet)
+  std::atomic<bool> bound_{false};
+  Clock::time_point learner_heard_;  // its last feedback
+  uint64_t feedback_foreign_ = 0, feedback_other_learner_ = 0, feedback_implausible_ = 0;
   uint64_t learner_restarts_in_callback_ = 0;
   uint64_t eval_request_seen_ = 0, eval_version_ = 0;
   uint64_t eval_min_version_ = 0;
@@ -854,7 +919,7 @@ class SimNode {
   Counters c_;
   qm::Throttle wait_throttle_{2.0}, stale_throttle_{2.0}, watchdog_throttle_{2.0},
       reject_throttle_{2.0}, obs_throttle_{2.0}, transition_throttle_{2.0}, queue_throttle_{2.0},
-      requeue_throttle_{2.0}, wrong_env_throttle_{2.0};
+      requeue_throttle_{2.0}, wrong_env_throttle_{2.0}, feedback_throttle_{2.0};
 };
 
 }  // namespace
@@ -893,6 +958,12 @@ int main(int argc, char** argv) {
               "with a learner_node (docs/node_graph.md): transitions are released only once the "
               "learner's checkpoint holds them, re-sent to a restarted learner, and in lockstep "
               "each step waits for the learner's credit");
+    p.declare("run", std::string(),
+              "learner protocol: the run this sim feeds (the learner's out); only that "
+              "learner admits it and only its feedback is obeyed");
+    p.declare_range("learner_timeout_s", 5.0, 0.1, 3600.0,
+                    "learner protocol: after this long without feedback from the bound learner "
+                    "another learner of the run may bind this sim (a restart)");
     p.declare_range("credit_window", int64_t{8}, 1, 1e9,
                     "learner protocol: transitions a lockstep sim may produce before any credit");
     p.declare_choice("role", "train", {"train", "evaluation"},

@@ -55,3 +55,35 @@ flows:
       accuracy: 0.7871
       fit_seconds: 29.7534
       skipped_steps: 0
+  paper:
+    kind: separate
+    couplings: 6
+    hidden: 256
+    fit_dtype: float32
+    samples: 60000
+    rollout_episodes: 60
+    rollout_mean_return: 181.533
+    learning_rate: 0.0001
+    batch_size: 512
+    patience: 30
+    seed: 0
+    state:
+      file: flow_paper_state.ckpt
+      dim: 46
+      epochs: 37
+      best_epoch: 7
+      val_nll: 3033.63
+      recall: 0.997
+      accuracy: 0
+      fit_seconds: 836.461
+      skipped_steps: 0
+    action:
+      file: flow_paper_action.ckpt
+      dim: 8
+      epochs: 41
+      best_epoch: 11
+      val_nll: 3.4634
+      recall: 0.998667
+      accuracy: 0.6012
+      fit_seconds: 157.241
+      skipped_steps: 0

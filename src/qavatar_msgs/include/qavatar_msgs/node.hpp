@@ -103,6 +103,9 @@ class Node {
   const Logger& logger() const;
   // The other participants and their endpoints as discovered so far.
   GraphSnapshot graph() const;
+  // The QoS a writer / reader of this node created with `qos` gets (qos.hpp, EffectiveQos).
+  EffectiveQos effective_writer_qos(const Qos& qos) const;
+  EffectiveQos effective_reader_qos(const Qos& qos) const;
 
   // Every endpoint announces its type's layout hash in USER_DATA (see wire.hpp); readers take
   // samples only from writers announcing the same hash, and, for a foreign (ROS 2) type

@@ -21,6 +21,12 @@ struct Qos {
   // When non-empty, the writer/reader QoS come from this profile of the loaded Fast DDS XML
   // file instead of the fields above.
   std::string xml_profile;
+  // The preset these values are ("reliable", ...; empty: values of one's own). A preset's
+  // QoS comes from the profile "qavatar_<preset>" of the loaded XML files when they have one:
+  // share/qavatar_msgs/dds/qavatar_qos.xml (config/dds/), or the file
+  // FASTRTPS_DEFAULT_PROFILES_FILE names instead; the fields above are the same values, used when
+  // no file has the profile.
+  std::string preset;
 
   // Sensor streams: latest values matter, loss is fine (best effort, keep last 5).
   static Qos sensor_data();
@@ -37,6 +43,15 @@ struct Qos {
   // unknown name and the known ones.
   static Qos from_name(const std::string& name);
   static std::vector<std::string> preset_names();
+};
+
+// What a writer or reader created with a Qos gets (Node::effective_writer_qos): from its
+// preset's XML profile or from the fields.
+struct EffectiveQos {
+  bool reliable = true, transient_local = false, keep_all = false;
+  int32_t depth = 0;  // keep-last depth (0 with keep all)
+  double max_blocking_time_s = 0.0;
+  std::string source;  // "profile qavatar_<preset>", "profile <xml_profile>" or "code"
 };
 
 // ROS 2 topic name ("/ur5e/observation") -> DDS topic name ("rt/ur5e/observation").

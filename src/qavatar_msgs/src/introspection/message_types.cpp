@@ -31,6 +31,7 @@ void describe(FieldWriter& w, const msg::RobotState& m) {
 void describe(FieldWriter& w, const msg::Observation& m) {
   w.field("stamp", m.stamp());
   w.field("env_id", m.env_id());
+  w.field("session", m.session());
   w.field("episode", m.episode());
   w.field("step", m.step());
   w.field("values", m.values());
@@ -101,6 +102,9 @@ void describe(FieldWriter& w, const msg::TrainingStatus& m) {
   w.field("duplicates", m.duplicates());
   w.field("gaps", m.gaps());
   w.field("rejected", m.rejected());
+  w.field("not_admitted", m.not_admitted());
+  w.field("rejected_specs", m.rejected_specs());
+  w.field("phase", m.phase());
 }
 
 void describe(FieldWriter& w, const msg::EnvSpec& m) {
@@ -115,11 +119,13 @@ void describe(FieldWriter& w, const msg::EnvSpec& m) {
   w.field("act_dim", m.act_dim());
   w.field("gamma", m.gamma());
   w.field("control_period_s", m.control_period_s());
+  w.field("run", m.run());
 }
 
 void describe(FieldWriter& w, const msg::LearnerFeedback& m) {
   w.field("stamp", m.stamp());
   w.field("learner_session", m.learner_session());
+  w.field("run", m.run());
   w.field("env_ids", m.env_ids());
   w.field("sessions", m.sessions());
   w.field("credit_through", m.credit_through());

@@ -1,0 +1,1 @@
+../../src/qavatar_msgs/dds/qavatar_qos.xml

@@ -1,0 +1,191 @@
+// Faulty and forging participants against a running training graph (issue: a graph that
+// survives foreign and faulty participants). A participant built from our msg/ files, as any
+// client on the domain can be: forged LearnerFeedback of every kind, forged EnvSpecs and
+// transitions of invented sims. Asserted on the nodes' counters and the learner's run, never
+// on timings (generous bounds on how long to wait).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "../graph/graph_harness.hpp"
+
+using namespace qavatar_graph_test;
+
+namespace {
+
+constexpr uint64_t kHuge = uint64_t{1} << 62;
+
+// What the forger reads off the domain: the real learner's session, the sim's session.
+struct Eavesdropper {
+  explicit Eavesdropper(qm::Node& node)
+      : feedback(node.create_subscription<qm::msg::LearnerFeedback>(
+            "/qavatar/learner_feedback", qm::Qos::latched(),
+            [this](const qm::msg::LearnerFeedback& f) { learner_session = f.learner_session(); })),
+        spec(node.create_subscription<qm::msg::EnvSpec>(
+            "/ur5e/env_spec", qm::Qos::latched(),
+            [this](const qm::msg::EnvSpec& s) { sim_session = s.session(); })) {}
+  std::atomic<uint64_t> learner_session{0}, sim_session{0};
+  std::unique_ptr<qm::Subscription<qm::msg::LearnerFeedback>> feedback;
+  std::unique_ptr<qm::Subscription<qm::msg::EnvSpec>> spec;
+};
+
+qm::msg::LearnerFeedback feedback(const std::string& run, uint64_t learner_session,
+                                  uint64_t sim_session, uint64_t credit, uint64_t held) {
+  qm::msg::LearnerFeedback f;
+  f.run(run);
+  f.learner_session(learner_session);
+  f.env_ids({0});
+  f.sessions({sim_session});
+  f.credit_through({credit});
+  f.checkpointed_through({held});
+  return f;
+}
+
+}  // namespace
+
+// Every kind of forged feedback the finding listed, sent while the graph trains: another run's,
+// twenty of random learner sessions, and the real learner's session with a credit of 2^40, a
+// checkpoint acknowledgement of 2^62 (then the learner is killed with SIGKILL) and an evaluation
+// request of 2^62 with no seeds. None is obeyed: training goes on, the resumed run has no
+// sequence gap, evaluations still run, and each sim counted what it ignored.
+TEST(HostileLearner, ForgedFeedbackIsIgnoredTrainingGoesOnAndAKillLosesNothing) {
+  const std::string dir = temp_dir("hostile_feedback");
+  Graph g;
+  g.run = dir + "/run";
+  g.add_sim("ur5e", 0);
+  g.add_sim("ur5e_eval", 100, "evaluation");
+  const std::vector<std::string> base = {"--params-file",
+                                         learner_params(dir, 3000, 1000),
+                                         "-p",
+                                         "out:=" + g.run,
+                                         "-p",
+                                         "learner.eval_namespace:=ur5e_eval"};
+  qm::Node forger("forger", qm::NodeOptions{g.domain});
+  StatusWatch status(forger);
+  Eavesdropper ears(forger);
+  auto forged = forger.create_publisher<qm::msg::LearnerFeedback>("/qavatar/learner_feedback",
+                                                                  qm::Qos::latched());
+  auto learner = std::make_unique<Child>(QAVATAR_LEARNER_NODE, base, g.domain);
+  ASSERT_TRUE(eventually([&] { return status.steps >= 200; }, 120s)) << status.steps;
+  ASSERT_NE(ears.learner_session.load(), 0u);
+  ASSERT_NE(ears.sim_session.load(), 0u);
+  const uint64_t sim = ears.sim_session;
+  const uint64_t real_learner = ears.learner_session;  // read before we forge any
+
+  forged->publish(feedback("another_run", 12345, sim, uint64_t{1} << 40, kHuge));
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 20; ++i) {
+    const uint64_t session = rng() | 1;
+    qm::msg::LearnerFeedback f = feedback(g.run, session, sim, uint64_t{1} << 40, kHuge);
+    f.eval_request(kHuge);
+    forged->publish(f);
+    std::this_thread::sleep_for(10ms);
+  }
+  qm::msg::LearnerFeedback spoof =
+      feedback(g.run, real_learner, sim, uint64_t{1} << 40, /*held=*/0);
+  spoof.eval_request(kHuge);  // no seeds
+  forged->publish(spoof);
+  const uint64_t after_forgeries = status.steps;
+  EXPECT_TRUE(eventually([&] { return status.steps >= after_forgeries + 300; }, 60s))
+      << "training stalled at " << status.steps << " after the forged feedback";
+
+  // A forged acknowledgement of everything, then the learner dies: the sim must still hold
+  // what no real checkpoint holds and re-send it to the resumed learner.
+  ASSERT_TRUE(eventually([&] { return fs::exists(g.run + "/checkpoints/latest"); }, 120s));
+  forged->publish(feedback(g.run, real_learner, sim, 0, kHuge));
+  std::this_thread::sleep_for(300ms);
+  learner->signal(SIGKILL);
+  EXPECT_EQ(learner->wait(10s), 128 + SIGKILL);
+
+  std::vector<std::string> again = base;
+  again.insert(again.end(), {"-p", "resume:=true"});
+  auto resumed =
+      std::make_unique<Child>(QAVATAR_LEARNER_NODE, again, g.domain, /*merge_stderr=*/true);
+  std::string log;
+  const std::string line = read_until(*resumed, "learner_node stats", &log);
+  ASSERT_EQ(resumed->wait(120s), 0) << log;
+  const Stats l = parse_stats(line);
+  const std::vector<Stats> s = g.stop_all();
+  EXPECT_EQ(l.at("steps"), 3000u);
+  EXPECT_EQ(l.at("gaps"), 0u) << "transitions were lost";
+  EXPECT_EQ(l.at("inserted"), 3000u);
+  EXPECT_GE(l.at("evaluations"), 1u);  // the evaluation sim still serves the real requests
+  EXPECT_EQ(l.at("evaluations_abandoned"), 0u);
+  const Stats& train_sim = s[0];
+  const Stats& eval_sim = s[1];
+  EXPECT_GE(train_sim.at("feedback_foreign"), 1u);
+  EXPECT_GE(train_sim.at("feedback_other_learner"), 20u);
+  EXPECT_GE(train_sim.at("feedback_implausible"), 2u);  // the credit and the acknowledgement
+  EXPECT_EQ(train_sim.at("learner_restarts"), 1u);      // the real restart only
+  EXPECT_GE(eval_sim.at("feedback_implausible"), 1u);   // the request without seeds
+  EXPECT_GE(eval_sim.at("evaluations"), 2u);
+}
+
+// Env specs and transitions of sims that are not this run's: a spec of another run, one of this
+// run with other sizes than the learner is configured for (both published before the learner
+// starts, as the finding had it), and transitions of an invented session. The learner refuses
+// the specs, never trains on the invented transitions, and trains on the real sim.
+TEST(HostileLearner, ForgedSpecsAndInventedSimsAreRefusedAndTheRealSimIsTrainedOn) {
+  const std::string dir = temp_dir("hostile_specs");
+  Graph g;
+  g.run = dir + "/run";
+  qm::Node forger("forger", qm::NodeOptions{g.domain});
+  auto spec_a = forger.create_publisher<qm::msg::EnvSpec>("/ur5e/env_spec", qm::Qos::latched());
+  qm::Node forger2("forger2", qm::NodeOptions{g.domain});
+  auto spec_b = forger2.create_publisher<qm::msg::EnvSpec>("/ur5e/env_spec", qm::Qos::latched());
+  auto forged_tr = forger.create_publisher<qm::msg::Transition>("/ur5e/transition",
+                                                                qm::Qos::reliable_keep_all());
+  qm::msg::EnvSpec e;
+  e.env_id(0);
+  e.session(4242);
+  e.role("train");
+  e.task("door");
+  e.robot("ur5e");
+  e.task_version(3);
+  e.obs_dim(5);
+  e.act_dim(2);
+  e.gamma(0.9);
+  e.control_period_s(0.05);
+  e.run("another_run");
+  spec_a->publish(e);
+  e.run(g.run);  // this run, but not the sizes the learner is configured for
+  e.session(4343);
+  spec_b->publish(e);
+  auto learner = std::make_unique<Child>(
+      QAVATAR_LEARNER_NODE,
+      std::vector<std::string>{"--params-file", learner_params(dir, 600, 0), "-p", "out:=" + g.run,
+                               "-p", "learner.obs_dim:=51", "-p", "learner.act_dim:=7"},
+      g.domain, /*merge_stderr=*/true);
+  // The learner waits for a sim: let it meet the forgeries first, then start the real sim.
+  ASSERT_TRUE(spec_a->wait_for_matched(1, 60s));
+  ASSERT_TRUE(spec_b->wait_for_matched(1, 60s));
+  ASSERT_TRUE(forged_tr->wait_for_matched(1, 60s));
+  for (uint32_t i = 1; i <= 50; ++i) {
+    qm::msg::Transition t;
+    t.env_id(0);
+    t.session(4242);
+    t.seq(i);
+    t.step(i - 1);
+    t.obs(std::vector<float>(51, 1.f));
+    t.next_obs(std::vector<float>(51, 1.f));
+    t.action(std::vector<float>(7, 0.f));
+    t.reward(1000.f);
+    forged_tr->publish(t);
+  }
+  ASSERT_TRUE(forged_tr->wait_for_acknowledgments(30s));
+  g.add_sim("ur5e", 0);
+  std::string log;
+  const std::string line = read_until(*learner, "learner_node stats", &log);
+  ASSERT_EQ(learner->wait(120s), 0) << log;
+  const Stats l = parse_stats(line);
+  g.stop_all();
+  EXPECT_GE(l.at("rejected_specs"), 2u) << log;
+  // (the second rejection's log line may fall in the first one's throttle window)
+  EXPECT_TRUE(log.find("its run is 'another_run'") != std::string::npos ||
+              log.find("obs/act 5/2, this learner is configured for 51/7") != std::string::npos)
+      << log;
+  EXPECT_EQ(l.at("not_admitted"), 50u);
+  EXPECT_EQ(l.at("steps"), 600u);
+  EXPECT_EQ(l.at("inserted"), 600u);
+  EXPECT_EQ(l.at("gaps"), 0u);
+}
