@@ -409,6 +409,9 @@ TEST_P(DoorOpeningTest, Ur5eOpensTheDoorThroughTheController) {
   EXPECT_TRUE(r.success);
 }
 
-// The two extremes of the x offset at yaw -pi/2. At yaw -pi/2 - 0.25 the approach from above
-// meets the panel (the hand's pose error grows to 0.4 on the way down): not covered.
+// The two extremes of the x offset at yaw -pi/2. At yaw -pi/2 - 0.25 (the door turned toward
+// the arm) this top-down press is out of the UR5e's reach: its wrist-1 link and the gripper's
+// knuckle meet the door panel on the way down (measured: 0.13 m and 0.29 rad from the pose,
+// also with a waypoint 15 cm out from the panel first); another approach is needed there, so
+// those two placements are not covered.
 INSTANTIATE_TEST_SUITE_P(ExtremePlacements, DoorOpeningTest, ::testing::Range(0, 2));
