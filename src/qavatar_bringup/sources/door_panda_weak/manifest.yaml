@@ -55,3 +55,35 @@ flows:
       accuracy: 0.8066
       fit_seconds: 30.4207
       skipped_steps: 0
+  paper:
+    kind: separate
+    couplings: 6
+    hidden: 256
+    fit_dtype: float32
+    samples: 60000
+    rollout_episodes: 60
+    rollout_mean_return: 28.5891
+    learning_rate: 0.0001
+    batch_size: 512
+    patience: 30
+    seed: 0
+    state:
+      file: flow_paper_state.ckpt
+      dim: 46
+      epochs: 89
+      best_epoch: 59
+      val_nll: 75.5061
+      recall: 0.995333
+      accuracy: 0
+      fit_seconds: 607.847
+      skipped_steps: 0
+    action:
+      file: flow_paper_action.ckpt
+      dim: 8
+      epochs: 31
+      best_epoch: 1
+      val_nll: 4.05257
+      recall: 0.998667
+      accuracy: 0.5068
+      fit_seconds: 251.039
+      skipped_steps: 0
