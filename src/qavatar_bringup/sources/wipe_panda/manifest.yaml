@@ -55,3 +55,35 @@ flows:
       accuracy: 0.8642
       fit_seconds: 21.0628
       skipped_steps: 0
+  paper:
+    kind: separate
+    couplings: 6
+    hidden: 256
+    fit_dtype: float32
+    samples: 60000
+    rollout_episodes: 252
+    rollout_mean_return: 113.019
+    learning_rate: 0.0001
+    batch_size: 512
+    patience: 30
+    seed: 0
+    state:
+      file: flow_paper_state.ckpt
+      dim: 37
+      epochs: 93
+      best_epoch: 63
+      val_nll: -2.30772
+      recall: 0.999
+      accuracy: 0
+      fit_seconds: 446.193
+      skipped_steps: 0
+    action:
+      file: flow_paper_action.ckpt
+      dim: 7
+      epochs: 50
+      best_epoch: 20
+      val_nll: 2.29938
+      recall: 0.998
+      accuracy: 0.6667
+      fit_seconds: 232.954
+      skipped_steps: 0
