@@ -184,12 +184,13 @@ TEST(Graph, LaunchedLearnerKilledWithSigkillIsRespawnedAndTheRunLosesNothing) {
   const int rc = launch.wait(300s);
   reader.join();
   std::string log;
-  Stats l;
+  Stats l, sim;
   size_t starts = 0;
   for (const auto& line : lines) {
     log += line + "\n";
     if (line.find("[launch] started learner") != std::string::npos) ++starts;
     if (line.rfind("[learner] learner_node stats", 0) == 0) l = parse_stats(line);
+    if (line.rfind("[sim] sim_node stats", 0) == 0) sim = parse_stats(line);
   }
   ASSERT_TRUE(checkpointed) << log;
   ASSERT_GT(pid, 0) << log;
@@ -200,6 +201,11 @@ TEST(Graph, LaunchedLearnerKilledWithSigkillIsRespawnedAndTheRunLosesNothing) {
   EXPECT_EQ(l.at("steps"), 3000u);
   EXPECT_EQ(l.at("inserted"), 3000u);
   EXPECT_EQ(l.at("gaps"), 0u) << "the sims re-sent what no checkpoint held";
+  // Every transition the sim produced was trained on, but for the credit window it may run
+  // ahead of the learner's end (8): nothing was lost with the killed learner.
+  ASSERT_FALSE(sim.empty()) << log;
+  EXPECT_GE(sim.at("steps"), 3000u);
+  EXPECT_LE(sim.at("steps"), l.at("inserted") + 8u);
 }
 
 TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
