@@ -246,17 +246,19 @@ class LearnerNode {
     if (why.empty() && s.run() != out_)
       why = "its run is '" + s.run() + "', this learner's is '" + out_ + "'";
     if (why.empty() && s.session() == 0) why = "no session";
-    if (why.empty() && ((expected_obs_ != 0 && s.obs_dim() != expected_obs_) ||
-                        (expected_act_ != 0 && s.act_dim() != expected_act_))) {
+    // The sizes it must have: the configured ones, else those of the first admitted sim.
+    const bool configured = expected_obs_ != 0 || expected_act_ != 0;
+    const uint32_t want_obs = expected_obs_ != 0 ? expected_obs_
+                              : train_spec_      ? train_spec_->obs_dim()
+                                                 : 0;
+    const uint32_t want_act = expected_act_ != 0 ? expected_act_
+                              : train_spec_      ? train_spec_->act_dim()
+                                                 : 0;
+    if (why.empty() && ((want_obs != 0 && s.obs_dim() != want_obs) ||
+                        (want_act != 0 && s.act_dim() != want_act))) {
       why = "obs/act " + std::to_string(s.obs_dim()) + "/" + std::to_string(s.act_dim()) +
-            ", this learner is configured for " + std::to_string(expected_obs_) + "/" +
-            std::to_string(expected_act_);
-    }
-    if (why.empty() && train_spec_ &&
-        (s.obs_dim() != train_spec_->obs_dim() || s.act_dim() != train_spec_->act_dim())) {
-      why = "obs/act " + std::to_string(s.obs_dim()) + "/" + std::to_string(s.act_dim()) +
-            ", the admitted sims have " + std::to_string(train_spec_->obs_dim()) + "/" +
-            std::to_string(train_spec_->act_dim());
+            (configured ? ", this learner is configured for " : ", the admitted sims have ") +
+            std::to_string(want_obs) + "/" + std::to_string(want_act);
     }
     if (!why.empty()) {
       ++rejected_specs_;

@@ -72,6 +72,11 @@ class PolicyNode {
           // Sizes are taken per sim session: a spec another participant publishes on this
           // namespace (an earlier sim, a forger) sizes nothing unless observations of its
           // session arrive.
+          // Sizes no actor can have (a broken or forged spec) would make the random actions
+          // allocate what the peer chose: ignored, as the learner refuses them.
+          if (s.obs_dim() == 0 || s.obs_dim() > qc::kMaxLayerWidth || s.act_dim() == 0 ||
+              s.act_dim() > qc::kMaxLayerWidth / 2)
+            return;
           std::lock_guard<std::mutex> lock(mutex_);
           specs_.erase(std::remove_if(specs_.begin(), specs_.end(),
                                       [&](const SpecDims& d) { return d.session == s.session(); }),
