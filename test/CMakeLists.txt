@@ -97,6 +97,7 @@ if(BUILD_TESTING)
     add_test(NAME ${name} COMMAND ${name} --gtest_output=xml:${results}/${name}.gtest.xml)
     set_tests_properties(${name} PROPERTIES TIMEOUT 600 RESOURCE_LOCK timing)
   endforeach()
+  target_link_libraries(test_hostile_learner PRIVATE hostile_client)  # readers that never take
   set_tests_properties(test_hostile_sim_node PROPERTIES TIMEOUT 600 RESOURCE_LOCK timing)
 
   # sim_node's ros2_control arm face (docs/real_arm.md): driver-check, the loop with

@@ -224,9 +224,13 @@ TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
       std::vector<std::string>{"--params-file", learner_params(dir, 2000, 0), "-p",
                                "out:=" + dir + "/run", "-p",
                                "learner.namespaces:=[ur5e_a, ur5e_b]"},
-      g.domain);
-  const std::string line = read_until(*learner, "learner_node stats");
+      g.domain, /*merge_stderr=*/true);
+  // It waits for a sim on each namespace before its first step (learner.all_sims_wait_s):
+  // on a fast machine the first one admitted could otherwise feed the whole run alone.
+  std::string log;
+  const std::string line = read_until(*learner, "learner_node stats", &log);
   ASSERT_EQ(learner->wait(60s), 0) << line;
+  EXPECT_EQ(log.find("starting without a sim"), std::string::npos) << log;
   const Stats l = parse_stats(line);
   const std::vector<Stats> s = g.stop_all();
   EXPECT_EQ(l.at("inserted"), 2000u);
@@ -468,13 +472,8 @@ qm::msg::Transition transition(uint64_t session, uint64_t seq, uint32_t step,
   return t;
 }
 
-TEST(Graph, LearnerCountsForeignTransitionsAndKeepsTraining) {
-  const std::string dir = temp_dir("foreign");
-  Graph g;
-  qm::Node test("graph_test", qm::NodeOptions{g.domain});
-  auto spec = test.create_publisher<qm::msg::EnvSpec>("/ur5e/env_spec", qm::Qos::latched());
-  auto tr =
-      test.create_publisher<qm::msg::Transition>("/ur5e/transition", qm::Qos::reliable_keep_all());
+// The env spec of a test-made sim of session 9 (obs 3, act 2) for the run `run`.
+qm::msg::EnvSpec small_spec(const std::string& run) {
   qm::msg::EnvSpec e;
   e.session(9);
   e.role("train");
@@ -485,34 +484,62 @@ TEST(Graph, LearnerCountsForeignTransitionsAndKeepsTraining) {
   e.act_dim(2);
   e.gamma(0.9);
   e.control_period_s(0.05);
-  e.run(dir + "/run");
-  spec->publish(e);
+  e.run(run);
+  return e;
+}
+
+// A test-made sim of session 9: publishes its env spec for `run`, and sees from the learner's
+// feedback whether it was admitted and which hole (resend_from) the learner asks for.
+struct FakeSim {
+  FakeSim(int domain, const std::string& run)
+      : node("graph_test", qm::NodeOptions{domain}),
+        spec(node.create_publisher<qm::msg::EnvSpec>("/ur5e/env_spec", qm::Qos::latched())),
+        tr(node.create_publisher<qm::msg::Transition>("/ur5e/transition",
+                                                      qm::Qos::reliable_stream())),
+        feedback(node.create_subscription<qm::msg::LearnerFeedback>(
+            "/qavatar/learner_feedback", qm::Qos::latched(),
+            [this](const qm::msg::LearnerFeedback& f) {
+              for (size_t i = 0; i < f.sessions().size(); ++i) {
+                if (f.sessions()[i] != 9) continue;
+                admitted = true;
+                if (i < f.resend_from().size() && f.resend_from()[i] != 0)
+                  asked = f.resend_from()[i];
+              }
+            })) {
+    spec->publish(small_spec(run));
+  }
+  qm::Node node;
+  std::unique_ptr<qm::Publisher<qm::msg::EnvSpec>> spec;
+  std::unique_ptr<qm::Publisher<qm::msg::Transition>> tr;
   std::atomic<bool> admitted{false};
-  auto feedback = test.create_subscription<qm::msg::LearnerFeedback>(
-      "/qavatar/learner_feedback", qm::Qos::latched(), [&](const qm::msg::LearnerFeedback& f) {
-        for (size_t i = 0; i < f.sessions().size(); ++i)
-          admitted = admitted || f.sessions()[i] == 9;
-      });
+  std::atomic<uint64_t> asked{0};  // the newest non-zero resend_from for us
+  std::unique_ptr<qm::Subscription<qm::msg::LearnerFeedback>> feedback;
+};
+
+TEST(Graph, LearnerCountsForeignTransitionsAndKeepsTraining) {
+  const std::string dir = temp_dir("foreign");
+  Graph g;
+  FakeSim sim(g.domain, dir + "/run");
   auto learner =
       std::make_unique<Child>(QAVATAR_LEARNER_NODE,
                               std::vector<std::string>{"--params-file", learner_params(dir, 150, 0),
                                                        "-p", "out:=" + dir + "/run"},
                               g.domain);
-  ASSERT_TRUE(tr->wait_for_matched(1, 30s));
+  ASSERT_TRUE(sim.tr->wait_for_matched(1, 30s));
   // As a sim does: send once the learner's feedback lists (admitted) this session.
-  ASSERT_TRUE(eventually([&] { return admitted.load(); }, 30s));
-  tr->publish(transition(9, 1, 0, {1.f, 2.f}));       // wrong observation size
-  tr->publish(transition(9, 1, 0, {1.f, NAN, 2.f}));  // non-finite
-  tr->publish(transition(0, 1, 0, {1.f, 2.f, 3.f}));  // no session: not admitted
+  ASSERT_TRUE(eventually([&] { return sim.admitted.load(); }, 30s));
+  sim.tr->publish(transition(9, 1, 0, {1.f, 2.f}));       // wrong observation size
+  sim.tr->publish(transition(9, 1, 0, {1.f, NAN, 2.f}));  // non-finite
+  sim.tr->publish(transition(0, 1, 0, {1.f, 2.f, 3.f}));  // no session: not admitted
   // An invented sim session (no env spec of this run announced it): never trained on.
   for (uint32_t i = 1; i <= 20; ++i) {
     qm::msg::Transition forged = transition(7777, i, i - 1, {1.f, 2.f, 3.f});
     forged.reward(1000.f);
-    tr->publish(forged);
+    sim.tr->publish(forged);
   }
-  for (uint32_t i = 1; i <= 100; ++i) tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
-  tr->publish(transition(9, 50, 49, {1.f, 2.f, 3.f}));  // a duplicate
-  for (uint32_t i = 101; i <= 150; ++i) tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
+  for (uint32_t i = 1; i <= 100; ++i) sim.tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
+  sim.tr->publish(transition(9, 50, 49, {1.f, 2.f, 3.f}));  // a duplicate
+  for (uint32_t i = 101; i <= 150; ++i) sim.tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
   const std::string line = read_until(*learner, "learner_node stats");
   ASSERT_EQ(learner->wait(60s), 0) << line;
   const Stats l = parse_stats(line);
@@ -523,6 +550,57 @@ TEST(Graph, LearnerCountsForeignTransitionsAndKeepsTraining) {
   EXPECT_EQ(l.at("inserted"), 150u);
   EXPECT_EQ(l.at("gaps"), 0u);
   EXPECT_EQ(l.at("updates"), 50u);  // trained on after learning_starts (100)
+}
+
+// A learner listing a namespace no sim ever comes to waits learner.all_sims_wait_s for it,
+// then trains on the sim it has and says which namespace it started without.
+TEST(Graph, LearnerStartsWithoutANamespaceThatNoSimComesTo) {
+  const std::string dir = temp_dir("absent");
+  Graph g;
+  FakeSim sim(g.domain, dir + "/run");
+  Child learner(QAVATAR_LEARNER_NODE,
+                {"--params-file", learner_params(dir, 150, 0), "-p", "out:=" + dir + "/run", "-p",
+                 "learner.namespaces:=[ur5e, absent]", "-p", "learner.all_sims_wait_s:=1"},
+                g.domain, /*merge_stderr=*/true);
+  std::string log;
+  const std::string started = read_until(learner, "starting without a sim on", &log);
+  EXPECT_NE(started.find("starting without a sim on /absent (none admitted after 1 s"),
+            std::string::npos)
+      << started << log;
+  ASSERT_TRUE(eventually([&] { return sim.admitted.load(); }, 30s)) << log;
+  for (uint32_t i = 1; i <= 150; ++i) sim.tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
+  const std::string line = read_until(learner, "learner_node stats", &log);
+  ASSERT_EQ(learner.wait(60s), 0) << line << log;
+  const Stats l = parse_stats(line);
+  EXPECT_EQ(l.at("inserted"), 150u) << line;
+  EXPECT_EQ(l.at("inserted_env0"), 150u) << line;
+}
+
+// Gap repair, the learner's side: a hole in a sim's stream (51 missing) makes the learner
+// drop what follows it, ask for the hole in its feedback (resend_from), and train on the
+// re-sent transitions: every one once, no gap. The test is the sim.
+TEST(Graph, LearnerAsksForAHoleAndTrainsOnEveryTransitionOnce) {
+  const std::string dir = temp_dir("hole");
+  Graph g;
+  FakeSim sim(g.domain, dir + "/run");
+  Child learner(QAVATAR_LEARNER_NODE,
+                {"--params-file", learner_params(dir, 150, 0), "-p", "out:=" + dir + "/run"},
+                g.domain);
+  ASSERT_TRUE(eventually([&] { return sim.admitted.load(); }, 30s));
+  for (uint32_t i = 1; i <= 60; ++i)
+    if (i != 51) sim.tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
+  ASSERT_TRUE(eventually([&] { return sim.asked.load() != 0; }, 30s));
+  EXPECT_EQ(sim.asked.load(), 51u);
+  for (uint32_t i = 51; i <= 150; ++i) sim.tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
+  const std::string line = read_until(learner, "learner_node stats");
+  ASSERT_EQ(learner.wait(60s), 0) << line;
+  const Stats l = parse_stats(line);
+  EXPECT_EQ(l.at("inserted"), 150u) << line;
+  EXPECT_EQ(l.at("steps"), 150u) << line;
+  EXPECT_EQ(l.at("gaps"), 0u) << line;
+  EXPECT_EQ(l.at("holes_repaired"), 1u) << line;
+  EXPECT_EQ(l.at("out_of_order"), 9u) << line;  // 52..60, dropped while 51 was missing
+  EXPECT_EQ(l.at("duplicates"), 0u) << line;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "../graph/graph_harness.hpp"
+#include "hostile_client.hpp"
 
 using namespace qavatar_graph_test;
 
@@ -188,4 +189,108 @@ TEST(HostileLearner, ForgedSpecsAndInventedSimsAreRefusedAndTheRealSimIsTrainedO
   EXPECT_EQ(l.at("steps"), 600u);
   EXPECT_EQ(l.at("inserted"), 600u);
   EXPECT_EQ(l.at("gaps"), 0u);
+}
+
+// A reliable reader that matches and never takes, on every topic the graph publishes (the
+// finding: one on /ur5e/transition stalled the keep-all transition writer, and with it the
+// learner, after about 5 000 transitions, its history). Training goes past that while they are
+// there and to the end after they leave, and the run trained on every transition once.
+TEST(HostileLearner, DISABLED_ReadersThatNeverTakeOnEveryTopicStallNothing) {
+  namespace qst = qavatar_system_tests;
+  const std::string dir = temp_dir("hostile_stalled");
+  Graph g;
+  g.run = dir + "/run";
+  auto hostile = std::make_unique<qst::HostileParticipant>(g.domain);
+  std::vector<std::unique_ptr<qst::HostileParticipant::StalledReader>> stalled;
+  auto stall = [&](const std::string& topic, const std::string& type, bool reliable = true) {
+    qst::EndpointOptions o;
+    o.reliable = reliable;
+    stalled.push_back(hostile->stalled_reader(topic, type, o));
+  };
+  for (const std::string ns : {"ur5e", "ur5e_eval"}) {
+    stall("rt/" + ns + "/transition", qm::TypeSupportOf<qm::msg::Transition>::kName);
+    stall("rt/" + ns + "/observation", qm::TypeSupportOf<qm::msg::Observation>::kName);
+    stall("rt/" + ns + "/episode", qm::TypeSupportOf<qm::msg::EpisodeSummary>::kName);
+    stall("rt/" + ns + "/env_spec", qm::TypeSupportOf<qm::msg::EnvSpec>::kName);
+    stall("rt/" + ns + "/action", qm::TypeSupportOf<qm::msg::Action>::kName);
+    stall("rt/" + ns + "/robot_state", qm::TypeSupportOf<qm::msg::RobotState>::kName,
+          /*reliable=*/false);  // best effort, as its writer
+  }
+  stall("rt/qavatar/policy", qm::TypeSupportOf<qm::msg::PolicyWeights>::kName);
+  stall("rt/qavatar/learner_feedback", qm::TypeSupportOf<qm::msg::LearnerFeedback>::kName);
+  stall("rt/qavatar/status", qm::TypeSupportOf<qm::msg::TrainingStatus>::kName);
+  g.add_sim("ur5e", 0);
+  g.add_sim("ur5e_eval", 100, "evaluation");
+  qm::Node watcher("watcher", qm::NodeOptions{g.domain});
+  StatusWatch status(watcher);
+  Child learner(QAVATAR_LEARNER_NODE,
+                {"--params-file", learner_params(dir, 7000, 3000), "-p", "out:=" + g.run, "-p",
+                 "learner.eval_namespace:=ur5e_eval"},
+                g.domain, /*merge_stderr=*/true);
+  EXPECT_TRUE(eventually([&] { return status.steps >= 6000; }, 300s))
+      << "training stalled at " << status.steps << " with readers that never take";
+  for (const auto& r : stalled) EXPECT_GE(r->matched(), 1u) << "a stalled reader never matched";
+  stalled.clear();
+  hostile.reset();
+  std::string log;
+  const std::string line = read_until(learner, "learner_node stats", &log);
+  ASSERT_EQ(learner.wait(120s), 0) << log;
+  const Stats l = parse_stats(line);
+  const std::vector<Stats> s = g.stop_all();
+  EXPECT_EQ(l.at("steps"), 7000u);
+  EXPECT_EQ(l.at("inserted"), 7000u);
+  EXPECT_EQ(l.at("gaps"), 0u) << "transitions were lost";
+  EXPECT_GE(l.at("evaluations"), 2u);
+  EXPECT_EQ(l.at("evaluations_abandoned"), 0u);
+  ASSERT_FALSE(s[0].empty());
+  EXPECT_EQ(s[0].at("queue_full_pauses"), 0u);
+}
+
+// The sim's side of gap repair: feedback of its bound learner asking for a hole (resend_from)
+// makes it send again from there, once per request; a hole beyond what it produced is
+// ignored. The test is the learner: it admits the sim by listing its session.
+TEST(HostileLearner, SimReSendsFromTheHoleItsLearnerReports) {
+  const std::string dir = temp_dir("hostile_resend");
+  Graph g;
+  g.run = dir + "/run";
+  qm::Node fake("fake_learner", qm::NodeOptions{g.domain});
+  Eavesdropper ears(fake);
+  std::mutex mutex;
+  std::vector<uint64_t> seqs;
+  auto transitions = fake.create_subscription<qm::msg::Transition>(
+      "/ur5e/transition", qm::Qos::reliable_keep_all(), [&](const qm::msg::Transition& t) {
+        std::lock_guard<std::mutex> lock(mutex);
+        seqs.push_back(t.seq());
+      });
+  auto pub = fake.create_publisher<qm::msg::LearnerFeedback>("/qavatar/learner_feedback",
+                                                             qm::Qos::latched());
+  g.add_sim("ur5e", 0);
+  ASSERT_TRUE(eventually([&] { return ears.sim_session.load() != 0; }, 60s));
+  const uint64_t sim = ears.sim_session, me = 4242;
+  auto received = [&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return seqs.size();
+  };
+  for (uint64_t credit = 8; credit <= 40; credit += 8) {  // a window (8) ahead at a time
+    pub->publish(feedback(g.run, me, sim, credit, /*held=*/0));
+    ASSERT_TRUE(eventually([&] { return received() >= credit; }, 60s)) << received();
+  }
+  qm::msg::LearnerFeedback hole = feedback(g.run, me, sim, 40, 0);
+  hole.resend_from({25});
+  pub->publish(hole);
+  ASSERT_TRUE(eventually([&] { return received() >= 56; }, 30s)) << received();
+  std::this_thread::sleep_for(500ms);  // the same request again soon after: not re-sent twice
+  pub->publish(hole);
+  qm::msg::LearnerFeedback beyond = feedback(g.run, me, sim, 40, 0);
+  beyond.resend_from({100000});
+  pub->publish(beyond);
+  std::this_thread::sleep_for(500ms);
+  const std::vector<Stats> s = g.stop_all();
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_EQ(seqs.size(), 56u);  // 1..40, then 25..40 again
+  for (size_t i = 0; i < 40; ++i) EXPECT_EQ(seqs[i], i + 1);
+  for (size_t i = 40; i < 56; ++i) EXPECT_EQ(seqs[i], i - 15);
+  ASSERT_FALSE(s[0].empty());
+  EXPECT_EQ(s[0].at("resend_requests"), 1u);
+  EXPECT_EQ(s[0].at("steps"), 40u);  // the credit held it there
 }

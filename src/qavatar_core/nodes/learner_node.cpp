@@ -32,6 +32,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <random>
 
 #include "policy_weights.hpp"
@@ -59,12 +60,14 @@ namespace {
 
 // What the learner knows of one sim process's transition stream.
 struct Stream {
-  uint64_t last_seq = 0;      // the newest seq inserted
-  uint64_t checkpointed = 0;  // a checkpoint holds everything up to here
-  uint32_t episode = 0;       // the episode of the last transition
-  uint32_t next_step = 0;     // the step expected next within it
-  bool in_episode = false;    // false: the next transition starts an episode (step 0)
-  qc::EpisodeRecord record;   // the episode under way (not checkpointed)
+  uint64_t last_seq = 0;     // the newest seq inserted
+  uint64_t resend_from = 0;  // a hole the sim was asked to re-send from (0: none open)
+  std::chrono::steady_clock::time_point hole_since;  // when that hole was seen
+  uint64_t checkpointed = 0;                         // a checkpoint holds everything up to here
+  uint32_t episode = 0;                              // the episode of the last transition
+  uint32_t next_step = 0;                            // the step expected next within it
+  bool in_episode = false;   // false: the next transition starts an episode (step 0)
+  qc::EpisodeRecord record;  // the episode under way (not checkpointed)
 };
 using StreamKey = std::pair<uint32_t, uint64_t>;  // (env_id, session)
 
@@ -102,6 +105,7 @@ class LearnerNode {
         max_backlog_(static_cast<size_t>(p.get<int64_t>("learner.max_backlog"))),
         eval_ns_(p.get<std::string>("learner.eval_namespace")),
         eval_timeout_(p.get<double>("learner.eval_timeout_s")),
+        all_sims_wait_(p.get<double>("learner.all_sims_wait_s")),
         expected_obs_(static_cast<uint32_t>(p.get<int64_t>("learner.obs_dim"))),
         expected_act_(static_cast<uint32_t>(p.get<int64_t>("learner.act_dim"))),
         session_(random_session()) {
@@ -174,15 +178,9 @@ class LearnerNode {
   LearnerNode& operator=(const LearnerNode&) = delete;
 
   int run() {
-    log().info("waiting for a sim on /", namespaces_.front(), "/env_spec (", qconfig_.method,
-               " on ", task_, "/", robot_, ", run directory ", out_, ")");
-    qm::msg::EnvSpec spec;
-    {
-      std::unique_lock<std::mutex> lock(inbox_mutex_);
-      while (!train_spec_ && !shutdown_.requested()) inbox_wake_.wait_for(lock, 100ms);
-      if (!train_spec_) return qm::kExitSuccess;
-      spec = *train_spec_;
-    }
+    const std::optional<qm::msg::EnvSpec> first = wait_for_sims();
+    if (!first) return qm::kExitSuccess;
+    const qm::msg::EnvSpec spec = *first;
     setup(spec);
     publish_feedback();
     train();
@@ -195,8 +193,9 @@ class LearnerNode {
     line_->finish();
     std::cout << "learner_node stats steps=" << sac_->env_steps()
               << " updates=" << sac_->n_updates() << " inserted=" << inserted_
-              << " duplicates=" << duplicates_ << " gaps=" << gaps_ << " rejected=" << rejected_
-              << " not_admitted=" << not_admitted_.load()
+              << " duplicates=" << duplicates_ << " gaps=" << gaps_
+              << " holes_repaired=" << holes_repaired_ << " out_of_order=" << out_of_order_
+              << " rejected=" << rejected_ << " not_admitted=" << not_admitted_.load()
               << " rejected_specs=" << rejected_specs_.load()
               << " evaluations_abandoned=" << evaluations_abandoned_
               << " lag_skipped_updates=" << lag_skipped_ << " policy_version=" << version_
@@ -224,6 +223,38 @@ class LearnerNode {
 
  private:
   const qm::Logger& log() const { return node_->logger(); }
+
+  // Before the first step: a sim admitted on every namespace, or on at least one once
+  // learner.all_sims_wait_s has passed (a run listing several sims starts with all of them,
+  // so that the first one's data do not fill the early buffer alone; a sim that never comes
+  // does not hold the run forever). Empty on shutdown.
+  std::optional<qm::msg::EnvSpec> wait_for_sims() {
+    log().info("waiting for a sim on each of ", namespaces_.size(), " namespace(s) (/",
+               namespaces_.front(), "/env_spec", namespaces_.size() > 1 ? ", ..." : "", "; ",
+               qconfig_.method, " on ", task_, "/", robot_, ", run directory ", out_, ")");
+    const auto since = std::chrono::steady_clock::now();
+    auto waited = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+    };
+    std::unique_lock<std::mutex> lock(inbox_mutex_);
+    auto missing = [&] {
+      std::string names;
+      for (size_t i = 0; i < namespaces_.size(); ++i)
+        if (admitted_[i].empty()) names += (names.empty() ? "/" : ", /") + namespaces_[i];
+      return names;
+    };
+    while (!shutdown_.requested()) {
+      const std::string absent = missing();
+      if (train_spec_ && (absent.empty() || waited() >= all_sims_wait_)) {
+        if (!absent.empty())
+          log().warn("starting without a sim on ", absent, " (none admitted after ", all_sims_wait_,
+                     " s; it may join later)");
+        return train_spec_;
+      }
+      inbox_wake_.wait_for(lock, 100ms);
+    }
+    return std::nullopt;
+  }
 
   // DDS listener thread: the evaluation sim's spec (it only has to exist).
   void on_eval_spec(const qm::msg::EnvSpec& s) {
@@ -451,6 +482,11 @@ class LearnerNode {
       ++duplicates_;
       return;
     }
+    if (t.seq() > s.last_seq + 1 && wait_for_hole(s, t)) return;
+    if (t.seq() == s.last_seq + 1 && s.resend_from != 0) {
+      s.resend_from = 0;
+      ++holes_repaired_;
+    }
     const bool seq_gap = t.seq() != s.last_seq + 1;
     const bool id_gap =
         s.in_episode ? (t.episode() != s.episode || t.step() != s.next_step) : t.step() != 0;
@@ -498,6 +534,33 @@ class LearnerNode {
     if (s.last_seq >= granted_[{t.env_id(), t.session()}] + window_ / 2 ||
         trainer_->steps() % 64 == 0)
       publish_feedback();
+  }
+
+  // A transition after a hole in its stream (the sim's writer keeps only its newest samples,
+  // so that no reader that never takes can block it: one that the transport lost cannot be
+  // repeated by DDS). While the hole is open the transition is dropped (it comes again) and
+  // the feedback asks the sim to re-send from the hole; after kHoleTimeout without it
+  // (a sim that no longer has it) the hole is accepted as a gap. Returns whether to drop
+  // (counted as out_of_order).
+  bool wait_for_hole(Stream& s, const qm::msg::Transition& t) {
+    constexpr auto kHoleTimeout = std::chrono::seconds(10);
+    const auto now = Clock::now();
+    if (s.resend_from != s.last_seq + 1) {
+      s.resend_from = s.last_seq + 1;
+      s.hole_since = now;
+      log().warn_throttled(hole_throttle_, "env ", t.env_id(), ": transition seq ", t.seq(),
+                           " after seq ", s.last_seq, ": asking the sim to re-send from ",
+                           s.resend_from);
+      ++out_of_order_;
+      publish_feedback();
+      return true;
+    }
+    if (now - s.hole_since < kHoleTimeout) {
+      ++out_of_order_;
+      return true;
+    }
+    s.resend_from = 0;  // not re-sent in time: counted as a gap below
+    return false;
   }
 
   void evaluate() {
@@ -584,7 +647,7 @@ class LearnerNode {
     f.learner_session(session_);
     f.run(out_);
     std::vector<uint32_t> envs;
-    std::vector<uint64_t> sessions, credit, held;
+    std::vector<uint64_t> sessions, credit, held, resend;
     std::vector<StreamKey> admitted;
     {
       std::lock_guard<std::mutex> lock(inbox_mutex_);
@@ -597,12 +660,14 @@ class LearnerNode {
       const uint64_t c = paused_ ? s.last_seq : s.last_seq + window_;
       credit.push_back(c);
       held.push_back(s.checkpointed);
+      resend.push_back(s.resend_from);
       granted_[key] = s.last_seq;
     }
     f.env_ids(envs);
     f.sessions(sessions);
     f.credit_through(credit);
     f.checkpointed_through(held);
+    f.resend_from(resend);
     f.eval_request(eval_request_);
     f.eval_policy_version(eval_version_);
     f.eval_seeds(eval_seeds_);
@@ -657,6 +722,7 @@ class LearnerNode {
   const size_t max_backlog_;
   const std::string eval_ns_;
   const std::chrono::duration<double> eval_timeout_;
+  const double all_sims_wait_;                  // seconds
   const uint32_t expected_obs_, expected_act_;  // 0: the first admitted sim's
   const uint64_t session_;
   std::vector<std::string> namespaces_, sources_;
@@ -697,12 +763,13 @@ class LearnerNode {
   uint64_t version_ = 0;
   int64_t updates_since_publish_ = 0;
   uint64_t inserted_ = 0, duplicates_ = 0, gaps_ = 0, rejected_ = 0, lag_skipped_ = 0;
+  uint64_t holes_repaired_ = 0, out_of_order_ = 0;  // gap repair (wait_for_hole)
   uint64_t evaluations_ = 0, evaluations_abandoned_ = 0, eval_request_ = 0;
   std::string phase_ = "training";
   std::vector<uint64_t> eval_seeds_;
   bool paused_ = false, eval_warned_ = false;
   qm::Throttle reject_throttle_{2.0}, gap_throttle_{2.0}, lag_throttle_{2.0}, eval_throttle_{30.0},
-      spec_throttle_{2.0}, admit_throttle_{2.0};
+      spec_throttle_{2.0}, admit_throttle_{2.0}, hole_throttle_{2.0};
 };
 
 }  // namespace
@@ -734,6 +801,9 @@ int main(int argc, char** argv) {
     p.declare_range("learner.eval_timeout_s", 600.0, 1.0, 1e6,
                     "an evaluation not complete after this long is abandoned and training goes "
                     "on (a real arm's 5 episodes of 1000 steps at 20 Hz take 250 s)");
+    p.declare_range("learner.all_sims_wait_s", 30.0, 0.0, 1e6,
+                    "before the first step, how long to wait for a sim on every namespace once "
+                    "one is admitted (then training starts with those admitted)");
     p.declare_range("learner.credit_window", int64_t{8}, 1, 1e9,
                     "transitions a lockstep sim may run ahead of the learner");
     // 1: the policy node acts with the newest actor, as SAC in-process does. Measured

@@ -46,7 +46,8 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
-    <!-- reliable_keep_all: transitions. Never overwritten: a full history blocks the writer. -->
+    <!-- reliable_keep_all: transitions of a sim without the learner protocol (confirmed by DDS
+         acknowledgements). Never overwritten: a full history blocks the writer. -->
     <data_writer profile_name="qavatar_reliable_keep_all">
       <topic><historyQos><kind>KEEP_ALL</kind></historyQos></topic>
       <qos>
@@ -58,6 +59,26 @@
     </data_writer>
     <data_reader profile_name="qavatar_reliable_keep_all">
       <topic><historyQos><kind>KEEP_ALL</kind></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+    <!-- reliable_stream: transitions under the learner protocol. Keep last 1024: a reader that
+         never takes cannot block the writer; the learner repairs what it missed. -->
+    <data_writer profile_name="qavatar_reliable_stream">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="qavatar_reliable_stream">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind>
           <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time></reliability>

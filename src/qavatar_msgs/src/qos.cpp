@@ -26,6 +26,13 @@ Qos Qos::reliable_keep_all() {
   return q;
 }
 
+Qos Qos::reliable_stream() {
+  Qos q;
+  q.depth = kStreamDepth;
+  q.preset = "reliable_stream";
+  return q;
+}
+
 Qos Qos::latched() {
   Qos q;
   q.durability = Durability::kTransientLocal;
@@ -35,13 +42,14 @@ Qos Qos::latched() {
 }
 
 std::vector<std::string> Qos::preset_names() {
-  return {"sensor_data", "reliable", "reliable_keep_all", "latched"};
+  return {"sensor_data", "reliable", "reliable_keep_all", "reliable_stream", "latched"};
 }
 
 Qos Qos::from_name(const std::string& name) {
   if (name == "sensor_data") return sensor_data();
   if (name == "reliable") return reliable();
   if (name == "reliable_keep_all") return reliable_keep_all();
+  if (name == "reliable_stream") return reliable_stream();
   if (name == "latched") return latched();
   const std::string prefix = "profile:";
   if (name.compare(0, prefix.size(), prefix) == 0 && name.size() > prefix.size()) {

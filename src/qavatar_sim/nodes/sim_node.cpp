@@ -30,15 +30,17 @@
 //            carries this process's random session and a sequence number; it leaves the queue
 //            only when the learner's feedback says a checkpoint holds it, everything still
 //            held is re-sent to a restarted learner, and in lockstep a step waits for the
-//            learner's credit. The sim binds to one learner (docs/node_graph.md, "Admission"):
-//            the first of its `run` whose feedback lists this sim's session (it admitted our
-//            env_spec); transitions are sent only when bound, feedback of other runs or other
-//            learner sessions is counted and ignored while the bound learner is heard (a
-//            restarted learner re-binds once it has been silent learner_timeout_s), and
-//            credit or acknowledgements beyond what this sim produced are counted and ignored.
-//            role:=evaluation publishes no transitions and runs the
-//            learner's evaluation requests (episodes flagged evaluation, given seeds, weights
-//            of at least the requested version). /<ns>/env_spec (latched) says what runs here.
+//            learner's credit. The transition writer then keeps only its newest samples
+//            (reliable_stream), so no reader that never takes can block it; a hole the
+//            learner reports (resend_from) is sent again from the queue. The sim binds to one
+//            learner (docs/node_graph.md, "Admission"): the first of its `run` whose feedback lists
+//            this sim's session (it admitted our env_spec); transitions are sent only when bound,
+//            feedback of other runs or other learner sessions is counted and ignored while the
+//            bound learner is heard (a restarted learner re-binds once it has been silent
+//            learner_timeout_s), and credit or acknowledgements beyond what this sim produced are
+//            counted and ignored. role:=evaluation publishes no transitions and runs the learner's
+//            evaluation requests (episodes flagged evaluation, given seeds, weights of at least the
+//            requested version). /<ns>/env_spec (latched) says what runs here.
 // Stops on SIGINT/SIGTERM (exit 0), after `episodes` episodes when > 0 (exit 0), and exits 2 on
 // bad parameters. Prints "sim_node ready" and, at the end, one "sim_node stats ..." line on stdout.
 #include <algorithm>
@@ -163,8 +165,12 @@ class SimNode {
                                                               qm::Qos::sensor_data());
     obs_pub_ =
         node_->create_publisher<qm::msg::Observation>(prefix + "/observation", qm::Qos::reliable());
-    transition_pub_ = node_->create_publisher<qm::msg::Transition>(prefix + "/transition",
-                                                                   qm::Qos::reliable_keep_all());
+    // Under the learner protocol the queue is the retransmission buffer and the learner
+    // repairs holes, so the writer keeps only its newest samples and no reader that never
+    // takes can block it; without it, DDS acknowledgements confirm delivery: keep all.
+    transition_pub_ = node_->create_publisher<qm::msg::Transition>(
+        prefix + "/transition",
+        learner_protocol_ ? qm::Qos::reliable_stream() : qm::Qos::reliable_keep_all());
     episode_pub_ =
         node_->create_publisher<qm::msg::EpisodeSummary>(prefix + "/episode", qm::Qos::reliable());
     if (evaluation_role_ && !lockstep_)
@@ -245,7 +251,9 @@ class SimNode {
       other_publishers = std::max(other_publishers, w.other_writers);
     }
     if (queue_.size() > 0) {
-      log().warn(queue_.size(), " transition(s) still queued at exit (no reader took them)");
+      log().warn(queue_.size(), " transition(s) still queued at exit (",
+                 learner_protocol_ ? "no learner checkpoint holds them" : "no reader took them",
+                 ")");
     }
     std::cout << "sim_node stats steps=" << c_.steps << " episodes=" << c_.episodes
               << " watchdog_holds=" << c_.watchdog_holds
@@ -272,7 +280,8 @@ class SimNode {
               << " feedback_foreign=" << feedback_foreign_
               << " feedback_other_learner=" << feedback_other_learner_
               << " feedback_implausible=" << feedback_implausible_
-              << " evaluations=" << c_.evaluations << " session=" << session_ << std::endl;
+              << " resend_requests=" << resend_requests_ << " evaluations=" << c_.evaluations
+              << " session=" << session_ << std::endl;
     log().info("stopped after ", c_.steps, " steps, ", c_.episodes, " episodes",
                shutdown_.signal_number() ? " (signal)" : "");
     return qm::kExitSuccess;
@@ -510,6 +519,7 @@ class SimNode {
       } else {
         credit_through_ = std::max(credit_through_, credit);
         queue_.release_through(held);
+        if (ours < f.resend_from().size()) resend_on_request(f.resend_from()[ours], now);
       }
     }
     if (evaluation_role_ && f.eval_request() > eval_request_seen_) {
@@ -525,6 +535,23 @@ class SimNode {
       }
     }
     wake_.notify_all();
+  }
+
+  // Gap repair (mutex_ held): our learner missed transition `from` (the transition writer
+  // keeps only its newest samples, so that no reader that never takes can stall it; the queue
+  // still holds everything no checkpoint has): send again from there. Once per hole, and
+  // again if the hole is still open after kResendRetry (what was re-sent was lost as well).
+  void resend_on_request(uint64_t from, Clock::time_point now) {
+    constexpr auto kResendRetry = 2s;
+    if (from == 0 || from > produced_) return;
+    if (from == resend_from_ && now - resend_at_ < kResendRetry) return;
+    resend_from_ = from;
+    resend_at_ = now;
+    ++resend_requests_;
+    const size_t n = queue_.requeue_from(from);
+    transitions_resent_ += n;
+    log().warn_throttled(resend_throttle_, "the learner missed transition ", from, ": re-sending ",
+                         n, " (", resend_requests_, " request(s) so far)");
   }
 
   // Whether this step may be taken now; when not, robot_state goes on and the caller waits.
@@ -907,6 +934,8 @@ class SimNode {
   Clock::time_point learner_heard_;  // its last feedback
   uint64_t feedback_foreign_ = 0, feedback_other_learner_ = 0, feedback_implausible_ = 0;
   uint64_t learner_restarts_in_callback_ = 0;
+  uint64_t resend_from_ = 0, resend_requests_ = 0;  // the last hole the learner reported
+  Clock::time_point resend_at_;                     // when it was handled
   uint64_t eval_request_seen_ = 0, eval_version_ = 0;
   uint64_t eval_min_version_ = 0;
   std::vector<uint64_t> eval_seeds_;  // of a request not started yet
@@ -919,7 +948,8 @@ class SimNode {
   Counters c_;
   qm::Throttle wait_throttle_{2.0}, stale_throttle_{2.0}, watchdog_throttle_{2.0},
       reject_throttle_{2.0}, obs_throttle_{2.0}, transition_throttle_{2.0}, queue_throttle_{2.0},
-      requeue_throttle_{2.0}, wrong_env_throttle_{2.0}, feedback_throttle_{2.0};
+      requeue_throttle_{2.0}, wrong_env_throttle_{2.0}, feedback_throttle_{2.0},
+      resend_throttle_{2.0};
 };
 
 }  // namespace

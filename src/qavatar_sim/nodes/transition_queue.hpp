@@ -8,7 +8,8 @@
 //   queued     not sent, or to be sent again;
 //   in flight  sent, awaiting confirmation.
 // release_through(seq) frees confirmed entries; requeue_in_flight() turns every unconfirmed
-// entry back into queued (a consumer went away before confirming). Today the confirmation is
+// entry back into queued (a consumer went away before confirming), requeue_from(seq) those
+// from seq on (a consumer missed seq). Today the confirmation is
 // the DDS acknowledgement of every matched reader; an application-level acknowledgement (the
 // learner confirms what its checkpoint holds, and after a learner restart requeue_in_flight()
 // re-sends the rest) plugs into the same two calls.
@@ -51,18 +52,20 @@ class TransitionQueue {
     std::vector<std::pair<uint64_t, Item>> out;
     while (in_flight_ < entries_.size() && out.size() < max) {
       const Entry& e = entries_[in_flight_++];
+      sent_through_ = std::max(sent_through_, e.seq);
       out.emplace_back(e.seq, e.item);
     }
     return out;
   }
 
-  // Confirmed delivery of every entry up to `seq`: frees them.
+  // Confirmed delivery of every entry up to `seq`: frees them (only entries sent at least
+  // once; one queued again for re-sending is released as well).
   void release_through(uint64_t seq) {
     std::lock_guard<std::mutex> lock(mutex_);
-    while (!entries_.empty() && entries_.front().seq <= seq && in_flight_ > 0) {
+    while (!entries_.empty() && entries_.front().seq <= std::min(seq, sent_through_)) {
       bytes_ -= entries_.front().bytes;
       entries_.pop_front();
-      --in_flight_;
+      if (in_flight_ > 0) --in_flight_;
     }
   }
 
@@ -71,6 +74,18 @@ class TransitionQueue {
     std::lock_guard<std::mutex> lock(mutex_);
     const size_t n = in_flight_;
     in_flight_ = 0;
+    if (n > 0) wake_.notify_all();
+    return n;
+  }
+
+  // The in-flight entries from `seq` on become queued again (a consumer reported a hole at
+  // `seq`): they are re-sent, those before stay in flight. Returns how many.
+  size_t requeue_from(uint64_t seq) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    size_t first = 0;
+    while (first < in_flight_ && entries_[first].seq < seq) ++first;
+    const size_t n = in_flight_ - first;
+    in_flight_ = first;
     if (n > 0) wake_.notify_all();
     return n;
   }
@@ -112,6 +127,7 @@ class TransitionQueue {
   size_t bytes_ = 0;
   size_t peak_bytes_ = 0;
   uint64_t last_seq_ = 0;
+  uint64_t sent_through_ = 0;  // the highest seq ever taken for sending
 };
 
 }  // namespace qavatar_sim

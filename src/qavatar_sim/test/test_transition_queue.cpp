@@ -61,3 +61,22 @@ TEST(TransitionQueue, OnlyConfirmedEntriesLeaveAndUnconfirmedOnesAreSentAgain) {
   EXPECT_EQ(q.bytes(), 0u);
   EXPECT_FALSE(q.full_for(68));
 }
+
+TEST(TransitionQueue, AHoleIsResentFromItsSeqOnAndWhatCameBeforeStaysInFlight) {
+  TransitionQueue<std::string> q(1000, &size_of);
+  for (char c : {'a', 'b', 'c', 'd', 'e'}) {
+    std::string s = item(c);
+    q.push(std::move(s));
+  }
+  ASSERT_EQ(q.take_for_sending(4, 0ms).size(), 4u);  // a..d in flight, e queued
+  EXPECT_EQ(q.requeue_from(3), 2u);                  // the consumer missed c: c and d again
+  auto again = q.take_for_sending(10, 0ms);
+  ASSERT_EQ(again.size(), 3u);
+  EXPECT_EQ(again[0].first, 3u);
+  EXPECT_EQ(again[0].second, item('c'));
+  EXPECT_EQ(again[2].second, item('e'));
+  EXPECT_EQ(q.requeue_from(9), 0u);  // beyond everything sent: nothing to re-send
+  EXPECT_EQ(q.requeue_from(1), 5u);  // from the oldest held entry on
+  q.release_through(2);              // still releasable after a requeue: a and b leave
+  EXPECT_EQ(q.size(), 3u);
+}

@@ -35,10 +35,17 @@ struct Qos {
   // Data that must never be lost (transitions): reliable, keep all; a full history blocks the
   // publisher (back-pressure) instead of overwriting.
   static Qos reliable_keep_all();
+  // A lossless stream whose writer never blocks (transitions under the learner protocol):
+  // reliable, keep last kStreamDepth. A reader that never takes cannot stall the writer, as
+  // it can with keep all; the oldest sample is overwritten instead, and the application
+  // repairs what its reader missed (the learner asks the sim to re-send: docs/node_graph.md).
+  static Qos reliable_stream();
+  static constexpr int32_t kStreamDepth = 1024;
   // Latched state (policy weights): reliable, transient local, keep last 1; late joiners get
   // the last sample.
   static Qos latched();
-  // A preset by name ("sensor_data", "reliable", "reliable_keep_all", "latched"), or
+  // A preset by name ("sensor_data", "reliable", "reliable_keep_all", "reliable_stream",
+  // "latched"), or
   // "profile:<name>" for a profile of the loaded XML file; throws ConfigError naming the
   // unknown name and the known ones.
   static Qos from_name(const std::string& name);

@@ -130,6 +130,7 @@ void describe(FieldWriter& w, const msg::LearnerFeedback& m) {
   w.field("sessions", m.sessions());
   w.field("credit_through", m.credit_through());
   w.field("checkpointed_through", m.checkpointed_through());
+  w.field("resend_from", m.resend_from());
   w.field("eval_request", m.eval_request());
   w.field("eval_policy_version", m.eval_policy_version());
   w.field("eval_seeds", m.eval_seeds());
