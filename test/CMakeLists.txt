@@ -98,6 +98,9 @@ if(BUILD_TESTING)
     set_tests_properties(${name} PROPERTIES TIMEOUT 600 RESOURCE_LOCK timing)
   endforeach()
   target_link_libraries(test_hostile_learner PRIVATE hostile_client)  # readers that never take
+  # Four graph runs, one of which may wait out the DDS watchdog (30 s) and a respawn; under ASan
+  # each runs several times slower.
+  set_tests_properties(test_hostile_learner PROPERTIES TIMEOUT 900)
   set_tests_properties(test_hostile_sim_node PROPERTIES TIMEOUT 600 RESOURCE_LOCK timing)
 
   # sim_node's ros2_control arm face (docs/real_arm.md): driver-check, the loop with
@@ -125,6 +128,7 @@ if(BUILD_TESTING)
   # qavatar_bringup installs no CMake config, so colcon puts only its bin/ on PATH.
   find_program(QAVATAR_CLI qavatar REQUIRED)
   target_compile_definitions(test_graph PRIVATE QAVATAR_CLI="${QAVATAR_CLI}")
+  target_compile_definitions(test_hostile_learner PRIVATE QAVATAR_CLI="${QAVATAR_CLI}")
   add_executable(launch_test_node launch/launch_test_node.cpp)
   target_compile_options(launch_test_node PRIVATE -Wall -Wextra -Wpedantic)
   add_executable(test_launcher launch/test_launcher.cpp)

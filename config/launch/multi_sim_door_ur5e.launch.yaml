@@ -11,6 +11,8 @@ launch:
     exec: sim_node
     name: sim_0
     namespace: ur5e_0
+    respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
+    respawn_delay: 2
     param:
     - {name: run, value: $(var out)}   # the learner admits the sims of its own run
     - from: $(dirname)/../graph_door_ur5e.yaml
@@ -21,6 +23,8 @@ launch:
     exec: policy_node
     name: policy_0
     namespace: ur5e_0
+    respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
+    respawn_delay: 2
     param:
     - {name: seed, value: $(var seed)}
 - node:
@@ -28,6 +32,8 @@ launch:
     exec: sim_node
     name: sim_1
     namespace: ur5e_1
+    respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
+    respawn_delay: 2
     param:
     - {name: run, value: $(var out)}   # the learner admits the sims of its own run
     - from: $(dirname)/../graph_door_ur5e.yaml
@@ -38,6 +44,8 @@ launch:
     exec: policy_node
     name: policy_1
     namespace: ur5e_1
+    respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
+    respawn_delay: 2
     param:
     - {name: seed, value: "1$(var seed)"}
 - node:
@@ -45,6 +53,8 @@ launch:
     exec: sim_node
     name: eval_sim
     namespace: ur5e_eval
+    respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
+    respawn_delay: 2
     param:
     - {name: run, value: $(var out)}   # the learner admits the sims of its own run
     - from: $(dirname)/../graph_door_ur5e.yaml
@@ -55,6 +65,8 @@ launch:
     exec: policy_node
     name: eval_policy
     namespace: ur5e_eval
+    respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
+    respawn_delay: 2
     param:
     - {name: mode, value: deploy}
 - node:

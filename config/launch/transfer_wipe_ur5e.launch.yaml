@@ -15,6 +15,8 @@ launch:
     exec: sim_node
     name: sim
     namespace: ur5e
+    respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
+    respawn_delay: 2
     param:
     - {name: run, value: $(var out)}   # the learner admits the sims of its own run
     - from: $(dirname)/../graph_$(var task)_ur5e.yaml
@@ -24,6 +26,8 @@ launch:
     exec: policy_node
     name: policy
     namespace: ur5e
+    respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
+    respawn_delay: 2
     param:
     - from: $(dirname)/../graph_$(var task)_ur5e.yaml
     - {name: seed, value: $(var seed)}
@@ -32,6 +36,8 @@ launch:
     exec: sim_node
     name: eval_sim
     namespace: ur5e_eval
+    respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
+    respawn_delay: 2
     param:
     - {name: run, value: $(var out)}   # the learner admits the sims of its own run
     - from: $(dirname)/../graph_$(var task)_ur5e.yaml
@@ -42,6 +48,8 @@ launch:
     exec: policy_node
     name: eval_policy
     namespace: ur5e_eval
+    respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
+    respawn_delay: 2
     param:
     - {name: mode, value: deploy}
 - node:

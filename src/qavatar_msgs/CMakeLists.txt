@@ -118,6 +118,7 @@ set_target_properties(qavatar_msgs_types PROPERTIES EXPORT_NAME types)
 # --- base: what every executable shares, without DDS (errors and exit codes, logging,
 # parameters, signals). Libraries that must not know DDS (qavatar_core, qavatar_sim) use it.
 add_library(qavatar_msgs_base
+  src/call_watchdog.cpp
   src/errors.cpp
   src/logging.cpp
   src/parameters.cpp
@@ -214,7 +215,7 @@ if(BUILD_TESTING)
   target_link_libraries(msgs_test_peer PRIVATE qavatar_msgs_runtime)
   target_compile_options(msgs_test_peer PRIVATE ${QAVATAR_WARNINGS})
   foreach(t test_serialization test_ros2_types test_parameters test_pubsub test_multiprocess test_qos
-            test_logging)
+            test_logging test_call_watchdog)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE qavatar_msgs_runtime GTest::gtest_main)
     target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})

@@ -24,6 +24,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "qavatar_msgs/call_watchdog.hpp"
 #include "qavatar_msgs/errors.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
@@ -221,6 +222,8 @@ struct NodeImpl {
   std::mutex mutex;
   std::map<std::string, fdds::TypeSupport> types;
   std::map<std::string, std::pair<fdds::Topic*, int>> topics;  // name -> topic, users
+  // Every writer call into DDS runs under it (NodeOptions::dds_call_timeout_s).
+  std::unique_ptr<CallWatchdog> watchdog;
 
   explicit NodeImpl(const std::string& n) : name(n), logger(n) {}
 
@@ -377,28 +380,32 @@ class DdsWriter final : public Writer, public fdds::DataWriterListener {
   }
   void attach(fdds::DataWriter* writer) { writer_ = writer; }
   bool write(const void* sample) override {
+    const auto call = node_->watchdog->watch(publish_call_);
     // Fast DDS's write takes void*, but does not modify the sample.
     return writer_->write(const_cast<void*>(sample));
   }
-  size_t matched() const override {
-    fdds::PublicationMatchedStatus status;
-    writer_->get_publication_matched_status(status);
-    return static_cast<size_t>(status.current_count);
-  }
+  size_t matched() const override { return static_cast<size_t>(matched_status().current_count); }
   bool wait_for_acknowledgments(std::chrono::duration<double> timeout) override {
+    const auto call = node_->watchdog->watch(ack_call_);
     return writer_->wait_for_acknowledgments(to_dds_duration(timeout.count())) ==
            ReturnCode_t::RETCODE_OK;
   }
   WriterStats stats() const override {
     WriterStats s;
-    fdds::PublicationMatchedStatus status;
-    writer_->get_publication_matched_status(status);
+    const fdds::PublicationMatchedStatus status = matched_status();
     s.readers_lost = static_cast<uint64_t>(std::max(0, status.total_count - status.current_count));
     s.incompatible_qos = incompatible_qos_;
     s.other_writers = node_->other_writers(topic_->get_name());
     return s;
   }
   const std::string& topic() const override { return ros_topic_; }
+
+  fdds::PublicationMatchedStatus matched_status() const {
+    const auto call = node_->watchdog->watch(status_call_);
+    fdds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status;
+  }
 
   void on_offered_incompatible_qos(fdds::DataWriter*,
                                    const fdds::OfferedIncompatibleQosStatus& status) override {
@@ -411,6 +418,10 @@ class DdsWriter final : public Writer, public fdds::DataWriterListener {
  private:
   std::shared_ptr<NodeImpl> node_;
   std::string ros_topic_;
+  // What the watchdog names when one of these calls hangs.
+  const std::string publish_call_ = "publish on " + ros_topic_,
+                    status_call_ = "status of the writer of " + ros_topic_,
+                    ack_call_ = "waiting for acknowledgements on " + ros_topic_;
   fdds::Topic* topic_;
   fdds::DataWriter* writer_ = nullptr;
   std::atomic<uint64_t> incompatible_qos_{0};
@@ -544,6 +555,18 @@ class DdsReader final : public Reader, public fdds::DataReaderListener {
 
 Node::Node(const std::string& name, const NodeOptions& options)
     : impl_(std::make_shared<detail::NodeImpl>(name)) {
+  // Fast DDS 2.9 can deadlock in a writer when a reader leaves (call_watchdog.hpp): nothing in
+  // the process can recover, and an orderly exit would block on the same locks.
+  const Logger* log = &impl_->logger;
+  impl_->watchdog = std::make_unique<CallWatchdog>(
+      std::chrono::duration<double>(options.dds_call_timeout_s),
+      [log](const std::string& what, double seconds) {
+        log->error("a DDS call (", what, ") has not returned for ", static_cast<int>(seconds),
+                   " s: Fast DDS deadlocked (a known 2.9 bug when a reader leaves); exiting with "
+                   "code ",
+                   kExitDdsHung, " so that a launcher can respawn this node");
+        std::_Exit(kExitDdsHung);
+      });
   impl_->domain_id = options.domain_id >= 0 ? options.domain_id : domain_id_from_environment();
   if (impl_->domain_id > 232) {
     throw ConfigError("domain id " + std::to_string(impl_->domain_id) + " is not in 0..232");

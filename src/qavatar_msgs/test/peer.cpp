@@ -27,7 +27,9 @@ int main(int argc, char** argv) {
       std::cout << params.help();
       return 0;
     }
-    qm::Node node("msgs_test_peer", {-1, params.get<std::string>("qos_profiles_file")});
+    qm::NodeOptions options{-1, params.get<std::string>("qos_profiles_file")};
+    options.dds_call_timeout_s = 0;  // it waits up to 60 s for acknowledgements, on purpose
+    qm::Node node("msgs_test_peer", options);
     const auto count = static_cast<uint32_t>(params.get<int64_t>("count"));
     if (params.get<std::string>("mode") == "transitions") {
       auto pub = node.create_publisher<qm::msg::Transition>(

@@ -16,6 +16,7 @@ class ConfigError : public std::runtime_error {
 constexpr int kExitSuccess = 0;
 constexpr int kExitFailure = 1;  // runtime failure (e.g. a DDS entity could not be created)
 constexpr int kExitUsage = 2;    // usage or configuration error
+constexpr int kExitDdsHung = 3;  // a DDS call never returned (call_watchdog.hpp): respawn me
 
 // Runs `body` and maps exceptions to exit codes: ConfigError -> 2, any other -> 1.
 // Prints one line "<program>: error: <what>" to stderr for either.

@@ -32,6 +32,10 @@ struct NodeOptions {
   // a process killed with -9 can leave a restarted peer matched but deaf (Fast DDS 2.9), so
   // the default does not use them (src/qavatar_msgs/README.md, "Transport").
   std::string transport;
+  // A call into DDS by one of this node's writers (publish, its status, waiting for
+  // acknowledgements) running longer than this means Fast DDS deadlocked (call_watchdog.hpp):
+  // the node logs it and exits with kExitDdsHung (3) so that a launcher respawns it. 0: never.
+  double dds_call_timeout_s = 30.0;
 };
 
 // What a subscription accepted and rejected, each drop class on its own (all since creation).
