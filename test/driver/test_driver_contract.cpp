@@ -23,16 +23,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// Reads lines until one starts with `prefix` (returned; "" at end of output), keeping the
-// others in `*seen`.
-std::string read_until(Child& c, const std::string& prefix, std::string* seen = nullptr) {
-  for (std::string line = c.read_line(); !line.empty(); line = c.read_line()) {
-    if (line.rfind(prefix, 0) == 0) return line;
-    if (seen != nullptr) *seen += line + "\n";
-  }
-  return "";
-}
-
 std::unique_ptr<Child> start(const char* exe, const std::vector<std::string>& params, int domain,
                              const std::string& ready) {
   std::vector<std::string> args;
@@ -41,14 +31,14 @@ std::unique_ptr<Child> start(const char* exe, const std::vector<std::string>& pa
     args.push_back(p);
   }
   auto c = std::make_unique<Child>(exe, args, domain);
-  EXPECT_EQ(read_until(*c, ready), ready);
+  EXPECT_EQ(c->read_until(ready), ready);
   return c;
 }
 
 // SIGINT, then the node's stats line; fails the test when it does not exit 0.
 std::map<std::string, uint64_t> stop(Child& node, const std::string& name) {
   node.signal(SIGINT);
-  const std::string line = read_until(node, name + " stats");
+  const std::string line = node.read_until(name + " stats");
   EXPECT_EQ(node.wait(20s), 0) << line;
   return parse_stats(line);
 }

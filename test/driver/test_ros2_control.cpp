@@ -22,13 +22,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-std::string read_until(Child& c, const std::string& prefix) {
-  for (std::string line = c.read_line(); !line.empty(); line = c.read_line()) {
-    if (line.rfind(prefix, 0) == 0) return line;
-  }
-  return "";
-}
-
 std::vector<std::string> with_params(const std::vector<std::string>& params) {
   std::vector<std::string> args;
   for (const auto& p : params) {
@@ -41,13 +34,13 @@ std::vector<std::string> with_params(const std::vector<std::string>& params) {
 std::unique_ptr<Child> start(const char* exe, const std::vector<std::string>& params, int domain,
                              const std::string& ready) {
   auto c = std::make_unique<Child>(exe, with_params(params), domain);
-  EXPECT_EQ(read_until(*c, ready), ready);
+  EXPECT_EQ(c->read_until(ready), ready);
   return c;
 }
 
 std::map<std::string, uint64_t> stop(Child& node, const std::string& name) {
   node.signal(SIGINT);
-  const std::string line = read_until(node, name + " stats");
+  const std::string line = node.read_until(name + " stats");
   EXPECT_EQ(node.wait(20s), 0) << line;
   return parse_stats(line);
 }

@@ -39,16 +39,6 @@ inline bool eventually(const std::function<bool()>& ok, std::chrono::duration<do
   return ok();
 }
 
-// Reads lines until one starts with `prefix` (returned; "" at end of output); the others are
-// appended to `*seen` when given.
-inline std::string read_until(Child& c, const std::string& prefix, std::string* seen = nullptr) {
-  for (std::string line = c.read_line(); !line.empty(); line = c.read_line()) {
-    if (line.find(prefix) != std::string::npos) return line;
-    if (seen != nullptr) *seen += line + "\n";
-  }
-  return "";
-}
-
 inline std::vector<std::string> with_params(const std::vector<std::string>& params) {
   std::vector<std::string> args;
   for (const auto& p : params) {
@@ -107,7 +97,7 @@ struct Graph {
     }
     for (auto* group : {&sims, &policies}) {
       for (auto& c : *group) {
-        const std::string line = read_until(*c, " stats ");
+        const std::string line = c->read_until_containing(" stats ");
         EXPECT_EQ(c->wait(30s), 0) << line;
         out.push_back(parse_stats(line));
       }

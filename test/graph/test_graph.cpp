@@ -48,7 +48,7 @@ TEST(Graph, SimPolicyLearnerTrainEvaluateAndWriteTheRunDirectory) {
       std::vector<std::string>{"--params-file", learner_params(dir, 2000, 1000), "-p",
                                "out:=" + dir + "/run", "-p", "learner.eval_namespace:=ur5e_eval"},
       g.domain);
-  const std::string line = read_until(*learner, "learner_node stats");
+  const std::string line = learner->read_until_containing("learner_node stats");
   ASSERT_EQ(learner->wait(60s), 0) << line;
   const Stats l = parse_stats(line);
   const std::vector<Stats> s = g.stop_all();  // sim, eval sim, policy, eval policy
@@ -216,9 +216,10 @@ TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
   g.add_sim("ur5e_b", 1);
   // Both sims and both policy nodes up before the learner: on a loaded machine a policy node
   // that starts late leaves its sim without actions for the whole 2000-step run.
-  for (auto& sim : g.sims) ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  for (auto& sim : g.sims)
+    ASSERT_EQ(sim->read_until_containing("sim_node ready"), "sim_node ready");
   for (auto& policy : g.policies)
-    ASSERT_EQ(read_until(*policy, "policy_node ready"), "policy_node ready");
+    ASSERT_EQ(policy->read_until_containing("policy_node ready"), "policy_node ready");
   auto learner = std::make_unique<Child>(
       QAVATAR_LEARNER_NODE,
       std::vector<std::string>{"--params-file", learner_params(dir, 2000, 0), "-p",
@@ -228,7 +229,7 @@ TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
   // It waits for a sim on each namespace before its first step (learner.all_sims_wait_s):
   // on a fast machine the first one admitted could otherwise feed the whole run alone.
   std::string log;
-  const std::string line = read_until(*learner, "learner_node stats", &log);
+  const std::string line = learner->read_until_containing("learner_node stats", &log);
   ASSERT_EQ(learner->wait(60s), 0) << line;
   EXPECT_EQ(log.find("starting without a sim"), std::string::npos) << log;
   const Stats l = parse_stats(line);
@@ -293,7 +294,7 @@ TEST(Graph, LearnerKilledWithSigkillResumesAndNoTransitionIsLost) {
   auto resumed = std::make_unique<Child>(QAVATAR_LEARNER_NODE, again, g.domain,
                                          /*merge_stderr=*/true);
   std::string log;
-  const std::string line = read_until(*resumed, "learner_node stats", &log);
+  const std::string line = resumed->read_until_containing("learner_node stats", &log);
   ASSERT_EQ(resumed->wait(60s), 0) << log;
   const Stats l = parse_stats(line);
   const std::vector<Stats> s = g.stop_all();
@@ -361,7 +362,7 @@ TEST(Graph, RestartedPolicyNodeGetsTheLatestWeightsAndBadInputIsCounted) {
     auto policy =
         std::make_unique<Child>(QAVATAR_POLICY_NODE, with_params({"namespace:=ns", "mode:=deploy"}),
                                 g.domain, /*merge_stderr=*/round == 1);
-    ASSERT_EQ(read_until(*policy, "policy_node ready"), "policy_node ready");
+    ASSERT_EQ(policy->read_until_containing("policy_node ready"), "policy_node ready");
     ASSERT_TRUE(obs->wait_for_matched(1, 20s));
     ASSERT_TRUE(sub->wait_for_matched(1, 20s));
     // Deploy mode holds until weights arrive; the latched ones arrive without a republish.
@@ -397,7 +398,7 @@ TEST(Graph, RestartedPolicyNodeGetsTheLatestWeightsAndBadInputIsCounted) {
       // after the log throttle's 2 s so that its rejection is logged.
       ASSERT_TRUE(weights->publish(*w));
       const std::string v = std::to_string(w->version());
-      ASSERT_NE(read_until(*policy, "rejected policy weights version " + v), "") << v;
+      ASSERT_NE(policy->read_until_containing("rejected policy weights version " + v), "") << v;
       std::this_thread::sleep_for(2100ms);
     }
     obs->publish(observation(0, 1, {0.1f, 0.2f}));
@@ -420,7 +421,7 @@ TEST(Graph, RestartedPolicyNodeGetsTheLatestWeightsAndBadInputIsCounted) {
       EXPECT_EQ(actions.back().policy_version(), 7u);  // the bad weights were not taken
     }
     policy->signal(SIGINT);
-    const Stats p = parse_stats(read_until(*policy, "policy_node stats"));
+    const Stats p = parse_stats(policy->read_until_containing("policy_node stats"));
     EXPECT_EQ(policy->wait(20s), 0);
     EXPECT_EQ(p.at("rejected_weights"), 3u);
     EXPECT_EQ(p.at("rejected_observations"), 2u);
@@ -450,7 +451,7 @@ TEST(Graph, LearnerRefusesAnEnvSpecOfImpossibleSizes) {
                 domain,
                 /*merge_stderr=*/true);
   std::string log;
-  const std::string line = read_until(learner, "rejected an env spec of env 0", &log);
+  const std::string line = learner.read_until_containing("rejected an env spec of env 0", &log);
   ASSERT_NE(line.find("obs_dim 1048576, expected 1..65536"), std::string::npos) << line << log;
   learner.signal(SIGINT);
   EXPECT_EQ(learner.wait(30s), 0);  // stopped while waiting for a sim: nothing was set up
@@ -540,7 +541,7 @@ TEST(Graph, LearnerCountsForeignTransitionsAndKeepsTraining) {
   for (uint32_t i = 1; i <= 100; ++i) sim.tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
   sim.tr->publish(transition(9, 50, 49, {1.f, 2.f, 3.f}));  // a duplicate
   for (uint32_t i = 101; i <= 150; ++i) sim.tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
-  const std::string line = read_until(*learner, "learner_node stats");
+  const std::string line = learner->read_until_containing("learner_node stats");
   ASSERT_EQ(learner->wait(60s), 0) << line;
   const Stats l = parse_stats(line);
   EXPECT_EQ(l.at("rejected"), 2u);
@@ -563,13 +564,13 @@ TEST(Graph, LearnerStartsWithoutANamespaceThatNoSimComesTo) {
                  "learner.namespaces:=[ur5e, absent]", "-p", "learner.all_sims_wait_s:=1"},
                 g.domain, /*merge_stderr=*/true);
   std::string log;
-  const std::string started = read_until(learner, "starting without a sim on", &log);
+  const std::string started = learner.read_until_containing("starting without a sim on", &log);
   EXPECT_NE(started.find("starting without a sim on /absent (none admitted after 1 s"),
             std::string::npos)
       << started << log;
   ASSERT_TRUE(eventually([&] { return sim.admitted.load(); }, 30s)) << log;
   for (uint32_t i = 1; i <= 150; ++i) sim.tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
-  const std::string line = read_until(learner, "learner_node stats", &log);
+  const std::string line = learner.read_until_containing("learner_node stats", &log);
   ASSERT_EQ(learner.wait(60s), 0) << line << log;
   const Stats l = parse_stats(line);
   EXPECT_EQ(l.at("inserted"), 150u) << line;
@@ -592,7 +593,7 @@ TEST(Graph, LearnerAsksForAHoleAndTrainsOnEveryTransitionOnce) {
   ASSERT_TRUE(eventually([&] { return sim.asked.load() != 0; }, 30s));
   EXPECT_EQ(sim.asked.load(), 51u);
   for (uint32_t i = 51; i <= 150; ++i) sim.tr->publish(transition(9, i, i - 1, {1.f, 2.f, 3.f}));
-  const std::string line = read_until(learner, "learner_node stats");
+  const std::string line = learner.read_until_containing("learner_node stats");
   ASSERT_EQ(learner.wait(60s), 0) << line;
   const Stats l = parse_stats(line);
   EXPECT_EQ(l.at("inserted"), 150u) << line;

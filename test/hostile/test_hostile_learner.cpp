@@ -103,7 +103,7 @@ TEST(HostileLearner, ForgedFeedbackIsIgnoredTrainingGoesOnAndAKillLosesNothing) 
   auto resumed =
       std::make_unique<Child>(QAVATAR_LEARNER_NODE, again, g.domain, /*merge_stderr=*/true);
   std::string log;
-  const std::string line = read_until(*resumed, "learner_node stats", &log);
+  const std::string line = resumed->read_until_containing("learner_node stats", &log);
   ASSERT_EQ(resumed->wait(120s), 0) << log;
   const Stats l = parse_stats(line);
   const std::vector<Stats> s = g.stop_all();
@@ -176,7 +176,7 @@ TEST(HostileLearner, ForgedSpecsAndInventedSimsAreRefusedAndTheRealSimIsTrainedO
   ASSERT_TRUE(forged_tr->wait_for_acknowledgments(30s));
   g.add_sim("ur5e", 0);
   std::string log;
-  const std::string line = read_until(*learner, "learner_node stats", &log);
+  const std::string line = learner->read_until_containing("learner_node stats", &log);
   ASSERT_EQ(learner->wait(120s), 0) << log;
   const Stats l = parse_stats(line);
   g.stop_all();

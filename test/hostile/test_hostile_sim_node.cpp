@@ -43,20 +43,10 @@ std::unique_ptr<Child> start_sim(int domain, std::vector<std::string> params,
   return std::make_unique<Child>(QAVATAR_SIM_NODE, args, domain, merge_stderr);
 }
 
-// Reads lines until one starts with `prefix` (returned; "" at end of output). Other lines
-// (log lines when stderr is merged) are appended to `*seen` when given.
-std::string read_until(Child& c, const std::string& prefix, std::string* seen = nullptr) {
-  for (std::string line = c.read_line(); !line.empty(); line = c.read_line()) {
-    if (line.rfind(prefix, 0) == 0) return line;
-    if (seen != nullptr) *seen += line + "\n";
-  }
-  return "";
-}
-
 // SIGINT, then the stats line; fails the test when the node does not exit 0.
 std::map<std::string, uint64_t> stop(Child& sim, std::string* log = nullptr) {
   sim.signal(SIGINT);
-  const std::string line = read_until(sim, "sim_node stats", log);
+  const std::string line = sim.read_until("sim_node stats", log);
   EXPECT_EQ(sim.wait(30s), 0) << line;
   return parse_stats(line);
 }
@@ -112,7 +102,7 @@ class HostileSimNode : public ::testing::Test {
     observer_ = std::make_unique<qm::Node>("observer", qm::NodeOptions{domain_});
     state_ = std::make_unique<StateWatch>(*observer_);
     sim_ = start_sim(domain_, {"mode:=realtime"});
-    ASSERT_EQ(read_until(*sim_, "sim_node ready"), "sim_node ready");
+    ASSERT_EQ(sim_->read_until("sim_node ready"), "sim_node ready");
     hostile_ = std::make_unique<qst::HostileParticipant>(domain_);
   }
   // A raw-bytes writer on the sim's action topic announcing `hash` ("": none), matched.
@@ -178,7 +168,7 @@ TEST_F(HostileSimNode, ActionsOfOtherEnvsStaleIdsAndNanAreCountedWithTheirReason
   StateWatch state(peer);
   auto pub = peer.create_publisher<qm::msg::Action>("/ur5e/action", qm::Qos::reliable());
   auto sim = start_sim(domain, {"mode:=realtime"}, /*merge_stderr=*/true);
-  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  ASSERT_EQ(sim->read_until("sim_node ready"), "sim_node ready");
   ASSERT_TRUE(pub->wait_for_matched(1, 20s));
   ASSERT_TRUE(state.grows_by(3));
   for (int i = 0; i < 3; ++i) pub->publish(action(99, 0, 0, std::vector<float>(7, 0.0f)));
@@ -198,7 +188,7 @@ TEST_F(HostileSimNode, ActionsOfOtherEnvsStaleIdsAndNanAreCountedWithTheirReason
 TEST_F(HostileSimNode, IncompatibleQosIsCountedRequestedAndOffered) {
   const int domain = qm::testing::private_domain(4);
   auto sim = start_sim(domain, {"mode:=realtime"});
-  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  ASSERT_EQ(sim->read_until("sim_node ready"), "sim_node ready");
   qst::HostileParticipant hostile(domain);
   qst::EndpointOptions best_effort;
   best_effort.reliable = false;
@@ -219,13 +209,13 @@ TEST_F(HostileSimNode, IncompatibleQosIsCountedRequestedAndOffered) {
 TEST_F(HostileSimNode, SecondPublisherOnTheNamespaceIsCountedAndExclusiveRefusesToStart) {
   const int domain = qm::testing::private_domain(5);
   auto first = start_sim(domain, {"mode:=realtime"});
-  ASSERT_EQ(read_until(*first, "sim_node ready"), "sim_node ready");
+  ASSERT_EQ(first->read_until("sim_node ready"), "sim_node ready");
   // A second sim on the same namespace: with exclusive:=true it refuses (exit 1).
   auto second = start_sim(domain, {"mode:=realtime", "exclusive:=true"});
   EXPECT_EQ(second->wait(30s), 1);
   // Without it, it runs, and the first one counts it.
   auto third = start_sim(domain, {"mode:=realtime"});
-  ASSERT_EQ(read_until(*third, "sim_node ready"), "sim_node ready");
+  ASSERT_EQ(third->read_until("sim_node ready"), "sim_node ready");
   // The first node polls once per second; discovery of the third can take seconds on a loaded
   // machine (two full-suite runs beside a training run missed it at 2.5 s).
   std::this_thread::sleep_for(6s);
@@ -266,7 +256,7 @@ TEST_F(HostileSimNode, ReaderThatNeverTakesDoesNotFreezeTheControlLoop) {
   Responder responder(policy);
   auto sim = start_sim(domain, {"mode:=lockstep", "horizon:=100000", "wait_for_subscribers:=1",
                                 "transition_queue_mib:=16"});
-  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  ASSERT_EQ(sim->read_until("sim_node ready"), "sim_node ready");
   const uint64_t kWellPastTheOldFreeze = 7000;
   EXPECT_TRUE(eventually([&] { return responder.max_step >= kWellPastTheOldFreeze; }, 120s))
       << "lockstep stopped at step " << responder.max_step;
@@ -289,7 +279,7 @@ TEST_F(HostileSimNode, FullQueuePausesTheEpisodeAndDrainsToTheNextReaderWithoutL
   // 0.25 MiB: a few hundred Door/UR5e transitions.
   auto sim = start_sim(domain, {"mode:=lockstep", "horizon:=100000", "wait_for_subscribers:=1",
                                 "transition_queue_mib:=0.25"});
-  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  ASSERT_EQ(sim->read_until("sim_node ready"), "sim_node ready");
   ASSERT_TRUE(eventually([&] { return responder.max_step > 100; }, 60s));
   // Paused: the step count stands still while robot_state goes on.
   uint64_t paused_at = 0;
@@ -345,7 +335,7 @@ TEST_F(HostileSimNode, RealtimeHoldsTheArmAtTheQueueBoundAndRobotStateGoesOn) {
   StateWatch state(observer);
   // 0.03 MiB: about 50 transitions, 2.5 s at 20 Hz.
   auto sim = start_sim(domain, {"mode:=realtime", "transition_queue_mib:=0.03"});
-  ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready");
+  ASSERT_EQ(sim->read_until("sim_node ready"), "sim_node ready");
   std::this_thread::sleep_for(4s);
   EXPECT_TRUE(state.grows_by(20, 5s)) << "robot_state stopped at the queue bound";
   const auto stats = stop(*sim);
@@ -364,7 +354,7 @@ TEST_F(HostileSimNode, KilledWithSigkillAndRestartedRejoinsTenTimesInARow) {
   Responder responder(policy);
   for (int round = 0; round < 10; ++round) {
     auto sim = start_sim(domain, {"mode:=lockstep", "horizon:=100000"});
-    ASSERT_EQ(read_until(*sim, "sim_node ready"), "sim_node ready") << "round " << round;
+    ASSERT_EQ(sim->read_until("sim_node ready"), "sim_node ready") << "round " << round;
     responder.max_step = 0;
     EXPECT_TRUE(eventually([&] { return responder.max_step >= 20; }, 30s))
         << "round " << round << ": the restarted node did not rejoin";

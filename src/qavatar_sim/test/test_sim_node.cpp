@@ -30,14 +30,6 @@ std::vector<float> scripted_action(uint32_t episode, uint32_t step, size_t dim) 
   return a;
 }
 
-// The first stdout line of `c` starting with `prefix` ("" at end of file).
-std::string read_until(Child& c, const std::string& prefix) {
-  for (std::string line = c.read_line(); !line.empty(); line = c.read_line()) {
-    if (line.rfind(prefix, 0) == 0) return line;
-  }
-  return "";
-}
-
 }  // namespace
 
 TEST(SimNode, LockstepTwoEpisodesWithAScriptedPolicy) {
@@ -190,7 +182,7 @@ TEST(SimNode, RealtimeHoldsOnSilenceAndRejectsBadActions) {
   }
   std::this_thread::sleep_for(100ms);
   sim.signal(SIGTERM);
-  const std::string stats = read_until(sim, "sim_node stats");
+  const std::string stats = sim.read_until("sim_node stats");
   EXPECT_EQ(sim.wait(20s), 0) << "SIGTERM stops it cleanly";
   const auto s = parse_stats(stats);
   ASSERT_FALSE(s.empty()) << stats;
@@ -220,7 +212,7 @@ TEST(SimNode, RealtimeFollowsAStreamOfValidActions) {
     std::this_thread::sleep_for(25ms);
   }
   sim.signal(SIGINT);
-  const auto s = parse_stats(read_until(sim, "sim_node stats"));
+  const auto s = parse_stats(sim.read_until("sim_node stats"));
   EXPECT_EQ(sim.wait(20s), 0);
   ASSERT_FALSE(s.empty());
   EXPECT_EQ(s.at("rejected_actions"), 0u);

@@ -93,6 +93,16 @@ class Child {
     if (!s.empty() && s.back() == '\n') s.pop_back();
     return s;
   }
+  // Reads lines until one starts with `prefix` (returned; "" at the end of the output); the
+  // lines before it are appended to `*seen` when given.
+  std::string read_until(const std::string& prefix, std::string* seen = nullptr) {
+    return read_until_match([&](const std::string& l) { return l.rfind(prefix, 0) == 0; }, seen);
+  }
+  // The same for a line that holds `text` anywhere (a launcher prefixes lines "[name] ").
+  std::string read_until_containing(const std::string& text, std::string* seen = nullptr) {
+    return read_until_match([&](const std::string& l) { return l.find(text) != std::string::npos; },
+                            seen);
+  }
   // Whether the child's stdout reached end of file.
   bool at_end() const { return std::feof(out_) != 0; }
   void signal(int sig) { kill(pid_, sig); }
@@ -110,6 +120,14 @@ class Child {
   }
 
  private:
+  template <typename Match>
+  std::string read_until_match(const Match& match, std::string* seen) {
+    for (std::string line = read_line(); !line.empty(); line = read_line()) {
+      if (match(line)) return line;
+      if (seen != nullptr) *seen += line + "\n";
+    }
+    return "";
+  }
   pid_t pid_ = -1;
   bool reaped_ = false;
   FILE* out_ = nullptr;
