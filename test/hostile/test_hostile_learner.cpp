@@ -42,6 +42,19 @@ qm::msg::LearnerFeedback feedback(const std::string& run, uint64_t learner_sessi
   return f;
 }
 
+// The learner of a test that plays it: a node on the graph's domain that reads the sims'
+// sessions and publishes feedback.
+struct FakeLearner {
+  explicit FakeLearner(int domain)
+      : node("fake_learner", qm::NodeOptions{domain}),
+        ears(node),
+        pub(node.create_publisher<qm::msg::LearnerFeedback>("/qavatar/learner_feedback",
+                                                            qm::Qos::latched())) {}
+  qm::Node node;
+  Eavesdropper ears;
+  std::unique_ptr<qm::Publisher<qm::msg::LearnerFeedback>> pub;
+};
+
 }  // namespace
 
 // Every kind of forged feedback the finding listed, sent while the graph trains: another run's,
@@ -279,11 +292,10 @@ TEST(HostileLearner, ReadersThatNeverTakeOnEveryTopicStallNothing) {
 // makes it send again from there, once per request; a hole beyond what it produced is
 // ignored. The test is the learner: it admits the sim by listing its session.
 TEST(HostileLearner, SimReSendsFromTheHoleItsLearnerReports) {
-  const std::string dir = temp_dir("hostile_resend");
   Graph g;
-  g.run = dir + "/run";
-  qm::Node fake("fake_learner", qm::NodeOptions{g.domain});
-  Eavesdropper ears(fake);
+  g.run = temp_dir("hostile_resend") + "/run";
+  FakeLearner learner(g.domain);
+  qm::Node& fake = learner.node;
   std::mutex mutex;
   std::vector<uint64_t> seqs;
   auto transitions = fake.create_subscription<qm::msg::Transition>(
@@ -291,28 +303,26 @@ TEST(HostileLearner, SimReSendsFromTheHoleItsLearnerReports) {
         std::lock_guard<std::mutex> lock(mutex);
         seqs.push_back(t.seq());
       });
-  auto pub = fake.create_publisher<qm::msg::LearnerFeedback>("/qavatar/learner_feedback",
-                                                             qm::Qos::latched());
   g.add_sim("ur5e", 0);
-  ASSERT_TRUE(eventually([&] { return ears.sim_session.load() != 0; }, 60s));
-  const uint64_t sim = ears.sim_session, me = 4242;
+  ASSERT_TRUE(eventually([&] { return learner.ears.sim_session.load() != 0; }, 60s));
+  const uint64_t sim = learner.ears.sim_session, me = 4242;
   auto received = [&] {
     std::lock_guard<std::mutex> lock(mutex);
     return seqs.size();
   };
   for (uint64_t credit = 8; credit <= 40; credit += 8) {  // a window (8) ahead at a time
-    pub->publish(feedback(g.run, me, sim, credit, /*held=*/0));
+    learner.pub->publish(feedback(g.run, me, sim, credit, /*held=*/0));
     ASSERT_TRUE(eventually([&] { return received() >= credit; }, 60s)) << received();
   }
   qm::msg::LearnerFeedback hole = feedback(g.run, me, sim, 40, 0);
   hole.resend_from({25});
-  pub->publish(hole);
+  learner.pub->publish(hole);
   ASSERT_TRUE(eventually([&] { return received() >= 56; }, 30s)) << received();
   std::this_thread::sleep_for(500ms);  // the same request again soon after: not re-sent twice
-  pub->publish(hole);
+  learner.pub->publish(hole);
   qm::msg::LearnerFeedback beyond = feedback(g.run, me, sim, 40, 0);
   beyond.resend_from({100000});
-  pub->publish(beyond);
+  learner.pub->publish(beyond);
   std::this_thread::sleep_for(500ms);
   const std::vector<Stats> s = g.stop_all();
   std::lock_guard<std::mutex> lock(mutex);
@@ -322,4 +332,35 @@ TEST(HostileLearner, SimReSendsFromTheHoleItsLearnerReports) {
   ASSERT_FALSE(s[0].empty());
   EXPECT_EQ(s[0].at("resend_requests"), 1u);
   EXPECT_EQ(s[0].at("steps"), 40u);  // the credit held it there
+}
+
+// Once its learner reports published weights (LearnerFeedback.policy_version), a training
+// sim's observations ask for weights (min_policy_version 1), so a policy node that has none
+// (here: the learner is the test and publishes none) holds the step instead of answering at
+// random. Before that, the policy node's uniform warm-up answers.
+TEST(HostileLearner, OnceTheLearnerHasWeightsTrainingStepsWaitForThem) {
+  Graph g;
+  g.run = temp_dir("hostile_weights") + "/run";
+  FakeLearner learner(g.domain);
+  qm::Node& fake = learner.node;
+  std::atomic<uint64_t> asking{0}, not_asking{0};
+  auto obs = fake.create_subscription<qm::msg::Observation>(
+      "/ur5e/observation", qm::Qos::reliable(),
+      [&](const qm::msg::Observation& o) { ++(o.min_policy_version() > 0 ? asking : not_asking); });
+  g.add_sim("ur5e", 0);
+  ASSERT_TRUE(eventually([&] { return learner.ears.sim_session.load() != 0; }, 60s));
+  const uint64_t sim = learner.ears.sim_session, me = 4343;
+  learner.pub->publish(feedback(g.run, me, sim, /*credit=*/8, /*held=*/0));
+  ASSERT_TRUE(eventually([&] { return not_asking >= 8; }, 60s)) << not_asking;
+  EXPECT_EQ(asking.load(), 0u);
+  qm::msg::LearnerFeedback with_weights = feedback(g.run, me, sim, 16, 0);
+  with_weights.policy_version(7);
+  learner.pub->publish(with_weights);
+  // The sim re-sends the held observation (observation_resend_s): it keeps asking.
+  EXPECT_TRUE(eventually([&] { return asking >= 2; }, 30s)) << asking;
+  const std::vector<Stats> s = g.stop_all();  // sim, policy
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_LE(s[0].at("steps"), 9u) << "steps were answered without weights";
+  EXPECT_GE(s[1].at("held"), 1u);
+  EXPECT_EQ(s[1].at("policy_version"), 0u);
 }

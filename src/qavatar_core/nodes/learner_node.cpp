@@ -46,6 +46,7 @@
 #include "qavatar_core/rl/sac_config.hpp"
 #include "qavatar_core/rl/trainer.hpp"
 #include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/learner_protocol.hpp"
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_msgs/shutdown.hpp"
@@ -71,10 +72,7 @@ struct Stream {
 };
 using StreamKey = std::pair<uint32_t, uint64_t>;  // (env_id, session)
 
-// Sessions admitted per namespace: a restarted sim brings a new session and its old one may
-// still have transitions in flight; beyond this the oldest admission is withdrawn, so no peer
-// can grow the feedback without bound.
-constexpr size_t kMaxSessionsPerNamespace = 4;
+namespace lp = qm::learner_protocol;
 
 uint64_t random_session() {
   std::random_device rd;
@@ -302,7 +300,7 @@ class LearnerNode {
     const StreamKey key{s.env_id(), s.session()};
     if (std::find(sessions.begin(), sessions.end(), key) == sessions.end()) {
       sessions.push_back(key);
-      if (sessions.size() > kMaxSessionsPerNamespace) sessions.erase(sessions.begin());
+      if (sessions.size() > lp::kMaxSessionsPerNamespace) sessions.erase(sessions.begin());
       log().info("admitted env ", s.env_id(), " (session ", s.session(), ") on /", namespaces_[ns]);
     }
     if (!train_spec_) train_spec_ = s;
@@ -455,7 +453,7 @@ class LearnerNode {
         backlog = inbox_.size();
       }
       const auto now = Clock::now();
-      if (now - last_status >= 1s) {  // the heartbeat the sims check their binding by
+      if (now - last_status >= lp::kHeartbeat) {  // the heartbeat the sims check their binding by
         publish_status();
         publish_feedback();
         last_status = now;
@@ -539,11 +537,10 @@ class LearnerNode {
   // A transition after a hole in its stream (the sim's writer keeps only its newest samples,
   // so that no reader that never takes can block it: one that the transport lost cannot be
   // repeated by DDS). While the hole is open the transition is dropped (it comes again) and
-  // the feedback asks the sim to re-send from the hole; after kHoleTimeout without it
+  // the feedback asks the sim to re-send from the hole; after lp::kHoleTimeout without it
   // (a sim that no longer has it) the hole is accepted as a gap. Returns whether to drop
   // (counted as out_of_order).
   bool wait_for_hole(Stream& s, const qm::msg::Transition& t) {
-    constexpr auto kHoleTimeout = std::chrono::seconds(10);
     const auto now = Clock::now();
     if (s.resend_from != s.last_seq + 1) {
       s.resend_from = s.last_seq + 1;
@@ -555,7 +552,7 @@ class LearnerNode {
       publish_feedback();
       return true;
     }
-    if (now - s.hole_since < kHoleTimeout) {
+    if (now - s.hole_since < lp::kHoleTimeout) {
       ++out_of_order_;
       return true;
     }
@@ -590,7 +587,8 @@ class LearnerNode {
     qc::EvaluationResult result;
     bool complete = false;
     while (!shutdown_.requested()) {
-      if (Clock::now() - last_status >= 1s) {  // heartbeat and status go on while we wait
+      if (Clock::now() - last_status >=
+          lp::kHeartbeat) {  // heartbeat and status go on while we wait
         publish_status();
         publish_feedback();
         last_status = Clock::now();
@@ -668,6 +666,7 @@ class LearnerNode {
     f.credit_through(credit);
     f.checkpointed_through(held);
     f.resend_from(resend);
+    f.policy_version(version_);
     f.eval_request(eval_request_);
     f.eval_policy_version(eval_version_);
     f.eval_seeds(eval_seeds_);
@@ -804,7 +803,7 @@ int main(int argc, char** argv) {
     p.declare_range("learner.all_sims_wait_s", 30.0, 0.0, 1e6,
                     "before the first step, how long to wait for a sim on every namespace once "
                     "one is admitted (then training starts with those admitted)");
-    p.declare_range("learner.credit_window", int64_t{8}, 1, 1e9,
+    p.declare_range("learner.credit_window", lp::kDefaultCreditWindow, 1, 1e9,
                     "transitions a lockstep sim may run ahead of the learner");
     // 1: the policy node acts with the newest actor, as SAC in-process does. Measured
     // (bench policy_roundtrip): a publication of the Door actor costs the learner ~0.5 ms,

@@ -55,6 +55,7 @@
 #include <thread>
 
 #include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/learner_protocol.hpp"
 #include "qavatar_msgs/messages.hpp"
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/parameters.hpp"
@@ -137,6 +138,9 @@ class SimNode {
       throw qm::ConfigError(
           "interface 'ros2_control' needs mode 'realtime' (its commands carry "
           "no step ids to answer a lockstep step with)");
+    // An evaluation sim runs the learner's requested episodes one step per action.
+    if (evaluation_role_ && !lockstep_)
+      throw qm::ConfigError("role 'evaluation' needs mode 'lockstep'");
     const qs::TaskConfig task = qs::task_config_from_parameters(p, "");
     env_ = qs::make_env(p.get<std::string>("task"), p.get<std::string>("robot"), task);
     std::string ns = p.get<std::string>("namespace");
@@ -173,8 +177,6 @@ class SimNode {
         learner_protocol_ ? qm::Qos::reliable_stream() : qm::Qos::reliable_keep_all());
     episode_pub_ =
         node_->create_publisher<qm::msg::EpisodeSummary>(prefix + "/episode", qm::Qos::reliable());
-    if (evaluation_role_ && !lockstep_)
-      throw qm::ConfigError("role 'evaluation' needs mode 'lockstep'");
     spec_pub_ = node_->create_publisher<qm::msg::EnvSpec>(prefix + "/env_spec", qm::Qos::latched());
     if (learner_protocol_ || evaluation_role_) {
       feedback_sub_ = node_->create_subscription<qm::msg::LearnerFeedback>(
@@ -518,6 +520,7 @@ class SimNode {
                              feedback_implausible_, " so far)");
       } else {
         credit_through_ = std::max(credit_through_, credit);
+        learner_has_weights_ = f.policy_version() > 0;
         queue_.release_through(held);
         if (ours < f.resend_from().size()) resend_on_request(f.resend_from()[ours], now);
       }
@@ -542,9 +545,8 @@ class SimNode {
   // still holds everything no checkpoint has): send again from there. Once per hole, and
   // again if the hole is still open after kResendRetry (what was re-sent was lost as well).
   void resend_on_request(uint64_t from, Clock::time_point now) {
-    constexpr auto kResendRetry = 2s;
     if (from == 0 || from > produced_) return;
-    if (from == resend_from_ && now - resend_at_ < kResendRetry) return;
+    if (from == resend_from_ && now - resend_at_ < qm::learner_protocol::kResendRetry) return;
     resend_from_ = from;
     resend_at_ = now;
     ++resend_requests_;
@@ -780,7 +782,10 @@ class SimNode {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       o.evaluation(in_evaluation_);
-      o.min_policy_version(in_evaluation_ ? eval_min_version_ : 0);
+      // Once our learner has published weights, a training step is answered by them, never
+      // at random: a policy node that has not received them (discovery under load, a restart)
+      // holds the observation until they come, and this sim re-sends it meanwhile.
+      o.min_policy_version(in_evaluation_ ? eval_min_version_ : learner_has_weights_ ? 1 : 0);
     }
     if (!obs_pub_->publish(o)) log().warn_throttled(obs_throttle_, "observation publish timed out");
   }
@@ -935,7 +940,8 @@ class SimNode {
   uint64_t feedback_foreign_ = 0, feedback_other_learner_ = 0, feedback_implausible_ = 0;
   uint64_t learner_restarts_in_callback_ = 0;
   uint64_t resend_from_ = 0, resend_requests_ = 0;  // the last hole the learner reported
-  Clock::time_point resend_at_;                     // when it was handled
+  bool learner_has_weights_ = false;  // our learner's feedback reports published weights
+  Clock::time_point resend_at_;       // when it was handled
   uint64_t eval_request_seen_ = 0, eval_version_ = 0;
   uint64_t eval_min_version_ = 0;
   std::vector<uint64_t> eval_seeds_;  // of a request not started yet
@@ -991,10 +997,10 @@ int main(int argc, char** argv) {
     p.declare("run", std::string(),
               "learner protocol: the run this sim feeds (the learner's out); only that "
               "learner admits it and only its feedback is obeyed");
-    p.declare_range("learner_timeout_s", 5.0, 0.1, 3600.0,
+    p.declare_range("learner_timeout_s", qm::learner_protocol::kDefaultLearnerTimeoutS, 0.1, 3600.0,
                     "learner protocol: after this long without feedback from the bound learner "
                     "another learner of the run may bind this sim (a restart)");
-    p.declare_range("credit_window", int64_t{8}, 1, 1e9,
+    p.declare_range("credit_window", qm::learner_protocol::kDefaultCreditWindow, 1, 1e9,
                     "learner protocol: transitions a lockstep sim may produce before any credit");
     p.declare_choice("role", "train", {"train", "evaluation"},
                      "train: publish transitions; evaluation: run the learner's evaluation "

@@ -230,6 +230,7 @@ TEST(SimNode, BadParametersExitTwo) {
                                              {"-p", "horizon:=-3"},
                                              {"-p", "robot:=kuka"},
                                              {"-p", "models_dir:=/nonexistent"},
+                                             {"-p", "role:=evaluation", "-p", "mode:=realtime"},
                                              {"--bogus"}}) {
     Child sim(QAVATAR_SIM_NODE, args, domain);
     EXPECT_EQ(sim.wait(20s), 2) << args.back();

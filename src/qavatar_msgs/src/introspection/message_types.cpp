@@ -131,6 +131,7 @@ void describe(FieldWriter& w, const msg::LearnerFeedback& m) {
   w.field("credit_through", m.credit_through());
   w.field("checkpointed_through", m.checkpointed_through());
   w.field("resend_from", m.resend_from());
+  w.field("policy_version", m.policy_version());
   w.field("eval_request", m.eval_request());
   w.field("eval_policy_version", m.eval_policy_version());
   w.field("eval_seeds", m.eval_seeds());

@@ -2,8 +2,10 @@
 
 // Test helpers for multi-process tests of any package: a per-process DDS domain id and a child
 // process with its stdout on a pipe and its own ROS_DOMAIN_ID. Header-only; tests only.
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +13,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <map>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -20,9 +23,30 @@ extern char** environ;
 
 namespace qavatar_msgs::testing {
 
-// A domain id private to this test process, so concurrent test runs do not see each other.
+// A DDS domain id (10..209) private to this test process and `offset`, so that tests running
+// at once (ctest -j2) never see each other: each domain is claimed with an flock on
+// /tmp/qavatar_test_domain_<id>.lock, held until the process exits (the descriptor is kept
+// open on purpose), and one another process holds is skipped. The same offset gives the same
+// domain for the whole process.
 inline int private_domain(int offset = 0) {
-  return 10 + static_cast<int>((getpid() + offset) % 200);
+  static std::mutex mutex;
+  static std::map<int, int> claimed;  // offset -> domain
+  std::lock_guard<std::mutex> lock(mutex);
+  const auto it = claimed.find(offset);
+  if (it != claimed.end()) return it->second;
+  const int first = static_cast<int>((getpid() + offset) % 200);
+  for (int i = 0; i < 200; ++i) {
+    const int domain = 10 + (first + i) % 200;
+    bool ours = false;
+    for (const auto& c : claimed) ours = ours || c.second == domain;
+    if (ours) continue;
+    const std::string path = "/tmp/qavatar_test_domain_" + std::to_string(domain) + ".lock";
+    const int fd = open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (flock(fd, LOCK_EX | LOCK_NB) == 0) return claimed[offset] = domain;
+    close(fd);
+  }
+  return claimed[offset] = 10 + first;  // every domain claimed: share one, as before
 }
 
 // "name stats a=1 b=2 ..." -> {a: 1, b: 2}: the one stats line a node prints at exit.
