@@ -82,8 +82,10 @@ class TransitionQueue {
   // `seq`): they are re-sent, those before stay in flight. Returns how many.
   size_t requeue_from(uint64_t seq) {
     std::lock_guard<std::mutex> lock(mutex_);
-    size_t first = 0;
-    while (first < in_flight_ && entries_[first].seq < seq) ++first;
+    // Entries hold consecutive seqs, so the position of `seq` is its distance from the front.
+    const uint64_t front = entries_.empty() ? seq : entries_.front().seq;
+    const size_t first =
+        static_cast<size_t>(std::min<uint64_t>(in_flight_, seq > front ? seq - front : 0));
     const size_t n = in_flight_ - first;
     in_flight_ = first;
     if (n > 0) wake_.notify_all();
