@@ -70,7 +70,7 @@ install(TARGETS qavatar_verb_report DESTINATION lib/qavatar/verbs)
 
 install(PROGRAMS scripts/qavatar DESTINATION bin)
 install(PROGRAMS bench/graph.sh DESTINATION lib/qavatar/bench RENAME bench_graph)
-install(DIRECTORY sources/ DESTINATION share/qavatar_bringup/sources)
+install(DIRECTORY sources/ DESTINATION share/qavatar_bringup/sources PATTERN "*.fitstate" EXCLUDE)
 install(FILES package.xml DESTINATION share/qavatar_bringup)
 
 include(CTest)

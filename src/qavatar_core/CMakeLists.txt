@@ -27,6 +27,7 @@ add_library(qavatar_core_core
   src/nn/actor_critic.cpp
   src/nn/flat_parameters.cpp
   src/nn/flow.cpp
+  src/nn/flow_fit_state.cpp
   src/nn/mapping.cpp
   src/nn/mlp.cpp
   src/rl/replay_buffer.cpp

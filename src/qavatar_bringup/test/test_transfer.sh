@@ -33,13 +33,47 @@ small=(-p env.horizon:=50 -p sac.batch_size:=32 -p qavatar.mapping_batch_size:=3
 check "transfer before the flows are fitted" 2 "run qavatar fit-flow --source $src --profile cpu" \
   "$transfer" --config "$config/transfer_door_ur5e_cpu.yaml" --source "$src" --steps 10 \
   --out "$tmp/nofit"
-check "tiny flow fit" 0 "flows of profile 'cpu' written" \
+check "tiny flow fit" 0 "flows 'cpu' written" \
   "$fit" --source "$src" --profile cpu --samples 600 --max-epochs 2 -p env.horizon:=100
 grep -q "^flows:" "$src/manifest.yaml" && grep -q "accuracy:" "$src/manifest.yaml" \
   && grep -q "^task: door" "$src/manifest.yaml" && pass=$((pass + 1)) \
   || { fail=$((fail + 1)); echo "FAIL manifest flows block: $(cat "$src/manifest.yaml")"; }
 [ -f "$src/flow_cpu_state.ckpt" ] && [ "$(wc -l < "$src/flow_cpu_action_fit.csv")" -eq 3 ] \
   && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL flow files"; ls "$src"; }
+
+# The authors' schedule: one part per process, both parts in one manifest block, resume,
+# and a SIGTERM that checkpoints and records the part as unfinished.
+authors=(--source "$src" --profile cpu --schedule authors --samples 600 -p env.horizon:=100)
+check "authors' schedule, state part" 0 "flows 'cpu_authors' written" \
+  "$fit" "${authors[@]}" --part state --max-epochs 2
+check "authors' schedule, action part" 0 "flows 'cpu_authors' written" \
+  "$fit" "${authors[@]}" --part action --max-epochs 2
+block=$(sed -n '/^  cpu_authors:/,$p' "$src/manifest.yaml")
+for want in "schedule: authors" "learning_rate: 1e-05" "file: flow_cpu_authors_state.ckpt" \
+  "file: flow_cpu_authors_action.ckpt" "epochs_planned: 2"; do
+  [[ "$block" == *"$want"* ]] && pass=$((pass + 1)) \
+    || { fail=$((fail + 1)); echo "FAIL authors' block lacks '$want': $block"; }
+done
+[[ "$block" != *"patience"* ]] && grep -q "^  cpu:" "$src/manifest.yaml" && pass=$((pass + 1)) \
+  || { fail=$((fail + 1)); echo "FAIL authors' block has a patience or the cpu block went: $block"; }
+check "resume the state part to epoch 4" 0 "resuming after epoch 2" \
+  "$fit" "${authors[@]}" --part state --max-epochs 4 --resume
+[ "$(wc -l < "$src/flow_cpu_authors_state_fit.csv")" -eq 5 ] && pass=$((pass + 1)) \
+  || { fail=$((fail + 1)); echo "FAIL resumed fit curve: $(cat "$src/flow_cpu_authors_state_fit.csv")"; }
+check "resume without a fit state" 2 "has no fit state" \
+  "$fit" "${authors[@]}" --part action --resume --state-dir "$tmp"
+check "unknown part" 2 "flow part 'joint' is not one of state, action" \
+  "$fit" "${authors[@]}" --part joint --max-epochs 1
+mkdir -p "$tmp/sig"
+"$fit" "${authors[@]}" --part action --max-epochs 1000000 --checkpoint-every 1 \
+  --state-dir "$tmp/sig" > "$tmp/sig.log" 2>&1 &
+sig_pid=$!
+for _ in $(seq 1 1200); do [ -f "$tmp/sig/flow_cpu_authors_action.fitstate" ] && break; sleep 0.1; done
+kill -TERM "$sig_pid"; wait "$sig_pid"; sig_rc=$?
+block=$(sed -n '/^  cpu_authors:/,$p' "$src/manifest.yaml")
+[ "$sig_rc" -eq 0 ] && grep -q "stopped early" "$tmp/sig.log" && [[ "$block" == *"finished: false"* ]] \
+  && pass=$((pass + 1)) \
+  || { fail=$((fail + 1)); echo "FAIL SIGTERM stop: rc=$sig_rc $(cat "$tmp/sig.log") $block"; }
 
 run="$tmp/qa"
 check "short QAvatar run" 0 "alpha" \

@@ -104,6 +104,114 @@ TEST(Flow, FitToABoxUniformSampleMapsTheLatentBoxInsideTheData) {
   EXPECT_EQ(r.val_size, 200);  // the 95/5 split
 }
 
+namespace {
+
+torch::Tensor box_data(int64_t n, uint64_t seed) {
+  torch::Generator g = gen(seed);
+  return torch::rand({n, 3}, g, torch::TensorOptions()) * 2.0 - 1.0;
+}
+
+qc::FlowFitConfig short_fit(int64_t epochs) {
+  qc::FlowFitConfig c;
+  c.learning_rate = 1e-3;
+  c.batch_size = 64;
+  c.max_epochs = epochs;
+  c.seed = 3;
+  return c;
+}
+
+}  // namespace
+
+TEST(Flow, AFitStoppedCheckpointedAndResumedEndsExactlyAsOneUninterruptedFit) {
+  const torch::Tensor data = box_data(600, 11);
+  qc::FlowFitConfig config = short_fit(6);
+  config.keep_best = false;
+  qc::RealNvp whole = perturbed_flow(3, torch::kFloat32, 12);
+  const qc::FlowFitResult uninterrupted = qc::fit_flow(whole, data, config);
+
+  const std::string path = temp_path("fitstate");
+  const std::string digest = qc::tensor_digest(data);
+  qc::RealNvp first = perturbed_flow(3, torch::kFloat32, 12);
+  qc::FlowFitHooks stop_after_3;
+  int64_t epochs_seen = 0;
+  stop_after_3.on_epoch = [&](const qc::FlowEpoch&) { ++epochs_seen; };
+  stop_after_3.stop_requested = [&] { return epochs_seen == 3; };
+  stop_after_3.on_checkpoint = [&](const qc::FlowFitState& st) {
+    qc::save_flow_fit_state(path, st, first, digest);
+  };
+  const qc::FlowFitResult part1 = qc::fit_flow(first, data, config, stop_after_3);
+  EXPECT_TRUE(part1.stopped);
+  ASSERT_EQ(part1.curve.size(), 3u);
+
+  qc::RealNvp second = perturbed_flow(3, torch::kFloat32, 99);  // other weights: all restored
+  const qc::FlowFitState state = qc::load_flow_fit_state(path, second, digest);
+  EXPECT_EQ(state.epochs_done, 3);
+  qc::FlowFitHooks resume;
+  resume.resume = &state;
+  const qc::FlowFitResult part2 = qc::fit_flow(second, data, config, resume);
+  EXPECT_FALSE(part2.stopped);
+  ASSERT_EQ(part2.curve.size(), 6u) << "the resumed curve holds the first process's epochs too";
+  for (size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(part2.curve[i].train_nll, uninterrupted.curve[i].train_nll) << "epoch " << i + 1;
+    EXPECT_EQ(part2.curve[i].val_nll, uninterrupted.curve[i].val_nll) << "epoch " << i + 1;
+  }
+  EXPECT_TRUE(torch::equal(second.parameters().flat(), whole.parameters().flat()))
+      << "resumed parameters differ from the uninterrupted fit's";
+  std::filesystem::remove(path);
+}
+
+TEST(Flow, TheAuthorsScheduleRunsEveryEpochAndKeepsTheFinalWeights) {
+  const torch::Tensor data = box_data(600, 13);
+  qc::FlowFitConfig config = short_fit(5);
+  config.patience = 1;
+  config.min_delta = 1e9;  // no epoch after the first counts as an improvement
+  qc::RealNvp early = perturbed_flow(3, torch::kFloat32, 14);
+  const qc::FlowFitResult stopped = qc::fit_flow(early, data, config);
+  EXPECT_EQ(stopped.curve.size(), 2u) << "patience 1 stops the early-stopped schedule";
+  EXPECT_EQ(stopped.best_epoch, 1);
+
+  config.keep_best = false;
+  qc::RealNvp authors = perturbed_flow(3, torch::kFloat32, 14);
+  torch::Tensor last;
+  qc::FlowFitHooks hooks;
+  hooks.on_checkpoint = [&](const qc::FlowFitState& st) { last = st.params.clone(); };
+  const qc::FlowFitResult full = qc::fit_flow(authors, data, config, hooks);
+  EXPECT_EQ(full.curve.size(), 5u) << "no early stop";
+  EXPECT_EQ(full.best_epoch, 1);
+  ASSERT_TRUE(last.defined()) << "the end of a fit is checkpointed";
+  EXPECT_TRUE(torch::equal(authors.parameters().flat(), last)) << "the final weights are kept";
+  EXPECT_FALSE(torch::equal(authors.parameters().flat(), early.parameters().flat()))
+      << "final and best-epoch weights should differ after four more epochs";
+}
+
+TEST(Flow, AFitStateRefusesOtherDataAndOtherFlowsByName) {
+  const torch::Tensor data = box_data(200, 15);
+  const std::string path = temp_path("fitstate_refuse");
+  qc::RealNvp flow = perturbed_flow(3, torch::kFloat32, 16);
+  qc::FlowFitHooks hooks;
+  hooks.on_checkpoint = [&](const qc::FlowFitState& st) {
+    qc::save_flow_fit_state(path, st, flow, qc::tensor_digest(data));
+  };
+  qc::fit_flow(flow, data, short_fit(1), hooks);
+  const std::string other = qc::tensor_digest(box_data(200, 17));
+  ASSERT_NE(other, qc::tensor_digest(data));
+  try {
+    qc::load_flow_fit_state(path, flow, other);
+    ADD_FAILURE() << "a state of other data was accepted";
+  } catch (const qavatar_msgs::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("other data"), std::string::npos) << e.what();
+  }
+  torch::Generator g = gen(1);
+  qc::RealNvp wider({3, 6, 48}, g);
+  try {
+    qc::load_flow_fit_state(path, wider, qc::tensor_digest(data));
+    ADD_FAILURE() << "a state of another flow shape was accepted";
+  } catch (const qavatar_msgs::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("3x6x32"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(Flow, SavedFlowLoadsBackWithItsNormalisation) {
   qc::RealNvp flow = perturbed_flow(5, torch::kFloat32, 7);
   torch::Generator g = gen(8);

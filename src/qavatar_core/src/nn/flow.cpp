@@ -148,8 +148,80 @@ FlowValidity flow_validity(const RealNvp& flow, const torch::Tensor& train,
   return v;
 }
 
+namespace {
+
+// One pass over the training data in the generator's order; the epoch's mean training NLL.
+double train_epoch(RealNvp& flow, FlatAdam& adam, const torch::Tensor& train,
+                   const FlowFitConfig& config, torch::Generator& gen, int64_t& skipped) {
+  const int64_t n_train = train.size(0);
+  const torch::Tensor order = torch::randperm(n_train, gen);
+  double sum = 0.0;
+  int64_t batches = 0;
+  for (int64_t b = 0; b < n_train; b += config.batch_size) {
+    const torch::Tensor idx = order.narrow(0, b, std::min(config.batch_size, n_train - b));
+    const torch::Tensor loss =
+        flow_nll(flow, train.index_select(0, idx), config.prior_sigma).mean();
+    const double value = loss.item<double>();
+    flow.parameters().zero_grad();
+    if (!std::isfinite(value)) {
+      ++skipped;
+      continue;
+    }
+    loss.backward();
+    const double norm = flow.parameters().flat_grad().norm().item<double>();
+    if (!std::isfinite(norm)) {
+      ++skipped;
+      continue;
+    }
+    // torch.nn.utils.clip_grad_norm_: scale by max_norm / (norm + 1e-6) when above.
+    if (norm > config.grad_clip_norm) {
+      torch::NoGradGuard no_grad;
+      flow.parameters().flat_grad().mul_(config.grad_clip_norm / (norm + 1e-6));
+    }
+    adam.step();
+    sum += value;
+    ++batches;
+  }
+  return batches ? sum / batches : std::numeric_limits<double>::quiet_NaN();
+}
+
+void copy_values(torch::Tensor to, const torch::Tensor& from) {
+  torch::NoGradGuard no_grad;
+  to.copy_(from);
+}
+
+FlowFitState fresh_state(const RealNvp& flow, torch::Generator& gen, bool keep_best) {
+  FlowFitState st;
+  st.params = flow.parameters().flat().detach().clone();
+  if (keep_best) st.best_params = st.params.clone();
+  st.generator_state = gen.get_state();
+  st.best_val = std::numeric_limits<double>::infinity();
+  return st;
+}
+
+void restore_state(const FlowFitState& st, RealNvp& flow, FlatAdam& adam, torch::Generator& gen) {
+  if (st.params.numel() != flow.parameters().numel())
+    throw std::invalid_argument("fit_flow: the state to resume has " +
+                                std::to_string(st.params.numel()) + " parameters, the flow " +
+                                std::to_string(flow.parameters().numel()));
+  copy_values(flow.parameters().flat(), st.params);
+  adam.set_state(st.exp_avg, st.exp_avg_sq, st.adam_steps);
+  gen.set_state(st.generator_state);
+}
+
+void capture_state(FlowFitState& st, const RealNvp& flow, const FlatAdam& adam,
+                   const torch::Generator& gen) {
+  st.params = flow.parameters().flat().detach().clone();
+  st.exp_avg = adam.exp_avg().clone();
+  st.exp_avg_sq = adam.exp_avg_sq().clone();
+  st.adam_steps = adam.steps();
+  st.generator_state = gen.get_state();
+}
+
+}  // namespace
+
 FlowFitResult fit_flow(RealNvp& flow, const torch::Tensor& data, const FlowFitConfig& config,
-                       const std::function<void(const FlowEpoch&)>& on_epoch) {
+                       const FlowFitHooks& hooks) {
   using clock = std::chrono::steady_clock;
   if (data.dim() != 2 || data.size(1) != flow.shape().dim)
     throw std::invalid_argument("fit_flow: data must be [n, " + std::to_string(flow.shape().dim) +
@@ -160,69 +232,51 @@ FlowFitResult fit_flow(RealNvp& flow, const torch::Tensor& data, const FlowFitCo
   const torch::Tensor shuffled = data.to(flow.dtype()).index_select(0, torch::randperm(n, gen));
   const torch::Tensor val = shuffled.narrow(0, 0, n_val);
   const torch::Tensor train = shuffled.narrow(0, n_val, n - n_val).contiguous();
-  const int64_t n_train = train.size(0);
 
-  FlowFitResult result;
-  result.train_size = n_train;
-  result.val_size = n_val;
   FlatAdam adam(&flow.parameters(), {config.learning_rate});
-  torch::Tensor best = flow.parameters().flat().clone();
-  double best_val = std::numeric_limits<double>::infinity();
-  int64_t since_best = 0;
+  FlowFitState st = fresh_state(flow, gen, config.keep_best);
+  if (hooks.resume) {
+    st = *hooks.resume;
+    restore_state(st, flow, adam, gen);
+  }
+  FlowFitResult result;
+  const double seconds_before = st.curve.empty() ? 0.0 : st.curve.back().seconds;
   const auto start = clock::now();
-  for (int64_t epoch = 1; epoch <= config.max_epochs; ++epoch) {
-    const torch::Tensor order = torch::randperm(n_train, gen);
-    double sum = 0.0;
-    int64_t batches = 0;
-    for (int64_t b = 0; b < n_train; b += config.batch_size) {
-      const torch::Tensor idx = order.narrow(0, b, std::min(config.batch_size, n_train - b));
-      const torch::Tensor loss =
-          flow_nll(flow, train.index_select(0, idx), config.prior_sigma).mean();
-      const double value = loss.item<double>();
-      flow.parameters().zero_grad();
-      if (!std::isfinite(value)) {
-        ++result.skipped_steps;
-        continue;
-      }
-      loss.backward();
-      const double norm = flow.parameters().flat_grad().norm().item<double>();
-      if (!std::isfinite(norm)) {
-        ++result.skipped_steps;
-        continue;
-      }
-      // torch.nn.utils.clip_grad_norm_: scale by max_norm / (norm + 1e-6) when above.
-      if (norm > config.grad_clip_norm) {
-        torch::NoGradGuard no_grad;
-        flow.parameters().flat_grad().mul_(config.grad_clip_norm / (norm + 1e-6));
-      }
-      adam.step();
-      sum += value;
-      ++batches;
-    }
+  bool early_stop = false;
+  while (st.epochs_done < config.max_epochs && !early_stop && !result.stopped) {
     FlowEpoch e;
-    e.epoch = epoch;
-    e.train_nll = batches ? sum / batches : std::numeric_limits<double>::quiet_NaN();
+    e.epoch = st.epochs_done + 1;
+    e.train_nll = train_epoch(flow, adam, train, config, gen, st.skipped_steps);
     {
       torch::NoGradGuard no_grad;
       e.val_nll = flow_nll(flow, val, config.prior_sigma).mean().item<double>();
     }
-    e.seconds = std::chrono::duration<double>(clock::now() - start).count();
-    result.curve.push_back(e);
-    if (on_epoch) on_epoch(e);
-    if (std::isfinite(e.val_nll) && e.val_nll < best_val - config.min_delta) {
-      best_val = e.val_nll;
-      result.best_epoch = epoch;
-      best.copy_(flow.parameters().flat());
-      since_best = 0;
-    } else if (++since_best >= config.patience) {
-      break;
+    e.seconds = seconds_before + std::chrono::duration<double>(clock::now() - start).count();
+    st.curve.push_back(e);
+    st.epochs_done = e.epoch;
+    if (hooks.on_epoch) hooks.on_epoch(e);
+    if (std::isfinite(e.val_nll) && e.val_nll < st.best_val - config.min_delta) {
+      st.best_val = e.val_nll;
+      st.best_epoch = e.epoch;
+      if (config.keep_best) copy_values(st.best_params, flow.parameters().flat());
+      st.since_best = 0;
+    } else if (++st.since_best >= config.patience && config.keep_best) {
+      early_stop = true;
+    }
+    result.stopped = hooks.stop_requested && hooks.stop_requested();
+    const bool last = st.epochs_done >= config.max_epochs || early_stop || result.stopped;
+    if (hooks.on_checkpoint &&
+        (last || (hooks.checkpoint_every > 0 && e.epoch % hooks.checkpoint_every == 0))) {
+      capture_state(st, flow, adam, gen);
+      hooks.on_checkpoint(st);
     }
   }
-  {
-    torch::NoGradGuard no_grad;
-    torch::Tensor values = flow.parameters().flat();
-    values.copy_(best);
-  }
+  if (config.keep_best) copy_values(flow.parameters().flat(), st.best_params);
+  result.curve = st.curve;
+  result.best_epoch = st.best_epoch;
+  result.train_size = train.size(0);
+  result.val_size = n_val;
+  result.skipped_steps = st.skipped_steps;
   result.validity = flow_validity(flow, train, val, 10000, gen, config.prior_sigma);
   return result;
 }

@@ -86,7 +86,10 @@ struct FlowFitConfig {
   double grad_clip_norm = 0.1;
   double val_fraction = 0.05;
   int64_t max_epochs = 2000;
-  // Stop when the validation NLL has not improved by min_delta for this many epochs.
+  // true: stop when the validation NLL has not improved by min_delta for `patience` epochs and
+  // restore the best epoch's parameters. false (the authors' schedule): run all max_epochs and
+  // keep the final parameters.
+  bool keep_best = true;
   int64_t patience = 30;
   double min_delta = 1e-3;
   double prior_sigma = 1e-4;
@@ -101,19 +104,58 @@ struct FlowEpoch {
 };
 
 struct FlowFitResult {
-  std::vector<FlowEpoch> curve;
+  std::vector<FlowEpoch> curve;  // every epoch, those of resumed processes included
   int64_t best_epoch = 0;
-  FlowValidity validity;  // of the restored best parameters
+  FlowValidity validity;  // of the parameters kept (the best epoch's or the final ones)
   int64_t train_size = 0;
   int64_t val_size = 0;
   int64_t skipped_steps = 0;  // batches whose loss or gradient was not finite
+  bool stopped = false;       // ended by FlowFitHooks::stop_requested before its schedule did
+};
+
+// Everything a fit needs to continue after its last completed epoch exactly as if it had not
+// stopped: parameters, Adam's moments, the shuffling generator, the best epoch so far.
+struct FlowFitState {
+  int64_t epochs_done = 0;
+  torch::Tensor params;       // [numel], the flow's dtype
+  torch::Tensor best_params;  // [numel], of best_epoch; undefined unless config.keep_best
+  torch::Tensor exp_avg, exp_avg_sq;
+  int64_t adam_steps = 0;
+  torch::Tensor generator_state;  // the CPU generator's, after the split and epochs_done shuffles
+  double best_val = 0.0;
+  int64_t best_epoch = 0;
+  int64_t since_best = 0;
+  int64_t skipped_steps = 0;
+  std::vector<FlowEpoch> curve;
+};
+
+// Optional controls of a long fit. `on_epoch` sees each epoch as it ends; `on_checkpoint`
+// receives the state every `checkpoint_every` epochs and when the fit ends or stops;
+// `stop_requested` is asked after each epoch (a signal: the fit checkpoints and returns).
+// `resume`: continue from a state saved by a fit of the same data, flow and config.
+struct FlowFitHooks {
+  std::function<void(const FlowEpoch&)> on_epoch;
+  std::function<void(const FlowFitState&)> on_checkpoint;
+  int64_t checkpoint_every = 0;
+  std::function<bool()> stop_requested;
+  const FlowFitState* resume = nullptr;
 };
 
 // Fits `flow` to normalised data [n, dim] (shuffled, split 95/5), Adam with gradient-norm
-// clipping; keeps and finally restores the parameters of the best validation epoch.
-// `on_epoch` (optional) sees each epoch as it ends.
+// clipping; with config.keep_best, keeps and finally restores the parameters of the best
+// validation epoch.
 FlowFitResult fit_flow(RealNvp& flow, const torch::Tensor& data, const FlowFitConfig& config,
-                       const std::function<void(const FlowEpoch&)>& on_epoch = {});
+                       const FlowFitHooks& hooks = {});
+
+// A fit's state as one checkpoint-format file (atomic, checksummed), values in the flow's dtype.
+// `data_digest` names the data it was fitted to (tensor_digest); loading refuses, naming the
+// file, a state of another flow shape, dtype or data (CheckpointError / ConfigError).
+void save_flow_fit_state(const std::string& path, const FlowFitState& state, const RealNvp& flow,
+                         const std::string& data_digest);
+FlowFitState load_flow_fit_state(const std::string& path, const RealNvp& flow,
+                                 const std::string& data_digest);
+// A hex digest (CRC-32 of the float64 values, and the shape) that tells data sets apart.
+std::string tensor_digest(const torch::Tensor& t);
 
 // A fitted flow with its normalisation, as one checkpoint-format file (atomic, checksummed).
 struct FittedFlow {
