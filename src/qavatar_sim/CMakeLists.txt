@@ -26,6 +26,14 @@ target_compile_options(qavatar_sim_robots PRIVATE ${QAVATAR_WARNINGS})
 add_library(qavatar_sim::robots ALIAS qavatar_sim_robots)
 set_target_properties(qavatar_sim_robots PROPERTIES EXPORT_NAME robots)
 
+# --- the arm face on DDS (robot state out, commands in, watchdog; no MuJoCo): what sim_node,
+# mock_arm_node and a real-arm driver publish their arm with --------------------------------
+add_library(qavatar_sim_arm_face src/arm_face.cpp)
+target_link_libraries(qavatar_sim_arm_face PUBLIC qavatar_sim_robots qavatar_msgs::runtime)
+target_compile_options(qavatar_sim_arm_face PRIVATE ${QAVATAR_WARNINGS})
+add_library(qavatar_sim::arm_face ALIAS qavatar_sim_arm_face)
+set_target_properties(qavatar_sim_arm_face PROPERTIES EXPORT_NAME arm_face)
+
 # --- library: models, arm layer, controllers, tasks, registry (no DDS, no LibTorch) ----------
 add_library(qavatar_sim
   src/scene.cpp
@@ -63,12 +71,12 @@ set_target_properties(qavatar_sim_render PROPERTIES OUTPUT_NAME render)
 
 # --- sim_node: the only target here that links DDS ------------------------------------------
 add_executable(sim_node nodes/sim_node.cpp)
-target_link_libraries(sim_node PRIVATE qavatar_sim qavatar_msgs::runtime)
+target_link_libraries(sim_node PRIVATE qavatar_sim qavatar_sim_arm_face)
 target_compile_options(sim_node PRIVATE ${QAVATAR_WARNINGS})
 
 # --- the real-arm driver contract (docs/real_arm.md): a mock driver and its checker, no MuJoCo -
 add_executable(mock_arm_node nodes/mock_arm_node.cpp)
-target_link_libraries(mock_arm_node PRIVATE qavatar_sim_robots qavatar_msgs::runtime)
+target_link_libraries(mock_arm_node PRIVATE qavatar_sim_arm_face)
 target_compile_options(mock_arm_node PRIVATE ${QAVATAR_WARNINGS})
 add_executable(qavatar_sim_driver_check tools/driver_check.cpp)
 target_link_libraries(qavatar_sim_driver_check PRIVATE qavatar_sim_robots qavatar_msgs::runtime)
@@ -85,7 +93,7 @@ include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ DESTINATION include)
 install(DIRECTORY models/ DESTINATION share/qavatar_sim/models)
 install(DIRECTORY config/ DESTINATION share/qavatar_sim/config)
-install(TARGETS qavatar_sim_robots qavatar_sim EXPORT qavatar_simTargets
+install(TARGETS qavatar_sim_robots qavatar_sim_arm_face qavatar_sim EXPORT qavatar_simTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
 install(TARGETS qavatar_sim_envs qavatar_sim_render qavatar_sim_driver_check
         DESTINATION lib/qavatar/verbs)
@@ -115,6 +123,11 @@ if(BUILD_TESTING)
     add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
     set_tests_properties(${t} PROPERTIES TIMEOUT 120)
   endforeach()
+  add_executable(test_arm_face test/test_arm_face.cpp)
+  target_link_libraries(test_arm_face PRIVATE qavatar_sim_arm_face GTest::gtest_main)
+  target_compile_options(test_arm_face PRIVATE ${QAVATAR_WARNINGS})
+  add_test(NAME test_arm_face COMMAND test_arm_face --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_arm_face.gtest.xml)
+  set_tests_properties(test_arm_face PROPERTIES TIMEOUT 60)
   # The sim node's transition queue (header-only, in nodes/).
   add_executable(test_transition_queue test/test_transition_queue.cpp)
   target_link_libraries(test_transition_queue PRIVATE GTest::gtest_main)

@@ -19,13 +19,12 @@
 #include <algorithm>
 #include <iostream>
 #include <mutex>
-#include <optional>
 
 #include "qavatar_msgs/errors.hpp"
-#include "qavatar_msgs/messages.hpp"
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_msgs/shutdown.hpp"
+#include "qavatar_sim/arm_face.hpp"
 #include "qavatar_sim/driver_contract.hpp"
 #include "qavatar_sim/robots.hpp"
 
@@ -36,13 +35,85 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// The mock's hardware: q += v dt per period, stopped at the joint ranges; the gripper command's
+// sign integrated, 0.25 per period, as the sim's gripper controller does.
+class KinematicArm : public qs::ArmInterface {
+ public:
+  KinematicArm(const qs::RobotSpec& spec, bool gripper, double period_s)
+      : spec_(spec),
+        gripper_(gripper),
+        period_s_(period_s),
+        position_(spec.rest_pose),
+        velocity_(spec.joints.size(), 0.0) {}
+
+  qs::ReturnType on_configure() override { return qs::ReturnType::kOk; }
+  qs::ReturnType on_activate() override { return qs::ReturnType::kOk; }
+  qs::ReturnType on_deactivate() override { return qs::ReturnType::kOk; }
+  const std::vector<std::string>& joint_names() const override { return spec_.joints; }
+  const std::string& last_error() const override { return error_; }
+
+  qs::ReturnType write(const qs::ArmCommand& c) override {
+    bool stopped = false;
+    for (size_t i = 0; i < position_.size(); ++i) {
+      velocity_[i] = c.joint_velocity[i];
+      const double q = position_[i] + velocity_[i] * period_s_;
+      position_[i] = std::clamp(q, spec_.position_min[i], spec_.position_max[i]);
+      if (position_[i] != q) {  // at its range the joint stops, as a real arm's would
+        velocity_[i] = 0.0;
+        stopped = true;
+      }
+    }
+    if (gripper_) {
+      const double g = c.gripper;
+      gripper_command_ =
+          std::clamp(gripper_command_ + kGripperStep * ((g > 0) - (g < 0)), -1.0, 1.0);
+    }
+    limit_stops_ += stopped ? 1 : 0;
+    return qs::ReturnType::kOk;
+  }
+
+  void hold() override { std::fill(velocity_.begin(), velocity_.end(), 0.0); }
+
+  qs::ReturnType read(qs::ArmState* s) override {
+    s->position = position_;
+    s->velocity = velocity_;
+    s->effort.clear();  // kinematic: no efforts (reported as zeros)
+    s->gripper_position.clear();
+    if (gripper_) {  // -1 open .. +1 closed, linear between the spec's joint positions
+      const double closed = 0.5 * (gripper_command_ + 1.0);
+      for (size_t j = 0; j < spec_.gripper.joints.size(); ++j) {
+        s->gripper_position.push_back(
+            spec_.gripper.open_qpos[j] +
+            closed * (spec_.gripper.closed_qpos[j] - spec_.gripper.open_qpos[j]));
+      }
+    }
+    s->gripper_velocity.clear();  // the mock's gripper moves between periods only
+    // No kinematics here: the end-effector pose is not computed (zeros, identity orientation).
+    s->eef_position = {0.0, 0.0, 0.0};
+    s->eef_orientation = {1.0, 0.0, 0.0, 0.0};
+    return qs::ReturnType::kOk;
+  }
+
+  uint64_t limit_stops() const { return limit_stops_; }
+
+ private:
+  static constexpr double kGripperStep = 0.25;  // per control period (0.01 per physics step x 25)
+
+  const qs::RobotSpec& spec_;
+  const bool gripper_;
+  const double period_s_;
+  std::string error_;
+  std::vector<double> position_;  // [n] rad
+  std::vector<double> velocity_;  // [n] rad/s
+  double gripper_command_ = 0.0;  // -1 open .. +1 closed; half open at start, as the sim's
+  uint64_t limit_stops_ = 0;      // periods in which a joint was stopped at its range
+};
+
 struct Counters {
   uint64_t steps = 0;
-  uint64_t watchdog_holds = 0;     // periods held because no valid command came in time
-  uint64_t rejected_commands = 0;  // wrong size or non-finite
-  uint64_t clamped_commands = 0;   // commands with a value out of range (clamped)
-  uint64_t limit_stops = 0;        // periods in which a joint was stopped at its range
-  uint64_t overruns = 0;           // a period that took longer than the period
+  uint64_t watchdog_holds = 0;    // periods held because no valid command came in time
+  uint64_t clamped_commands = 0;  // periods whose command had a value out of range (clamped)
+  uint64_t overruns = 0;          // a period that took longer than the period
 };
 
 class MockArmNode {
@@ -53,8 +124,7 @@ class MockArmNode {
         interface_(dc::interface_from_name(p.get<std::string>("interface"))),
         period_s_(1.0 / p.get<double>("rate_hz")),
         gripper_(interface_ == dc::Interface::kQavatar && p.get<bool>("gripper")),
-        position_(spec_.rest_pose),
-        velocity_(spec_.joints.size(), 0.0) {
+        arm_(spec_, gripper_, period_s_) {
     std::string ns = p.get<std::string>("namespace");
     // qavatar: like sim_node, the robot's name by default; ros2_control: the UR driver's
     // unprefixed topics by default.
@@ -62,28 +132,19 @@ class MockArmNode {
     const dc::Topics topics = dc::topics(interface_, ns);
     qm::dds_topic_name(topics.state);  // ConfigError for a namespace ROS 2 would reject
     node_ = std::make_unique<qm::Node>("mock_arm_node");
-    if (interface_ == dc::Interface::kQavatar) {
-      state_pub_ =
-          node_->create_publisher<qm::msg::RobotState>(topics.state, qm::Qos::sensor_data());
-      action_sub_ = node_->create_subscription<qm::msg::Action>(
-          topics.command, qm::Qos::reliable(), [this](const qm::msg::Action& a) {
-            on_command(std::vector<double>(a.values().begin(), a.values().end()));
-          });
-      joint_names_ = spec_.joints;
-      if (gripper_) {
-        for (const auto& j : spec_.gripper.joints) joint_names_.push_back(j);
-      }
-    } else {
-      joint_state_pub_ =
-          node_->create_publisher<sensor_msgs::msg::JointState>(topics.state, qm::Qos::reliable());
-      command_sub_ = node_->create_subscription<std_msgs::msg::Float64MultiArray>(
-          topics.command, qm::Qos::sensor_data(),
-          [this](const std_msgs::msg::Float64MultiArray& m) { on_command(m.data()); });
-      joint_names_ = spec_.ros2_joints;
-    }
+    qs::ArmFaceOptions o;
+    o.commands = interface_;
+    o.ns = ns;
+    o.ros2_ns = ns;
+    o.robot_state = interface_ == dc::Interface::kQavatar;
+    o.joint_state = interface_ == dc::Interface::kRos2Control;
+    o.period_s = period_s_;
+    o.command_size = spec_.joints.size() + (gripper_ ? 1 : 0);
+    face_ = std::make_unique<qs::ArmFace>(*node_, spec_, gripper_, std::move(o));
     log().info(spec_.name, " mock arm, interface ", p.get<std::string>("interface"), ", state on ",
-               topics.state, ", commands (", command_size(), " values) on ", topics.command, ", ",
-               p.get<double>("rate_hz"), " Hz, domain ", node_->domain_id());
+               topics.state, ", commands (", spec_.joints.size() + (gripper_ ? 1 : 0),
+               " values) on ", topics.command, ", ", p.get<double>("rate_hz"), " Hz, domain ",
+               node_->domain_id());
   }
 
   int run() {
@@ -92,8 +153,7 @@ class MockArmNode {
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s_));
     auto next = Clock::now() + period;
     while (!shutdown_.requested()) {
-      step(period);
-      publish_state();
+      control_period();
       if (Clock::now() > next) {
         ++c_.overruns;
         next = Clock::now();
@@ -101,12 +161,12 @@ class MockArmNode {
       shutdown_.wait_for(next - Clock::now());
       next += period;
     }
-    const qm::ReaderStats r = action_sub_ ? action_sub_->stats() : command_sub_->stats();
-    std::lock_guard<std::mutex> lock(mutex_);
+    const qm::ReaderStats r = face_->command_stats();
     std::cout << "mock_arm_node stats steps=" << c_.steps << " watchdog_holds=" << c_.watchdog_holds
-              << " rejected_commands=" << c_.rejected_commands
-              << " clamped_commands=" << c_.clamped_commands << " limit_stops=" << c_.limit_stops
-              << " commands_received=" << r.received << " decode_failures=" << r.decode_failures
+              << " rejected_commands=" << face_->rejected()
+              << " clamped_commands=" << c_.clamped_commands
+              << " limit_stops=" << arm_.limit_stops() << " commands_received=" << r.received
+              << " decode_failures=" << r.decode_failures
               << " type_mismatches=" << r.type_mismatches
               << " incompatible_qos_requested=" << r.incompatible_qos << " overruns=" << c_.overruns
               << std::endl;
@@ -115,126 +175,30 @@ class MockArmNode {
 
  private:
   const qm::Logger& log() const { return node_->logger(); }
-  size_t command_size() const { return spec_.joints.size() + (gripper_ ? 1 : 0); }
 
-  // DDS listener thread.
-  void on_command(std::vector<double> values) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const std::string problem = dc::command_problem(values, command_size());
-    if (!problem.empty()) {
-      ++c_.rejected_commands;
-      log().warn_throttled(reject_throttle_, "rejected command (", problem, "): holding (",
-                           c_.rejected_commands, " rejected)");
-      command_.reset();  // hold at once, as sim_node does for a rejected action
-      return;
-    }
-    command_ = std::move(values);
-    received_at_ = Clock::now();
-  }
-
-  // One control period: the command in force (or the hold) becomes the joint velocities.
-  void step(Clock::duration period) {
-    std::lock_guard<std::mutex> lock(mutex_);
+  void control_period() {
+    const qs::ArmFace::Period p = face_->control_period(arm_);
     ++c_.steps;
-    const size_t n = spec_.joints.size();
-    const bool fresh = command_ && Clock::now() - received_at_ <= dc::kWatchdogPeriods * period;
-    if (!fresh) {  // counted like sim_node's: every period without a command in force
-      ++c_.watchdog_holds;
-      if (command_) {
-        log().warn_throttled(watchdog_throttle_, "watchdog: no command for ", dc::kWatchdogPeriods,
-                             " control periods, holding (", c_.watchdog_holds, " holds)");
-      }
-      command_.reset();
-      std::fill(velocity_.begin(), velocity_.end(), 0.0);
-      return;
+    if (!p.rejected.empty()) {
+      log().warn_throttled(reject_throttle_, "rejected command (", p.rejected, "): holding (",
+                           face_->rejected(), " rejected)");
     }
-    bool clamped = false, stopped = false;
-    for (size_t i = 0; i < n; ++i) {
-      const double limit = interface_ == dc::Interface::kQavatar ? 1.0 : spec_.velocity_limit[i];
-      const double v = std::clamp((*command_)[i], -limit, limit);
-      clamped = clamped || v != (*command_)[i];
-      velocity_[i] = interface_ == dc::Interface::kQavatar ? qs::kActionVelocityScale * v : v;
-      const double q = position_[i] + velocity_[i] * period_s_;
-      position_[i] = std::clamp(q, spec_.position_min[i], spec_.position_max[i]);
-      if (position_[i] != q) {  // at its range the joint stops, as a real arm's would
-        velocity_[i] = 0.0;
-        stopped = true;
-      }
+    if (!p.commanded) ++c_.watchdog_holds;  // every period without a command in force
+    if (p.expired) {
+      log().warn_throttled(watchdog_throttle_, "watchdog: no command for ", dc::kWatchdogPeriods,
+                           " control periods, holding (", c_.watchdog_holds, " holds)");
     }
-    if (gripper_) {
-      const double g = (*command_)[n];
-      clamped = clamped || std::abs(g) > 1.0;
-      gripper_command_ =
-          std::clamp(gripper_command_ + kGripperStep * ((g > 0) - (g < 0)), -1.0, 1.0);
-    }
-    c_.clamped_commands += clamped ? 1 : 0;
-    c_.limit_stops += stopped ? 1 : 0;
+    c_.clamped_commands += p.clamped ? 1 : 0;
   }
-
-  void publish_state() {
-    std::vector<double> pos, vel;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      pos = position_;
-      vel = velocity_;
-    }
-    if (joint_state_pub_) {
-      sensor_msgs::msg::JointState m;
-      const qm::msg::Time t = qm::now_stamp();
-      m.header().stamp().sec(t.sec());
-      m.header().stamp().nanosec(t.nanosec());
-      m.name(joint_names_);
-      m.position(pos);
-      m.velocity(vel);
-      m.effort(std::vector<double>(pos.size(), 0.0));  // kinematic: no efforts
-      joint_state_pub_->publish(m);
-      return;
-    }
-    qm::msg::RobotState m;
-    m.stamp(qm::now_stamp());
-    m.robot(spec_.name);
-    m.joint_names(joint_names_);
-    std::vector<double> gripper;
-    if (gripper_) {  // -1 open .. +1 closed, linear between the spec's joint positions
-      const double closed = 0.5 * (gripper_command_ + 1.0);
-      for (size_t j = 0; j < spec_.gripper.joints.size(); ++j) {
-        gripper.push_back(spec_.gripper.open_qpos[j] +
-                          closed * (spec_.gripper.closed_qpos[j] - spec_.gripper.open_qpos[j]));
-      }
-    }
-    pos.insert(pos.end(), gripper.begin(), gripper.end());
-    vel.resize(pos.size(), 0.0);  // the mock's gripper moves between periods only
-    m.position(pos);
-    m.velocity(vel);
-    m.effort(std::vector<double>(pos.size(), 0.0));
-    // No kinematics here: the end-effector pose is not computed (zeros, identity orientation).
-    m.eef_position({0.0, 0.0, 0.0});
-    m.eef_orientation({1.0, 0.0, 0.0, 0.0});
-    m.gripper(gripper);
-    state_pub_->publish(m);
-  }
-
-  static constexpr double kGripperStep = 0.25;  // per control period (0.01 per physics step x 25)
 
   qm::ShutdownSignal& shutdown_;
   const qs::RobotSpec& spec_;
   const dc::Interface interface_;
   const double period_s_;  // s, 1 / rate_hz
   const bool gripper_;
+  KinematicArm arm_;  // control loop only
   std::unique_ptr<qm::Node> node_;
-  std::unique_ptr<qm::Publisher<qm::msg::RobotState>> state_pub_;
-  std::unique_ptr<qm::Subscription<qm::msg::Action>> action_sub_;
-  std::unique_ptr<qm::Publisher<sensor_msgs::msg::JointState>> joint_state_pub_;
-  std::unique_ptr<qm::Subscription<std_msgs::msg::Float64MultiArray>> command_sub_;
-  std::vector<std::string> joint_names_;
-
-  // guards command_, received_at_, position_, velocity_, gripper_command_, c_
-  std::mutex mutex_;
-  std::optional<std::vector<double>> command_;  // the command in force (interface units)
-  Clock::time_point received_at_{};
-  std::vector<double> position_;  // [n] rad
-  std::vector<double> velocity_;  // [n] rad/s
-  double gripper_command_ = 0.0;  // -1 open .. +1 closed; half open at start, as the sim's
+  std::unique_ptr<qs::ArmFace> face_;
   Counters c_;
   qm::Throttle reject_throttle_{2.0}, watchdog_throttle_{2.0};
 };

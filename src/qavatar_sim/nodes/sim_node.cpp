@@ -60,6 +60,7 @@
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_msgs/shutdown.hpp"
+#include "qavatar_sim/arm_face.hpp"
 #include "qavatar_sim/driver_contract.hpp"
 #include "qavatar_sim/registry.hpp"
 #include "transition_queue.hpp"
@@ -76,7 +77,6 @@ struct Counters {
   uint64_t steps = 0;
   uint64_t episodes = 0;
   uint64_t watchdog_holds = 0;     // realtime: steps held because no valid action came in time
-  uint64_t rejected_actions = 0;   // wrong size or non-finite (an Action or a ros2_control command)
   uint64_t stale_actions = 0;      // ids that do not match the pending observation
   uint64_t wrong_env_actions = 0;  // env_id of another environment
   uint64_t queue_full_pauses = 0;  // control periods paused/held because the queue was full
@@ -96,19 +96,6 @@ uint64_t random_session() {
 size_t transition_bytes(const qm::msg::Transition& t) {
   return sizeof(t) +
          sizeof(float) * (t.obs().capacity() + t.action().capacity() + t.next_obs().capacity());
-}
-
-// Why `values` is not a valid action for an env with `dim` dimensions ("" when it is one).
-std::string action_problem(const std::vector<double>& values, size_t dim) {
-  if (values.size() != dim) {
-    return "size " + std::to_string(values.size()) + ", expected " + std::to_string(dim);
-  }
-  for (size_t i = 0; i < values.size(); ++i) {
-    if (!std::isfinite(values[i])) {
-      return "non-finite value " + std::to_string(values[i]) + " at index " + std::to_string(i);
-    }
-  }
-  return "";
 }
 
 class SimNode {
@@ -165,8 +152,6 @@ class SimNode {
     }
     node_ = std::make_unique<qm::Node>(
         "sim_node", qm::NodeOptions{-1, p.get<std::string>("qos_profiles_file")});
-    state_pub_ = node_->create_publisher<qm::msg::RobotState>(prefix + "/robot_state",
-                                                              qm::Qos::sensor_data());
     obs_pub_ =
         node_->create_publisher<qm::msg::Observation>(prefix + "/observation", qm::Qos::reliable());
     // Under the learner protocol the queue is the retransmission buffer and the learner
@@ -183,24 +168,21 @@ class SimNode {
           "/qavatar/learner_feedback", qm::Qos::latched(),
           [this](const qm::msg::LearnerFeedback& f) { on_feedback(f); });
     }
-    if (interface_ == dc::Interface::kQavatar) {
-      action_sub_ = node_->create_subscription<qm::msg::Action>(
-          prefix + "/action", qm::Qos::reliable(),
-          [this](const qm::msg::Action& a) { on_action(a); });
-    } else {
-      // As mock_arm_node: write reliable, read best effort, so that a ROS 2 peer's
-      // SystemDefaultsQoS matches on either side (docs/real_arm.md).
-      joint_state_pub_ = node_->create_publisher<sensor_msgs::msg::JointState>(ros2_topics.state,
-                                                                               qm::Qos::reliable());
-      command_sub_ = node_->create_subscription<std_msgs::msg::Float64MultiArray>(
-          ros2_topics.command, qm::Qos::sensor_data(),
-          [this](const std_msgs::msg::Float64MultiArray& m) { on_command(m); });
-    }
+    qs::ArmFaceOptions arm;
+    arm.commands = interface_;
+    arm.ns = ns;
+    arm.ros2_ns = p.source("namespace") == "default" ? "" : p.get<std::string>("namespace");
+    arm.joint_state = interface_ == dc::Interface::kRos2Control;
+    arm.period_s = env_->spec().control_period_s;
+    arm.command_size = interface_ == dc::Interface::kQavatar ? action_dim_ : arm_joints_;
+    arm.accept = [this](const qm::msg::Action& a) { return accept_action(a); };
+    arm.on_command = [this] {
+      { std::lock_guard<std::mutex> lock(mutex_); }  // a waiter is waiting or sees the command
+      wake_.notify_all();
+    };
+    arm_face_ = std::make_unique<qs::ArmFace>(*node_, env_->robot(), env_->arm().has_gripper(),
+                                              std::move(arm));
     const auto& s = env_->spec();
-    joint_names_ = env_->arm().joint_names();
-    if (env_->arm().has_gripper()) {
-      for (const auto& j : env_->robot().gripper.joints) joint_names_.push_back(j);
-    }
     // What one transition of this env holds (the queue's unit when deciding to pause).
     qm::msg::Transition sample;
     sample.obs(std::vector<float>(s.observation_space.dim()));
@@ -244,8 +226,9 @@ class SimNode {
       std::this_thread::sleep_for(10ms);
     stop_sender();
     episode_pub_->wait_for_acknowledgments(2s);
-    const qm::ReaderStats a = action_sub_ ? action_sub_->stats() : qm::ReaderStats{};
-    const qm::ReaderStats cmd = command_sub_ ? command_sub_->stats() : qm::ReaderStats{};
+    const bool actions = interface_ == dc::Interface::kQavatar;
+    const qm::ReaderStats a = actions ? arm_face_->command_stats() : qm::ReaderStats{};
+    const qm::ReaderStats cmd = actions ? qm::ReaderStats{} : arm_face_->command_stats();
     uint64_t offered_incompatible = 0;
     size_t other_publishers = other_publishers_seen_;
     for (const qm::WriterStats& w : writer_stats()) {
@@ -259,7 +242,7 @@ class SimNode {
     }
     std::cout << "sim_node stats steps=" << c_.steps << " episodes=" << c_.episodes
               << " watchdog_holds=" << c_.watchdog_holds
-              << " rejected_actions=" << c_.rejected_actions
+              << " rejected_actions=" << arm_face_->rejected()
               << " stale_actions=" << c_.stale_actions
               << " wrong_env_actions=" << c_.wrong_env_actions
               << " decode_failures=" << a.decode_failures
@@ -293,9 +276,10 @@ class SimNode {
   const qm::Logger& log() const { return node_->logger(); }
 
   std::vector<qm::WriterStats> writer_stats() const {
-    std::vector<qm::WriterStats> w = {state_pub_->stats(), obs_pub_->stats(),
-                                      transition_pub_->stats(), episode_pub_->stats()};
-    if (joint_state_pub_) w.push_back(joint_state_pub_->stats());
+    std::vector<qm::WriterStats> w = arm_face_->writer_stats();
+    for (const qm::WriterStats& t :
+         {obs_pub_->stats(), transition_pub_->stats(), episode_pub_->stats()})
+      w.push_back(t);
     return w;
   }
 
@@ -416,58 +400,30 @@ class SimNode {
     return false;
   }
 
-  // DDS listener thread.
-  void on_action(const qm::msg::Action& a) {
+  // DDS listener thread (the arm face asks): whether an Action answers this env now. What does
+  // not is counted here and never reaches the arm.
+  bool accept_action(const qm::msg::Action& a) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (a.env_id() != env_id_) {  // another env's action on a shared namespace
       ++wrong_env_in_callback_;
       last_wrong_env_ = a.env_id();
-      return;
+      return false;
     }
-    if (lockstep_ && (a.episode() != episode_ || a.step() != step_)) {
-      ++stale_in_callback_;
-      return;
-    }
-    if (in_evaluation_ && a.policy_version() < eval_min_version_) {
-      ++stale_in_callback_;  // older weights than the evaluation asked for
-      return;
-    }
-    if (!lockstep_ && a.episode() != episode_) {
-      ++stale_in_callback_;
-      return;
-    }
-    pending_ = a;
-    received_at_ = Clock::now();
-    wake_.notify_all();
+    const bool stale = (lockstep_ && (a.episode() != episode_ || a.step() != step_)) ||
+                       (in_evaluation_ && a.policy_version() < eval_min_version_) ||
+                       (!lockstep_ && a.episode() != episode_);
+    if (stale) ++stale_in_callback_;  // other ids, or older weights than an evaluation asked for
+    return !stale;
   }
 
-  // DDS listener thread. A ros2_control command: one value per arm joint in rad/s and no ids.
-  // A valid one becomes the Action of the current step (so the realtime path takes it as if the
-  // policy had answered this step); an invalid one is kept as the reason to hold at once.
-  void on_command(const std_msgs::msg::Float64MultiArray& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const std::string problem = dc::command_problem(m.data(), arm_joints_);
-    if (!problem.empty()) {
-      pending_.reset();
-      rejected_command_ = problem;
-      return;
-    }
-    qm::msg::Action a;
-    a.stamp(qm::now_stamp());
-    a.env_id(env_id_);
-    a.episode(episode_);
-    a.step(step_);
-    // The gripper component (Door) stays 0: its controller holds the gripper where it is.
-    std::vector<float> values(action_dim_, 0.0f);
-    for (size_t i = 0; i < arm_joints_; ++i) {
-      // Clipped here as the env would clip it, so that a huge finite rad/s cannot overflow the
-      // float to Inf and be rejected instead of clamped.
-      values[i] = static_cast<float>(std::clamp(m.data()[i] / qs::kActionVelocityScale, -1.0, 1.0));
-    }
-    a.values(std::move(values));
-    pending_ = std::move(a);
-    received_at_ = Clock::now();
-    rejected_command_.clear();
+  // A ros2_control command (rad/s, the arm joints) as this env's normalised action: clipped as
+  // the env would clip it, so that a huge finite rad/s cannot overflow a float to Inf; the
+  // gripper component (Door) stays 0: its controller holds the gripper where it is.
+  std::vector<double> action_from_rad_s(const std::vector<double>& rad_s) const {
+    std::vector<double> values(action_dim_, 0.0);
+    for (size_t i = 0; i < arm_joints_; ++i)
+      values[i] = std::clamp(rad_s[i] / qs::kActionVelocityScale, -1.0, 1.0);
+    return values;
   }
 
   // DDS listener thread. The learner's feedback, from the learner this sim is bound to: our
@@ -601,9 +557,8 @@ class SimNode {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       step_ = 0;
-      pending_.reset();
-      rejected_command_.clear();
     }
+    arm_face_->gate().clear();
     publish_observation();
     publish_robot_state();
   }
@@ -623,26 +578,31 @@ class SimNode {
         collect_stale_locked();
         continue;
       }
-      std::optional<qm::msg::Action> action;
+      std::optional<qs::CommandGate::Decision> answer;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         const auto deadline = Clock::now() + std::chrono::duration<double>(resend_s_);
+        qs::CommandGate& gate = arm_face_->gate();
         wake_.wait_until(lock, deadline,
-                         [this] { return pending_.has_value() || shutdown_.requested(); });
+                         [&] { return gate.has_pending() || shutdown_.requested(); });
         collect_stale_locked();
-        if (pending_) {
-          action = std::move(pending_);
-          pending_.reset();
+        answer = gate.take();
+        // An action that passed the ids check just before the step ended answers no step now.
+        if (answer && answer->command &&
+            (answer->command->episode != episode_ || answer->command->step != step_)) {
+          ++c_.stale_actions;
+          answer.reset();
+          continue;
         }
       }
       if (shutdown_.requested()) break;
-      if (!action) {
+      if (!answer) {
         log().info_throttled(wait_throttle_, "waiting for the action of episode ", episode_,
                              " step ", step_, "; re-sending the observation");
         publish_observation();
         continue;
       }
-      if (!do_step(&*action)) break;
+      if (!do_step(*answer)) break;
     }
   }
 
@@ -660,20 +620,14 @@ class SimNode {
         next += period;
         continue;
       }
-      std::optional<qm::msg::Action> action;
-      std::string rejected_command;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         collect_stale_locked();
-        rejected_command.swap(rejected_command_);
-        // Like a drive, the last command stays in force until the watchdog expires.
-        if (pending_ && Clock::now() - received_at_ <= 2 * period) {
-          action = pending_;
-          std::vector<double> v(action->values().begin(), action->values().end());
-          if (!env_->valid_action(v)) pending_.reset();  // rejected once, not every period
-        }
       }
-      if (!do_step(action ? &*action : nullptr, rejected_command)) break;
+      qs::CommandGate::Decision in_force = arm_face_->gate().in_force(Clock::now());
+      if (in_force.command && interface_ == dc::Interface::kRos2Control)
+        in_force.command->values = action_from_rad_s(in_force.command->values);
+      if (!do_step(in_force)) break;
       if (Clock::now() > next) {
         ++c_.overruns;
         next = Clock::now();
@@ -706,35 +660,26 @@ class SimNode {
     }
   }
 
-  // One control step with `action` (nullptr: watchdog hold). `rejected_command`: why the
-  // ros2_control command in force was rejected (it never became an Action); the step holds and
-  // is counted as a rejected action. False when the run is over.
-  bool do_step(const qm::msg::Action* action, const std::string& rejected_command = {}) {
+  // One control step with the command in force (none: watchdog hold; a rejection: the step
+  // holds and the reason is logged, the arm face counted it). False when the run is over.
+  bool do_step(const qs::CommandGate::Decision& d) {
     const std::vector<double> obs_before = obs_;
     qavatar_core::StepResult r;
-    if (!rejected_command.empty()) {
-      ++c_.rejected_actions;
-      log().warn_throttled(reject_throttle_, "rejected command (", rejected_command, "): holding (",
-                           c_.rejected_actions, " rejected)");
+    if (!d.rejected.empty()) {
+      log().warn_throttled(
+          reject_throttle_,
+          interface_ == dc::Interface::kQavatar ? "rejected action (" : "rejected command (",
+          d.rejected, "): holding (", arm_face_->rejected(), " rejected)");
       r = env_->hold();
-    } else if (action == nullptr) {
+    } else if (!d.command) {
       ++c_.watchdog_holds;
-      log().warn_throttled(watchdog_throttle_,
-                           "watchdog: no valid action for 2 control periods, holding (",
-                           c_.watchdog_holds, " holds)");
+      log().warn_throttled(watchdog_throttle_, "watchdog: no valid action for ",
+                           dc::kWatchdogPeriods, " control periods, holding (", c_.watchdog_holds,
+                           " holds)");
       r = env_->hold();
     } else {
-      const std::vector<double> values(action->values().begin(), action->values().end());
-      if (!env_->valid_action(values)) {
-        ++c_.rejected_actions;
-        log().warn_throttled(reject_throttle_, "rejected action (",
-                             action_problem(values, env_->spec().action_space.dim()),
-                             "): holding (", c_.rejected_actions, " rejected)");
-        r = env_->hold();
-      } else {
-        r = env_->step(values);
-      }
-      last_policy_version_ = action->policy_version();
+      r = env_->step(d.command->values);
+      last_policy_version_ = d.command->policy_version;
     }
     ++c_.steps;
     episode_return_ += r.reward;
@@ -746,8 +691,8 @@ class SimNode {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       ++step_;
-      if (lockstep_) pending_.reset();  // lockstep: each action answers exactly one step
     }
+    if (lockstep_) arm_face_->gate().clear();  // lockstep: each action answers exactly one step
     if (!done) {
       publish_observation();
       return true;
@@ -817,34 +762,7 @@ class SimNode {
   void publish_robot_state() {
     qs::ArmState s;
     env_->arm().read(&s);
-    qm::msg::RobotState m;
-    m.stamp(qm::now_stamp());
-    m.robot(env_->spec().robot);
-    m.joint_names(joint_names_);
-    std::vector<double> pos = s.position, vel = s.velocity, eff = s.effort;
-    pos.insert(pos.end(), s.gripper_position.begin(), s.gripper_position.end());
-    vel.insert(vel.end(), s.gripper_velocity.begin(), s.gripper_velocity.end());
-    eff.resize(pos.size(), 0.0);  // gripper efforts are not reported
-    m.position(pos);
-    m.velocity(vel);
-    m.effort(eff);
-    m.eef_position({s.eef_position[0], s.eef_position[1], s.eef_position[2]});
-    m.eef_orientation(
-        {s.eef_orientation[0], s.eef_orientation[1], s.eef_orientation[2], s.eef_orientation[3]});
-    m.gripper(s.gripper_position);
-    state_pub_->publish(m);
-    if (joint_state_pub_) {  // what a joint_state_broadcaster publishes: the arm joints only
-      sensor_msgs::msg::JointState j;
-      j.header().stamp().sec(m.stamp().sec());
-      j.header().stamp().nanosec(m.stamp().nanosec());
-      j.name(env_->robot().ros2_joints);
-      j.position(s.position);
-      j.velocity(s.velocity);
-      std::vector<double> effort = s.effort;
-      effort.resize(s.position.size(), 0.0);
-      j.effort(std::move(effort));
-      joint_state_pub_->publish(j);
-    }
+    arm_face_->publish_state(s);
   }
 
   void publish_env_spec(const qm::Parameters& p) {
@@ -905,29 +823,21 @@ class SimNode {
   std::atomic<size_t> other_publishers_seen_{0};
   std::unique_ptr<qs::SimEnv> env_;
   std::unique_ptr<qm::Node> node_;
-  std::unique_ptr<qm::Publisher<qm::msg::RobotState>> state_pub_;
   std::unique_ptr<qm::Publisher<qm::msg::Observation>> obs_pub_;
   std::unique_ptr<qm::Publisher<qm::msg::Transition>> transition_pub_;
   std::unique_ptr<qm::Publisher<qm::msg::EpisodeSummary>> episode_pub_;
-  std::unique_ptr<qm::Subscription<qm::msg::Action>> action_sub_;
   std::unique_ptr<qm::Publisher<qm::msg::EnvSpec>> spec_pub_;
   std::unique_ptr<qm::Subscription<qm::msg::LearnerFeedback>> feedback_sub_;
-  // interface:=ros2_control (otherwise null; then action_sub_ is null instead)
-  std::unique_ptr<qm::Publisher<sensor_msgs::msg::JointState>> joint_state_pub_;
-  std::unique_ptr<qm::Subscription<std_msgs::msg::Float64MultiArray>> command_sub_;
-  std::vector<std::string> joint_names_;
-  size_t arm_joints_ = 0;  // the arm's joints: the first values of an action
-  size_t action_dim_ = 0;  // the arm's joints, then the gripper command (Door)
+  std::unique_ptr<qs::ArmFace> arm_face_;  // robot_state (and joint_states), commands in
+  size_t arm_joints_ = 0;                  // the arm's joints: the first values of an action
+  size_t action_dim_ = 0;                  // the arm's joints, then the gripper command (Door)
 
-  // guards episode_, step_, pending_, received_at_, rejected_command_, stale_in_callback_,
+  // guards episode_, step_, stale_in_callback_,
   // wrong_env_in_callback_, last_wrong_env_
   std::mutex mutex_;
   std::condition_variable wake_;
   uint32_t episode_ = 0;
   uint32_t step_ = 0;
-  std::optional<qm::msg::Action> pending_;
-  Clock::time_point received_at_{};
-  std::string rejected_command_;  // why the last ros2_control command was rejected ("" none)
   uint64_t stale_in_callback_ = 0;
   uint64_t wrong_env_in_callback_ = 0;
   uint32_t last_wrong_env_ = 0;
