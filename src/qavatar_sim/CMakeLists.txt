@@ -70,7 +70,12 @@ target_compile_options(qavatar_sim_render PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_sim_render PROPERTIES OUTPUT_NAME render)
 
 # --- sim_node: the only target here that links DDS ------------------------------------------
-add_executable(sim_node nodes/sim_node.cpp)
+add_executable(sim_node
+  nodes/sim_node/sim_node.cpp
+  nodes/sim_node/sim_node_config.cpp
+  nodes/sim_node/task_face.cpp
+  nodes/sim_node/transition_sender.cpp
+  nodes/sim_node/learner_link.cpp)
 target_link_libraries(sim_node PRIVATE qavatar_sim qavatar_sim_arm_face)
 target_compile_options(sim_node PRIVATE ${QAVATAR_WARNINGS})
 
@@ -128,8 +133,9 @@ if(BUILD_TESTING)
   target_compile_options(test_arm_face PRIVATE ${QAVATAR_WARNINGS})
   add_test(NAME test_arm_face COMMAND test_arm_face --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_arm_face.gtest.xml)
   set_tests_properties(test_arm_face PROPERTIES TIMEOUT 60)
-  # The sim node's transition queue (header-only, in nodes/).
+  # The sim node's transition queue (header-only, in nodes/sim_node/).
   add_executable(test_transition_queue test/test_transition_queue.cpp)
+  target_include_directories(test_transition_queue PRIVATE nodes/sim_node)
   target_link_libraries(test_transition_queue PRIVATE GTest::gtest_main)
   target_compile_options(test_transition_queue PRIVATE ${QAVATAR_WARNINGS})
   add_test(NAME test_transition_queue COMMAND test_transition_queue

@@ -5,7 +5,7 @@
 #include <chrono>
 #include <string>
 
-#include "../nodes/transition_queue.hpp"
+#include "transition_queue.hpp"
 
 using qavatar_sim::TransitionQueue;
 using namespace std::chrono_literals;

@@ -1,0 +1,64 @@
+#pragma once
+
+// sim_node's transition sender: a thread that publishes what the control loop queued and
+// releases it once delivered, so that the loop never waits on DDS and nothing is dropped.
+// Without the learner protocol an entry is delivered when every matched reader acknowledged it
+// (and is re-sent when a reader went away first); under it the learner's checkpoint releases
+// entries (LearnerLink) and the sender only sends.
+#include <atomic>
+#include <functional>
+#include <thread>
+
+#include "qavatar_msgs/logging.hpp"
+#include "qavatar_msgs/messages.hpp"
+#include "qavatar_msgs/node.hpp"
+#include "transition_queue.hpp"
+
+namespace qavatar_sim {
+
+using TransitionOutbox = TransitionQueue<qavatar_msgs::msg::Transition>;
+
+// The memory one transition holds (the queue's unit).
+size_t transition_bytes(const qavatar_msgs::msg::Transition& t);
+
+class TransitionSender {
+ public:
+  TransitionSender(qavatar_msgs::Publisher<qavatar_msgs::msg::Transition>& writer,
+                   size_t queue_bytes, bool learner_protocol, const qavatar_msgs::Logger& log);
+  ~TransitionSender() { stop(); }
+
+  // `may_send`: false while transitions must wait (no learner has admitted us yet);
+  // `every_second`: called from the sender thread about once a second.
+  void start(std::function<bool()> may_send, std::function<void()> every_second);
+  void stop();
+  // Lets the readers take what is queued before the process goes away (at most `limit`).
+  void drain(std::chrono::duration<double> limit);
+
+  TransitionOutbox& queue() { return queue_; }
+  const TransitionOutbox& queue() const { return queue_; }
+  // Everything sent but not released is sent again (counted as re-sent); how many.
+  size_t requeue_in_flight();
+  // Everything from `seq` on is sent again (a hole the learner reported); how many.
+  size_t requeue_from(uint64_t seq);
+
+  uint64_t sent() const { return sent_.load(); }
+  uint64_t resent() const { return resent_.load(); }
+  uint64_t retries() const { return retries_.load(); }
+
+ private:
+  void run();
+  void requeue_unconfirmed();
+
+  qavatar_msgs::Publisher<qavatar_msgs::msg::Transition>& writer_;
+  TransitionOutbox queue_;
+  const bool learner_protocol_;
+  const qavatar_msgs::Logger& log_;
+  std::function<bool()> may_send_;
+  std::function<void()> every_second_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::atomic<uint64_t> sent_{0}, resent_{0}, retries_{0};
+  qavatar_msgs::Throttle history_throttle_{2.0}, requeue_throttle_{2.0};
+};
+
+}  // namespace qavatar_sim
