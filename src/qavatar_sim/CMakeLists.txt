@@ -73,6 +73,7 @@ set_target_properties(qavatar_sim_render PROPERTIES OUTPUT_NAME render)
 add_executable(sim_node
   nodes/sim_node/sim_node.cpp
   nodes/sim_node/sim_node_config.cpp
+  nodes/sim_node/sim_node_stats.cpp
   nodes/sim_node/task_face.cpp
   nodes/sim_node/transition_sender.cpp
   nodes/sim_node/learner_link.cpp)

@@ -99,6 +99,7 @@ class ArmFace {
   Period control_period(ArmInterface& arm);
   CommandGate& gate() { return gate_; }
   const driver_contract::Topics& command_topics() const { return topics_; }
+  driver_contract::Interface interface() const { return o_.commands; }
 
   std::vector<qavatar_msgs::WriterStats> writer_stats() const;
   qavatar_msgs::ReaderStats command_stats() const;

@@ -1,48 +1,14 @@
-// sim_node: one simulated environment per process, over DDS (ARCHITECTURE.md, "The node graph").
-//
-// Arm face:  /<ns>/robot_state (sensor_data) at the control rate; /<ns>/action (reliable) in.
-//            Watchdog (realtime): no valid action for 2 control periods -> zero-velocity hold.
-//            An action with the wrong size or a NaN/Inf -> rejected, the step holds.
-//            Finite actions are clipped to [-1, 1] by the env.
-//            The reason of every rejection is logged (throttled) and each class is counted.
-//            interface:=ros2_control (realtime only) takes the UR ROS 2 driver's topics instead
-//            of /<ns>/action (docs/real_arm.md): sensor_msgs/JointState on [/<ns>]/joint_states
-//            beside robot_state, std_msgs/Float64MultiArray in rad/s on
-//            [/<ns>]/forward_velocity_controller/commands, each turned into an Action of the
-//            current step (rad/s / 0.5, gripper 0 = held) on the same path: watchdog, clamping
-//            and rejection as for an Action. Prefixed only when `namespace` is set explicitly.
-// Task face: /<ns>/observation (reliable), /<ns>/episode (reliable) summaries, and
-//            /<ns>/transition (reliable, keep all), never dropped and never waited for: the
-//            control loop pushes each transition into a bounded queue (transition_queue_mib)
-//            that a sender thread publishes; an entry leaves the queue once every matched
-//            reader acknowledged it, and is re-sent when a reader goes away first. With no
-//            reader, transitions wait in the queue. When the queue is full the task pauses
-//            (lockstep: the episode waits; realtime: the arm holds) while robot_state goes on
-//            at the control rate, until readers drain it.
-// Hostile peers: samples that do not decode, writers announcing another layout, incompatible
-//            QoS, actions for another env_id or with stale ids, and another publisher on this
-//            namespace are each counted and warned about; exclusive:=true refuses to start
-//            (exit 1) when another node already publishes on the namespace.
-// Modes:     lockstep  waits for the action answering (env_id, episode, step) of the last
-//                      observation (re-sent every observation_resend_s while waiting);
-//            realtime  steps every control period whatever arrives, like hardware.
-// Learner:  learner_protocol:=true (the node graph, docs/node_graph.md): every transition
-//            carries this process's random session and a sequence number; it leaves the queue
-//            only when the learner's feedback says a checkpoint holds it, everything still
-//            held is re-sent to a restarted learner, and in lockstep a step waits for the
-//            learner's credit. The transition writer then keeps only its newest samples
-//            (reliable_stream), so no reader that never takes can block it; a hole the
-//            learner reports (resend_from) is sent again from the queue. The sim binds to one
-//            learner (docs/node_graph.md, "Admission"): the first of its `run` whose feedback lists
-//            this sim's session (it admitted our env_spec); transitions are sent only when bound,
-//            feedback of other runs or other learner sessions is counted and ignored while the
-//            bound learner is heard (a restarted learner re-binds once it has been silent
-//            learner_timeout_s), and credit or acknowledgements beyond what this sim produced are
-//            counted and ignored. role:=evaluation publishes no transitions and runs the learner's
-//            evaluation requests (episodes flagged evaluation, given seeds, weights of at least the
-//            requested version). /<ns>/env_spec (latched) says what runs here.
+// sim_node: one simulated environment per process, over DDS (ARCHITECTURE.md, "The node graph";
+// the topics, modes and counters in src/qavatar_sim/README.md, the learner protocol in
+// docs/node_graph.md). A composition: the MuJoCo env steps the task; the arm face
+// (qavatar_sim::ArmFace) publishes the arm and takes its commands (validation, watchdog); the
+// task face publishes observations, episodes and the env_spec; the transition sender publishes
+// the queued transitions off the control loop; the learner link obeys the bound learner's
+// feedback (credit, checkpoint releases, holes, evaluation requests). This file holds the
+// control loop: lockstep (each step waits for the action answering the last observation) or
+// realtime (a step every control period, like hardware), and the evaluation role.
 // Stops on SIGINT/SIGTERM (exit 0), after `episodes` episodes when > 0 (exit 0), and exits 2 on
-// bad parameters. Prints "sim_node ready" and, at the end, one "sim_node stats ..." line on stdout.
+// bad parameters. Prints "sim_node ready" and, at the end, one "sim_node stats ..." line.
 #include <algorithm>
 #include <condition_variable>
 #include <deque>
@@ -59,6 +25,7 @@
 #include "qavatar_sim/arm_face.hpp"
 #include "qavatar_sim/registry.hpp"
 #include "sim_node_config.hpp"
+#include "sim_node_stats.hpp"
 #include "task_face.hpp"
 #include "transition_sender.hpp"
 
@@ -70,19 +37,6 @@ using Decision = qs::CommandGate::Decision;
 using namespace std::chrono_literals;
 
 namespace {
-
-struct Counters {
-  uint64_t steps = 0;
-  uint64_t episodes = 0;
-  uint64_t watchdog_holds = 0;     // realtime: steps held because no valid action came in time
-  uint64_t stale_actions = 0;      // ids that do not match the pending observation
-  uint64_t wrong_env_actions = 0;  // env_id of another environment
-  uint64_t queue_full_pauses = 0;  // control periods paused/held because the queue was full
-  uint64_t overruns = 0;           // realtime: a step that took longer than the period
-  uint64_t credit_waits = 0;       // lockstep periods waited for the learner's credit
-  uint64_t learner_restarts = 0;   // re-bindings to a new learner session (everything held re-sent)
-  uint64_t evaluations = 0;        // evaluation requests completed
-};
 
 uint64_t random_session() {
   std::random_device rd;
@@ -525,7 +479,13 @@ class SimNode {
                e.success() ? ", success" : "");
   }
 
-  void print_stats() const;
+  void print_stats() const {
+    size_t other_publishers = other_publishers_seen_;
+    for (const qm::WriterStats& w : writer_stats())
+      other_publishers = std::max(other_publishers, w.other_writers);
+    qs::print_sim_node_stats(std::cout, n_, *arm_, writer_stats(), other_publishers, *sender_,
+                             learner_.get(), session_);
+  }
 
   qm::ShutdownSignal& shutdown_;
   const qs::SimNodeConfig c_;
@@ -561,48 +521,10 @@ class SimNode {
   uint64_t last_policy_version_ = 0;
   std::vector<double> obs_;  // [obs_dim] the observation last published
   double episode_return_ = 0.0;
-  Counters n_;
+  qs::SimNodeCounters n_;
   qm::Throttle wait_throttle_{2.0}, stale_throttle_{2.0}, watchdog_throttle_{2.0},
       reject_throttle_{2.0}, obs_throttle_{2.0}, queue_throttle_{2.0}, wrong_env_throttle_{2.0};
 };
-
-// One "sim_node stats ..." line on stdout: what the tests and the operators read.
-void SimNode::print_stats() const {
-  const bool actions = c_.interface == dc::Interface::kQavatar;
-  const qm::ReaderStats a = actions ? arm_->command_stats() : qm::ReaderStats{};
-  const qm::ReaderStats cmd = actions ? qm::ReaderStats{} : arm_->command_stats();
-  uint64_t offered_incompatible = 0;
-  size_t other_publishers = other_publishers_seen_;
-  for (const qm::WriterStats& w : writer_stats()) {
-    offered_incompatible += w.incompatible_qos;
-    other_publishers = std::max(other_publishers, w.other_writers);
-  }
-  const qs::LearnerLink::Stats f = learner_ ? learner_->stats() : qs::LearnerLink::Stats{};
-  const qs::TransitionOutbox& q = sender_->queue();
-  std::cout << "sim_node stats steps=" << n_.steps << " episodes=" << n_.episodes
-            << " watchdog_holds=" << n_.watchdog_holds << " rejected_actions=" << arm_->rejected()
-            << " stale_actions=" << n_.stale_actions
-            << " wrong_env_actions=" << n_.wrong_env_actions
-            << " decode_failures=" << a.decode_failures << " type_mismatches=" << a.type_mismatches
-            << " incompatible_qos_requested=" << a.incompatible_qos
-            << " commands_received=" << cmd.received
-            << " command_decode_failures=" << cmd.decode_failures
-            << " command_type_mismatches=" << cmd.type_mismatches
-            << " command_incompatible_qos=" << cmd.incompatible_qos
-            << " incompatible_qos_offered=" << offered_incompatible
-            << " other_publishers=" << other_publishers
-            << " queue_full_pauses=" << n_.queue_full_pauses
-            << " queue_peak_bytes=" << q.peak_bytes()
-            << " queue_capacity_bytes=" << q.capacity_bytes()
-            << " transitions_sent=" << sender_->sent()
-            << " transitions_resent=" << sender_->resent()
-            << " transition_retries=" << sender_->retries() << " transitions_unsent=" << q.size()
-            << " overruns=" << n_.overruns << " credit_waits=" << n_.credit_waits
-            << " learner_restarts=" << n_.learner_restarts << " feedback_foreign=" << f.foreign
-            << " feedback_other_learner=" << f.other_learner
-            << " feedback_implausible=" << f.implausible << " resend_requests=" << f.resend_requests
-            << " evaluations=" << n_.evaluations << " session=" << session_ << std::endl;
-}
 
 }  // namespace
 
