@@ -8,10 +8,12 @@ set(QAVATAR_WARNINGS "-Wall;-Wextra;-Wpedantic" CACHE STRING "warning flags for 
 find_package(qavatar_msgs REQUIRED)
 find_package(qavatar_core REQUIRED)
 find_package(qavatar_sim REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # every JSON the verbs write
 
 # --- verbs: `qavatar train`, `qavatar eval` (in-process; no DDS) ---------------------------
 add_library(qavatar_verb_support STATIC verbs/verb_support.cpp)
-target_link_libraries(qavatar_verb_support PUBLIC qavatar_core::core qavatar_sim::sim qavatar_msgs::base)
+target_link_libraries(qavatar_verb_support PUBLIC qavatar_core::core qavatar_sim::sim qavatar_msgs::base
+                      nlohmann_json::nlohmann_json)
 target_compile_options(qavatar_verb_support PRIVATE ${QAVATAR_WARNINGS})
 foreach(verb train eval transfer fit_flow)
   add_executable(qavatar_verb_${verb} verbs/${verb}.cpp)
@@ -60,7 +62,7 @@ install(TARGETS qavatar_verb_experiment DESTINATION lib/qavatar/verbs)
 add_library(qavatar_report STATIC report/stats.cpp report/run_data.cpp report/svg_plot.cpp
             report/analysis.cpp report/html_page.cpp report/exports.cpp)
 target_include_directories(qavatar_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(qavatar_report PUBLIC qavatar_msgs::base)
+target_link_libraries(qavatar_report PUBLIC qavatar_msgs::base nlohmann_json::nlohmann_json)
 target_compile_options(qavatar_report PRIVATE ${QAVATAR_WARNINGS})
 add_executable(qavatar_verb_report verbs/report.cpp)
 target_link_libraries(qavatar_verb_report PRIVATE qavatar_report)

@@ -15,6 +15,7 @@
   <depend>qavatar_msgs</depend>
   <depend>qavatar_core</depend>
   <depend>qavatar_sim</depend>
+  <depend>nlohmann-json-dev</depend>
   <test_depend>libgtest-dev</test_depend>
 
   <export>

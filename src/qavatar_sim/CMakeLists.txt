@@ -12,6 +12,7 @@ find_package(qavatar_msgs REQUIRED COMPONENTS base runtime)
 find_package(mujoco REQUIRED)
 include(cmake/mujoco_include_fix.cmake)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # `qavatar envs --json`
 include(GNUInstallDirs)
 
 set(QAVATAR_SIM_INSTALLED_MODELS ${CMAKE_INSTALL_PREFIX}/share/qavatar_sim/models)
@@ -58,7 +59,7 @@ set_target_properties(qavatar_sim PROPERTIES EXPORT_NAME sim)
 
 # --- tools ----------------------------------------------------------------------------------
 add_executable(qavatar_sim_envs tools/envs.cpp)
-target_link_libraries(qavatar_sim_envs PRIVATE qavatar_sim)
+target_link_libraries(qavatar_sim_envs PRIVATE qavatar_sim nlohmann_json::nlohmann_json)
 target_compile_options(qavatar_sim_envs PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_sim_envs PROPERTIES OUTPUT_NAME envs)
 

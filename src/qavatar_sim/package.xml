@@ -20,6 +20,7 @@
   <depend>libeigen3-dev</depend>
   <depend>qavatar_core</depend>
   <depend>qavatar_msgs</depend>
+  <depend>nlohmann-json-dev</depend>
   <test_depend>libgtest-dev</test_depend>
   <test_depend>xvfb</test_depend>
 

@@ -1,5 +1,7 @@
 #include <cmath>
+
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "report/writers.hpp"
@@ -46,22 +48,7 @@ std::string summary_note(const ThresholdSummary& s) {
 
 // --- JSON ---------------------------------------------------------------------------------
 
-std::string js(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
+std::string js(const std::string& s) { return nlohmann::json(s).dump(); }
 
 std::string jn(double v) { return std::isfinite(v) ? g10(v) : "null"; }
 std::string jn(const std::optional<double>& v) { return v ? jn(*v) : "null"; }

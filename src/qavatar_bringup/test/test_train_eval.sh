@@ -37,6 +37,12 @@ grep -q "resumed .* at step 200" "$tmp/err" && ok || bad "resume not reported: $
 expect_code "eval the best model" 0 "$eval" --policy "$run/best" --task door --robot panda \
   --episodes 2 -p env.horizon:=50 --json
 grep -q '"episodes":2' "$tmp/out" && grep -q '"mean_return":' "$tmp/out" && ok || bad "eval JSON: $(cat "$tmp/out")"
+# A policy path with a quote and a backslash still gives one valid JSON line (escaped).
+odd="$tmp/odd \"dir\\"
+mkdir -p "$odd" && cp "$run/best/sac.ckpt" "$odd/sac.ckpt"
+expect_code "eval a policy under an odd path" 0 "$eval" --policy "$odd/sac.ckpt" --task door \
+  --robot panda --episodes 1 -p env.horizon:=20 --json
+grep -qF '"policy":"'"$tmp"'/odd \"dir\\/sac.ckpt"' "$tmp/out" && ok || bad "eval JSON escaping: $(cat "$tmp/out")"
 expect_code "eval on the wrong robot names both dims" 2 "$eval" --policy "$run/best" --task door \
   --robot ur5e --episodes 1 -p env.horizon:=5
 grep -q "obs 46 / act 8" "$tmp/err" && grep -q "obs 51 / act 7" "$tmp/err" && ok || bad "dims mismatch message: $(cat "$tmp/err")"

@@ -1,4 +1,7 @@
 // qavatar eval: mean, std and success rate of a trained policy over N episodes.
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -95,12 +98,18 @@ int main(int argc, char** argv) {
     if (sac) qc::require_compatible(sac->dims(), spec, policy);
     const auto result = qc::evaluate_policy(*env, act, episodes, seed, kEvalVerbStream);
     if (params.get<bool>("json")) {
-      std::printf(
-          "{\"policy\":\"%s\",\"task\":\"%s\",\"robot\":\"%s\",\"episodes\":%d,\"seed\":%llu,"
-          "\"deterministic\":%s,\"mean_return\":%.4f,\"std_return\":%.4f,\"success_rate\":%.4f}\n",
-          policy.c_str(), task.c_str(), robot.c_str(), episodes,
-          static_cast<unsigned long long>(seed), deterministic ? "true" : "false",
-          result.mean_return(), result.std_return(), result.success_rate());
+      // Four decimals, as the baselines files have always held them.
+      auto d4 = [](double v) { return std::round(v * 1e4) / 1e4; };
+      const nlohmann::ordered_json line = {{"policy", policy},
+                                           {"task", task},
+                                           {"robot", robot},
+                                           {"episodes", episodes},
+                                           {"seed", seed},
+                                           {"deterministic", deterministic},
+                                           {"mean_return", d4(result.mean_return())},
+                                           {"std_return", d4(result.std_return())},
+                                           {"success_rate", d4(result.success_rate())}};
+      std::printf("%s\n", line.dump().c_str());
     } else {
       std::printf("%s/%s: return %.2f ± %.2f over %d episodes, success rate %.2f (%s, seed %llu)\n",
                   task.c_str(), robot.c_str(), result.mean_return(), result.std_return(), episodes,

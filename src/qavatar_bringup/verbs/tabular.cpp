@@ -2,6 +2,8 @@
 // (qavatar_core::tabular). `toy` prints the appendix grid's two candidate mappings with their
 // dynamics-cycle-consistency and cross-domain Bellman losses; `run` runs Q-NPG / DQT / QAvatar
 // on a generated MDP pair and prints the sub-optimality per iteration beside the bound.
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -39,11 +41,7 @@ std::string json_list(const std::vector<double>& v) {
   return out.str();
 }
 
-std::string json_strings(const std::vector<std::string>& v) {
-  std::string out = "[";
-  for (size_t i = 0; i < v.size(); ++i) out += (i ? ",\"" : "\"") + v[i] + "\"";
-  return out + "]";
-}
+std::string json_strings(const std::vector<std::string>& v) { return nlohmann::json(v).dump(); }
 
 // ---- toy ---------------------------------------------------------------------------------
 

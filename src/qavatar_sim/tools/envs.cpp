@@ -1,5 +1,7 @@
 // `qavatar envs [--json]`: every simulated task/robot pair with its observation and action
 // sizes (built from the models, so a broken model shows here). Exit 2 on bad usage.
+#include <nlohmann/json.hpp>
+
 #include <cstring>
 #include <iostream>
 
@@ -32,10 +34,13 @@ int main(int argc, char** argv) {
       const auto env = e.make(qavatar_sim::TaskConfig{});
       const auto& s = env->spec();
       if (json) {
-        std::cout << (first ? "" : ",") << "\n  {\"task\":\"" << s.task << "\",\"robot\":\""
-                  << s.robot << "\",\"obs_dim\":" << s.observation_space.dim()
-                  << ",\"act_dim\":" << s.action_space.dim() << ",\"horizon\":" << s.horizon
-                  << ",\"control_hz\":" << 1.0 / s.control_period_s << "}";
+        const nlohmann::ordered_json row = {{"task", s.task},
+                                            {"robot", s.robot},
+                                            {"obs_dim", s.observation_space.dim()},
+                                            {"act_dim", s.action_space.dim()},
+                                            {"horizon", s.horizon},
+                                            {"control_hz", 1.0 / s.control_period_s}};
+        std::cout << (first ? "" : ",") << "\n  " << row.dump();
       } else {
         std::cout << s.task << "  " << s.robot << (s.robot.size() < 5 ? "   " : "  ")
                   << s.observation_space.dim() << "   " << s.action_space.dim() << "    "
