@@ -225,6 +225,13 @@ if(BUILD_TESTING)
     add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
     set_tests_properties(${t} PROPERTIES TIMEOUT 120)
   endforeach()
+  add_executable(test_topics test/test_topics.cpp)
+  target_link_libraries(test_topics PRIVATE qavatar_msgs_runtime GTest::gtest_main)
+  target_compile_options(test_topics PRIVATE ${QAVATAR_WARNINGS})
+  target_compile_definitions(test_topics PRIVATE
+    QAVATAR_DOCS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../docs")
+  add_test(NAME test_topics COMMAND test_topics --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_topics.gtest.xml)
+  set_tests_properties(test_topics PROPERTIES TIMEOUT 60)
   # A user's profiles file named by FASTRTPS_DEFAULT_PROFILES_FILE (its own process: Fast DDS
   # reads the variable once).
   add_executable(test_qos_override test/test_qos_override.cpp)

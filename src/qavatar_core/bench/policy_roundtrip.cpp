@@ -16,6 +16,7 @@
 #include "../nodes/policy_weights.hpp"
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/testing/child_process.hpp"
+#include "qavatar_msgs/topics.hpp"
 
 namespace qm = qavatar_msgs;
 namespace qc = qavatar_core;
@@ -33,8 +34,9 @@ int main(int argc, char** argv) {
   const std::string policy_node = (self.parent_path() / "../../qavatar_core/policy_node").string();
   const int domain = qm::testing::private_domain(7);
   qm::Node node("bench_policy_roundtrip", qm::NodeOptions{domain});
-  auto weights =
-      node.create_publisher<qm::msg::PolicyWeights>("/qavatar/policy", qm::Qos::latched());
+  auto weights = node.create_publisher<qm::msg::PolicyWeights>(
+      qm::topics::name(qm::topics::Topic::kPolicyWeights),
+      qm::topics::qos(qm::topics::Topic::kPolicyWeights));
   auto obs_pub =
       node.create_publisher<qm::msg::Observation>("/bench/observation", qm::Qos::reliable());
   std::mutex m;

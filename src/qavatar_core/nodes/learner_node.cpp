@@ -51,6 +51,7 @@
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_msgs/shutdown.hpp"
 #include "qavatar_msgs/text.hpp"
+#include "qavatar_msgs/topics.hpp"
 
 namespace qm = qavatar_msgs;
 namespace qc = qavatar_core;
@@ -126,33 +127,35 @@ class LearnerNode {
       throw qm::ConfigError("resume: no checkpoint in '" + out_ + "'");
     namespaces_ = p.get<std::vector<std::string>>("learner.namespaces");
     if (namespaces_.empty()) throw qm::ConfigError("learner.namespaces is empty");
-    for (const auto& ns : namespaces_) qm::dds_topic_name("/" + ns + "/transition");
-    if (!eval_ns_.empty()) qm::dds_topic_name("/" + eval_ns_ + "/episode");
+    using qm::topics::Topic, qm::topics::name, qm::topics::qos;
+    for (const auto& ns : namespaces_) qm::dds_topic_name(name(Topic::kTransition, ns));
+    if (!eval_ns_.empty()) qm::dds_topic_name(name(Topic::kEpisode, eval_ns_));
 
     node_ = std::make_unique<qm::Node>(
         "learner_node", qm::NodeOptions{-1, p.get<std::string>("qos_profiles_file")});
-    weights_pub_ =
-        node_->create_publisher<qm::msg::PolicyWeights>("/qavatar/policy", qm::Qos::latched());
-    feedback_pub_ = node_->create_publisher<qm::msg::LearnerFeedback>("/qavatar/learner_feedback",
-                                                                      qm::Qos::latched());
-    status_pub_ =
-        node_->create_publisher<qm::msg::TrainingStatus>("/qavatar/status", qm::Qos::reliable());
+    weights_pub_ = node_->create_publisher<qm::msg::PolicyWeights>(name(Topic::kPolicyWeights),
+                                                                   qos(Topic::kPolicyWeights));
+    feedback_pub_ = node_->create_publisher<qm::msg::LearnerFeedback>(name(Topic::kLearnerFeedback),
+                                                                      qos(Topic::kLearnerFeedback));
+    status_pub_ = node_->create_publisher<qm::msg::TrainingStatus>(name(Topic::kTrainingStatus),
+                                                                   qos(Topic::kTrainingStatus));
     admitted_.resize(namespaces_.size());
     for (size_t i = 0; i < namespaces_.size(); ++i) {
       const std::string& ns = namespaces_[i];
       transition_subs_.push_back(node_->create_subscription<qm::msg::Transition>(
-          "/" + ns + "/transition", qm::Qos::reliable_keep_all(),
+          // Keep all on the reader: what the writer's stream holds is never refused here.
+          name(Topic::kTransition, ns), qm::Qos::reliable_keep_all(),
           [this, i](const qm::msg::Transition& t) { on_transition(t, i); }));
       spec_subs_.push_back(node_->create_subscription<qm::msg::EnvSpec>(
-          "/" + ns + "/env_spec", qm::Qos::latched(),
+          name(Topic::kEnvSpec, ns), qos(Topic::kEnvSpec),
           [this, i](const qm::msg::EnvSpec& s) { on_spec(s, i); }));
     }
     if (!eval_ns_.empty()) {
       spec_subs_.push_back(node_->create_subscription<qm::msg::EnvSpec>(
-          "/" + eval_ns_ + "/env_spec", qm::Qos::latched(),
+          name(Topic::kEnvSpec, eval_ns_), qos(Topic::kEnvSpec),
           [this](const qm::msg::EnvSpec& s) { on_eval_spec(s); }));
       eval_sub_ = node_->create_subscription<qm::msg::EpisodeSummary>(
-          "/" + eval_ns_ + "/episode", qm::Qos::reliable(),
+          name(Topic::kEpisode, eval_ns_), qos(Topic::kEpisode),
           [this](const qm::msg::EpisodeSummary& e) {
             std::lock_guard<std::mutex> lock(inbox_mutex_);
             if (e.evaluation() && e.policy_version() == eval_version_ && eval_version_ != 0) {

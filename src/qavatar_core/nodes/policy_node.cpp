@@ -34,6 +34,7 @@
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_msgs/shutdown.hpp"
+#include "qavatar_msgs/topics.hpp"
 
 namespace qm = qavatar_msgs;
 namespace qc = qavatar_core;
@@ -41,9 +42,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// rad/s at a normalised action of 1: qavatar_sim::kActionVelocityScale (robots.hpp), which this
-// library cannot include (qavatar_sim depends on qavatar_core, not the other way round).
-constexpr double kActionVelocityScale = 0.5;
+using qm::topics::kActionVelocityScale;  // rad/s at a normalised action of 1 (the wire contract)
+using qm::topics::Topic;
 
 class PolicyNode {
  public:
@@ -51,24 +51,25 @@ class PolicyNode {
       : deploy_(p.get<std::string>("mode") == "deploy"),
         command_joints_(static_cast<size_t>(p.get<int64_t>("command_joints"))),
         rng_(static_cast<uint64_t>(p.get<int64_t>("seed"))) {
-    const std::string prefix = "/" + p.get<std::string>("namespace");
+    const std::string ns = p.get<std::string>("namespace"), prefix = "/" + ns;
     node_ = std::make_unique<qm::Node>(
         "policy_node", qm::NodeOptions{-1, p.get<std::string>("qos_profiles_file")});
-    std::string commands_on = prefix + "/action";
+    std::string commands_on = qm::topics::name(Topic::kAction, ns);
     if (p.get<std::string>("interface") == "ros2_control") {
       // The UR driver's topic has no namespace unless one was asked for (docs/real_arm.md).
-      commands_on = (p.source("namespace") == "default" ? std::string() : prefix) +
-                    "/forward_velocity_controller/commands";
+      commands_on =
+          qm::topics::ros2_velocity_commands(p.source("namespace") == "default" ? "" : ns);
       qm::dds_topic_name(commands_on);
       // Reliable: a reliable writer matches a best-effort reader and a reliable one.
       command_pub_ = node_->create_publisher<std_msgs::msg::Float64MultiArray>(commands_on,
                                                                                qm::Qos::reliable());
     } else {
-      action_pub_ =
-          node_->create_publisher<qm::msg::Action>(prefix + "/action", qm::Qos::reliable());
+      action_pub_ = node_->create_publisher<qm::msg::Action>(qm::topics::name(Topic::kAction, ns),
+                                                             qm::topics::qos(Topic::kAction));
     }
     spec_sub_ = node_->create_subscription<qm::msg::EnvSpec>(
-        prefix + "/env_spec", qm::Qos::latched(), [this](const qm::msg::EnvSpec& s) {
+        qm::topics::name(Topic::kEnvSpec, ns), qm::topics::qos(Topic::kEnvSpec),
+        [this](const qm::msg::EnvSpec& s) {
           // Sizes are taken per sim session: a spec another participant publishes on this
           // namespace (an earlier sim, a forger) sizes nothing unless observations of its
           // session arrive.
@@ -85,10 +86,10 @@ class PolicyNode {
           if (specs_.size() > kMaxSpecs) specs_.erase(specs_.begin());
         });
     weights_sub_ = node_->create_subscription<qm::msg::PolicyWeights>(
-        "/qavatar/policy", qm::Qos::latched(),
+        qm::topics::name(Topic::kPolicyWeights), qm::topics::qos(Topic::kPolicyWeights),
         [this](const qm::msg::PolicyWeights& w) { on_weights(w); });
     obs_sub_ = node_->create_subscription<qm::msg::Observation>(
-        prefix + "/observation", qm::Qos::reliable(),
+        qm::topics::name(Topic::kObservation, ns), qm::topics::qos(Topic::kObservation),
         [this](const qm::msg::Observation& o) { on_observation(o); });
     node_->logger().info(
         deploy_ ? "deploy" : "training", " mode, observations on ", prefix,
@@ -309,7 +310,8 @@ int main(int argc, char** argv) {
       std::cout << p.help();
       return 0;
     }
-    qm::dds_topic_name("/" + p.get<std::string>("namespace") + "/observation");
+    qm::dds_topic_name(
+        qm::topics::name(qm::topics::Topic::kObservation, p.get<std::string>("namespace")));
     PolicyNode node(p);
     return node.run(shutdown);
   });

@@ -11,6 +11,7 @@
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_msgs/shutdown.hpp"
+#include "qavatar_msgs/topics.hpp"
 
 namespace qm = qavatar_msgs;
 namespace qc = qavatar_core;
@@ -34,7 +35,9 @@ int main(int argc, char** argv) {
     if (!std::filesystem::exists(path)) throw qm::ConfigError("policy '" + path + "' not found");
     const auto sac = qc::load_sac(path);
     qm::Node node("weights_node", qm::NodeOptions{-1, p.get<std::string>("qos_profiles_file")});
-    auto pub = node.create_publisher<qm::msg::PolicyWeights>("/qavatar/policy", qm::Qos::latched());
+    auto pub = node.create_publisher<qm::msg::PolicyWeights>(
+        qm::topics::name(qm::topics::Topic::kPolicyWeights),
+        qm::topics::qos(qm::topics::Topic::kPolicyWeights));
     pub->publish(
         qc::to_message(sac->export_actor(), static_cast<uint64_t>(p.get<int64_t>("version"))));
     node.logger().info("publishing ", path, " (", sac->dims().task, "/", sac->dims().robot,

@@ -18,6 +18,7 @@
 #include "qavatar_msgs/messages.hpp"
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/shutdown.hpp"
+#include "qavatar_msgs/topics.hpp"
 #include "qavatar_sim/driver_contract.hpp"
 #include "qavatar_sim/robots.hpp"
 
@@ -266,9 +267,9 @@ class DriverCheck {
           });
       action_pub_ = node_->create_publisher<qm::msg::Action>(topics.command, qm::Qos::reliable());
       // sim_node in realtime mode takes actions of its current episode only: follow it.
-      const std::string prefix = o.ns.empty() ? "" : "/" + o.ns;
       observation_sub_ = node_->create_subscription<qm::msg::Observation>(
-          prefix + "/observation", qm::Qos::reliable(), [this](const qm::msg::Observation& m) {
+          qm::topics::name(qm::topics::Topic::kObservation, o.ns),
+          qm::topics::qos(qm::topics::Topic::kObservation), [this](const qm::msg::Observation& m) {
             if (m.env_id() != o_.env_id) return;
             std::lock_guard<std::mutex> lock(ids_mutex_);
             episode_ = m.episode();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/topics.hpp"
 
 namespace qavatar_sim::driver_contract {
 
@@ -35,9 +36,10 @@ struct Topics {
 
 // `ns` without slashes ("ur5e"); empty: no prefix (ros2_control's /joint_states).
 inline Topics topics(Interface interface, const std::string& ns) {
-  const std::string prefix = ns.empty() ? "" : "/" + ns;
-  if (interface == Interface::kQavatar) return {prefix + "/robot_state", prefix + "/action"};
-  return {prefix + "/joint_states", prefix + "/forward_velocity_controller/commands"};
+  namespace t = qavatar_msgs::topics;
+  if (interface == Interface::kQavatar)
+    return {t::name(t::Topic::kRobotState, ns), t::name(t::Topic::kAction, ns)};
+  return {t::ros2_joint_states(ns), t::ros2_velocity_commands(ns)};
 }
 
 // Why `values` is not a valid command with `dim` values ("" when it is one). A rejected command

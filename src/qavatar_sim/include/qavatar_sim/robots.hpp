@@ -6,11 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "qavatar_msgs/topics.hpp"
+
 namespace qavatar_sim {
 
 // rad/s per unit of normalised action: the joint-velocity controller's v_des = 0.5 a, a in
 // [-1, 1] (robosuite's JOINT_VELOCITY output limits; robosuite_v131.md section 2).
-constexpr double kActionVelocityScale = 0.5;
+constexpr double kActionVelocityScale = qavatar_msgs::topics::kActionVelocityScale;
 
 // A position-servo gripper driven by one normalised command (see GripperController).
 struct GripperSpec {

@@ -22,6 +22,7 @@
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/shutdown.hpp"
+#include "qavatar_msgs/topics.hpp"
 #include "qavatar_sim/arm_face.hpp"
 #include "qavatar_sim/registry.hpp"
 #include "sim_node_config.hpp"
@@ -63,8 +64,7 @@ class SimNode {
         throw std::logic_error("action layout is not the arm joints + gripper");
     }
     node_ = std::make_unique<qm::Node>("sim_node", qm::NodeOptions{-1, c_.qos_profiles_file});
-    task_ = std::make_unique<qs::TaskFace>(*node_, c_.prefix(), c_.learner_protocol, c_.env_id,
-                                           session_);
+    task_ = std::make_unique<qs::TaskFace>(*node_, c_.ns, c_.learner_protocol, c_.env_id, session_);
     sender_ = std::make_unique<qs::TransitionSender>(
         task_->transition_writer(), c_.transition_queue_bytes, c_.learner_protocol, log());
     if (c_.learner_protocol || c_.evaluation_role()) {
@@ -75,7 +75,8 @@ class SimNode {
           *sender_, log());
       learner_->set_on_change([this] { wake(); });
       feedback_sub_ = node_->create_subscription<qm::msg::LearnerFeedback>(
-          "/qavatar/learner_feedback", qm::Qos::latched(),
+          qm::topics::name(qm::topics::Topic::kLearnerFeedback),
+          qm::topics::qos(qm::topics::Topic::kLearnerFeedback),
           [this](const qm::msg::LearnerFeedback& f) { learner_->on_feedback(f); });
     }
     arm_ = std::make_unique<qs::ArmFace>(*node_, env_->robot(), env_->arm().has_gripper(),

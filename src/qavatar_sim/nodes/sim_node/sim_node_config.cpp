@@ -3,6 +3,7 @@
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/learner_protocol.hpp"
 #include "qavatar_msgs/node.hpp"
+#include "qavatar_msgs/topics.hpp"
 #include "qavatar_sim/registry.hpp"
 
 namespace qm = qavatar_msgs;
@@ -88,8 +89,8 @@ SimNodeConfig sim_node_config(const qm::Parameters& p) {
   // An evaluation sim runs the learner's requested episodes one step per action.
   if (c.evaluation_role() && !c.lockstep)
     throw qm::ConfigError("role 'evaluation' needs mode 'lockstep'");
-  for (const char* t : {"/robot_state", "/observation", "/transition", "/episode", "/action"})
-    qm::dds_topic_name(c.prefix() + t);  // ConfigError for a namespace ROS 2 would reject
+  for (const qm::topics::Spec& t : qm::topics::table())  // ConfigError for a namespace ROS 2
+    if (t.per_arm) qm::dds_topic_name(qm::topics::name(t.topic, c.ns));  // would reject
   if (c.interface == dc::Interface::kRos2Control) {
     const dc::Topics ros2 = dc::topics(dc::Interface::kRos2Control, c.ros2_ns);
     qm::dds_topic_name(ros2.state);

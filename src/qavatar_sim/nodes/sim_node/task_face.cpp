@@ -1,5 +1,7 @@
 #include "task_face.hpp"
 
+#include "qavatar_msgs/topics.hpp"
+
 namespace qm = qavatar_msgs;
 
 namespace qavatar_sim {
@@ -10,17 +12,19 @@ std::vector<float> floats(const std::vector<double>& v) { return {v.begin(), v.e
 
 }  // namespace
 
-TaskFace::TaskFace(qm::Node& node, const std::string& prefix, bool learner_protocol,
-                   uint32_t env_id, uint64_t session)
+TaskFace::TaskFace(qm::Node& node, const std::string& ns, bool learner_protocol, uint32_t env_id,
+                   uint64_t session)
     : env_id_(env_id), session_(session) {
-  observation_ =
-      node.create_publisher<qm::msg::Observation>(prefix + "/observation", qm::Qos::reliable());
+  using qm::topics::Topic, qm::topics::name, qm::topics::qos;
+  observation_ = node.create_publisher<qm::msg::Observation>(name(Topic::kObservation, ns),
+                                                             qos(Topic::kObservation));
   transition_ = node.create_publisher<qm::msg::Transition>(
-      prefix + "/transition",
-      learner_protocol ? qm::Qos::reliable_stream() : qm::Qos::reliable_keep_all());
-  episode_ =
-      node.create_publisher<qm::msg::EpisodeSummary>(prefix + "/episode", qm::Qos::reliable());
-  env_spec_ = node.create_publisher<qm::msg::EnvSpec>(prefix + "/env_spec", qm::Qos::latched());
+      name(Topic::kTransition, ns),
+      learner_protocol ? qos(Topic::kTransition) : qm::Qos::reliable_keep_all());
+  episode_ = node.create_publisher<qm::msg::EpisodeSummary>(name(Topic::kEpisode, ns),
+                                                            qos(Topic::kEpisode));
+  env_spec_ =
+      node.create_publisher<qm::msg::EnvSpec>(name(Topic::kEnvSpec, ns), qos(Topic::kEnvSpec));
 }
 
 bool TaskFace::publish_observation(Ids ids, const std::vector<double>& obs, bool evaluation,

@@ -15,12 +15,12 @@ namespace qavatar_sim {
 
 class TaskFace {
  public:
-  // `prefix`: "/<ns>". Under the learner protocol the transition writer keeps only its newest
-  // samples (reliable_stream; the sim's queue is the retransmission buffer and the learner
-  // repairs holes), so no reader that never takes can block it; without it, DDS
+  // `ns`: the arm's namespace (no slashes). Under the learner protocol the transition writer keeps
+  // only its newest samples (reliable_stream; the sim's queue is the retransmission buffer and the
+  // learner repairs holes), so no reader that never takes can block it; without it, DDS
   // acknowledgements confirm delivery: keep all.
-  TaskFace(qavatar_msgs::Node& node, const std::string& prefix, bool learner_protocol,
-           uint32_t env_id, uint64_t session);
+  TaskFace(qavatar_msgs::Node& node, const std::string& ns, bool learner_protocol, uint32_t env_id,
+           uint64_t session);
 
   struct Ids {
     uint32_t episode = 0, step = 0;
