@@ -337,10 +337,10 @@ TEST(HostileLearner, SimReSendsFromTheHoleItsLearnerReports) {
 // Once its learner reports published weights (LearnerFeedback.policy_version), a training
 // sim's observations ask for weights (min_policy_version 1), so a policy node that has none
 // (here: the learner is the test and publishes none) holds the step instead of answering at
-// random. Before that, the policy node's uniform warm-up answers.
-// Disabled: about one run in three the sim does not take the 8 credited steps within 60 s
-// (or, before the step-8 wait, the next credit came too early); not yet understood.
-TEST(HostileLearner, DISABLED_OnceTheLearnerHasWeightsTrainingStepsWaitForThem) {
+// random. Before that, the policy node's uniform warm-up answers. (Disabled for a while: on the
+// sim_node before its split into units, about one run in three did not take the 8 credited
+// steps within 60 s; since the split, 19 of 19 runs passed, 6 of them two at a time.)
+TEST(HostileLearner, OnceTheLearnerHasWeightsTrainingStepsWaitForThem) {
   Graph g;
   g.run = temp_dir("hostile_weights") + "/run";
   FakeLearner learner(g.domain);

@@ -54,8 +54,8 @@ TEST(Topics, TheDocsTableIsTheCodesTable) {
   EXPECT_EQ(rows, t::table().size()) << "the docs table has another number of topics";
   for (const t::Spec& s : t::table()) {
     const std::string name = s.per_arm ? std::string("/<ns>/") + s.name : std::string(s.name);
-    const std::string row = "| `" + name + "` | `" + s.type + "` | " + arrow(s.flow) + " | `" +
-                            s.qos + "` |";
+    const std::string row =
+        "| `" + name + "` | `" + s.type + "` | " + arrow(s.flow) + " | `" + s.qos + "` |";
     EXPECT_NE(part.find(row), std::string::npos) << "docs/node_graph.md lacks the row\n" << row;
   }
 }

@@ -28,11 +28,11 @@ enum class Topic {
 
 struct Spec {
   Topic topic;
-  const char* name;    // under /<ns> when per_arm, else the full ROS 2 name
-  bool per_arm;        // one per arm namespace (/<ns>/...) or one for the graph
-  const char* type;    // qavatar_msgs/msg/<type>
-  const char* qos;     // the writer's preset (Qos::from_name)
-  const char* flow;    // who writes -> who reads
+  const char* name;  // under /<ns> when per_arm, else the full ROS 2 name
+  bool per_arm;      // one per arm namespace (/<ns>/...) or one for the graph
+  const char* type;  // qavatar_msgs/msg/<type>
+  const char* qos;   // the writer's preset (Qos::from_name)
+  const char* flow;  // who writes -> who reads
 };
 
 inline const std::vector<Spec>& table() {
