@@ -39,8 +39,10 @@ TEST(TransitionQueue, OnlyConfirmedEntriesLeaveAndUnconfirmedOnesAreSentAgain) {
     std::string s = item(c);
     q.push(std::move(s));
   }
+  EXPECT_EQ(q.unsent(), 4u);
   auto first = q.take_for_sending(2, 0ms);
   ASSERT_EQ(first.size(), 2u);
+  EXPECT_EQ(q.unsent(), 2u) << "sent entries stay queued but are no longer unsent";
   EXPECT_EQ(first[0].first, 1u);
   EXPECT_EQ(first[1].second, item('b'));
   auto second = q.take_for_sending(10, 0ms);  // only what is not in flight yet
@@ -51,7 +53,9 @@ TEST(TransitionQueue, OnlyConfirmedEntriesLeaveAndUnconfirmedOnesAreSentAgain) {
   q.release_through(first.back().first);  // a and b confirmed
   EXPECT_EQ(q.size(), 2u);
   EXPECT_EQ(q.bytes(), 200u);
+  EXPECT_EQ(q.unsent(), 0u);
   EXPECT_EQ(q.requeue_in_flight(), 2u);  // the reader left before confirming c and d
+  EXPECT_EQ(q.unsent(), 2u);
   auto again = q.take_for_sending(10, 0ms);
   ASSERT_EQ(again.size(), 2u);
   EXPECT_EQ(again[0].first, 3u);

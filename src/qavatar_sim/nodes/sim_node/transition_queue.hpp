@@ -96,6 +96,11 @@ class TransitionQueue {
     std::lock_guard<std::mutex> lock(mutex_);
     return entries_.size();
   }
+  // Entries not sent since they were queued (or queued again).
+  size_t unsent() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return entries_.size() - in_flight_;
+  }
   size_t bytes() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return bytes_;

@@ -33,7 +33,12 @@ void TransitionSender::stop() {
 
 void TransitionSender::drain(std::chrono::duration<double> limit) {
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(limit);
-  while (queue_.size() > 0 && writer_.matched() > 0 && Clock::now() < deadline)
+  // Under the learner protocol only a checkpoint releases what was sent, and none comes once
+  // the run is over: wait for the sending alone. (Waiting for the release kept a sim whose
+  // learner had been SIGKILLed and respawned for the whole limit: the dead learner's reader
+  // stays matched until its lease ends, and the launcher's grace is as long.)
+  auto pending = [this] { return learner_protocol_ ? queue_.unsent() : queue_.size(); };
+  while (pending() > 0 && writer_.matched() > 0 && Clock::now() < deadline)
     std::this_thread::sleep_for(10ms);
 }
 

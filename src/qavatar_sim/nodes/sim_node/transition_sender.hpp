@@ -31,7 +31,8 @@ class TransitionSender {
   // `every_second`: called from the sender thread about once a second.
   void start(std::function<bool()> may_send, std::function<void()> every_second);
   void stop();
-  // Lets the readers take what is queued before the process goes away (at most `limit`).
+  // Lets the readers take what is queued before the process goes away (at most `limit`);
+  // under the learner protocol, until everything queued was sent.
   void drain(std::chrono::duration<double> limit);
 
   TransitionOutbox& queue() { return queue_; }
