@@ -87,3 +87,39 @@ flows:
       accuracy: 0.6012
       fit_seconds: 157.241
       skipped_steps: 0
+  paper_authors:
+    kind: separate
+    couplings: 6
+    hidden: 256
+    fit_dtype: float32
+    samples: 60000
+    rollout_episodes: 60
+    rollout_mean_return: 181.533
+    schedule: authors
+    learning_rate: 1e-05
+    batch_size: 512
+    seed: 0
+    state:
+      file: flow_paper_authors_state.ckpt
+      dim: 46
+      epochs: 1005
+      epochs_planned: 5000
+      finished: false
+      best_epoch: 14
+      val_nll: 41467.7
+      recall: 0.985333
+      accuracy: 0
+      fit_seconds: 7214.32
+      skipped_steps: 0
+    action:
+      file: flow_paper_authors_action.ckpt
+      dim: 8
+      epochs: 1272
+      epochs_planned: 5000
+      finished: false
+      best_epoch: 4
+      val_nll: 2469.45
+      recall: 0.972
+      accuracy: 0.6826
+      fit_seconds: 7217.81
+      skipped_steps: 0
