@@ -154,7 +154,7 @@ class SimNode {
                          std::to_string(arm_joints_) + " values) on " + ros2.command
                    : std::string(),
                ", domain ", node_->domain_id(), ", transition queue ", q.capacity_bytes() / 1024,
-               " KiB (about ", q.capacity_bytes() / (transition_size() + q.kEntryOverhead),
+               " KiB (about ", q.capacity_bytes() / (transition_size_ + q.kEntryOverhead),
                " transitions)");
   }
 
@@ -481,10 +481,11 @@ class SimNode {
   }
 
   void print_stats() const {
+    const std::vector<qm::WriterStats> writers = writer_stats();
     size_t other_publishers = other_publishers_seen_;
-    for (const qm::WriterStats& w : writer_stats())
+    for (const qm::WriterStats& w : writers)
       other_publishers = std::max(other_publishers, w.other_writers);
-    qs::print_sim_node_stats(std::cout, n_, *arm_, writer_stats(), other_publishers, *sender_,
+    qs::print_sim_node_stats(std::cout, n_, *arm_, writers, other_publishers, *sender_,
                              learner_.get(), session_);
   }
 
