@@ -33,15 +33,25 @@ add_library(qavatar_core_core
   src/rl/replay_buffer.cpp
   src/rl/sac.cpp
   src/rl/sac_config.cpp
-  src/rl/qavatar.cpp
+  src/rl/qavatar_config.cpp
+  src/rl/methods/registry.cpp
+  src/rl/methods/sac/sac_method.cpp
+  src/rl/methods/ft/ft_method.cpp
+  src/rl/methods/qavatar/qavatar.cpp
+  src/rl/source_manifest.cpp
   src/rl/source_flows.cpp
   src/io/progress_log.cpp
   src/io/run_directory.cpp
   src/rl/evaluation.cpp
-  src/rl/trainer.cpp)
+  src/rl/progress_line.cpp
+  src/rl/trainer.cpp
+  src/rl/training_run.cpp)
 target_include_directories(qavatar_core_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+# Private headers (rl/sac_internals.hpp, the methods' internals): core's own sources and the
+# tests and benchmarks that look inside; never installed.
+target_include_directories(qavatar_core_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(qavatar_core_core PUBLIC qavatar_core_env torch Eigen3::Eigen qavatar_msgs::base
   PRIVATE ${CMAKE_DL_LIBS} ZLIB::ZLIB)
 target_compile_options(qavatar_core_core PRIVATE ${QAVATAR_WARNINGS})
@@ -104,16 +114,18 @@ option(QAVATAR_BENCHMARKS "build the benchmark programs" ON)
 if(QAVATAR_BENCHMARKS)
   add_executable(bench_policy_roundtrip bench/policy_roundtrip.cpp)
   target_link_libraries(bench_policy_roundtrip PRIVATE qavatar_msgs::runtime Eigen3::Eigen)
-  target_include_directories(bench_policy_roundtrip PRIVATE include)
+  target_include_directories(bench_policy_roundtrip PRIVATE include nodes)
   target_compile_options(bench_policy_roundtrip PRIVATE ${QAVATAR_WARNINGS})
   install(TARGETS bench_policy_roundtrip DESTINATION lib/qavatar/bench)
 
   add_executable(bench_sac_update bench/sac_update.cpp)
   target_link_libraries(bench_sac_update PRIVATE qavatar_core_core)
+  target_include_directories(bench_sac_update PRIVATE src)
   target_compile_options(bench_sac_update PRIVATE ${QAVATAR_WARNINGS})
   qavatar_core_reuse_pch(bench_sac_update)
   add_executable(bench_qavatar_update bench/qavatar_update.cpp)
   target_link_libraries(bench_qavatar_update PRIVATE qavatar_core_core)
+  target_include_directories(bench_qavatar_update PRIVATE src)
   target_compile_options(bench_qavatar_update PRIVATE ${QAVATAR_WARNINGS})
   qavatar_core_reuse_pch(bench_qavatar_update)
   add_executable(bench_inference bench/inference.cpp)
@@ -152,12 +164,14 @@ if(BUILD_TESTING)
   add_executable(test_inference test/test_inference.cpp)
   target_link_libraries(test_inference PRIVATE qavatar_core_core qavatar_core_inference
                         qavatar_msgs::runtime GTest::gtest_main)
+  target_include_directories(test_inference PRIVATE nodes)
   target_compile_options(test_inference PRIVATE ${QAVATAR_WARNINGS})
   qavatar_core_reuse_pch(test_inference)
   add_test(NAME test_inference COMMAND test_inference --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_inference.gtest.xml)
-  foreach(t test_nn test_replay_buffer test_sac test_checkpoint test_trainer test_flow)
+  foreach(t test_nn test_replay_buffer test_sac test_checkpoint test_trainer test_flow test_training_run)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE qavatar_core_core GTest::gtest_main)
+    target_include_directories(${t} PRIVATE src)  # the private headers they look inside
     target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})
     qavatar_core_reuse_pch(${t})
     add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
@@ -170,6 +184,7 @@ if(BUILD_TESTING)
   # (no gtest XML for it: colcon test-result would count the expected failure as a failure)
   add_executable(test_qavatar test/test_qavatar.cpp)
   target_link_libraries(test_qavatar PRIVATE qavatar_core_core GTest::gtest_main)
+  target_include_directories(test_qavatar PRIVATE src)
   target_compile_options(test_qavatar PRIVATE ${QAVATAR_WARNINGS})
   qavatar_core_reuse_pch(test_qavatar)
   # Exactly that one case: a pattern such as *AdversarialSource* would also take

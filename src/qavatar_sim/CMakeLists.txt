@@ -142,6 +142,12 @@ if(BUILD_TESTING)
   target_compile_options(test_transition_queue PRIVATE ${QAVATAR_WARNINGS})
   add_test(NAME test_transition_queue COMMAND test_transition_queue
            --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_transition_queue.gtest.xml)
+  add_executable(test_action_admission test/test_action_admission.cpp)
+  target_include_directories(test_action_admission PRIVATE nodes/sim_node)
+  target_link_libraries(test_action_admission PRIVATE GTest::gtest_main)
+  target_compile_options(test_action_admission PRIVATE ${QAVATAR_WARNINGS})
+  add_test(NAME test_action_admission COMMAND test_action_admission
+           --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_action_admission.gtest.xml)
   # sim_node over DDS: the test process is the scripted policy.
   add_executable(test_sim_node test/test_sim_node.cpp)
   target_link_libraries(test_sim_node PRIVATE qavatar_sim qavatar_msgs::runtime GTest::gtest_main)

@@ -338,12 +338,10 @@ TEST(HostileLearner, SimReSendsFromTheHoleItsLearnerReports) {
 // sim's observations ask for weights (min_policy_version 1), so a policy node that has none
 // (here: the learner is the test and publishes none) holds the step instead of answering at
 // random. Before that, the policy node's uniform warm-up answers.
-// Disabled: it still fails now and then (19 of 19 alone passed, then 1 of 2 whole-suite runs
-// failed with the fake never seeing an observation past step 0). The likely race is the test's:
-// the sim takes its 8 steps of initial credit at once, possibly before its observation writer
-// has matched the fake's reader (wait_for_matched sees the reader's side only), and while it
-// waits for credit it does not publish the observation again, so step 8's is never seen.
-TEST(HostileLearner, DISABLED_OnceTheLearnerHasWeightsTrainingStepsWaitForThem) {
+// The sim takes its 8 steps of initial credit at once, possibly before its observation writer
+// has matched this test's reader (wait_for_matched sees the reader's side only); the sim then
+// re-sends the pending observation while it waits for credit, so step 8's is seen.
+TEST(HostileLearner, OnceTheLearnerHasWeightsTrainingStepsWaitForThem) {
   Graph g;
   g.run = temp_dir("hostile_weights") + "/run";
   FakeLearner learner(g.domain);

@@ -5,8 +5,8 @@
 #include <iostream>
 
 #include "qavatar_core/blas_backend.hpp"
-#include "qavatar_core/rl/qavatar.hpp"
 #include "qavatar_core/rl/source_flows.hpp"
+#include "qavatar_core/rl/source_manifest.hpp"
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/shutdown.hpp"
 #include "qavatar_sim/registry.hpp"

@@ -10,7 +10,8 @@
 #include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/io/atomic_file.hpp"
 #include "qavatar_core/io/run_directory.hpp"
-#include "qavatar_core/rl/sac_config.hpp"
+#include "qavatar_core/rl/progress_line.hpp"
+#include "qavatar_core/rl/training_run.hpp"
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/shutdown.hpp"
 #include "qavatar_sim/tasks/task_config.hpp"
@@ -72,8 +73,6 @@ void report_blas(const std::string& program) {
   }
 }
 
-namespace {}  // namespace
-
 std::vector<Flag> training_flags() {
   return {
       {"--task", "task", true, "task name"},
@@ -87,24 +86,12 @@ std::vector<Flag> training_flags() {
 }
 
 void declare_training_parameters(qavatar_msgs::Parameters& params, const std::string& task,
-                                 const std::string& robot) {
+                                 const std::string& robot, bool with_method) {
   params.declare("task", task, "task: door | wipe");
   params.declare("robot", robot, "robot: panda | ur5e");
-  params.declare_range("seed", int64_t{0}, 0, 1e15, "seed of the agent and the env episodes");
   params.declare("out", std::string(), "run directory (a default under runs/ when empty)");
-  params.declare("resume", false, "continue from the newest checkpoint in the run directory");
-  params.declare_range("threads", int64_t{1}, 1, 64, "LibTorch and BLAS threads");
   qavatar_sim::declare_task_parameters(params, "env.");
-  qavatar_core::declare_sac_parameters(params, "sac.");
-  qavatar_core::declare_trainer_parameters(params, "train.");
-}
-
-void require_fresh_or_resumed(const std::string& out, bool resume) {
-  if (!resume && std::filesystem::exists(out + "/checkpoints/latest")) {
-    throw qavatar_msgs::ConfigError("run directory '" + out +
-                                    "' already has checkpoints: pass --resume to continue it, or "
-                                    "--out for a new run");
-  }
+  qavatar_core::declare_training_run_parameters(params, with_method);
 }
 
 void record_run(const std::string& out, const qavatar_msgs::Parameters& params, int argc,
@@ -112,14 +99,16 @@ void record_run(const std::string& out, const qavatar_msgs::Parameters& params, 
   qavatar_core::record_run(out, params.to_yaml(), argc, argv);
 }
 
-void run_with_progress(
-    const std::string& program, qavatar_core::Trainer& trainer, const std::string& out,
-    const std::function<std::string(const qavatar_core::TrainingProgress&)>& extra) {
+void run_with_progress(const std::string& program, qavatar_core::TrainingRun& run) {
   qavatar_msgs::ShutdownSignal shutdown;
-  qavatar_core::ProgressLine line(extra);
+  qavatar_core::ProgressLine line([&](const qavatar_core::TrainingProgress& p) {
+    return run.method().progress_text(p.metrics);
+  });
   auto progress = [&](const qavatar_core::TrainingProgress& p) { line.report(p); };
+  qavatar_core::Trainer& trainer = run.trainer();
   trainer.run([&] { return shutdown.requested(); }, progress);
   line.finish();
+  const std::string& out = run.config().out;
   if (shutdown.requested()) {
     std::cerr << program << ": stopped at step " << trainer.steps()
               << "; checkpoint written, continue with --resume --out " << out << "\n";

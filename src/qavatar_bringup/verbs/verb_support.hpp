@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "qavatar_core/rl/trainer.hpp"
+#include "qavatar_core/rl/training_run.hpp"
 #include "qavatar_msgs/parameters.hpp"
 
 namespace qavatar_bringup {
@@ -29,21 +29,17 @@ std::string flags_help(const std::vector<Flag>& flags);
 // "blas: openblas (/path)"; warns on stderr when LibTorch runs on the reference BLAS.
 void report_blas(const std::string& program);
 
-// What the training verbs (train, transfer) share around a Trainer:
+// What the training verbs (train, transfer) share around a TrainingRun:
 // Flags --task --robot --steps --seed --out --resume --threads, and their parameters (task,
-// robot, seed, out, resume, threads; the env.*, sac.* and train.* sections).
+// robot, out, the env.* section and the training run's; with `with_method` source and qavatar.*).
 std::vector<Flag> training_flags();
 void declare_training_parameters(qavatar_msgs::Parameters& params, const std::string& task,
-                                 const std::string& robot);
-// ConfigError when `out` already has checkpoints and --resume was not given.
-void require_fresh_or_resumed(const std::string& out, bool resume);
+                                 const std::string& robot, bool with_method);
 // Writes <out>/config.yaml (the resolved parameters) and appends the command to command.txt.
 void record_run(const std::string& out, const qavatar_msgs::Parameters& params, int argc,
                 const char* const* argv);
 // Trains until done or a shutdown signal, printing a progress line (redrawn on a terminal,
-// every 30 s to a log) with `extra(progress)` appended; reports how it ended on stderr.
-void run_with_progress(
-    const std::string& program, qavatar_core::Trainer& trainer, const std::string& out,
-    const std::function<std::string(const qavatar_core::TrainingProgress&)>& extra = {});
+// every 30 s to a log) with the method's text appended; reports how it ended on stderr.
+void run_with_progress(const std::string& program, qavatar_core::TrainingRun& run);
 
 }  // namespace qavatar_bringup

@@ -13,7 +13,7 @@
 #include <mutex>
 #include <random>
 
-#include "../nodes/policy_weights.hpp"
+#include "policy_weights.hpp"
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/testing/child_process.hpp"
 #include "qavatar_msgs/topics.hpp"

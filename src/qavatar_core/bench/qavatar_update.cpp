@@ -18,7 +18,7 @@
 #include "bench_support.hpp"
 #include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/nn/flow.hpp"
-#include "qavatar_core/rl/qavatar_internals.hpp"
+#include "rl/methods/qavatar/qavatar_internals.hpp"
 
 namespace qc = qavatar_core;
 namespace qb = qavatar_core::bench;

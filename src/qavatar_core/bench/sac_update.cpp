@@ -27,7 +27,7 @@
 #include "bench_support.hpp"
 #include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/rl/sac.hpp"
-#include "qavatar_core/rl/sac_internals.hpp"
+#include "rl/sac_internals.hpp"
 
 namespace qc = qavatar_core;
 using qavatar_core::bench::cpu_s;

@@ -17,7 +17,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 set(BUILD_TESTING OFF CACHE BOOL "" FORCE)
 add_subdirectory(../../qavatar_msgs qavatar_msgs EXCLUDE_FROM_ALL)
 add_executable(fuzz_policy_weights fuzz_policy_weights.cpp ../src/inference/eigen_actor.cpp)
-target_include_directories(fuzz_policy_weights PRIVATE ../include)
+target_include_directories(fuzz_policy_weights PRIVATE ../include ../nodes)
 target_link_libraries(fuzz_policy_weights PRIVATE qavatar_msgs_base qavatar_msgs_types
                       Eigen3::Eigen)
 target_link_options(fuzz_policy_weights PRIVATE -fsanitize=fuzzer)

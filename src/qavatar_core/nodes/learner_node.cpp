@@ -41,10 +41,11 @@
 #include "qavatar_core/io/run_directory.hpp"
 #include "qavatar_core/io/state_list.hpp"
 #include "qavatar_core/rl/evaluation.hpp"
-#include "qavatar_core/rl/qavatar.hpp"
+#include "qavatar_core/rl/progress_line.hpp"
 #include "qavatar_core/rl/sac.hpp"
 #include "qavatar_core/rl/sac_config.hpp"
 #include "qavatar_core/rl/trainer.hpp"
+#include "qavatar_core/rl/training_run.hpp"
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/learner_protocol.hpp"
 #include "qavatar_msgs/node.hpp"
@@ -75,13 +76,6 @@ using StreamKey = std::pair<uint32_t, uint64_t>;  // (env_id, session)
 
 namespace lp = qm::learner_protocol;
 
-uint64_t random_session() {
-  std::random_device rd;
-  uint64_t s = 0;
-  while (s == 0) s = (static_cast<uint64_t>(rd()) << 32) ^ rd();
-  return s;
-}
-
 bool finite(const std::vector<float>& v) {
   return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
 }
@@ -107,24 +101,11 @@ class LearnerNode {
         all_sims_wait_(p.get<double>("learner.all_sims_wait_s")),
         expected_obs_(static_cast<uint32_t>(p.get<int64_t>("learner.obs_dim"))),
         expected_act_(static_cast<uint32_t>(p.get<int64_t>("learner.act_dim"))),
-        session_(random_session()) {
-    qconfig_ = qc::qavatar_config_from_parameters(p, "qavatar.");
-    qconfig_.seed = static_cast<uint64_t>(p.get<int64_t>("seed"));
-    sac_config_ = qc::sac_config_from_parameters(p, "sac.");
-    sac_config_.seed = qconfig_.seed;
-    trainer_config_ = qc::trainer_config_from_parameters(p, "train.");
-    trainer_config_.seed = qconfig_.seed;
-    sources_ = qm::split_list(p.get<std::string>("source"));
-    if (qc::method_uses_source(qconfig_.method) && sources_.empty())
-      throw qm::ConfigError("method '" + qconfig_.method + "' needs -p source:=DIR");
-    if (out_.empty()) throw qm::ConfigError("parameter 'out' (the run directory) is empty");
-    if (!resume_ && std::filesystem::exists(out_ + "/checkpoints/latest")) {
-      throw qm::ConfigError("run directory '" + out_ +
-                            "' already has checkpoints: pass -p resume:=true to continue it, "
-                            "or another out");
-    }
-    if (resume_ && !std::filesystem::exists(out_ + "/checkpoints/latest"))
-      throw qm::ConfigError("resume: no checkpoint in '" + out_ + "'");
+        session_(lp::random_session()) {
+    run_config_ = qc::training_run_config_from_parameters(p);
+    run_config_.resume = resume_;
+    run_config_.flags = {"-p resume:=true", "-p out:=DIR", "-p source:=DIR"};
+    qc::validate(run_config_);  // before any DDS entity
     namespaces_ = p.get<std::vector<std::string>>("learner.namespaces");
     if (namespaces_.empty()) throw qm::ConfigError("learner.namespaces is empty");
     using qm::topics::Topic, qm::topics::name, qm::topics::qos;
@@ -232,7 +213,8 @@ class LearnerNode {
   std::optional<qm::msg::EnvSpec> wait_for_sims() {
     log().info("waiting for a sim on each of ", namespaces_.size(), " namespace(s) (/",
                namespaces_.front(), "/env_spec", namespaces_.size() > 1 ? ", ..." : "", "; ",
-               qconfig_.method, " on ", task_, "/", robot_, ", run directory ", out_, ")");
+               run_config_.method.method, " on ", task_, "/", robot_, ", run directory ", out_,
+               ")");
     const auto since = std::chrono::steady_clock::now();
     auto waited = [&] {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -350,38 +332,28 @@ class LearnerNode {
               << ")\n";
     const qc::SacDims dims{spec.obs_dim(), spec.act_dim(), spec.gamma(),
                            spec.task(),    spec.robot(),   static_cast<int>(spec.task_version())};
-    sac_ = std::make_unique<qc::Sac>(sac_config_, dims);
-    qavatar_ = qc::attach_method(qconfig_, *sac_, sources_, &trainer_config_.extra_metrics);
-    trainer_ = std::make_unique<qc::Trainer>(trainer_config_, *sac_, out_);
+    run_ = std::make_unique<qc::TrainingRun>(run_config_, dims);
+    sac_ = &run_->sac();
+    trainer_ = &run_->trainer();
     trainer_->set_extra_state([this](qc::StateList& l) { add_stream_state(l); });
-    if (resume_) {
-      if (!trainer_->resume()) throw qm::ConfigError("resume: no checkpoint in '" + out_ + "'");
+    if (run_->resume_if_requested()) {
       mark_checkpointed();
       log().info("resumed ", out_, " at step ", sac_->env_steps(), ", replay buffer ",
                  sac_->replay_buffer().size(), " transitions, ", streams_.size(),
                  " sim stream(s) known");
-      if (sac_->env_steps() >= sac_config_.learning_starts) publish_weights();
+      if (sac_->env_steps() >= run_config_.sac.learning_starts) publish_weights();
     }
     qc::record_run(out_, params_.to_yaml(), argc_, argv_);
     trainer_->begin();
     line_ = std::make_unique<qc::ProgressLine>([this](const qc::TrainingProgress& p) {
-      char buf[160];
-      auto get = [&](const char* k) {
-        auto it = p.metrics.find(k);
-        return it == p.metrics.end() ? 0.0 : it->second;
-      };
-      if (qavatar_) {
-        std::snprintf(buf, sizeof buf, "  alpha %.3f  eps_td %.4g  eps_cd %.4g  ratio %.3f",
-                      get("alpha"), get("eps_td"), get("eps_cd"), update_ratio());
-      } else {
-        std::snprintf(buf, sizeof buf, "  ratio %.3f", update_ratio());
-      }
-      return std::string(buf);
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "  ratio %.3f", update_ratio());
+      return run_->method().progress_text(p.metrics) + buf;
     });
     log().info(
-        qconfig_.method, " on ", spec.task(), "/", spec.robot(), " (obs ", spec.obs_dim(), ", act ",
-        spec.act_dim(), "), ", trainer_config_.total_steps, " steps, seed ", qconfig_.seed,
-        ", sims on ", namespaces_.size(), " namespace(s)",
+        run_config_.method.method, " on ", spec.task(), "/", spec.robot(), " (obs ", spec.obs_dim(),
+        ", act ", spec.act_dim(), "), ", run_config_.trainer.total_steps, " steps, seed ",
+        run_config_.seed, ", sims on ", namespaces_.size(), " namespace(s)",
         eval_ns_.empty() ? std::string(", no evaluation sim") : ", evaluation on /" + eval_ns_);
   }
 
@@ -443,7 +415,7 @@ class LearnerNode {
   void train() {
     auto last_status = Clock::now();
     auto last_progress = Clock::now() - 1h;
-    while (!shutdown_.requested() && sac_->env_steps() < trainer_config_.total_steps) {
+    while (!shutdown_.requested() && sac_->env_steps() < run_config_.trainer.total_steps) {
       std::optional<qm::msg::Transition> t;
       size_t backlog = 0;
       {
@@ -518,7 +490,7 @@ class LearnerNode {
     ++inserted_;
     ++inserted_per_env_[t.env_id()];
     // SAC acts with its actor from learning_starts on: the policy node needs it from now.
-    if (version_ == 0 && sac_->env_steps() >= sac_config_.learning_starts) publish_weights();
+    if (version_ == 0 && sac_->env_steps() >= run_config_.sac.learning_starts) publish_weights();
     qc::Metrics metrics;
     if (backlog > max_backlog_) {
       ++lag_skipped_;  // realtime sims outrun the learner: keep the data, skip the update
@@ -570,7 +542,7 @@ class LearnerNode {
       return;
     }
     publish_weights();
-    const int episodes = static_cast<int>(trainer_config_.eval_episodes);
+    const int episodes = static_cast<int>(run_config_.trainer.eval_episodes);
     {
       std::lock_guard<std::mutex> lock(inbox_mutex_);
       eval_ = qc::EvaluationResult{};
@@ -580,7 +552,7 @@ class LearnerNode {
     eval_seeds_.clear();
     for (int i = 0; i < episodes; ++i) {
       eval_seeds_.push_back(
-          qc::episode_seed(trainer_config_.seed, trainer_->evaluation_stream(), i));
+          qc::episode_seed(run_config_.trainer.seed, trainer_->evaluation_stream(), i));
     }
     paused_ = true;  // no credit while evaluating: training waits, as in-process
     phase_ = "evaluating";
@@ -677,7 +649,7 @@ class LearnerNode {
   }
 
   double update_ratio() const {
-    const int64_t after = sac_->env_steps() - sac_config_.learning_starts;
+    const int64_t after = sac_->env_steps() - run_config_.sac.learning_starts;
     return after > 0 ? static_cast<double>(sac_->n_updates()) / static_cast<double>(after) : 0.0;
   }
 
@@ -727,10 +699,8 @@ class LearnerNode {
   const double all_sims_wait_;                  // seconds
   const uint32_t expected_obs_, expected_act_;  // 0: the first admitted sim's
   const uint64_t session_;
-  std::vector<std::string> namespaces_, sources_;
-  qc::QAvatarConfig qconfig_;
-  qc::SacConfig sac_config_;
-  qc::TrainerConfig trainer_config_;
+  std::vector<std::string> namespaces_;
+  qc::TrainingRunConfig run_config_;
 
   std::unique_ptr<qm::Node> node_;
   std::unique_ptr<qm::Publisher<qm::msg::PolicyWeights>> weights_pub_;
@@ -753,9 +723,9 @@ class LearnerNode {
   qc::EvaluationResult eval_;
 
   // the training thread's
-  std::unique_ptr<qc::Sac> sac_;
-  std::unique_ptr<qc::QAvatar> qavatar_;
-  std::unique_ptr<qc::Trainer> trainer_;
+  std::unique_ptr<qc::TrainingRun> run_;
+  qc::Sac* sac_ = nullptr;          // run_'s
+  qc::Trainer* trainer_ = nullptr;  // run_'s
   std::unique_ptr<qc::ProgressLine> line_;
   std::map<StreamKey, Stream> streams_;
   std::map<StreamKey, uint64_t> granted_;
@@ -782,15 +752,10 @@ int main(int argc, char** argv) {
     qm::Parameters p("learner_node");
     p.declare("task", std::string("door"), "task the sims must run: door | wipe");
     p.declare("robot", std::string("ur5e"), "robot the sims must run");
-    p.declare_range("seed", int64_t{0}, 0, 1e15, "seed of the agent and the evaluation episodes");
     p.declare("out", std::string(), "run directory");
-    p.declare("resume", false, "continue from the newest checkpoint in the run directory");
     p.declare("resume_if_present", false,
               "resume when the run directory has a checkpoint, else start the run (a learner "
               "the launcher respawns after a crash)");
-    p.declare_range("threads", int64_t{1}, 1, 64, "LibTorch and BLAS threads");
-    p.declare("source", std::string(),
-              "source directory with manifest.yaml (several: comma-separated)");
     p.declare("qos_profiles_file", std::string(), "Fast DDS XML profiles file");
     p.declare("learner.namespaces", std::vector<std::string>{"ur5e"},
               "namespaces of the training sims (/<ns>/transition, /<ns>/env_spec)");
@@ -815,9 +780,7 @@ int main(int argc, char** argv) {
                     "updates between policy weight publications");
     p.declare_range("learner.max_backlog", int64_t{10000}, 1, 1e9,
                     "waiting transitions beyond which updates are skipped (realtime sims)");
-    qc::declare_sac_parameters(p, "sac.");
-    qc::declare_trainer_parameters(p, "train.");
-    qc::declare_qavatar_parameters(p, "qavatar.");
+    qc::declare_training_run_parameters(p, true);
     if (p.parse_command_line(argc, argv)) {
       std::cout << p.help();
       return 0;

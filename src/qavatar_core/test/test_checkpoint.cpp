@@ -10,8 +10,8 @@
 #include "qavatar_core/io/checkpoint.hpp"
 #include "qavatar_core/io/state_list.hpp"
 #include "qavatar_core/rl/sac.hpp"
-#include "qavatar_core/rl/sac_internals.hpp"
 #include "qavatar_msgs/errors.hpp"
+#include "rl/sac_internals.hpp"
 
 namespace qc = qavatar_core;
 namespace fs = std::filesystem;

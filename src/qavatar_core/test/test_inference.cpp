@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "../nodes/policy_weights.hpp"
+#include "policy_weights.hpp"
 #include "qavatar_core/inference/eigen_actor.hpp"
 #include "qavatar_core/rl/sac.hpp"
 

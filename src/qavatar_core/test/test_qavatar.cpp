@@ -16,11 +16,11 @@
 #include "qavatar_core/io/checkpoint.hpp"
 #include "qavatar_core/nn/mapping.hpp"
 #include "qavatar_core/rl/evaluation.hpp"
-#include "qavatar_core/rl/qavatar_internals.hpp"
-#include "qavatar_core/rl/sac_internals.hpp"
 #include "qavatar_core/rl/source_flows.hpp"
 #include "qavatar_core/rl/trainer.hpp"
 #include "qavatar_msgs/errors.hpp"
+#include "rl/methods/qavatar/qavatar_internals.hpp"
+#include "rl/sac_internals.hpp"
 #include "run_files.hpp"
 
 namespace qc = qavatar_core;
@@ -205,7 +205,7 @@ TEST_F(QAvatarTest, WithAGoodAndAnAdversarialSourceTheGoodAlphaDominates) {
   const std::vector<double> a = qavatar.alphas();
   std::printf("alpha good %.3f, alpha adversarial %.3f\n", a[0], a[1]);
   EXPECT_GT(a[0], a[1]);
-  EXPECT_EQ(qc::QAvatar::metric_keys(2).size(), 4u + 6u);
+  EXPECT_EQ(qavatar.metric_keys().size(), 4u + 6u);
 }
 
 TEST_F(QAvatarTest, EachLossStepsOnlyItsOwnParametersAndTheSourcesNeverChange) {
@@ -280,7 +280,7 @@ TEST_F(QAvatarTest, ANonFiniteMappingSkipsTheStepAndIsCounted) {
 
 namespace {
 
-qc::TrainerConfig small_trainer(int64_t steps) {
+qc::TrainerConfig small_trainer(int64_t steps, std::vector<std::string> metric_keys) {
   qc::TrainerConfig t;
   t.total_steps = steps;
   t.eval_interval = 200;
@@ -288,7 +288,7 @@ qc::TrainerConfig small_trainer(int64_t steps) {
   t.log_interval = 100;
   t.checkpoint_interval = 300;
   t.seed = 5;
-  t.extra_metrics = qc::QAvatar::metric_keys(1);
+  t.extra_metrics = std::move(metric_keys);
   return t;
 }
 
@@ -300,7 +300,8 @@ TEST_F(QAvatarTest, AnInterruptedAndResumedRunEqualsAnUninterruptedOne) {
     PermutedTarget train_env, eval_env;
     qc::Sac sac(small_sac(resume ? 99 : 6), qc::sac_dims_from_spec(train_env.env.spec()));
     qc::QAvatar qavatar(small_qavatar("qavatar", resume ? 99 : 6), sac, sources({*good_}));
-    qc::Trainer trainer(small_trainer(600), sac, train_env.env, eval_env.env, dir);
+    qc::Trainer trainer(small_trainer(600, qavatar.metric_keys()), sac, train_env.env, eval_env.env,
+                        dir);
     if (resume) {
       EXPECT_TRUE(trainer.resume());
     }

@@ -10,9 +10,9 @@
 #include "point_mass_env.hpp"
 #include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/rl/sac.hpp"
-#include "qavatar_core/rl/sac_internals.hpp"
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/parameters.hpp"
+#include "rl/sac_internals.hpp"
 
 namespace qc = qavatar_core;
 

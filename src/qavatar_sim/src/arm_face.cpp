@@ -146,6 +146,13 @@ void ArmFace::publish_state(const ArmState& s) {
   }
 }
 
+std::vector<double> action_from_rad_s(const std::vector<double>& rad_s, size_t action_dim) {
+  std::vector<double> values(action_dim, 0.0);
+  for (size_t i = 0; i < std::min(rad_s.size(), action_dim); ++i)
+    values[i] = std::clamp(rad_s[i] / kActionVelocityScale, -1.0, 1.0);
+  return values;
+}
+
 ArmCommand ArmFace::to_arm_command(const std::vector<double>& values, bool* clamped) const {
   const size_t n = robot_.joints.size();
   const bool normalised = o_.commands == dc::Interface::kQavatar;

@@ -64,3 +64,14 @@ TEST(CommandGate, LockstepTakesEachAnswerOnceAndAClearedGateHasNone) {
   gate.clear();
   EXPECT_FALSE(gate.take()) << "what came before a new episode answers nothing";
 }
+
+TEST(ArmFace, ARos2ControlCommandBecomesAClippedNormalisedActionWithTheGripperHeld) {
+  const double v = qs::kActionVelocityScale;
+  const std::vector<double> a = qs::action_from_rad_s({0.5 * v, -v, 1e300, -1e300}, 5);
+  ASSERT_EQ(a.size(), 5u);
+  EXPECT_DOUBLE_EQ(a[0], 0.5);
+  EXPECT_DOUBLE_EQ(a[1], -1.0);
+  EXPECT_DOUBLE_EQ(a[2], 1.0);  // huge finite rad/s: clipped, never Inf as a float
+  EXPECT_DOUBLE_EQ(a[3], -1.0);
+  EXPECT_DOUBLE_EQ(a[4], 0.0);  // the gripper component: its controller holds it
+}

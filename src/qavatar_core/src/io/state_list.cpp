@@ -21,24 +21,6 @@ void StateList::tensor(std::string section, torch::Tensor target) {
       });
 }
 
-void StateList::adam(std::string section, FlatAdam* optimiser) {
-  const std::string name = section;
-  add(
-      std::move(section),
-      [optimiser](ByteWriter& w) {
-        w.put<int64_t>(optimiser->steps());
-        put_tensor(w, optimiser->exp_avg());
-        put_tensor(w, optimiser->exp_avg_sq());
-      },
-      [optimiser, name](ByteReader& r) -> std::function<void()> {
-        const auto step = r.get<int64_t>();
-        const int64_t n = optimiser->exp_avg().numel();
-        const torch::Tensor m = get_tensor(r, n, name);
-        const torch::Tensor v = get_tensor(r, n, name);
-        return [optimiser, m, v, step] { optimiser->set_state(m, v, step); };
-      });
-}
-
 void StateList::save(CheckpointWriter& writer) const {
   for (const auto& e : entries_) {
     ByteWriter w;

@@ -86,4 +86,22 @@ void FlatAdam::set_state(const torch::Tensor& exp_avg, const torch::Tensor& exp_
   step_ = step;
 }
 
+void add_adam_state(StateList& l, std::string section, FlatAdam* optimiser) {
+  const std::string name = section;
+  l.add(
+      std::move(section),
+      [optimiser](ByteWriter& w) {
+        w.put<int64_t>(optimiser->steps());
+        put_tensor(w, optimiser->exp_avg());
+        put_tensor(w, optimiser->exp_avg_sq());
+      },
+      [optimiser, name](ByteReader& r) -> std::function<void()> {
+        const auto step = r.get<int64_t>();
+        const int64_t n = optimiser->exp_avg().numel();
+        const torch::Tensor m = get_tensor(r, n, name);
+        const torch::Tensor v = get_tensor(r, n, name);
+        return [optimiser, m, v, step] { optimiser->set_state(m, v, step); };
+      });
+}
+
 }  // namespace qavatar_core

@@ -9,8 +9,8 @@
 
 #include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/io/state_list.hpp"
-#include "qavatar_core/rl/sac_internals.hpp"
 #include "qavatar_msgs/errors.hpp"
+#include "rl/sac_internals.hpp"
 
 namespace qavatar_core {
 
@@ -167,10 +167,10 @@ struct Sac::Impl {
   StateList state() {
     StateList l;
     l.tensor("actor.params", actor.parameters().flat());
-    l.adam("actor.adam", &actor_optim);
+    add_adam_state(l, "actor.adam", &actor_optim);
     l.tensor("critic.params", critic.parameters().flat());
     l.tensor("critic.target", critic.target_parameters().flat());
-    l.adam("critic.adam", &critic_optim);
+    add_adam_state(l, "critic.adam", &critic_optim);
     l.values("entropy", &log_ent_coef, &ent_optim.exp_avg, &ent_optim.exp_avg_sq, &ent_optim.step);
     l.random("rng", &generator, &rng);
     l.values("counters", &env_steps, &n_updates, &n_skipped);

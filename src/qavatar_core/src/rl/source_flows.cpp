@@ -20,10 +20,11 @@
 #include "qavatar_core/io/atomic_file.hpp"
 #include "qavatar_core/nn/flow.hpp"
 #include "qavatar_core/rl/evaluation.hpp"
-#include "qavatar_core/rl/qavatar.hpp"
 #include "qavatar_core/rl/sac.hpp"
 #include "qavatar_core/rl/sac_config.hpp"
+#include "qavatar_core/rl/source_manifest.hpp"
 #include "qavatar_msgs/errors.hpp"
+#include "rl/source_manifest_yaml.hpp"
 
 namespace qavatar_core {
 
@@ -60,26 +61,6 @@ std::string flow_set_name(const FlowProfile& p) {
 namespace {
 
 constexpr uint64_t kRolloutStream = 7000;  // episode seeds of the flow data, apart from eval's
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// The manifest without its flows block (kept last in the file), and the block's profiles.
-std::pair<std::string, YAML::Node> split_manifest(const std::string& path) {
-  const std::string text = read_text(path);
-  std::string head;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) {
-    if (line.rfind("flows:", 0) == 0) break;
-    head += line + "\n";
-  }
-  YAML::Node flows = YAML::Load(text)["flows"];
-  return {head, flows ? flows : YAML::Node(YAML::NodeType::Map)};
-}
 
 void emit_summary(YAML::Emitter& y, const FittedFlowSummary& f) {
   y << YAML::Key << f.part << YAML::Value << YAML::BeginMap;
@@ -242,40 +223,31 @@ class DirectoryLock {
 // its parts from `report`, and when only some parts were fitted, the others as they were.
 void write_flows_block(const SourceManifest& m, const FlowProfile& profile,
                        const SourceFlowReport& report) {
-  const std::string set = flow_set_name(profile);
-  auto [head, flows] = split_manifest(m.manifest_path);
-  YAML::Emitter y;
-  y.SetDoublePrecision(6);
-  y << YAML::BeginMap << YAML::Key << "flows" << YAML::Value << YAML::BeginMap;
-  for (auto it = flows.begin(); it != flows.end(); ++it) {
-    if (it->first.as<std::string>() == set) continue;
-    y << YAML::Key << it->first << YAML::Value << it->second;
-  }
-  y << YAML::Key << set << YAML::Value << YAML::BeginMap;
-  y << YAML::Key << "kind" << YAML::Value << (profile.joint ? "joint" : "separate");
-  y << YAML::Key << "couplings" << YAML::Value << profile.couplings;
-  y << YAML::Key << "hidden" << YAML::Value << profile.hidden;
-  y << YAML::Key << "fit_dtype" << YAML::Value << (profile.float64 ? "float64" : "float32");
-  y << YAML::Key << "samples" << YAML::Value << report.samples;
-  y << YAML::Key << "rollout_episodes" << YAML::Value << report.episodes;
-  y << YAML::Key << "rollout_mean_return" << YAML::Value << report.rollout_mean_return;
-  y << YAML::Key << "schedule" << YAML::Value << profile.schedule;
-  y << YAML::Key << "learning_rate" << YAML::Value << profile.learning_rate;
-  y << YAML::Key << "batch_size" << YAML::Value << profile.batch_size;
-  if (profile.schedule == "early_stop")
-    y << YAML::Key << "patience" << YAML::Value << profile.patience;
-  y << YAML::Key << "seed" << YAML::Value << profile.seed;
-  const YAML::Node old = flows[set];
-  for (const char* part : {"state", "action", "joint"}) {
-    auto fitted = std::find_if(report.flows.begin(), report.flows.end(),
-                               [&](const FittedFlowSummary& f) { return f.part == part; });
-    if (fitted != report.flows.end())
-      emit_summary(y, *fitted);
-    else if (old && old[part])
-      y << YAML::Key << part << YAML::Value << old[part];
-  }
-  y << YAML::EndMap << YAML::EndMap << YAML::EndMap;
-  write_file_atomically(m.manifest_path, head + y.c_str() + "\n");
+  rewrite_flow_set(m, flow_set_name(profile), [&](YAML::Emitter& y, const YAML::Node& old) {
+    y << YAML::BeginMap;
+    y << YAML::Key << "kind" << YAML::Value << (profile.joint ? "joint" : "separate");
+    y << YAML::Key << "couplings" << YAML::Value << profile.couplings;
+    y << YAML::Key << "hidden" << YAML::Value << profile.hidden;
+    y << YAML::Key << "fit_dtype" << YAML::Value << (profile.float64 ? "float64" : "float32");
+    y << YAML::Key << "samples" << YAML::Value << report.samples;
+    y << YAML::Key << "rollout_episodes" << YAML::Value << report.episodes;
+    y << YAML::Key << "rollout_mean_return" << YAML::Value << report.rollout_mean_return;
+    y << YAML::Key << "schedule" << YAML::Value << profile.schedule;
+    y << YAML::Key << "learning_rate" << YAML::Value << profile.learning_rate;
+    y << YAML::Key << "batch_size" << YAML::Value << profile.batch_size;
+    if (profile.schedule == "early_stop")
+      y << YAML::Key << "patience" << YAML::Value << profile.patience;
+    y << YAML::Key << "seed" << YAML::Value << profile.seed;
+    for (const char* part : {"state", "action", "joint"}) {
+      auto fitted = std::find_if(report.flows.begin(), report.flows.end(),
+                                 [&](const FittedFlowSummary& f) { return f.part == part; });
+      if (fitted != report.flows.end())
+        emit_summary(y, *fitted);
+      else if (old && old[part])
+        y << YAML::Key << part << YAML::Value << old[part];
+    }
+    y << YAML::EndMap;
+  });
 }
 
 }  // namespace
@@ -287,8 +259,7 @@ SourceFlowReport fit_source_flows(const std::string& dir, Env& env, const FlowPr
     if (log) log(s);
   };
   const SourceManifest m = read_source_manifest(dir);
-  require_compatible(SacDims{m.obs_dim, m.act_dim, 0.9, m.task, m.robot, m.task_version},
-                     env.spec(), m.manifest_path);
+  require_source_fits(m, env.spec());
   std::vector<Part> parts;
   SourceFlowReport report;
   {

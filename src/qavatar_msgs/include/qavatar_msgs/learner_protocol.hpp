@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <random>
 
 namespace qavatar_msgs::learner_protocol {
 
@@ -24,5 +25,13 @@ constexpr size_t kMaxSessionsPerNamespace = 4;
 // still asked for; the learner accepts a hole not filled within kHoleTimeout as a gap.
 constexpr std::chrono::seconds kResendRetry{2};
 constexpr std::chrono::seconds kHoleTimeout{10};
+
+// A process's session id (a sim's stream, a learner's run): random, never 0 (0 means none).
+inline uint64_t random_session() {
+  std::random_device rd;
+  uint64_t s = 0;
+  while (s == 0) s = (static_cast<uint64_t>(rd()) << 32) ^ rd();
+  return s;
+}
 
 }  // namespace qavatar_msgs::learner_protocol

@@ -62,6 +62,12 @@ class CommandGate {
   uint64_t rejected_ = 0;
 };
 
+// A ros2_control command (rad/s, the arm joints) as a normalised action of `action_dim` values
+// (the arm joints, then a gripper command): clipped as the env would clip it, so that a huge
+// finite rad/s cannot overflow a float to Inf; the gripper component stays 0 (its controller
+// holds the gripper where it is).
+std::vector<double> action_from_rad_s(const std::vector<double>& rad_s, size_t action_dim);
+
 struct ArmFaceOptions {
   driver_contract::Interface commands = driver_contract::Interface::kQavatar;
   std::string ns;           // /<ns>/robot_state and /<ns>/action (no slashes)

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "qavatar_msgs/learner_protocol.hpp"
+#include "qavatar_msgs/topics.hpp"
 
 namespace qm = qavatar_msgs;
 
@@ -10,6 +11,14 @@ namespace qavatar_sim {
 
 LearnerLink::LearnerLink(Options o, TransitionSender& sender, const qm::Logger& log)
     : o_(std::move(o)), sender_(sender), log_(log), credit_through_(o_.credit_window) {}
+
+void LearnerLink::listen(qm::Node& node, std::function<void()> changed) {
+  changed_ = std::move(changed);
+  using qm::topics::Topic;
+  feedback_ = node.create_subscription<qm::msg::LearnerFeedback>(
+      qm::topics::name(Topic::kLearnerFeedback), qm::topics::qos(Topic::kLearnerFeedback),
+      [this](const qm::msg::LearnerFeedback& f) { on_feedback(f); });
+}
 
 void LearnerLink::on_feedback(const qm::msg::LearnerFeedback& f) {
   {

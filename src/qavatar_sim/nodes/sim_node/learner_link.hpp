@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -15,6 +16,7 @@
 
 #include "qavatar_msgs/logging.hpp"
 #include "qavatar_msgs/messages.hpp"
+#include "qavatar_msgs/node.hpp"
 #include "transition_sender.hpp"
 
 namespace qavatar_sim {
@@ -40,10 +42,16 @@ class LearnerLink {
   };
 
   LearnerLink(Options o, TransitionSender& sender, const qavatar_msgs::Logger& log);
+  // The listener thread touches the members below: it stops first.
+  ~LearnerLink() { feedback_.reset(); }
+  LearnerLink(const LearnerLink&) = delete;
+  LearnerLink& operator=(const LearnerLink&) = delete;
 
-  // DDS listener thread. `changed` runs after every feedback that was obeyed.
+  // Subscribes to the learners' feedback on `node`; `changed` runs (on a DDS listener thread)
+  // after every feedback that was obeyed. Unsubscribes when destroyed.
+  void listen(qavatar_msgs::Node& node, std::function<void()> changed);
+  // DDS listener thread.
   void on_feedback(const qavatar_msgs::msg::LearnerFeedback& f);
-  void set_on_change(std::function<void()> changed) { changed_ = std::move(changed); }
 
   // Control loop.
   uint64_t next_seq();      // a transition is produced: its sequence number
@@ -64,6 +72,7 @@ class LearnerLink {
   TransitionSender& sender_;
   const qavatar_msgs::Logger& log_;
   std::function<void()> changed_;
+  std::unique_ptr<qavatar_msgs::Subscription<qavatar_msgs::msg::LearnerFeedback>> feedback_;
 
   mutable std::mutex mutex_;
   uint64_t produced_ = 0;         // transitions produced (the last seq)

@@ -1,10 +1,13 @@
 #include "sim_node_config.hpp"
 
+#include <sstream>
+
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/learner_protocol.hpp"
 #include "qavatar_msgs/node.hpp"
 #include "qavatar_msgs/topics.hpp"
 #include "qavatar_sim/registry.hpp"
+#include "transition_sender.hpp"
 
 namespace qm = qavatar_msgs;
 namespace dc = qavatar_sim::driver_contract;
@@ -97,6 +100,24 @@ SimNodeConfig sim_node_config(const qm::Parameters& p) {
     qm::dds_topic_name(ros2.command);
   }
   return c;
+}
+
+std::string start_summary(const SimNodeConfig& c, const qavatar_core::EnvSpec& s, size_t arm_joints,
+                          int domain_id, size_t queue_bytes, size_t transition_bytes) {
+  namespace dc = driver_contract;
+  const dc::Topics ros2 = dc::topics(dc::Interface::kRos2Control, c.ros2_ns);
+  std::ostringstream out;
+  out << "env " << c.env_id << ": " << s.task << "/" << s.robot << " obs "
+      << s.observation_space.dim() << " act " << s.action_space.dim() << ", "
+      << (c.lockstep ? "lockstep" : "realtime") << ", "
+      << arm_controller_name(c.task_config.arm_controller) << " arm controller"
+      << ", topics under " << c.prefix();
+  if (c.interface == dc::Interface::kRos2Control)
+    out << ", ros2_control: state on " << ros2.state << ", commands (rad/s, " << arm_joints
+        << " values) on " << ros2.command;
+  out << ", domain " << domain_id << ", transition queue " << queue_bytes / 1024 << " KiB (about "
+      << queue_bytes / (transition_bytes + TransitionOutbox::kEntryOverhead) << " transitions)";
+  return out.str();
 }
 
 }  // namespace qavatar_sim

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "qavatar_core/env.hpp"
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_sim/driver_contract.hpp"
 #include "qavatar_sim/tasks/task_config.hpp"
@@ -39,5 +40,10 @@ void declare_sim_node_parameters(qavatar_msgs::Parameters& p);
 // ConfigError naming the parameters for a combination that cannot run, or a namespace ROS 2
 // would reject.
 SimNodeConfig sim_node_config(const qavatar_msgs::Parameters& p);
+
+// The start log line: what runs, how, and where its topics are.
+std::string start_summary(const SimNodeConfig& c, const qavatar_core::EnvSpec& spec,
+                          size_t arm_joints, int domain_id, size_t queue_bytes,
+                          size_t transition_bytes);
 
 }  // namespace qavatar_sim

@@ -61,8 +61,18 @@ qm::msg::Transition TaskFace::transition(Ids ids, uint64_t seq, const std::vecto
   return t;
 }
 
-bool TaskFace::publish_episode(const qm::msg::EpisodeSummary& summary) {
-  return episode_->publish(summary);
+bool TaskFace::publish_episode(Ids ids, double episode_return, bool success, bool evaluation,
+                               uint64_t policy_version) {
+  qm::msg::EpisodeSummary e;
+  e.stamp(qm::now_stamp());
+  e.env_id(env_id_);
+  e.episode(ids.episode);
+  e.episode_return(episode_return);
+  e.length(ids.step);
+  e.success(success);
+  e.evaluation(evaluation);
+  e.policy_version(policy_version);
+  return episode_->publish(e);
 }
 
 void TaskFace::publish_env_spec(const qavatar_core::EnvSpec& s, const std::string& role,

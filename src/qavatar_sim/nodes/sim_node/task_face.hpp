@@ -10,6 +10,7 @@
 #include "qavatar_core/env.hpp"
 #include "qavatar_msgs/messages.hpp"
 #include "qavatar_msgs/node.hpp"
+#include "qavatar_msgs/shutdown.hpp"
 
 namespace qavatar_sim {
 
@@ -31,10 +32,17 @@ class TaskFace {
   qavatar_msgs::msg::Transition transition(Ids ids, uint64_t seq, const std::vector<double>& obs,
                                            const std::vector<double>& applied_action,
                                            const qavatar_core::StepResult& r) const;
-  bool publish_episode(const qavatar_msgs::msg::EpisodeSummary& summary);
+  // The summary of the episode that ended at `ids` (its step: the episode's length).
+  bool publish_episode(Ids ids, double episode_return, bool success, bool evaluation,
+                       uint64_t policy_version);
   void publish_env_spec(const qavatar_core::EnvSpec& spec, const std::string& role,
                         const std::string& run);
 
+  // Until `n` transition readers matched, or a shutdown.
+  void wait_for_transition_readers(size_t n, qavatar_msgs::ShutdownSignal& shutdown) {
+    while (!shutdown.requested() && transition_->matched() < n)
+      shutdown.wait_for(std::chrono::milliseconds(20));
+  }
   qavatar_msgs::Publisher<qavatar_msgs::msg::Transition>& transition_writer() {
     return *transition_;
   }

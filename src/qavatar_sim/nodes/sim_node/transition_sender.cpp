@@ -13,10 +13,18 @@ size_t transition_bytes(const qm::msg::Transition& t) {
          sizeof(float) * (t.obs().capacity() + t.action().capacity() + t.next_obs().capacity());
 }
 
+size_t transition_bytes(size_t obs_dim, size_t act_dim) {
+  qm::msg::Transition sample;
+  sample.obs(std::vector<float>(obs_dim));
+  sample.next_obs(std::vector<float>(obs_dim));
+  sample.action(std::vector<float>(act_dim));
+  return transition_bytes(sample);
+}
+
 TransitionSender::TransitionSender(qm::Publisher<qm::msg::Transition>& writer, size_t queue_bytes,
                                    bool learner_protocol, const qm::Logger& log)
     : writer_(writer),
-      queue_(queue_bytes, &transition_bytes),
+      queue_(queue_bytes, [](const qm::msg::Transition& t) { return transition_bytes(t); }),
       learner_protocol_(learner_protocol),
       log_(log) {}
 
@@ -40,6 +48,24 @@ void TransitionSender::drain(std::chrono::duration<double> limit) {
   auto pending = [this] { return learner_protocol_ ? queue_.unsent() : queue_.size(); };
   while (pending() > 0 && writer_.matched() > 0 && Clock::now() < deadline)
     std::this_thread::sleep_for(10ms);
+}
+
+bool TransitionSender::has_room(size_t bytes, const char* pausing) {
+  if (!queue_.full_for(bytes)) return true;
+  ++full_pauses_;
+  log_.warn_throttled(full_throttle_, "transition queue full (", queue_.size(), " transitions, ",
+                      queue_.bytes() / 1024, " of ", queue_.capacity_bytes() / 1024,
+                      " KiB): ", pausing, " until a reader drains it (", full_pauses_, " periods)");
+  return false;
+}
+
+void TransitionSender::finish(std::chrono::duration<double> limit) {
+  drain(limit);
+  stop();
+  if (queue_.size() > 0) {
+    log_.warn(queue_.size(), " transition(s) still queued at exit (",
+              learner_protocol_ ? "no learner checkpoint holds them" : "no reader took them", ")");
+  }
 }
 
 size_t TransitionSender::requeue_in_flight() {

@@ -20,6 +20,8 @@ using TransitionOutbox = TransitionQueue<qavatar_msgs::msg::Transition>;
 
 // The memory one transition holds (the queue's unit).
 size_t transition_bytes(const qavatar_msgs::msg::Transition& t);
+// ... of one transition of an env with these sizes.
+size_t transition_bytes(size_t obs_dim, size_t act_dim);
 
 class TransitionSender {
  public:
@@ -34,6 +36,12 @@ class TransitionSender {
   // Lets the readers take what is queued before the process goes away (at most `limit`);
   // under the learner protocol, until everything queued was sent.
   void drain(std::chrono::duration<double> limit);
+  // Whether the queue has room for one more transition of `bytes`; when not, the control period
+  // is counted as a pause and reported (throttled) as `pausing`, e.g. "episode paused".
+  bool has_room(size_t bytes, const char* pausing);
+  uint64_t full_pauses() const { return full_pauses_; }
+  // At exit: drain (at most `limit`), stop, and warn about what is still queued.
+  void finish(std::chrono::duration<double> limit);
 
   TransitionOutbox& queue() { return queue_; }
   const TransitionOutbox& queue() const { return queue_; }
@@ -54,6 +62,8 @@ class TransitionSender {
   TransitionOutbox queue_;
   const bool learner_protocol_;
   const qavatar_msgs::Logger& log_;
+  uint64_t full_pauses_ = 0;  // control periods paused/held because the queue was full
+  qavatar_msgs::Throttle full_throttle_{2.0};
   std::function<bool()> may_send_;
   std::function<void()> every_second_;
   std::thread thread_;

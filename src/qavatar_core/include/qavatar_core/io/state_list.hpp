@@ -14,7 +14,6 @@
 #include <torch/torch.h>
 
 #include "qavatar_core/io/checkpoint.hpp"
-#include "qavatar_core/nn/flat_parameters.hpp"
 
 namespace qavatar_core {
 
@@ -31,8 +30,6 @@ class StateList {
   void values(std::string section, T*... fields);
   // A float32 tensor of fixed size, copied in place on load (e.g. flat network parameters).
   void tensor(std::string section, torch::Tensor target);
-  // A FlatAdam's step count and moment estimates.
-  void adam(std::string section, FlatAdam* optimiser);
   // Random number generators: a torch generator's state and a std engine's.
   void random(std::string section, torch::Generator* generator, std::mt19937_64* engine);
 

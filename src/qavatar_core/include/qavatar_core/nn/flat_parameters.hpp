@@ -8,6 +8,8 @@
 
 #include <torch/torch.h>
 
+#include "qavatar_core/io/state_list.hpp"
+
 namespace qavatar_core {
 
 class FlatParameters {
@@ -81,5 +83,8 @@ class FlatAdam {
   torch::Tensor denom_;       // [numel] float32, scratch
   int64_t step_ = 0;
 };
+
+// A checkpoint section of a FlatAdam's step count and moment estimates.
+void add_adam_state(StateList& list, std::string section, FlatAdam* optimiser);
 
 }  // namespace qavatar_core

@@ -1,7 +1,8 @@
 #pragma once
 
 // Torch-level pieces of QAvatar (rl/qavatar.hpp): the actor-Q hook that does the work, and the
-// loaded source. For tests and benchmarks that inspect parameters and losses directly.
+// loaded source; private to core (src/), reached by the tests and benchmarks that inspect
+// parameters and losses directly.
 #include <ATen/CPUGeneratorImpl.h>
 
 #include <algorithm>
@@ -15,8 +16,8 @@
 
 #include "qavatar_core/nn/mapping.hpp"
 #include "qavatar_core/rl/qavatar.hpp"
-#include "qavatar_core/rl/sac_internals.hpp"
 #include "qavatar_msgs/errors.hpp"
+#include "rl/sac_internals.hpp"
 
 namespace qavatar_core {
 
@@ -36,8 +37,26 @@ namespace qavatar_detail {
 constexpr double kErrorMin = 1e-8;
 constexpr double kErrorMax = 1e8;
 
-inline bool adaptive_alpha(const std::string& method) {
-  return method == "qavatar" || method == "identity_mapping";
+// The hybrid-critic methods: how each maps the target into the source and sets α.
+enum class AlphaRule { kAdaptive, kOne, kFixed };  // ε_td / (ε_td + ε_cd), 1, fixed_alpha
+struct HybridVariant {
+  const char* name;
+  const char* summary;
+  bool learned_mapping;  // through the flows; else pad/truncate
+  AlphaRule alpha;
+};
+inline constexpr HybridVariant kHybridVariants[] = {
+    {"qavatar", "learned mapping, adaptive alpha", true, AlphaRule::kAdaptive},
+    {"dqt", "learned mapping, alpha = 1", true, AlphaRule::kOne},
+    {"fixed_alpha", "learned mapping, alpha = fixed_alpha", true, AlphaRule::kFixed},
+    {"identity_mapping", "pad/truncate into the source, no flow, adaptive alpha", false,
+     AlphaRule::kAdaptive},
+};
+// ConfigError for a method that has no hybrid critic.
+inline const HybridVariant& hybrid_variant(const std::string& method) {
+  for (const HybridVariant& v : kHybridVariants)
+    if (method == v.name) return v;
+  throw qavatar_msgs::ConfigError("QAvatar: method '" + method + "' has no hybrid critic");
 }
 
 // Pads with zeros or truncates the columns of x to `dim`.
@@ -71,12 +90,10 @@ class QAvatarHook : public ActorQHook {
         generator_(at::detail::createCPUGenerator(config.seed + 101)),
         rng_(config.seed + 102) {
     validate(config_);
-    if (!method_uses_hybrid_critic(config_.method))
-      throw qavatar_msgs::ConfigError("QAvatar: method '" + config_.method +
-                                      "' has no hybrid critic");
+    const qavatar_detail::HybridVariant& variant = qavatar_detail::hybrid_variant(config_.method);
     if (models.empty())
       throw qavatar_msgs::ConfigError("QAvatar: method '" + config_.method + "' needs a source");
-    const bool learned = method_uses_flows(config_.method);
+    const bool learned = variant.learned_mapping;
     sources_.reserve(models.size());
     for (SourceModel& m : models) {
       Source s{std::move(m), nullptr, {}};
@@ -94,8 +111,9 @@ class QAvatarHook : public ActorQHook {
     }
     const BatchLayout& l = target.replay_buffer().layout();
     mapping_batch_ = torch::empty({config_.mapping_batch_size, l.width()}, torch::kFloat32);
-    if (config_.method == "dqt") set_fixed_alphas(1.0);
-    if (config_.method == "fixed_alpha") set_fixed_alphas(config_.fixed_alpha);
+    adaptive_ = variant.alpha == qavatar_detail::AlphaRule::kAdaptive;
+    if (variant.alpha == qavatar_detail::AlphaRule::kOne) set_fixed_alphas(1.0);
+    if (variant.alpha == qavatar_detail::AlphaRule::kFixed) set_fixed_alphas(config_.fixed_alpha);
   }
 
   // Source obs and action concatenated, for target obs and actions. `train`: gradients reach
@@ -146,7 +164,7 @@ class QAvatarHook : public ActorQHook {
       l.values(p + ".alpha", &s.alpha, &s.eps_cd, &s.mapping_loss);
       if (s.mapping) {
         l.tensor(p + ".mapping", s.mapping->parameters().flat());
-        l.adam(p + ".mapping_adam", &s.optim);
+        add_adam_state(l, p + ".mapping_adam", &s.optim);
       }
     }
   }
@@ -157,7 +175,9 @@ class QAvatarHook : public ActorQHook {
     for (size_t i = 0; i < sources_.size(); ++i) {
       m["source" + std::to_string(i)] = sources_[i].model.manifest().dir;
     }
-    m["flow_profile"] = method_uses_flows(config_.method) ? config_.flow_profile : "none";
+    m["flow_profile"] = qavatar_detail::hybrid_variant(config_.method).learned_mapping
+                            ? config_.flow_profile
+                            : "none";
     m["alpha_interval"] = std::to_string(config_.alpha_interval);
   }
 
@@ -288,7 +308,7 @@ class QAvatarHook : public ActorQHook {
     eps_td_ = eps_td;
     for (size_t i = 0; i < sources_.size(); ++i) sources_[i].eps_cd = eps_cd[i];
     ++alpha_estimates_;
-    if (!qavatar_detail::adaptive_alpha(config_.method)) return;
+    if (!adaptive_) return;
     // α_i = (1/ε_cd,i) / (1/ε_td + Σ_j 1/ε_cd,j); one source: ε_td / (ε_td + ε_cd).
     double denom = 1.0 / eps_td;
     for (double e : eps_cd) denom += 1.0 / e;
@@ -316,6 +336,7 @@ class QAvatarHook : public ActorQHook {
   }
 
   QAvatarConfig config_;
+  bool adaptive_ = true;  // α re-estimated (qavatar, identity_mapping), else fixed
   Sac& target_;
   double gamma_;
   torch::Generator init_generator_;  // mapping initialisation
