@@ -1,7 +1,7 @@
 # The node graph for Wipe/UR5e (config/launch/transfer_wipe_ur5e.launch.yaml): one ROS 2
 # parameters file, a section per node. The learner's settings are those of
 # config/transfer_wipe_ur5e_cpu.yaml (QAvatar, cpu-profile flows); the sim's task settings
-# are its env: block.
+# are its env: block. SAC's settings: config/sac.yaml, loaded before this file.
 sim_node:
   ros__parameters:
     task: wipe
@@ -26,14 +26,6 @@ learner_node:
       act_dim: 6
       credit_window: 8
       publish_every: 1
-    sac:
-      learning_rate: 0.0003
-      batch_size: 256
-      buffer_size: 1000000
-      learning_starts: 100
-      tau: 0.005
-      hidden_sizes: [256, 256]
-      ent_coef_init: 1.0
     qavatar:
       method: qavatar
       alpha_interval: 1000

@@ -1,6 +1,6 @@
 # SAC on Door with the Panda: the source model of the Door transfer (paper: 500k steps,
 # SB3 defaults, gamma 0.9, best checkpoint by evaluation every 2000 steps over 5 episodes).
-#   qavatar train --config <this file> [--steps N] [--seed S] [--out DIR] [--resume]
+#   qavatar train --config config/sac.yaml --config <this file> [--steps N] [--seed S] [--out DIR] [--resume]
 train:
   ros__parameters:
     task: door
@@ -10,14 +10,6 @@ train:
       horizon: 1000
       horizon_is_terminal: true    # robosuite v1.3 ends the episode with done at the horizon; the paper's code stored it as terminal
       reward_shaping: true
-    sac:
-      learning_rate: 0.0003
-      batch_size: 256
-      buffer_size: 1000000
-      learning_starts: 100
-      tau: 0.005
-      hidden_sizes: [256, 256]
-      ent_coef_init: 1.0
     train:
       total_steps: 500000
       eval_interval: 2000

@@ -1,6 +1,6 @@
 # SAC from scratch on Door with the UR5e: the target task's difficulty, which the transfer
 # experiments are read against (the paper's budget for the arm tasks is 100k target steps).
-#   qavatar train --config <this file> [--steps N] [--seed S] [--out DIR] [--resume]
+#   qavatar train --config config/sac.yaml --config <this file> [--steps N] [--seed S] [--out DIR] [--resume]
 train:
   ros__parameters:
     task: door
@@ -10,14 +10,6 @@ train:
       horizon: 1000
       horizon_is_terminal: true    # as the paper's code stored the horizon step (task version 3)
       reward_shaping: true
-    sac:
-      learning_rate: 0.0003
-      batch_size: 256
-      buffer_size: 1000000
-      learning_starts: 100
-      tau: 0.005
-      hidden_sizes: [256, 256]
-      ent_coef_init: 1.0
     train:
       total_steps: 100000
       eval_interval: 2000

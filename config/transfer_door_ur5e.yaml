@@ -1,5 +1,5 @@
 # Door: the UR5e learns with the frozen Panda source (QAvatar by default); the paper's profile: 6 couplings of 256-wide flow nets, alpha from up to 1e5 replay samples.
-#   qavatar transfer --config <this file> --source src/qavatar_bringup/sources/door_panda \
+#   qavatar transfer --config config/sac.yaml --config <this file> --source src/qavatar_bringup/sources/door_panda \
 #       [--method sac|qavatar|dqt|fixed_alpha|identity_mapping|ft] [--steps N] [--seed S] [--out DIR] [--resume]
 # The source directory needs flows of this profile: qavatar fit-flow --source DIR --profile paper
 transfer:
@@ -11,14 +11,6 @@ transfer:
       horizon: 1000
       horizon_is_terminal: true    # as the paper's code stored the horizon step (task version 3)
       reward_shaping: true
-    sac:
-      learning_rate: 0.0003
-      batch_size: 256
-      buffer_size: 1000000
-      learning_starts: 100
-      tau: 0.005
-      hidden_sizes: [256, 256]
-      ent_coef_init: 1.0
     qavatar:
       method: qavatar
       alpha_interval: 1000

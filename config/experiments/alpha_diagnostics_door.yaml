@@ -10,7 +10,7 @@ experiment:
   jobs: 2
   steps: 100000
   runs:
-  - {task: door, config: config/transfer_door_ur5e_cpu.yaml,
+  - {task: door, config: [config/sac.yaml, config/transfer_door_ur5e_cpu.yaml],
      source: src/qavatar_bringup/sources/door_panda, methods: [identity_mapping], seeds: [0]}
-  - {task: door, config: config/transfer_door_ur5e_cpu.yaml, name: weak,
+  - {task: door, config: [config/sac.yaml, config/transfer_door_ur5e_cpu.yaml], name: weak,
      source: src/qavatar_bringup/sources/door_panda_weak, methods: [qavatar], seeds: [0]}

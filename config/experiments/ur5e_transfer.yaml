@@ -12,19 +12,19 @@ experiment:
   steps: 100000
   # Seed-major order: every finished pair of runs is a comparison (a session may end first).
   runs:
-  - {task: door, config: config/transfer_door_ur5e_cpu.yaml,
+  - {task: door, config: [config/sac.yaml, config/transfer_door_ur5e_cpu.yaml],
      source: src/qavatar_bringup/sources/door_panda, methods: [qavatar, sac, ft], seeds: [0]}
-  - {task: wipe, config: config/transfer_wipe_ur5e_cpu.yaml,
+  - {task: wipe, config: [config/sac.yaml, config/transfer_wipe_ur5e_cpu.yaml],
      source: src/qavatar_bringup/sources/wipe_panda, methods: [qavatar, sac, ft], seeds: [0]}
-  - {task: door, config: config/transfer_door_ur5e_cpu.yaml,
+  - {task: door, config: [config/sac.yaml, config/transfer_door_ur5e_cpu.yaml],
      source: src/qavatar_bringup/sources/door_panda, methods: [qavatar, sac, ft], seeds: [1]}
-  - {task: wipe, config: config/transfer_wipe_ur5e_cpu.yaml,
+  - {task: wipe, config: [config/sac.yaml, config/transfer_wipe_ur5e_cpu.yaml],
      source: src/qavatar_bringup/sources/wipe_panda, methods: [qavatar, sac, ft], seeds: [1]}
-  - {task: door, config: config/transfer_door_ur5e_cpu.yaml,
+  - {task: door, config: [config/sac.yaml, config/transfer_door_ur5e_cpu.yaml],
      source: src/qavatar_bringup/sources/door_panda, methods: [qavatar, sac, ft], seeds: [2]}
-  - {task: wipe, config: config/transfer_wipe_ur5e_cpu.yaml,
+  - {task: wipe, config: [config/sac.yaml, config/transfer_wipe_ur5e_cpu.yaml],
      source: src/qavatar_bringup/sources/wipe_panda, methods: [qavatar, sac, ft], seeds: [2]}
   - {task: door, launch: config/launch/transfer_door_ur5e.launch.yaml, name: graph,
      methods: [qavatar], seeds: [0]}
-  - {task: door, config: config/transfer_door_ur5e.yaml, name: paper,
+  - {task: door, config: [config/sac.yaml, config/transfer_door_ur5e.yaml], name: paper,
      source: src/qavatar_bringup/sources/door_panda, methods: [qavatar], seeds: [0]}

@@ -79,6 +79,7 @@ launch:
     respawn: true
     respawn_delay: 2
     param:
+    - from: $(dirname)/../sac.yaml   # SAC's settings, then the graph's
     - from: $(dirname)/../graph_door_ur5e.yaml
     - {name: learner.namespaces, value: "[ur5e_0, ur5e_1]"}
     - {name: source, value: $(var source)}

@@ -62,6 +62,7 @@ launch:
     respawn: true
     respawn_delay: 2
     param:
+    - from: $(dirname)/../sac.yaml   # SAC's settings, then the graph's
     - from: $(dirname)/../graph_$(var task)_ur5e.yaml
     - {name: source, value: $(var source)}
     - {name: out, value: $(var out)}

@@ -11,7 +11,7 @@ find_package(qavatar_sim REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)  # every JSON the verbs write
 
 # --- verbs: `qavatar train`, `qavatar eval` (in-process; no DDS) ---------------------------
-add_library(qavatar_verb_support STATIC verbs/verb_support.cpp)
+add_library(qavatar_verb_support STATIC verbs/verb_support.cpp verbs/training_verb.cpp)
 target_link_libraries(qavatar_verb_support PUBLIC qavatar_core::core qavatar_sim::sim qavatar_msgs::base
                       nlohmann_json::nlohmann_json)
 target_compile_options(qavatar_verb_support PRIVATE ${QAVATAR_WARNINGS})

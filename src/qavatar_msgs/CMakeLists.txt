@@ -180,6 +180,15 @@ if(QAVATAR_FUZZ)
   endforeach()
 endif()
 
+# --- testing: the child-process helper of every package's multi-process tests (header-only).
+# Not in the public include tree: installed under share/ for the other packages' tests.
+add_library(qavatar_msgs_testing INTERFACE)
+target_include_directories(qavatar_msgs_testing INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/testing>
+  $<INSTALL_INTERFACE:share/qavatar_msgs/testing>)
+set_target_properties(qavatar_msgs_testing PROPERTIES EXPORT_NAME testing)
+add_library(qavatar_msgs::testing ALIAS qavatar_msgs_testing)
+
 # --- install and export -------------------------------------------------------------------
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -191,9 +200,11 @@ install(DIRECTORY msg/ DESTINATION share/qavatar_msgs/msg)
 install(FILES dds/qavatar_qos.xml DESTINATION share/qavatar_msgs/dds)
 # Two export sets, one per component (see cmake/qavatar_msgsConfig.cmake.in): a project that
 # asks for `base` never looks for Fast DDS.
-install(TARGETS qavatar_msgs_base EXPORT qavatar_msgs_baseTargets
+install(TARGETS qavatar_msgs_base qavatar_msgs_testing EXPORT qavatar_msgs_baseTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
-install(TARGETS qavatar_msgs_types qavatar_msgs_runtime qavatar_msgs_introspection EXPORT qavatar_msgs_runtimeTargets
+install(DIRECTORY testing/ DESTINATION share/qavatar_msgs/testing)
+install(TARGETS qavatar_msgs_types qavatar_msgs_runtime qavatar_msgs_introspection
+        EXPORT qavatar_msgs_runtimeTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
 install(TARGETS bench_dds_roundtrip DESTINATION lib/qavatar/bench)
 install(EXPORT qavatar_msgs_baseTargets NAMESPACE qavatar_msgs:: DESTINATION share/qavatar_msgs/cmake)
@@ -214,10 +225,10 @@ if(BUILD_TESTING)
   add_executable(msgs_test_peer test/peer.cpp)
   target_link_libraries(msgs_test_peer PRIVATE qavatar_msgs_runtime)
   target_compile_options(msgs_test_peer PRIVATE ${QAVATAR_WARNINGS})
-  foreach(t test_serialization test_ros2_types test_parameters test_pubsub test_multiprocess test_qos
+  foreach(t test_serialization test_ros2_types test_parameters test_config_table test_pubsub test_multiprocess test_qos
             test_logging test_call_watchdog)
     add_executable(${t} test/${t}.cpp)
-    target_link_libraries(${t} PRIVATE qavatar_msgs_runtime GTest::gtest_main)
+    target_link_libraries(${t} PRIVATE qavatar_msgs_runtime qavatar_msgs_testing GTest::gtest_main)
     target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})
     target_compile_definitions(${t} PRIVATE
       QAVATAR_TEST_PEER="$<TARGET_FILE:msgs_test_peer>"
@@ -235,7 +246,8 @@ if(BUILD_TESTING)
   # A user's profiles file named by FASTRTPS_DEFAULT_PROFILES_FILE (its own process: Fast DDS
   # reads the variable once).
   add_executable(test_qos_override test/test_qos_override.cpp)
-  target_link_libraries(test_qos_override PRIVATE qavatar_msgs_runtime GTest::gtest_main)
+  target_link_libraries(test_qos_override PRIVATE qavatar_msgs_runtime qavatar_msgs_testing
+                        GTest::gtest_main)
   target_compile_options(test_qos_override PRIVATE ${QAVATAR_WARNINGS})
   add_test(NAME test_qos_override COMMAND test_qos_override
            --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_qos_override.gtest.xml)
@@ -243,7 +255,8 @@ if(BUILD_TESTING)
     "FASTRTPS_DEFAULT_PROFILES_FILE=${CMAKE_CURRENT_SOURCE_DIR}/test/data/override_qos.xml")
   # The introspection library and the `topic` / `node` verbs as separate processes.
   add_executable(test_introspection test/test_introspection.cpp)
-  target_link_libraries(test_introspection PRIVATE qavatar_msgs_introspection GTest::gtest_main)
+  target_link_libraries(test_introspection PRIVATE qavatar_msgs_introspection qavatar_msgs_testing
+                        GTest::gtest_main)
   target_compile_options(test_introspection PRIVATE ${QAVATAR_WARNINGS})
   target_compile_definitions(test_introspection PRIVATE
     QAVATAR_TOPIC_VERB="$<TARGET_FILE:qavatar_msgs_verb_topic>"

@@ -135,22 +135,20 @@ if(BUILD_TESTING)
   target_compile_options(test_arm_face PRIVATE ${QAVATAR_WARNINGS})
   add_test(NAME test_arm_face COMMAND test_arm_face --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_arm_face.gtest.xml)
   set_tests_properties(test_arm_face PROPERTIES TIMEOUT 60)
-  # The sim node's transition queue (header-only, in nodes/sim_node/).
-  add_executable(test_transition_queue test/test_transition_queue.cpp)
-  target_include_directories(test_transition_queue PRIVATE nodes/sim_node)
-  target_link_libraries(test_transition_queue PRIVATE GTest::gtest_main)
-  target_compile_options(test_transition_queue PRIVATE ${QAVATAR_WARNINGS})
-  add_test(NAME test_transition_queue COMMAND test_transition_queue
-           --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_transition_queue.gtest.xml)
-  add_executable(test_action_admission test/test_action_admission.cpp)
-  target_include_directories(test_action_admission PRIVATE nodes/sim_node)
-  target_link_libraries(test_action_admission PRIVATE GTest::gtest_main)
-  target_compile_options(test_action_admission PRIVATE ${QAVATAR_WARNINGS})
-  add_test(NAME test_action_admission COMMAND test_action_admission
-           --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_action_admission.gtest.xml)
+  # The sim node's header-only units (in nodes/sim_node/): the transition queue, the action
+  # admission.
+  foreach(t test_transition_queue test_action_admission)
+    add_executable(${t} test/${t}.cpp)
+    target_include_directories(${t} PRIVATE nodes/sim_node)
+    target_link_libraries(${t} PRIVATE GTest::gtest_main)
+    target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})
+    add_test(NAME ${t} COMMAND ${t}
+             --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
+  endforeach()
   # sim_node over DDS: the test process is the scripted policy.
   add_executable(test_sim_node test/test_sim_node.cpp)
-  target_link_libraries(test_sim_node PRIVATE qavatar_sim qavatar_msgs::runtime GTest::gtest_main)
+  target_link_libraries(test_sim_node PRIVATE qavatar_sim qavatar_msgs::runtime qavatar_msgs::testing
+                        GTest::gtest_main)
   target_compile_options(test_sim_node PRIVATE ${QAVATAR_WARNINGS})
   target_compile_definitions(test_sim_node PRIVATE
     QAVATAR_SIM_SOURCE_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/models"
@@ -160,7 +158,7 @@ if(BUILD_TESTING)
            --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_sim_node.gtest.xml)
   set_tests_properties(test_sim_node PROPERTIES TIMEOUT 150)
   add_executable(test_tools test/test_tools.cpp tools/png_writer.cpp)
-  target_link_libraries(test_tools PRIVATE qavatar_msgs::base GTest::gtest_main)  # base: the testing headers
+  target_link_libraries(test_tools PRIVATE qavatar_msgs::base qavatar_msgs::testing GTest::gtest_main)
   target_link_libraries(test_tools PRIVATE qavatar_core::env PNG::PNG)  # the PNG writer and its round trip
   target_compile_options(test_tools PRIVATE ${QAVATAR_WARNINGS})
   target_compile_definitions(test_tools PRIVATE

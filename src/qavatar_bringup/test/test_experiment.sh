@@ -47,6 +47,12 @@ out=$("$experiment" --config "$tmp/grid.yaml" --dry-run --only 'door_*_s1' 2>&1)
   && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL --only keeps the matching run: $out"; }
 check "--only matching nothing" 2 "'door_sac_s7' matches no run" \
   "$experiment" --config "$tmp/grid.yaml" --dry-run --only 'door_*_s1,door_sac_s7'
+printf 'experiment:\n  runs:\n  - {task: door, config: [a.yaml, b.yaml], methods: [sac], seeds: [0]}\n' \
+  > "$tmp/layered.yaml"
+check "a list of configs is layered in order" 0 "transfer --config a.yaml --config b.yaml --method sac" \
+  "$experiment" --config "$tmp/layered.yaml" --dry-run
+printf 'experiment:\n  runs:\n  - {task: door, config: [], methods: [sac], seeds: [0]}\n' > "$tmp/none.yaml"
+check "an empty config list" 2 "non-empty list" "$experiment" --config "$tmp/none.yaml" --dry-run
 printf 'experiment:\n  runs:\n  - {task: door, config: x.yaml, methods: [sac], seeds: [0], colour: red}\n' \
   > "$tmp/bad.yaml"
 check "unknown key" 2 "unknown key 'colour'" "$experiment" --config "$tmp/bad.yaml"

@@ -34,6 +34,32 @@ expect_code "resume to 300 steps" 0 "$train" --config "$config/train_door_panda.
 grep -q "resumed .* at step 200" "$tmp/err" && ok || bad "resume not reported: $(cat "$tmp/err")"
 [ "$(wc -l < "$run/progress.csv")" -eq 4 ] && ok || bad "resumed progress.csv should have 3 rows"
 
+# The SAC settings layered from config/sac.yaml (several --config, a later file wins) equal the
+# code's defaults, and a user's SAC file layered under a task config takes effect.
+sac_of() { grep -E '^ +sac\.' "$1/config.yaml" | sed 's/ *#.*//'; }
+expect_code "layered on config/sac.yaml" 0 "$train" --config "$config/sac.yaml" \
+  --config "$config/train_door_panda.yaml" --steps 100 --seed 3 --out "$tmp/layered" "${small[@]}"
+[ -n "$(sac_of "$run")" ] && [ "$(sac_of "$tmp/layered")" = "$(sac_of "$run")" ] && ok \
+  || bad "config/sac.yaml differs from the code's SAC defaults: $(diff <(sac_of "$run") <(sac_of "$tmp/layered"))"
+grep -q "sac.learning_rate: .*# .*sac.yaml" "$tmp/layered/config.yaml" && ok || bad "sac.yaml not loaded"
+printf 'train:\n  ros__parameters:\n    sac: {learning_rate: 0.001}\n' > "$tmp/my_sac.yaml"
+expect_code "a user's SAC file layered" 0 "$train" --config "$tmp/my_sac.yaml" \
+  --config "$config/train_door_panda.yaml" --steps 100 --seed 3 --out "$tmp/mine" "${small[@]}"
+grep -q "sac.learning_rate: 0.001 .*my_sac.yaml" "$tmp/mine/config.yaml" && ok \
+  || bad "the user's learning rate: $(grep learning_rate "$tmp/mine/config.yaml")"
+
+# Configs in the older layout (a SAC block in the task config) and a run directory's own
+# config.yaml still load.
+{ sed -n '1,/^    train:/p' "$config/train_door_panda.yaml" | sed '$d'
+  printf '    sac:\n      learning_rate: 0.0003\n      batch_size: 256\n      hidden_sizes: [256, 256]\n'
+  sed -n '/^    train:/,$p' "$config/train_door_panda.yaml"; } > "$tmp/old_layout.yaml"
+expect_code "a config in the older layout" 0 "$train" --config "$tmp/old_layout.yaml" --steps 100 \
+  --seed 3 --out "$tmp/old" "${small[@]}"
+[ "$(sac_of "$tmp/old")" = "$(sac_of "$run")" ] && ok || bad "the older layout resolves otherwise"
+expect_code "a run directory's config.yaml" 0 "$train" --config "$run/config.yaml" --steps 100 \
+  --out "$tmp/again" -p resume:=false
+[ "$(sac_of "$tmp/again")" = "$(sac_of "$run")" ] && ok || bad "config.yaml resolves otherwise"
+
 expect_code "eval the best model" 0 "$eval" --policy "$run/best" --task door --robot panda \
   --episodes 2 -p env.horizon:=50 --json
 grep -q '"episodes":2' "$tmp/out" && grep -q '"mean_return":' "$tmp/out" && ok || bad "eval JSON: $(cat "$tmp/out")"

@@ -13,7 +13,7 @@
 //     jobs: 2
 //     steps: 100000                    # optional: overrides the configs' train.total_steps
 //     runs:
-//     - {task: door, config: config/transfer_door_ur5e_cpu.yaml,
+//     - {task: door, config: [config/sac.yaml, config/transfer_door_ur5e_cpu.yaml],
 //        source: src/qavatar_bringup/sources/door_panda, methods: [qavatar, sac, ft],
 //        seeds: [0, 1, 2]}
 //     - {task: door, launch: config/launch/transfer_door_ur5e.launch.yaml, methods: [qavatar],
@@ -100,6 +100,17 @@ std::string find_qavatar(const char* argv0) {
   return "qavatar";  // on PATH
 }
 
+// An entry's `config`: one params file or a list of them.
+std::vector<std::string> config_files(const YAML::Node& config, const std::string& where) {
+  if (config.IsScalar()) return {config.as<std::string>()};
+  std::vector<std::string> files;
+  if (config.IsSequence())
+    for (const YAML::Node& f : config) files.push_back(f.as<std::string>());
+  if (files.empty())
+    throw qm::ConfigError(where + ": 'config' must be a params file or a non-empty list of them");
+  return files;
+}
+
 std::vector<Run> read_grid(const std::string& file, const std::string& qavatar, int* jobs) {
   YAML::Node root;
   try {
@@ -148,9 +159,10 @@ std::vector<Run> read_grid(const std::string& file, const std::string& qavatar, 
         r.dir = out + "/" + r.name;
         r.total_steps = steps;
         if (e["config"]) {
-          r.argv = {qavatar,    "transfer", "--config", e["config"].as<std::string>(),
-                    "--method", method,     "--seed",   seed,
-                    "--out",    r.dir};
+          r.argv = {qavatar, "transfer"};
+          for (const std::string& f : config_files(e["config"], where))
+            r.argv.insert(r.argv.end(), {"--config", f});  // layered in order: a later file wins
+          r.argv.insert(r.argv.end(), {"--method", method, "--seed", seed, "--out", r.dir});
           if (e["source"]) r.argv.insert(r.argv.end(), {"--source", e["source"].as<std::string>()});
           if (steps > 0) r.argv.insert(r.argv.end(), {"--steps", std::to_string(steps)});
         } else {

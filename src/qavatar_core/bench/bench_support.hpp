@@ -1,7 +1,8 @@
 #pragma once
 
 // What the learning benchmarks share: clocks, medians, the sgemm peak of this machine, MLP
-// multiply-accumulate counts, and one-JSON-object-per-line output.
+// multiply-accumulate counts, one-JSON-object-per-line output, and the update benchmarks'
+// command line.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -10,6 +11,8 @@
 #include <vector>
 
 #include <torch/torch.h>
+
+#include "qavatar_core/blas_backend.hpp"
 
 namespace qavatar_core::bench {
 
@@ -63,6 +66,43 @@ inline void emit(const std::string& bench, const std::string& metric, double val
   std::printf("{\"bench\":\"%s\",\"metric\":\"%s\",\"value\":%s%s}\n", bench.c_str(),
               metric.c_str(), fmt(value).c_str(), extra.c_str());
   std::fflush(stdout);
+}
+
+// The update benchmarks' command line: --updates N --rounds R --default-blas-kernel. Returns
+// -1 to go on, else the exit code (usage printed: 0 for --help, 2 for anything else).
+struct UpdateBenchArgs {
+  int updates = 0, rounds = 0;
+  bool default_kernel = false;
+};
+inline int parse_update_bench_args(int argc, char** argv, const char* program, UpdateBenchArgs* a) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--default-blas-kernel") {
+      a->default_kernel = true;
+    } else if (arg == "--updates" && i + 1 < argc) {
+      a->updates = std::stoi(argv[++i]);
+    } else if (arg == "--rounds" && i + 1 < argc) {
+      a->rounds = std::stoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: %s [--updates N] [--rounds R] [--default-blas-kernel]\n",
+                   program);
+      return arg == "--help" || arg == "-h" ? 0 : 2;
+    }
+  }
+  return -1;
+}
+
+// An update benchmark's start: its command line, the faster BLAS kernel (re-executing, unless
+// --default-blas-kernel), one compute thread, and the JSON fields every figure carries (threads,
+// BLAS backend, kernel and threads) in `context`. -1 to go on, else the exit code.
+inline int start_update_bench(int argc, char** argv, const char* program, UpdateBenchArgs* a,
+                              std::string* context) {
+  if (const int rc = parse_update_bench_args(argc, argv, program, a); rc >= 0) return rc;
+  if (!a->default_kernel) reexec_with_faster_blas_kernel(argv);
+  const int blas_threads = set_compute_threads(1);
+  *context = ",\"threads\":1,\"blas\":\"" + blas_backend() + "\",\"blas_core\":\"" + blas_core() +
+             "\",\"blas_threads\":" + std::to_string(blas_threads);
+  return -1;
 }
 
 }  // namespace qavatar_core::bench

@@ -124,28 +124,13 @@ std::string make_source(const std::vector<Profile>& profiles) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int updates = 30, rounds = 5;
-  bool default_kernel = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--default-blas-kernel") {
-      default_kernel = true;
-    } else if (arg == "--updates" && i + 1 < argc) {
-      updates = std::stoi(argv[++i]);
-    } else if (arg == "--rounds" && i + 1 < argc) {
-      rounds = std::stoi(argv[++i]);
-    } else {
-      std::fprintf(
-          stderr,
-          "usage: bench_qavatar_update [--updates N] [--rounds R] [--default-blas-kernel]\n");
-      return arg == "--help" || arg == "-h" ? 0 : 2;
-    }
-  }
-  if (!default_kernel) qc::reexec_with_faster_blas_kernel(argv);
-  const int blas_threads = qc::set_compute_threads(1);
-  const std::string context = ",\"threads\":1,\"blas\":\"" + qc::blas_backend() +
-                              "\",\"blas_core\":\"" + qc::blas_core() +
-                              "\",\"blas_threads\":" + std::to_string(blas_threads);
+  qavatar_core::bench::UpdateBenchArgs args{30, 5};
+  std::string context;
+  if (const int rc = qavatar_core::bench::start_update_bench(argc, argv, "bench_qavatar_update",
+                                                             &args, &context);
+      rc >= 0)
+    return rc;
+  const int updates = args.updates, rounds = args.rounds;
   const std::vector<Profile> profiles = {{"paper", 256, 100000}, {"cpu", 64, 20000}};
   const std::string dir = make_source(profiles);
 

@@ -30,12 +30,7 @@
 #include "rl/sac_internals.hpp"
 
 namespace qc = qavatar_core;
-using qavatar_core::bench::cpu_s;
-using qavatar_core::bench::fmt;
-using qavatar_core::bench::median;
-using qavatar_core::bench::mlp_macs;
-using qavatar_core::bench::now_s;
-using qavatar_core::bench::sgemm_gflops;
+using namespace qavatar_core::bench;  // clocks, medians, FLOP counts, output
 
 namespace {
 
@@ -202,28 +197,14 @@ double in_child(F body) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int updates = 100, rounds = 7;
-  bool default_kernel = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--default-blas-kernel") {
-      default_kernel = true;
-    } else if (arg == "--updates" && i + 1 < argc) {
-      updates = std::stoi(argv[++i]);
-    } else if (arg == "--rounds" && i + 1 < argc) {
-      rounds = std::stoi(argv[++i]);
-    } else {
-      std::fprintf(stderr,
-                   "usage: bench_sac_update [--updates N] [--rounds R] [--default-blas-kernel]\n");
-      return arg == "--help" || arg == "-h" ? 0 : 2;
-    }
-  }
-  if (!default_kernel) qc::reexec_with_faster_blas_kernel(argv);
-  const int blas_threads = qc::set_compute_threads(1);
+  qavatar_core::bench::UpdateBenchArgs args{100, 7};
+  std::string context;
+  if (const int rc =
+          qavatar_core::bench::start_update_bench(argc, argv, "bench_sac_update", &args, &context);
+      rc >= 0)
+    return rc;
+  const int updates = args.updates, rounds = args.rounds;
   torch::manual_seed(0);
-  const std::string context = ",\"threads\":1,\"blas\":\"" + qc::blas_backend() +
-                              "\",\"blas_core\":\"" + qc::blas_core() +
-                              "\",\"blas_threads\":" + std::to_string(blas_threads);
   const double naive_default_malloc_ms = in_child([&] {
     NaiveSac naive;
     for (int i = 0; i < 20; ++i) naive.update();

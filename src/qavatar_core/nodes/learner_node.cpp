@@ -49,6 +49,7 @@
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/learner_protocol.hpp"
 #include "qavatar_msgs/node.hpp"
+#include "qavatar_msgs/node_main.hpp"
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_msgs/shutdown.hpp"
 #include "qavatar_msgs/text.hpp"
@@ -747,45 +748,43 @@ class LearnerNode {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return qm::guarded_main("learner_node", [&] {
-    qm::ShutdownSignal shutdown;  // first, before any DDS thread starts
-    qm::Parameters p("learner_node");
-    p.declare("task", std::string("door"), "task the sims must run: door | wipe");
-    p.declare("robot", std::string("ur5e"), "robot the sims must run");
-    p.declare("out", std::string(), "run directory");
-    p.declare("resume_if_present", false,
-              "resume when the run directory has a checkpoint, else start the run (a learner "
-              "the launcher respawns after a crash)");
-    p.declare("qos_profiles_file", std::string(), "Fast DDS XML profiles file");
-    p.declare("learner.namespaces", std::vector<std::string>{"ur5e"},
-              "namespaces of the training sims (/<ns>/transition, /<ns>/env_spec)");
-    p.declare("learner.eval_namespace", std::string(),
-              "namespace of the evaluation sim (empty: no evaluations)");
-    p.declare_range("learner.obs_dim", int64_t{0}, 0, 65536,
-                    "observation size the sims must have (0: that of the first admitted sim)");
-    p.declare_range("learner.act_dim", int64_t{0}, 0, 32768,
-                    "action size the sims must have (0: that of the first admitted sim)");
-    p.declare_range("learner.eval_timeout_s", 600.0, 1.0, 1e6,
-                    "an evaluation not complete after this long is abandoned and training goes "
-                    "on (a real arm's 5 episodes of 1000 steps at 20 Hz take 250 s)");
-    p.declare_range("learner.all_sims_wait_s", 30.0, 0.0, 1e6,
-                    "before the first step, how long to wait for a sim on every namespace once "
-                    "one is admitted (then training starts with those admitted)");
-    p.declare_range("learner.credit_window", lp::kDefaultCreditWindow, 1, 1e9,
-                    "transitions a lockstep sim may run ahead of the learner");
-    // 1: the policy node acts with the newest actor, as SAC in-process does. Measured
-    // (bench policy_roundtrip): a publication of the Door actor costs the learner ~0.5 ms,
-    // about 1 % of a QAvatar update here.
-    p.declare_range("learner.publish_every", int64_t{1}, 1, 1e9,
-                    "updates between policy weight publications");
-    p.declare_range("learner.max_backlog", int64_t{10000}, 1, 1e9,
-                    "waiting transitions beyond which updates are skipped (realtime sims)");
-    qc::declare_training_run_parameters(p, true);
-    if (p.parse_command_line(argc, argv)) {
-      std::cout << p.help();
-      return 0;
-    }
-    LearnerNode node(shutdown, p, argc, argv);
-    return node.run();
-  });
+  return qm::node_main(
+      "learner_node", argc, argv,
+      [](qm::Parameters& p) {
+        p.declare("task", std::string("door"), "task the sims must run: door | wipe");
+        p.declare("robot", std::string("ur5e"), "robot the sims must run");
+        p.declare("out", std::string(), "run directory");
+        p.declare("resume_if_present", false,
+                  "resume when the run directory has a checkpoint, else start the run (a learner "
+                  "the launcher respawns after a crash)");
+        p.declare("qos_profiles_file", std::string(), "Fast DDS XML profiles file");
+        p.declare("learner.namespaces", std::vector<std::string>{"ur5e"},
+                  "namespaces of the training sims (/<ns>/transition, /<ns>/env_spec)");
+        p.declare("learner.eval_namespace", std::string(),
+                  "namespace of the evaluation sim (empty: no evaluations)");
+        p.declare_range("learner.obs_dim", int64_t{0}, 0, 65536,
+                        "observation size the sims must have (0: that of the first admitted sim)");
+        p.declare_range("learner.act_dim", int64_t{0}, 0, 32768,
+                        "action size the sims must have (0: that of the first admitted sim)");
+        p.declare_range("learner.eval_timeout_s", 600.0, 1.0, 1e6,
+                        "an evaluation not complete after this long is abandoned and training goes "
+                        "on (a real arm's 5 episodes of 1000 steps at 20 Hz take 250 s)");
+        p.declare_range("learner.all_sims_wait_s", 30.0, 0.0, 1e6,
+                        "before the first step, how long to wait for a sim on every namespace once "
+                        "one is admitted (then training starts with those admitted)");
+        p.declare_range("learner.credit_window", lp::kDefaultCreditWindow, 1, 1e9,
+                        "transitions a lockstep sim may run ahead of the learner");
+        // 1: the policy node acts with the newest actor, as SAC in-process does. Measured
+        // (bench policy_roundtrip): a publication of the Door actor costs the learner ~0.5 ms,
+        // about 1 % of a QAvatar update here.
+        p.declare_range("learner.publish_every", int64_t{1}, 1, 1e9,
+                        "updates between policy weight publications");
+        p.declare_range("learner.max_backlog", int64_t{10000}, 1, 1e9,
+                        "waiting transitions beyond which updates are skipped (realtime sims)");
+        qc::declare_training_run_parameters(p, true);
+      },
+      [&](qm::ShutdownSignal& shutdown, const qm::Parameters& p) {
+        LearnerNode node(shutdown, p, argc, argv);
+        return node.run();
+      });
 }

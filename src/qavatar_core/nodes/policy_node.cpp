@@ -32,6 +32,7 @@
 #include "qavatar_core/inference/eigen_actor.hpp"
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/node.hpp"
+#include "qavatar_msgs/node_main.hpp"
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_msgs/shutdown.hpp"
 #include "qavatar_msgs/topics.hpp"
@@ -287,32 +288,32 @@ class PolicyNode {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return qm::guarded_main("policy_node", [&] {
-    qm::ShutdownSignal shutdown;  // first, before any DDS thread starts
-    qm::Parameters p("policy_node");
-    p.declare("namespace", std::string("ur5e"),
-              "topic namespace of the sim it serves (ros2_control: the command topic carries it "
-              "only when it is set explicitly)");
-    p.declare_choice(
-        "interface", "qavatar", {"qavatar", "ros2_control"},
-        "qavatar: Action on /<ns>/action; ros2_control: the arm part of each action x "
-        "0.5 rad/s as Float64MultiArray on /forward_velocity_controller/commands (no "
-        "gripper), for sim_node mode:=realtime interface:=ros2_control or a UR driver");
-    p.declare_range("command_joints", int64_t{6}, 1, 64,
-                    "ros2_control: values per command, the first ones of the action (the UR "
-                    "forward velocity controller's 6 joints; the Panda's 7)");
-    p.declare_choice("mode", "training", {"training", "deploy"},
-                     "training: stochastic actor (uniform before weights); deploy: deterministic, "
-                     "hold until weights arrive, new weights from the next episode");
-    p.declare_range("seed", int64_t{0}, 0, 1e15, "seed of the action noise");
-    p.declare("qos_profiles_file", std::string(), "Fast DDS XML profiles file");
-    if (p.parse_command_line(argc, argv)) {
-      std::cout << p.help();
-      return 0;
-    }
-    qm::dds_topic_name(
-        qm::topics::name(qm::topics::Topic::kObservation, p.get<std::string>("namespace")));
-    PolicyNode node(p);
-    return node.run(shutdown);
-  });
+  return qm::node_main(
+      "policy_node", argc, argv,
+      [](qm::Parameters& p) {
+        p.declare(
+            "namespace", std::string("ur5e"),
+            "topic namespace of the sim it serves (ros2_control: the command topic carries it "
+            "only when it is set explicitly)");
+        p.declare_choice(
+            "interface", "qavatar", {"qavatar", "ros2_control"},
+            "qavatar: Action on /<ns>/action; ros2_control: the arm part of each action x "
+            "0.5 rad/s as Float64MultiArray on /forward_velocity_controller/commands (no "
+            "gripper), for sim_node mode:=realtime interface:=ros2_control or a UR driver");
+        p.declare_range("command_joints", int64_t{6}, 1, 64,
+                        "ros2_control: values per command, the first ones of the action (the UR "
+                        "forward velocity controller's 6 joints; the Panda's 7)");
+        p.declare_choice(
+            "mode", "training", {"training", "deploy"},
+            "training: stochastic actor (uniform before weights); deploy: deterministic, "
+            "hold until weights arrive, new weights from the next episode");
+        p.declare_range("seed", int64_t{0}, 0, 1e15, "seed of the action noise");
+        p.declare("qos_profiles_file", std::string(), "Fast DDS XML profiles file");
+      },
+      [&](qm::ShutdownSignal& shutdown, const qm::Parameters& p) {
+        qm::dds_topic_name(
+            qm::topics::name(qm::topics::Topic::kObservation, p.get<std::string>("namespace")));
+        PolicyNode node(p);
+        return node.run(shutdown);
+      });
 }

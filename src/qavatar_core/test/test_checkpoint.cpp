@@ -12,21 +12,14 @@
 #include "qavatar_core/rl/sac.hpp"
 #include "qavatar_msgs/errors.hpp"
 #include "rl/sac_internals.hpp"
+#include "small_sac.hpp"
 
 namespace qc = qavatar_core;
 namespace fs = std::filesystem;
 
 namespace {
 
-qc::SacConfig small_config(uint64_t seed) {
-  qc::SacConfig c;
-  c.hidden_sizes = {32, 32};
-  c.batch_size = 32;
-  c.learning_starts = 10;
-  c.buffer_size = 500;
-  c.seed = seed;
-  return c;
-}
+qc::SacConfig small_config(uint64_t seed) { return qc::test::small_sac(seed, 32, 10, 500); }
 
 qc::Transition transition(std::mt19937_64& rng, const std::vector<double>& action) {
   std::normal_distribution<double> n;

@@ -22,6 +22,7 @@
 #include "rl/methods/qavatar/qavatar_internals.hpp"
 #include "rl/sac_internals.hpp"
 #include "run_files.hpp"
+#include "small_sac.hpp"
 
 namespace qc = qavatar_core;
 namespace fs = std::filesystem;
@@ -33,14 +34,7 @@ using qc::test::without_time_columns;
 
 namespace {
 
-qc::SacConfig small_sac(uint64_t seed) {
-  qc::SacConfig c;
-  c.hidden_sizes = {64, 64};
-  c.batch_size = 64;
-  c.learning_starts = 100;
-  c.seed = seed;
-  return c;
-}
+qc::SacConfig small_sac(uint64_t seed) { return qc::test::small_sac(seed, 64, 100, 1000000); }
 
 qc::QAvatarConfig small_qavatar(const std::string& method, uint64_t seed) {
   qc::QAvatarConfig c;
@@ -281,13 +275,7 @@ TEST_F(QAvatarTest, ANonFiniteMappingSkipsTheStepAndIsCounted) {
 namespace {
 
 qc::TrainerConfig small_trainer(int64_t steps, std::vector<std::string> metric_keys) {
-  qc::TrainerConfig t;
-  t.total_steps = steps;
-  t.eval_interval = 200;
-  t.eval_episodes = 2;
-  t.log_interval = 100;
-  t.checkpoint_interval = 300;
-  t.seed = 5;
+  qc::TrainerConfig t = qc::test::small_trainer(steps, 200, 300);
   t.extra_metrics = std::move(metric_keys);
   return t;
 }

@@ -13,20 +13,13 @@
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/parameters.hpp"
 #include "rl/sac_internals.hpp"
+#include "small_sac.hpp"
 
 namespace qc = qavatar_core;
 
 namespace {
 
-qc::SacConfig small_config(uint64_t seed = 0) {
-  qc::SacConfig c;
-  c.hidden_sizes = {32, 32};
-  c.batch_size = 32;
-  c.learning_starts = 10;
-  c.buffer_size = 1000;
-  c.seed = seed;
-  return c;
-}
+qc::SacConfig small_config(uint64_t seed = 0) { return qc::test::small_sac(seed); }
 
 qc::Transition random_transition(std::mt19937_64& rng, int64_t obs_dim, int64_t act_dim) {
   std::normal_distribution<double> n;

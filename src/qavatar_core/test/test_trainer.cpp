@@ -16,6 +16,7 @@
 #include "qavatar_core/rl/trainer.hpp"
 #include "qavatar_msgs/errors.hpp"
 #include "run_files.hpp"
+#include "small_sac.hpp"
 
 namespace qc = qavatar_core;
 namespace fs = std::filesystem;
@@ -113,25 +114,9 @@ TEST(ProgressLog, ResumeDropsARowTornByACrash) {
   fs::remove_all(dir);
 }
 
-qc::SacConfig small_sac(uint64_t seed) {
-  qc::SacConfig c;
-  c.hidden_sizes = {32, 32};
-  c.batch_size = 32;
-  c.learning_starts = 50;
-  c.seed = seed;
-  return c;
-}
+qc::SacConfig small_sac(uint64_t seed) { return qc::test::small_sac(seed, 32, 50, 1000000); }
 
-qc::TrainerConfig small_trainer(int64_t steps) {
-  qc::TrainerConfig t;
-  t.total_steps = steps;
-  t.eval_interval = 100;
-  t.eval_episodes = 2;
-  t.log_interval = 100;
-  t.checkpoint_interval = 200;
-  t.seed = 5;
-  return t;
-}
+qc::TrainerConfig small_trainer(int64_t steps) { return qc::test::small_trainer(steps, 100, 200); }
 
 TEST(Trainer, WritesProgressBestModelAndFinalModel) {
   const std::string dir = temp_dir("basic");

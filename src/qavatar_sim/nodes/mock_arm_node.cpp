@@ -22,6 +22,7 @@
 
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/node.hpp"
+#include "qavatar_msgs/node_main.hpp"
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_msgs/shutdown.hpp"
 #include "qavatar_sim/arm_face.hpp"
@@ -206,23 +207,21 @@ class MockArmNode {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return qm::guarded_main("mock_arm_node", [&] {
-    qm::ShutdownSignal shutdown;  // first, before any DDS thread starts
-    qm::Parameters p("mock_arm_node");
-    p.declare_choice("robot", "ur5e", qs::robot_names(), "robot arm (joint names and limits)");
-    p.declare_choice("interface", "qavatar", dc::interface_names(),
-                     "qavatar: RobotState + normalised Action; ros2_control: JointState + "
-                     "Float64MultiArray in rad/s (the UR ROS 2 driver's topics)");
-    p.declare("namespace", std::string(),
-              "topic namespace; empty: the robot name (qavatar) or none (ros2_control)");
-    p.declare_range("rate_hz", 20.0, 1.0, 1000.0, "control rate: state out, watchdog period");
-    p.declare("gripper", true,
-              "qavatar: the action carries a gripper command after the joints (Door's layout)");
-    if (p.parse_command_line(argc, argv)) {
-      std::cout << p.help();
-      return 0;
-    }
-    MockArmNode node(shutdown, p);
-    return node.run();
-  });
+  return qm::node_main(
+      "mock_arm_node", argc, argv,
+      [](qm::Parameters& p) {
+        p.declare_choice("robot", "ur5e", qs::robot_names(), "robot arm (joint names and limits)");
+        p.declare_choice("interface", "qavatar", dc::interface_names(),
+                         "qavatar: RobotState + normalised Action; ros2_control: JointState + "
+                         "Float64MultiArray in rad/s (the UR ROS 2 driver's topics)");
+        p.declare("namespace", std::string(),
+                  "topic namespace; empty: the robot name (qavatar) or none (ros2_control)");
+        p.declare_range("rate_hz", 20.0, 1.0, 1000.0, "control rate: state out, watchdog period");
+        p.declare("gripper", true,
+                  "qavatar: the action carries a gripper command after the joints (Door's layout)");
+      },
+      [&](qm::ShutdownSignal& shutdown, const qm::Parameters& p) {
+        MockArmNode node(shutdown, p);
+        return node.run();
+      });
 }

@@ -14,6 +14,7 @@
 #include "qavatar_core/io/progress_log.hpp"
 #include "qavatar_core/io/state_list.hpp"
 #include "qavatar_core/rl/sac.hpp"
+#include "qavatar_msgs/config_table.hpp"
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/parameters.hpp"
 
@@ -48,34 +49,38 @@ std::vector<std::string> log_columns(const std::vector<std::string>& extra_metri
 
 }  // namespace
 
+namespace {
+
+// The train section: one table for declare, read and validate.
+const qavatar_msgs::ConfigTable<TrainerConfig>& trainer_table() {
+  using C = TrainerConfig;
+  static const auto table =
+      qavatar_msgs::ConfigTable<C>("trainer config")
+          .range("total_steps", &C::total_steps, 1, 1e10, "environment steps to train")
+          .range("eval_interval", &C::eval_interval, 0, 1e9, "steps between evaluations (0: never)")
+          .range("eval_episodes", &C::eval_episodes, 1, 1000,
+                 "deterministic episodes per evaluation")
+          .range("log_interval", &C::log_interval, 1, 1e9, "steps between progress.csv rows")
+          .range("checkpoint_interval", &C::checkpoint_interval, 0, 1e9,
+                 "steps between checkpoints (0: only at the end)")
+          .flag("checkpoint_replay_buffer", &C::checkpoint_replay_buffer,
+                "store the replay buffer in checkpoints (needed for exact resume)")
+          .range("keep_checkpoints", &C::keep_checkpoints, 1, 1000,
+                 "checkpoints kept; older ones are deleted");
+  return table;
+}
+
+}  // namespace
+
+void validate(const TrainerConfig& c) { trainer_table().validate(c); }
+
 void declare_trainer_parameters(qavatar_msgs::Parameters& p, const std::string& prefix) {
-  const TrainerConfig d;
-  p.declare_range(prefix + "total_steps", d.total_steps, 1, 1e10, "environment steps to train");
-  p.declare_range(prefix + "eval_interval", d.eval_interval, 0, 1e9,
-                  "steps between evaluations (0: never)");
-  p.declare_range(prefix + "eval_episodes", d.eval_episodes, 1, 1000,
-                  "deterministic episodes per evaluation");
-  p.declare_range(prefix + "log_interval", d.log_interval, 1, 1e9,
-                  "steps between progress.csv rows");
-  p.declare_range(prefix + "checkpoint_interval", d.checkpoint_interval, 0, 1e9,
-                  "steps between checkpoints (0: only at the end)");
-  p.declare(prefix + "checkpoint_replay_buffer", d.checkpoint_replay_buffer,
-            "store the replay buffer in checkpoints (needed for exact resume)");
-  p.declare_range(prefix + "keep_checkpoints", d.keep_checkpoints, 1, 1000,
-                  "checkpoints kept; older ones are deleted");
+  trainer_table().declare(p, prefix);
 }
 
 TrainerConfig trainer_config_from_parameters(const qavatar_msgs::Parameters& p,
                                              const std::string& prefix) {
-  TrainerConfig c;
-  c.total_steps = p.get<int64_t>(prefix + "total_steps");
-  c.eval_interval = p.get<int64_t>(prefix + "eval_interval");
-  c.eval_episodes = p.get<int64_t>(prefix + "eval_episodes");
-  c.log_interval = p.get<int64_t>(prefix + "log_interval");
-  c.checkpoint_interval = p.get<int64_t>(prefix + "checkpoint_interval");
-  c.checkpoint_replay_buffer = p.get<bool>(prefix + "checkpoint_replay_buffer");
-  c.keep_checkpoints = p.get<int64_t>(prefix + "keep_checkpoints");
-  return c;
+  return trainer_table().read(p, prefix);
 }
 
 Trainer::Trainer(const TrainerConfig& config, Sac& agent, Env& train_env, Env& eval_env,

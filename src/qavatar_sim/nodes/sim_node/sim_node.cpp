@@ -21,6 +21,7 @@
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/learner_protocol.hpp"
 #include "qavatar_msgs/node.hpp"
+#include "qavatar_msgs/node_main.hpp"
 #include "qavatar_msgs/shutdown.hpp"
 #include "qavatar_msgs/topics.hpp"
 #include "qavatar_sim/arm_face.hpp"
@@ -60,7 +61,7 @@ class SimNode {
     node_ = std::make_unique<qm::Node>("sim_node", qm::NodeOptions{-1, c_.qos_profiles_file});
     task_ = std::make_unique<qs::TaskFace>(*node_, c_.ns, c_.learner_protocol, c_.env_id, session_);
     sender_ = std::make_unique<qs::TransitionSender>(
-        task_->transition_writer(), c_.transition_queue_bytes, c_.learner_protocol, log());
+        task_->transition_writer(), c_.transition_queue_bytes(), c_.learner_protocol, log());
     if (c_.learner_protocol || c_.evaluation_role()) {
       learner_ = std::make_unique<qs::LearnerLink>(
           qs::LearnerLink::Options{c_.env_id, session_, c_.run,
@@ -385,15 +386,10 @@ class SimNode {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return qm::guarded_main("sim_node", [&] {
-    qm::ShutdownSignal shutdown;  // first, before any DDS thread starts
-    qm::Parameters p("sim_node");
-    qs::declare_sim_node_parameters(p);
-    if (p.parse_command_line(argc, argv)) {
-      std::cout << p.help();
-      return 0;
-    }
-    SimNode node(shutdown, qs::sim_node_config(p));
-    return node.run();
-  });
+  return qm::node_main(
+      "sim_node", argc, argv, [](qm::Parameters& p) { qs::declare_sim_node_parameters(p); },
+      [&](qm::ShutdownSignal& shutdown, const qm::Parameters& p) {
+        SimNode node(shutdown, qs::sim_node_config(p));
+        return node.run();
+      });
 }

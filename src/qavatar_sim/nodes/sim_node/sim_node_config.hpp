@@ -6,6 +6,7 @@
 #include <string>
 
 #include "qavatar_core/env.hpp"
+#include "qavatar_msgs/learner_protocol.hpp"
 #include "qavatar_msgs/parameters.hpp"
 #include "qavatar_sim/driver_contract.hpp"
 #include "qavatar_sim/tasks/task_config.hpp"
@@ -14,7 +15,7 @@ namespace qavatar_sim {
 
 struct SimNodeConfig {
   uint32_t env_id = 0;
-  std::string task, robot;
+  std::string task = "door", robot = "ur5e";
   TaskConfig task_config;
   bool lockstep = true;
   driver_contract::Interface interface = driver_contract::Interface::kQavatar;
@@ -25,12 +26,15 @@ struct SimNodeConfig {
   double observation_resend_s = 1.0;
   size_t wait_for_subscribers = 0;
   std::string qos_profiles_file;
-  size_t transition_queue_bytes = 0;
+  double transition_queue_mib = 64.0;
+  size_t transition_queue_bytes() const {
+    return static_cast<size_t>(transition_queue_mib * 1024 * 1024);
+  }
   bool exclusive = false;
   bool learner_protocol = false;
   std::string run;
-  double learner_timeout_s = 0.0;
-  uint64_t credit_window = 0;
+  double learner_timeout_s = qavatar_msgs::learner_protocol::kDefaultLearnerTimeoutS;
+  uint64_t credit_window = qavatar_msgs::learner_protocol::kDefaultCreditWindow;
   std::string role = "train";
   bool evaluation_role() const { return role == "evaluation"; }
   std::string prefix() const { return "/" + ns; }

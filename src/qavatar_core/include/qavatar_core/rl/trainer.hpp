@@ -51,6 +51,8 @@ struct TrainerConfig {
   std::vector<std::string> extra_metrics = {};
 };
 
+// ConfigError naming the first field out of its range.
+void validate(const TrainerConfig& config);
 void declare_trainer_parameters(qavatar_msgs::Parameters& params,
                                 const std::string& prefix = "train.");
 TrainerConfig trainer_config_from_parameters(const qavatar_msgs::Parameters& params,
