@@ -96,12 +96,9 @@ void describe_group(GroupResult& g) {
   }
 }
 
-}  // namespace
-
-Analysis analyse(const std::vector<RunData>& runs, const Baselines& baselines,
-                 const AnalysisOptions& options) {
-  Analysis a;
-  a.options = options;
+// The runs grouped by (task, robot, method), each task listing its groups; colours by method.
+void group_runs(const std::vector<RunData>& runs, const Baselines& baselines,
+                const AnalysisOptions& options, Analysis& a) {
   std::map<std::tuple<std::string, std::string, std::string>, size_t> group_index;
   std::map<std::pair<std::string, std::string>, size_t> task_index;
   std::map<std::string, std::string> colors;
@@ -136,7 +133,10 @@ Analysis analyse(const std::vector<RunData>& runs, const Baselines& baselines,
     }
     a.groups[group_index[key]].runs.push_back(run_result(run, options));
   }
+}
 
+// Each group's mean curve with its interval, and its final return.
+void summarise_groups(const AnalysisOptions& options, Analysis& a) {
   for (size_t gi = 0; gi < a.groups.size(); ++gi) {
     GroupResult& g = a.groups[gi];
     std::vector<Curve> curves;
@@ -151,52 +151,56 @@ Analysis analyse(const std::vector<RunData>& runs, const Baselines& baselines,
     g.final_std = sample_std(finals);
     describe_group(g);
   }
+}
 
-  for (auto& t : a.tasks) {
-    bool first = true;
-    for (size_t gi : t.groups) {
-      if (first || a.groups[gi].final_mean > t.best_final) {
-        t.best_final = a.groups[gi].final_mean;
-        t.best_method = a.groups[gi].method;
-        first = false;
-      }
-    }
-    if (t.motionless && t.best_final > *t.motionless) {
-      t.relative_threshold =
-          *t.motionless + options.relative_fraction * (t.best_final - *t.motionless);
-    }
-    for (size_t gi : t.groups) {
-      GroupResult& g = a.groups[gi];
-      std::vector<ThresholdTime> paper_times, relative_times;
-      for (auto& r : g.runs) {
-        const Series& e = r.run->eval();
-        if (t.paper) {
-          r.paper_time =
-              time_to_threshold(e.steps, e.values, t.paper->threshold, options.smoothing_window);
-          paper_times.push_back(*r.paper_time);
-        }
-        if (t.relative_threshold) {
-          r.relative_time =
-              time_to_threshold(e.steps, e.values, *t.relative_threshold, options.smoothing_window);
-          relative_times.push_back(*r.relative_time);
-          r.normalized_final = (r.final_return - *t.motionless) / (t.best_final - *t.motionless);
-        }
-      }
-      if (!paper_times.empty()) g.paper_time = summarise(paper_times);
-      if (!relative_times.empty()) g.relative_time = summarise(relative_times);
-    }
-    if (!t.motionless) {
-      a.notes.push_back(t.task + "/" + t.robot +
-                        ": no motionless score (--baselines), so no relative threshold, no "
-                        "normalised score and no IQM for it");
-    } else if (!t.relative_threshold) {
-      a.notes.push_back(t.task + "/" + t.robot +
-                        ": no method's final return is above the motionless score, so it "
-                        "cannot be normalised and is left out of the IQM");
+// A task's best method, its relative threshold, and each run's times to both thresholds and
+// normalised score.
+void score_task(const AnalysisOptions& options, TaskResult& t, Analysis& a) {
+  bool first = true;
+  for (size_t gi : t.groups) {
+    if (first || a.groups[gi].final_mean > t.best_final) {
+      t.best_final = a.groups[gi].final_mean;
+      t.best_method = a.groups[gi].method;
+      first = false;
     }
   }
+  if (t.motionless && t.best_final > *t.motionless) {
+    t.relative_threshold =
+        *t.motionless + options.relative_fraction * (t.best_final - *t.motionless);
+  }
+  for (size_t gi : t.groups) {
+    GroupResult& g = a.groups[gi];
+    std::vector<ThresholdTime> paper_times, relative_times;
+    for (auto& r : g.runs) {
+      const Series& e = r.run->eval();
+      if (t.paper) {
+        r.paper_time =
+            time_to_threshold(e.steps, e.values, t.paper->threshold, options.smoothing_window);
+        paper_times.push_back(*r.paper_time);
+      }
+      if (t.relative_threshold) {
+        r.relative_time =
+            time_to_threshold(e.steps, e.values, *t.relative_threshold, options.smoothing_window);
+        relative_times.push_back(*r.relative_time);
+        r.normalized_final = (r.final_return - *t.motionless) / (t.best_final - *t.motionless);
+      }
+    }
+    if (!paper_times.empty()) g.paper_time = summarise(paper_times);
+    if (!relative_times.empty()) g.relative_time = summarise(relative_times);
+  }
+  if (!t.motionless) {
+    a.notes.push_back(t.task + "/" + t.robot +
+                      ": no motionless score (--baselines), so no relative threshold, no "
+                      "normalised score and no IQM for it");
+  } else if (!t.relative_threshold) {
+    a.notes.push_back(t.task + "/" + t.robot +
+                      ": no method's final return is above the motionless score, so it "
+                      "cannot be normalised and is left out of the IQM");
+  }
+}
 
-  // IQM per method over the tasks it has normalised runs on; each task is a stratum.
+// IQM per method over the tasks it has normalised runs on; each task is a stratum.
+void iqm_by_method(const AnalysisOptions& options, Analysis& a) {
   std::map<std::string, std::vector<std::pair<std::string, std::vector<double>>>> strata;
   for (const auto& g : a.groups) {
     std::vector<double> scores;
@@ -222,6 +226,18 @@ Analysis analyse(const std::vector<RunData>& runs, const Baselines& baselines,
     q.interval = stratified_bootstrap_iqm_ci(s, options.resamples, options.level, rng);
     a.iqm.push_back(q);
   }
+}
+
+}  // namespace
+
+Analysis analyse(const std::vector<RunData>& runs, const Baselines& baselines,
+                 const AnalysisOptions& options) {
+  Analysis a;
+  a.options = options;
+  group_runs(runs, baselines, options, a);
+  summarise_groups(options, a);
+  for (auto& t : a.tasks) score_task(options, t, a);
+  iqm_by_method(options, a);
   return a;
 }
 

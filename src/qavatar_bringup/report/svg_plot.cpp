@@ -92,7 +92,17 @@ std::string escape_xml(const std::string& text) {
   return out;
 }
 
-std::string render_svg(const PlotSpec& spec) {
+namespace {
+
+// The axes and their ticks.
+struct PlotFrame {
+  Axes ax;
+  std::vector<double> xticks, yticks;
+};
+
+// The data range over every series, band and reference line (steps from 0, widened to the
+// ticks; a log axis in whole decades), the plot area and the ticks.
+PlotFrame frame_of(const PlotSpec& spec) {
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   auto take_y = [&](double y) {
     if (std::isfinite(y) && (!spec.log_y || y > 0)) {
@@ -116,19 +126,24 @@ std::string render_svg(const PlotSpec& spec) {
 
   const double w = spec.width_px - kLeft - kRight, h = spec.height_px - kTop - kBottom;
   x0 = std::min(x0, 0.0);  // steps start at 0
-  const std::vector<double> xticks = nice_ticks(x0, x1, 8);
-  std::vector<double> yticks;
-  if (spec.log_y) {
+  PlotFrame f;
+  f.xticks = nice_ticks(x0, x1, 8);  // (widens the range to the ticks)
+  if (spec.log_y) {                  // whole decades
     y0 = std::pow(10.0, std::floor(std::log10(y0)));
     y1 = std::pow(10.0, std::ceil(std::log10(y1)));
     if (y1 <= y0) y1 = y0 * 10;
-    for (double t = y0; t <= y1 * 1.0001; t *= 10) yticks.push_back(t);
+    for (double t = y0; t <= y1 * 1.0001; t *= 10) f.yticks.push_back(t);
   } else {
-    yticks = nice_ticks(y0, y1, 6);
+    f.yticks = nice_ticks(y0, y1, 6);
   }
-  const Axes ax{x0, x1, y0, y1, spec.log_y, w, h};
+  f.ax = {x0, x1, y0, y1, spec.log_y, w, h};
+  return f;
+}
 
-  std::ostringstream o;
+// The title, the grid with its tick labels, the frame and the axis labels.
+void draw_frame(std::ostringstream& o, const PlotSpec& spec, const PlotFrame& f) {
+  const Axes& ax = f.ax;
+  const double w = ax.w, h = ax.h;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << spec.width_px << "\" height=\""
     << spec.height_px << "\" viewBox=\"0 0 " << spec.width_px << " " << spec.height_px
     << "\" font-family=\"sans-serif\" font-size=\"12\" role=\"img\">\n";
@@ -138,13 +153,13 @@ std::string render_svg(const PlotSpec& spec) {
   o << "<text x=\"" << kLeft << "\" y=\"20\" font-size=\"14\" font-weight=\"bold\">"
     << escape_xml(spec.title) << "</text>\n";
   // Grid and tick labels.
-  for (double t : xticks) {
+  for (double t : f.xticks) {
     o << "<line x1=\"" << num(ax.px(t)) << "\" y1=\"" << kTop << "\" x2=\"" << num(ax.px(t))
       << "\" y2=\"" << num(kTop + h) << "\" stroke=\"#e4e4e4\"/>\n";
     o << "<text x=\"" << num(ax.px(t)) << "\" y=\"" << num(kTop + h + 16)
       << "\" text-anchor=\"middle\">" << tick_label(t) << "</text>\n";
   }
-  for (double t : yticks) {
+  for (double t : f.yticks) {
     o << "<line x1=\"" << kLeft << "\" y1=\"" << num(ax.py(t)) << "\" x2=\"" << num(kLeft + w)
       << "\" y2=\"" << num(ax.py(t)) << "\" stroke=\"#e4e4e4\"/>\n";
     o << "<text x=\"" << kLeft - 6 << "\" y=\"" << num(ax.py(t) + 4) << "\" text-anchor=\"end\">"
@@ -156,7 +171,11 @@ std::string render_svg(const PlotSpec& spec) {
     << "\" text-anchor=\"middle\">" << escape_xml(spec.x_label) << "</text>\n";
   o << "<text transform=\"translate(16," << num(kTop + h / 2)
     << ") rotate(-90)\" text-anchor=\"middle\">" << escape_xml(spec.y_label) << "</text>\n";
+}
 
+// The bands (one polygon per stretch of valid points), the reference lines and the series.
+void draw_data(std::ostringstream& o, const PlotSpec& spec, const Axes& ax) {
+  const double w = ax.w;
   for (const auto& b : spec.bands) {
     // One polygon per stretch of consecutive valid points (a gap splits the band).
     size_t i = 0;
@@ -189,8 +208,11 @@ std::string render_svg(const PlotSpec& spec) {
     }
     o << "\"/>\n";
   }
+}
 
-  // Legend to the right of the plot area.
+// The legend, to the right of the plot area.
+void draw_legend(std::ostringstream& o, const PlotSpec& spec, const Axes& ax) {
+  const double w = ax.w;
   double ly = kTop + 8;
   const double lx = kLeft + w + 16;
   auto legend_line = [&](const std::string& label, const std::string& color,
@@ -215,6 +237,16 @@ std::string render_svg(const PlotSpec& spec) {
     ly += 18;
   }
   for (const auto& r : spec.references) legend_line(r.label, r.color, r.dash, 1.5, 1.0);
+}
+
+}  // namespace
+
+std::string render_svg(const PlotSpec& spec) {
+  const PlotFrame f = frame_of(spec);
+  std::ostringstream o;
+  draw_frame(o, spec, f);
+  draw_data(o, spec, f.ax);
+  draw_legend(o, spec, f.ax);
   o << "</svg>\n";
   return o.str();
 }

@@ -111,6 +111,63 @@ std::vector<std::string> config_files(const YAML::Node& config, const std::strin
   return files;
 }
 
+// A run's command: `qavatar transfer` with the entry's configs layered in order, or `qavatar
+// launch` of its launch file.
+std::vector<std::string> run_command(const YAML::Node& e, const std::string& where,
+                                     const std::string& qavatar, const std::string& method,
+                                     const std::string& seed, const std::string& dir,
+                                     int64_t steps) {
+  std::vector<std::string> argv;
+  if (e["config"]) {
+    argv = {qavatar, "transfer"};
+    for (const std::string& f : config_files(e["config"], where))
+      argv.insert(argv.end(), {"--config", f});  // a later file wins
+    argv.insert(argv.end(), {"--method", method, "--seed", seed, "--out", dir});
+    if (e["source"]) argv.insert(argv.end(), {"--source", e["source"].as<std::string>()});
+    if (steps > 0) argv.insert(argv.end(), {"--steps", std::to_string(steps)});
+    return argv;
+  }
+  argv = {qavatar,         "launch",     e["launch"].as<std::string>(), "method:=" + method,
+          "seed:=" + seed, "out:=" + dir};
+  if (e["source"]) argv.push_back("source:=" + e["source"].as<std::string>());
+  if (steps > 0) argv.push_back("steps:=" + std::to_string(steps));
+  return argv;
+}
+
+// One entry of experiment.runs: its keys checked, one run per (method, seed).
+void add_entry_runs(const YAML::Node& e, const std::string& file, const std::string& qavatar,
+                    const std::string& out, int64_t steps, std::set<std::string>* names,
+                    std::vector<Run>* runs) {
+  static const std::set<std::string> entry = {"task",    "config", "source", "launch",
+                                              "methods", "seeds",  "name"};
+  const std::string where = file + ":" + std::to_string(e.Mark().line + 1);
+  for (const auto& kv : e) {
+    if (!entry.count(kv.first.as<std::string>()))
+      throw qm::ConfigError(where + ": unknown key '" + kv.first.as<std::string>() + "'");
+  }
+  for (const char* k : {"task", "methods", "seeds"}) {
+    if (!e[k]) throw qm::ConfigError(where + ": missing '" + k + "'");
+  }
+  if (!e["config"] == !e["launch"])
+    throw qm::ConfigError(where + ": give either 'config' (in-process) or 'launch' (graph)");
+  const std::string task = e["task"].as<std::string>();
+  const std::string label = e["name"] ? "_" + e["name"].as<std::string>() : "";
+  for (const YAML::Node& m : e["methods"]) {
+    for (const YAML::Node& s : e["seeds"]) {
+      Run r;
+      const std::string method = m.as<std::string>();
+      const std::string seed = std::to_string(s.as<int64_t>());
+      r.name = task + "_" + method + label + "_s" + seed;
+      if (!names->insert(r.name).second)
+        throw qm::ConfigError(where + ": run '" + r.name + "' appears twice");
+      r.dir = out + "/" + r.name;
+      r.total_steps = steps;
+      r.argv = run_command(e, where, qavatar, method, seed, r.dir, steps);
+      runs->push_back(std::move(r));
+    }
+  }
+}
+
 std::vector<Run> read_grid(const std::string& file, const std::string& qavatar, int* jobs) {
   YAML::Node root;
   try {
@@ -121,8 +178,6 @@ std::vector<Run> read_grid(const std::string& file, const std::string& qavatar, 
   const YAML::Node x = root["experiment"];
   if (!x || !x.IsMap()) throw qm::ConfigError(file + ": no 'experiment:' map");
   static const std::set<std::string> top = {"out", "jobs", "steps", "runs"};
-  static const std::set<std::string> entry = {"task",    "config", "source", "launch",
-                                              "methods", "seeds",  "name"};
   for (const auto& kv : x) {
     if (!top.count(kv.first.as<std::string>()))
       throw qm::ConfigError(file + ":" + std::to_string(kv.first.Mark().line + 1) +
@@ -135,47 +190,7 @@ std::vector<Run> read_grid(const std::string& file, const std::string& qavatar, 
     throw qm::ConfigError(file + ": 'experiment.runs' must be a non-empty list");
   std::vector<Run> runs;
   std::set<std::string> names;
-  for (const YAML::Node& e : x["runs"]) {
-    const std::string where = file + ":" + std::to_string(e.Mark().line + 1);
-    for (const auto& kv : e) {
-      if (!entry.count(kv.first.as<std::string>()))
-        throw qm::ConfigError(where + ": unknown key '" + kv.first.as<std::string>() + "'");
-    }
-    for (const char* k : {"task", "methods", "seeds"}) {
-      if (!e[k]) throw qm::ConfigError(where + ": missing '" + k + "'");
-    }
-    if (!e["config"] == !e["launch"])
-      throw qm::ConfigError(where + ": give either 'config' (in-process) or 'launch' (graph)");
-    const std::string task = e["task"].as<std::string>();
-    const std::string label = e["name"] ? "_" + e["name"].as<std::string>() : "";
-    for (const YAML::Node& m : e["methods"]) {
-      for (const YAML::Node& s : e["seeds"]) {
-        Run r;
-        const std::string method = m.as<std::string>();
-        const std::string seed = std::to_string(s.as<int64_t>());
-        r.name = task + "_" + method + label + "_s" + seed;
-        if (!names.insert(r.name).second)
-          throw qm::ConfigError(where + ": run '" + r.name + "' appears twice");
-        r.dir = out + "/" + r.name;
-        r.total_steps = steps;
-        if (e["config"]) {
-          r.argv = {qavatar, "transfer"};
-          for (const std::string& f : config_files(e["config"], where))
-            r.argv.insert(r.argv.end(), {"--config", f});  // layered in order: a later file wins
-          r.argv.insert(r.argv.end(), {"--method", method, "--seed", seed, "--out", r.dir});
-          if (e["source"]) r.argv.insert(r.argv.end(), {"--source", e["source"].as<std::string>()});
-          if (steps > 0) r.argv.insert(r.argv.end(), {"--steps", std::to_string(steps)});
-        } else {
-          r.argv = {
-              qavatar,         "launch",       e["launch"].as<std::string>(), "method:=" + method,
-              "seed:=" + seed, "out:=" + r.dir};
-          if (e["source"]) r.argv.push_back("source:=" + e["source"].as<std::string>());
-          if (steps > 0) r.argv.push_back("steps:=" + std::to_string(steps));
-        }
-        runs.push_back(std::move(r));
-      }
-    }
-  }
+  for (const YAML::Node& e : x["runs"]) add_entry_runs(e, file, qavatar, out, steps, &names, &runs);
   return runs;
 }
 
@@ -260,104 +275,140 @@ void print_table(const std::vector<Run>& runs) {
   std::fflush(stdout);
 }
 
+struct Options {
+  std::string config;
+  int jobs = 0;
+  bool dry_run = false;
+  std::optional<std::string> only;  // --only PATTERNS
+};
+
+// The command line; false after --help (printed).
+bool parse_options(int argc, char** argv, Options* o) {
+  std::string& config = o->config;
+  int& jobs = o->jobs;
+  bool& dry_run = o->dry_run;
+  std::optional<std::string>& only = o->only;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::cout << "usage: qavatar experiment --config F [--jobs N] [--only PATTERNS] "
+                   "[--dry-run]\n\n"
+                   "Runs the grid of F (see config/experiments/): finished runs are skipped,\n"
+                   "interrupted ones resumed, at most N at a time; a progress table every\n"
+                   "60 s; each run's output in <out>/<run>.log. --only keeps the runs whose\n"
+                   "names (<task>_<method>[_<name>]_s<seed>) match one of the comma-separated\n"
+                   "shell patterns, e.g. --only '*_s2,door_qavatar_graph_s0'.\n";
+      return false;
+    } else if (a == "--config" && i + 1 < argc) {
+      config = argv[++i];
+    } else if (a == "--jobs" && i + 1 < argc) {
+      jobs = std::atoi(argv[++i]);
+      if (jobs <= 0) throw qm::ConfigError("--jobs needs a positive number");
+    } else if (a == "--only" && i + 1 < argc) {
+      only = argv[++i];
+    } else if (a == "--dry-run") {
+      dry_run = true;
+    } else {
+      throw qm::ConfigError("unknown argument '" + a + "' (see --help)");
+    }
+  }
+  if (config.empty()) throw qm::ConfigError("--config F is required (see --help)");
+  return true;
+}
+
+// --dry-run: each run's state and command.
+void print_plan(const std::vector<Run>& runs) {
+  for (const Run& r : runs) {
+    std::string cmd;
+    for (const auto& a : r.argv) cmd += (cmd.empty() ? "" : " ") + a;
+    std::printf("%-8s %s%s\n",
+                r.state == Run::kDone ? "done"
+                : interrupted(r)      ? "resume"
+                                      : "new",
+                cmd.c_str(), interrupted(r) && r.state != Run::kDone ? " (resumed)" : "");
+  }
+}
+
+// The runs that ended since the last call: done, failed, or (when stopping) queued again.
+void reap(std::vector<Run>& runs, bool stopping) {
+  for (Run& r : runs) {
+    if (r.state != Run::kRunning) continue;
+    int status = 0;
+    if (waitpid(r.pid, &status, WNOHANG) == r.pid) {
+      r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      r.state = finished(r) ? Run::kDone : Run::kFailed;
+      if (stopping && !finished(r)) r.state = Run::kQueued;  // stopped, not failed
+      std::printf("experiment: %s %s (exit %d; log %s.log)\n", r.name.c_str(),
+                  r.state == Run::kDone ? "finished"
+                  : stopping            ? "stopped"
+                                        : "FAILED",
+                  r.exit_code, r.dir.c_str());
+    }
+  }
+}
+
+// Starts queued runs up to `jobs` running; how many run.
+int start_queued(std::vector<Run>& runs, int jobs, bool stopping) {
+  int running = 0;
+  for (const Run& r : runs) running += r.state == Run::kRunning;
+  if (!stopping) {
+    for (Run& r : runs) {
+      if (running >= jobs) break;
+      if (r.state != Run::kQueued) continue;
+      r.pid = start(r);
+      r.state = Run::kRunning;
+      ++running;
+      std::printf("experiment: started %s (pid %d)%s\n", r.name.c_str(), r.pid,
+                  interrupted(r) ? ", resuming" : "");
+    }
+  }
+  return running;
+}
+
+// Runs the grid, at most `jobs` at a time, until every run ended or a signal stopped them;
+// true when stopped.
+bool run_grid(std::vector<Run>& runs, int jobs, qm::ShutdownSignal& shutdown) {
+  auto last_table = std::chrono::steady_clock::now() - 1h;
+  bool stopping = false;
+  for (;;) {
+    reap(runs, stopping);
+    if (shutdown.requested() && !stopping) {
+      stopping = true;
+      std::printf("experiment: stopping the runs (each writes its checkpoint)\n");
+      for (Run& r : runs) {
+        if (r.state == Run::kRunning) ::kill(-r.pid, SIGINT);
+      }
+    }
+    const int running = start_queued(runs, jobs, stopping);
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_table >= 60s || running == 0) {
+      print_table(runs);
+      last_table = now;
+    }
+    if (running == 0) return stopping;
+    std::this_thread::sleep_for(200ms);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   return qm::guarded_main("qavatar experiment", [&] {
     qm::ShutdownSignal shutdown;
-    std::string config;
-    int jobs = 0;
-    bool dry_run = false;
-    std::optional<std::string> only;  // --only PATTERNS
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        std::cout << "usage: qavatar experiment --config F [--jobs N] [--only PATTERNS] "
-                     "[--dry-run]\n\n"
-                     "Runs the grid of F (see config/experiments/): finished runs are skipped,\n"
-                     "interrupted ones resumed, at most N at a time; a progress table every\n"
-                     "60 s; each run's output in <out>/<run>.log. --only keeps the runs whose\n"
-                     "names (<task>_<method>[_<name>]_s<seed>) match one of the comma-separated\n"
-                     "shell patterns, e.g. --only '*_s2,door_qavatar_graph_s0'.\n";
-        return 0;
-      } else if (a == "--config" && i + 1 < argc) {
-        config = argv[++i];
-      } else if (a == "--jobs" && i + 1 < argc) {
-        jobs = std::atoi(argv[++i]);
-        if (jobs <= 0) throw qm::ConfigError("--jobs needs a positive number");
-      } else if (a == "--only" && i + 1 < argc) {
-        only = argv[++i];
-      } else if (a == "--dry-run") {
-        dry_run = true;
-      } else {
-        throw qm::ConfigError("unknown argument '" + a + "' (see --help)");
-      }
-    }
-    if (config.empty()) throw qm::ConfigError("--config F is required (see --help)");
-    std::vector<Run> runs = read_grid(config, find_qavatar(argv[0]), &jobs);
-    if (only) runs = select_runs(std::move(runs), *only);
+    Options o;
+    if (!parse_options(argc, argv, &o)) return 0;
+    int jobs = o.jobs;
+    std::vector<Run> runs = read_grid(o.config, find_qavatar(argv[0]), &jobs);
+    if (o.only) runs = select_runs(std::move(runs), *o.only);
     if (jobs <= 0) jobs = 2;
     for (Run& r : runs) {
       if (finished(r)) r.state = Run::kDone;
     }
-    if (dry_run) {
-      for (const Run& r : runs) {
-        std::string cmd;
-        for (const auto& a : r.argv) cmd += (cmd.empty() ? "" : " ") + a;
-        std::printf("%-8s %s%s\n",
-                    r.state == Run::kDone ? "done"
-                    : interrupted(r)      ? "resume"
-                                          : "new",
-                    cmd.c_str(), interrupted(r) && r.state != Run::kDone ? " (resumed)" : "");
-      }
+    if (o.dry_run) {
+      print_plan(runs);
       return 0;
     }
-    auto last_table = std::chrono::steady_clock::now() - 1h;
-    bool stopping = false;
-    for (;;) {
-      // Reap.
-      for (Run& r : runs) {
-        if (r.state != Run::kRunning) continue;
-        int status = 0;
-        if (waitpid(r.pid, &status, WNOHANG) == r.pid) {
-          r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-          r.state = finished(r) ? Run::kDone : Run::kFailed;
-          if (stopping && !finished(r)) r.state = Run::kQueued;  // stopped, not failed
-          std::printf("experiment: %s %s (exit %d; log %s.log)\n", r.name.c_str(),
-                      r.state == Run::kDone ? "finished"
-                      : stopping            ? "stopped"
-                                            : "FAILED",
-                      r.exit_code, r.dir.c_str());
-        }
-      }
-      if (shutdown.requested() && !stopping) {
-        stopping = true;
-        std::printf("experiment: stopping the runs (each writes its checkpoint)\n");
-        for (Run& r : runs) {
-          if (r.state == Run::kRunning) ::kill(-r.pid, SIGINT);
-        }
-      }
-      int running = 0;
-      for (const Run& r : runs) running += r.state == Run::kRunning;
-      if (!stopping) {
-        for (Run& r : runs) {
-          if (running >= jobs) break;
-          if (r.state != Run::kQueued) continue;
-          r.pid = start(r);
-          r.state = Run::kRunning;
-          ++running;
-          std::printf("experiment: started %s (pid %d)%s\n", r.name.c_str(), r.pid,
-                      interrupted(r) ? ", resuming" : "");
-        }
-      }
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_table >= 60s || running == 0) {
-        print_table(runs);
-        last_table = now;
-      }
-      if (running == 0) break;
-      std::this_thread::sleep_for(200ms);
-    }
+    const bool stopping = run_grid(runs, jobs, shutdown);
     size_t failed = 0, done = 0;
     for (const Run& r : runs) {
       failed += r.state == Run::kFailed;

@@ -37,37 +37,56 @@ const std::vector<Flag> kFlags = {
     {"--threads", "threads", true, "LibTorch and BLAS threads"},
 };
 
+void declare_fit_flow_parameters(qm::Parameters& params) {
+  const qc::FlowProfile d;
+  params.declare("source", std::string(), "source directory (manifest.yaml, sac.ckpt)");
+  params.declare_choice("profile", d.name, {"paper", "cpu"},
+                        "flow widths: paper = 6 couplings of 256-wide nets, cpu = 64-wide");
+  params.declare_range("samples", d.samples, 100, 1e8, "(s, a) pairs collected");
+  params.declare_range("max_epochs", d.max_epochs, 1, 1e6, "upper bound on epochs");
+  params.declare_range("patience", d.patience, 1, 1e6,
+                       "epochs without validation improvement before stopping");
+  params.declare_range("learning_rate", d.learning_rate, 1e-9, 1.0, "Adam learning rate");
+  params.declare_range("batch_size", d.batch_size, 1, 1e6, "minibatch size");
+  params.declare("joint", false, "one (s, a) flow instead of separate state and action flows");
+  params.declare("float64", false, "fit in float64 (the authors' precision)");
+  params.declare_choice("schedule", d.schedule, {"early_stop", "authors"},
+                        "early_stop: stop on patience, keep the best epoch; authors: Adam 1e-5 "
+                        "for 5000 epochs (unless max_epochs / learning_rate are given), final "
+                        "weights kept");
+  params.declare("part", std::string(), "fit only this part: state, action or joint (empty: all)");
+  params.declare("resume", false, "continue each part from its .fitstate file");
+  params.declare_range("checkpoint_every", int64_t{10}, 1, 1e6, "epochs between .fitstate writes");
+  params.declare("state_dir", std::string(), "directory of the .fitstate files (empty: --source)");
+  params.declare_range("seed", int64_t{0}, 0, 1e15, "seed");
+  params.declare_range("threads", int64_t{1}, 1, 64, "LibTorch and BLAS threads");
+  qavatar_sim::declare_task_parameters(params, "env.");
+}
+
+// The profile, its schedule, and the settings given explicitly (a schedule sets its own epochs
+// and learning rate; flags given explicitly still win).
+qc::FlowProfile profile_from_parameters(const qm::Parameters& params) {
+  qc::FlowProfile profile = qc::builtin_flow_profile(params.get<std::string>("profile"));
+  qc::apply_flow_schedule(profile, params.get<std::string>("schedule"));
+  profile.samples = params.get<int64_t>("samples");
+  if (params.source("max_epochs") != "default")
+    profile.max_epochs = params.get<int64_t>("max_epochs");
+  if (params.source("learning_rate") != "default")
+    profile.learning_rate = params.get<double>("learning_rate");
+  profile.patience = params.get<int64_t>("patience");
+  profile.batch_size = params.get<int64_t>("batch_size");
+  profile.joint = params.get<bool>("joint");
+  profile.float64 = params.get<bool>("float64");
+  profile.seed = static_cast<uint64_t>(params.get<int64_t>("seed"));
+  return profile;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   return qm::guarded_main("qavatar fit-flow", [&] {
-    const qc::FlowProfile d;
     qm::Parameters params("fit_flow");
-    params.declare("source", std::string(), "source directory (manifest.yaml, sac.ckpt)");
-    params.declare_choice("profile", d.name, {"paper", "cpu"},
-                          "flow widths: paper = 6 couplings of 256-wide nets, cpu = 64-wide");
-    params.declare_range("samples", d.samples, 100, 1e8, "(s, a) pairs collected");
-    params.declare_range("max_epochs", d.max_epochs, 1, 1e6, "upper bound on epochs");
-    params.declare_range("patience", d.patience, 1, 1e6,
-                         "epochs without validation improvement before stopping");
-    params.declare_range("learning_rate", d.learning_rate, 1e-9, 1.0, "Adam learning rate");
-    params.declare_range("batch_size", d.batch_size, 1, 1e6, "minibatch size");
-    params.declare("joint", false, "one (s, a) flow instead of separate state and action flows");
-    params.declare("float64", false, "fit in float64 (the authors' precision)");
-    params.declare_choice("schedule", d.schedule, {"early_stop", "authors"},
-                          "early_stop: stop on patience, keep the best epoch; authors: Adam 1e-5 "
-                          "for 5000 epochs (unless max_epochs / learning_rate are given), final "
-                          "weights kept");
-    params.declare("part", std::string(),
-                   "fit only this part: state, action or joint (empty: all)");
-    params.declare("resume", false, "continue each part from its .fitstate file");
-    params.declare_range("checkpoint_every", int64_t{10}, 1, 1e6,
-                         "epochs between .fitstate writes");
-    params.declare("state_dir", std::string(),
-                   "directory of the .fitstate files (empty: --source)");
-    params.declare_range("seed", int64_t{0}, 0, 1e15, "seed");
-    params.declare_range("threads", int64_t{1}, 1, 64, "LibTorch and BLAS threads");
-    qavatar_sim::declare_task_parameters(params, "env.");
+    declare_fit_flow_parameters(params);
     if (qavatar_bringup::parse_verb_args(params, kFlags, argc, argv)) {
       std::cout << "usage: qavatar fit-flow --source DIR [--profile paper|cpu] [--samples N] "
                    "[--max-epochs N] [--patience N] [--joint] [--float64]\n"
@@ -79,19 +98,7 @@ int main(int argc, char** argv) {
     }
     const std::string dir = params.get<std::string>("source");
     if (dir.empty()) throw qm::ConfigError("--source DIR is required");
-    qc::FlowProfile profile = qc::builtin_flow_profile(params.get<std::string>("profile"));
-    qc::apply_flow_schedule(profile, params.get<std::string>("schedule"));
-    profile.samples = params.get<int64_t>("samples");
-    // A schedule sets its own epochs and learning rate; flags given explicitly still win.
-    if (params.source("max_epochs") != "default")
-      profile.max_epochs = params.get<int64_t>("max_epochs");
-    if (params.source("learning_rate") != "default")
-      profile.learning_rate = params.get<double>("learning_rate");
-    profile.patience = params.get<int64_t>("patience");
-    profile.batch_size = params.get<int64_t>("batch_size");
-    profile.joint = params.get<bool>("joint");
-    profile.float64 = params.get<bool>("float64");
-    profile.seed = static_cast<uint64_t>(params.get<int64_t>("seed"));
+    const qc::FlowProfile profile = profile_from_parameters(params);
     const qc::SourceManifest m = qc::read_source_manifest(dir);
     auto env = qavatar_sim::make_env(m.task, m.robot,
                                      qavatar_sim::task_config_from_parameters(params, "env."));

@@ -32,62 +32,54 @@ constexpr const char* kUsage =
     "                           [--states S] [--actions A] [--branching B] [--gamma G]\n"
     "                           [--iterations T] [--samples N] [--seed S] [--seeds K] [--json]\n";
 
-std::string json_list(const std::vector<double>& v) {
-  std::ostringstream out;
-  out.precision(10);
-  out << "[";
-  for (size_t i = 0; i < v.size(); ++i) out << (i ? "," : "") << v[i];
-  out << "]";
-  return out.str();
-}
-
 std::string json_strings(const std::vector<std::string>& v) { return nlohmann::json(v).dump(); }
 
 // ---- toy ---------------------------------------------------------------------------------
 
-int toy(int argc, const char* const* argv) {
-  const std::vector<Flag> flags = {{"--json", "json", false, "print one JSON object"}};
-  qm::Parameters params("tabular");
-  params.declare("json", false, "print one JSON object instead of a table");
-  if (qavatar_bringup::parse_verb_args(params, flags, argc, argv)) {
-    std::cout << kUsage << "\n" << qavatar_bringup::flags_help(flags);
-    return 0;
-  }
-  const auto g = tab::make_grid_toy();
-  struct Row {
-    const char* key;
-    const char* name;
-    const tab::DomainMapping* m;
-  };
-  const std::vector<Row> rows = {{"traj_a", "onto Traj-A", &g.onto_traj_a},
-                                 {"traj_b", "onto Traj-B", &g.onto_traj_b}};
-  std::vector<std::string> path;  // the target's optimal trajectory, binary labels
+struct ToyMapping {
+  const char* key;
+  const char* name;
+  const tab::DomainMapping* m;
+};
+
+// The target's optimal trajectory as binary labels, and its image under a mapping.
+std::vector<std::string> toy_path(const tab::GridToy& g) {
+  std::vector<std::string> path;
   for (const auto& x : g.target_trajectory) path.push_back(g.target_labels[x.state]);
   path.push_back(g.target_labels[g.target_trajectory.back().next_state]);
-  auto image = [&](const tab::DomainMapping& m) {
-    std::vector<std::string> out;
-    for (const auto& x : g.target_trajectory) out.push_back(g.source_labels[m.state[x.state]]);
-    out.push_back(g.source_labels[m.state[g.target_trajectory.back().next_state]]);
-    return out;
-  };
-  if (params.get<bool>("json")) {
-    std::printf(
-        "{\"gamma\":%.4g,\"source_free_cells\":%s,\"target_free_cells\":%s,"
-        "\"start\":\"(0,0)\",\"end\":\"(0,2)\",\"end_reward\":1,\"treasure\":\"(2,2)\","
-        "\"treasure_reward\":0.5,\"target_optimal_trajectory\":%s,\"mappings\":{",
-        g.target.gamma, json_strings(g.source_labels).c_str(),
-        json_strings(g.target_labels).c_str(), json_strings(path).c_str());
-    for (size_t i = 0; i < rows.size(); ++i) {
-      const auto l = tab::evaluate_mapping(g, *rows[i].m);
-      std::printf(
-          "%s\"%s\":{\"source_trajectory\":%s,\"cycle_loss\":%.10g,\"bellman_loss\":%.10g,"
-          "\"max_abs_residual\":%.10g,\"residuals\":%s}",
-          i ? "," : "", rows[i].key, json_strings(image(*rows[i].m)).c_str(), l.cycle_loss,
-          l.bellman_loss, l.max_abs_residual(), json_list(l.residuals).c_str());
-    }
-    std::printf("}}\n");
-    return 0;
+  return path;
+}
+std::vector<std::string> toy_image(const tab::GridToy& g, const tab::DomainMapping& m) {
+  std::vector<std::string> out;
+  for (const auto& x : g.target_trajectory) out.push_back(g.source_labels[m.state[x.state]]);
+  out.push_back(g.source_labels[m.state[g.target_trajectory.back().next_state]]);
+  return out;
+}
+
+void print_toy_json(const tab::GridToy& g, const std::vector<ToyMapping>& rows) {
+  nlohmann::ordered_json mappings = nlohmann::ordered_json::object();
+  for (const auto& row : rows) {
+    const auto l = tab::evaluate_mapping(g, *row.m);
+    mappings[row.key] = {{"source_trajectory", toy_image(g, *row.m)},
+                         {"cycle_loss", l.cycle_loss},
+                         {"bellman_loss", l.bellman_loss},
+                         {"max_abs_residual", l.max_abs_residual()},
+                         {"residuals", l.residuals}};
   }
+  const nlohmann::ordered_json out = {{"gamma", g.target.gamma},
+                                      {"source_free_cells", g.source_labels},
+                                      {"target_free_cells", g.target_labels},
+                                      {"start", "(0,0)"},
+                                      {"end", "(0,2)"},
+                                      {"end_reward", 1},
+                                      {"treasure", "(2,2)"},
+                                      {"treasure_reward", 0.5},
+                                      {"target_optimal_trajectory", toy_path(g)},
+                                      {"mappings", mappings}};
+  std::printf("%s\n", out.dump().c_str());
+}
+
+void print_toy_table(const tab::GridToy& g, const std::vector<ToyMapping>& rows) {
   std::printf("appendix toy: 3x3 grid, actions up/right, gamma %.2f\n", g.target.gamma);
   std::printf("  source free cells (decimal): %s\n", json_strings(g.source_labels).c_str());
   std::printf("  target free cells (binary):  %s\n", json_strings(g.target_labels).c_str());
@@ -95,7 +87,7 @@ int toy(int argc, const char* const* argv) {
       "  start (0,0); end (0,2): +1 on arrival; treasure (2,2): +0.5 on first arrival, "
       "no move leaves it\n");
   std::printf("  (target: start (0,0,0,0), end (0,0,1,1), treasure (1,1,1,1))\n");
-  std::printf("  target optimal trajectory: %s\n\n", json_strings(path).c_str());
+  std::printf("  target optimal trajectory: %s\n\n", json_strings(toy_path(g)).c_str());
   std::printf("%-12s %-40s %11s %13s %14s  residuals\n", "mapping", "source trajectory",
               "cycle loss", "Bellman loss", "max|residual|");
   for (const auto& row : rows) {
@@ -107,12 +99,30 @@ int toy(int argc, const char* const* argv) {
       res += buf;
     }
     std::printf("%-12s %-40s %11.6f %13.6f %14.6f %s\n", row.name,
-                json_strings(image(*row.m)).c_str(), l.cycle_loss, l.bellman_loss,
+                json_strings(toy_image(g, *row.m)).c_str(), l.cycle_loss, l.bellman_loss,
                 l.max_abs_residual(), res.c_str());
   }
   std::printf(
       "\nBellman loss: mean squared cross-domain residual over the 4 transitions; cycle "
       "loss: total variation between mapped target and source next states.\n");
+}
+
+int toy(int argc, const char* const* argv) {
+  const std::vector<Flag> flags = {{"--json", "json", false, "print one JSON object"}};
+  qm::Parameters params("tabular");
+  params.declare("json", false, "print one JSON object instead of a table");
+  if (qavatar_bringup::parse_verb_args(params, flags, argc, argv)) {
+    std::cout << kUsage << "\n" << qavatar_bringup::flags_help(flags);
+    return 0;
+  }
+  const auto g = tab::make_grid_toy();
+  const std::vector<ToyMapping> rows = {{"traj_a", "onto Traj-A", &g.onto_traj_a},
+                                        {"traj_b", "onto Traj-B", &g.onto_traj_b}};
+  if (params.get<bool>("json")) {
+    print_toy_json(g, rows);
+  } else {
+    print_toy_table(g, rows);
+  }
   return 0;
 }
 
@@ -189,25 +199,29 @@ void print_table(const tab::RunResult& r, int every) {
       b.mu_min);
 }
 
-std::string run_json(const std::string& method, int64_t mdp_seed, const tab::RunResult& r) {
-  std::ostringstream out;
-  out.precision(10);
+nlohmann::ordered_json run_json(const std::string& method, int64_t mdp_seed,
+                                const tab::RunResult& r) {
   const auto& b = r.bound;
-  out << "{\"method\":\"" << method << "\",\"mdp_seed\":" << mdp_seed
-      << ",\"average_suboptimality\":" << r.average_suboptimality
-      << ",\"bound\":{\"learning_term\":" << b.learning_term << ",\"value_term\":" << b.value_term
-      << ",\"bellman_term\":" << b.bellman_term << ",\"coverage\":" << b.coverage
-      << ",\"mu_min\":" << b.mu_min << "},\"iterations\":[";
-  for (size_t t = 0; t < r.iterations.size(); ++t) {
-    const auto& it = r.iterations[t];
-    out << (t ? "," : "") << "{\"suboptimality\":" << it.suboptimality
-        << ",\"alpha\":" << json_list(it.alpha) << ",\"td_error_estimate\":" << it.td_error_estimate
-        << ",\"cd_error_estimate\":" << json_list(it.cd_error_estimate)
-        << ",\"td_error\":" << it.td_error << ",\"cd_error\":" << json_list(it.cd_error)
-        << ",\"hybrid_error\":" << it.hybrid_error << "}";
+  nlohmann::ordered_json iterations = nlohmann::ordered_json::array();
+  for (const auto& it : r.iterations) {
+    iterations.push_back({{"suboptimality", it.suboptimality},
+                          {"alpha", it.alpha},
+                          {"td_error_estimate", it.td_error_estimate},
+                          {"cd_error_estimate", it.cd_error_estimate},
+                          {"td_error", it.td_error},
+                          {"cd_error", it.cd_error},
+                          {"hybrid_error", it.hybrid_error}});
   }
-  out << "]}";
-  return out.str();
+  return {{"method", method},
+          {"mdp_seed", mdp_seed},
+          {"average_suboptimality", r.average_suboptimality},
+          {"bound",
+           {{"learning_term", b.learning_term},
+            {"value_term", b.value_term},
+            {"bellman_term", b.bellman_term},
+            {"coverage", b.coverage},
+            {"mu_min", b.mu_min}}},
+          {"iterations", iterations}};
 }
 
 // The target of MDP seed `mdp_seed` and a source critic of each kind derived from it.
@@ -294,7 +308,7 @@ int run(int argc, const char* const* argv) {
         params.get<std::string>("sources").c_str(), config.iterations, config.samples_per_iteration,
         config.reward_noise);
   }
-  std::string out;
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (const auto method : methods) {
     config.method = method;
     std::string name = tab::to_string(method);
@@ -312,8 +326,7 @@ int run(int argc, const char* const* argv) {
         throw qm::ConfigError(e.what());
       }
       if (json) {
-        out +=
-            (out.empty() ? "" : ",") + run_json(tab::to_string(method), mdp_seed + k, runs.back());
+        out.push_back(run_json(tab::to_string(method), mdp_seed + k, runs.back()));
       } else if (seeds == 1) {
         std::printf("== %s\n", name.c_str());
         print_table(runs.back(), static_cast<int>(params.get<int64_t>("every")));
@@ -321,7 +334,7 @@ int run(int argc, const char* const* argv) {
     }
     if (!json && seeds > 1) print_mean(name, runs);
   }
-  if (json) std::printf("{\"methods\":[%s]}\n", out.c_str());
+  if (json) std::printf("%s\n", nlohmann::ordered_json{{"methods", out}}.dump().c_str());
   return 0;
 }
 

@@ -23,6 +23,80 @@ namespace qc = qavatar_core;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
+namespace {
+
+// The Door/UR5e actor's shape (46 -> 256 -> 256 -> 2 * 7), small random weights.
+qc::ActorWeights random_door_actor(std::mt19937_64& rng) {
+  std::normal_distribution<float> g(0.0f, 0.05f);
+  qc::ActorWeights w;
+  w.obs_dim = 46;
+  w.act_dim = 7;
+  int64_t in = 46;
+  for (int64_t out : {256, 256, 14}) {
+    qc::DenseLayer l;
+    l.in = in;
+    l.out = out;
+    for (int64_t i = 0; i < in * out; ++i) l.weight.push_back(g(rng));
+    l.bias.assign(static_cast<size_t>(out), 0.0f);
+    w.layers.push_back(l);
+    in = out;
+  }
+  return w;
+}
+
+// What the policy node answers: the newest step + 1.
+struct Answers {
+  std::mutex m;
+  std::condition_variable cv;
+  uint32_t answered = 0;
+};
+
+// N sequential observation -> action round trips after 200 warm-up ones, microseconds each;
+// empty when one goes unanswered for 5 s.
+std::vector<double> round_trips(qm::Publisher<qm::msg::Observation>& obs_pub, Answers& answers,
+                                int n, std::mt19937_64& rng) {
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  qm::msg::Observation o;
+  o.env_id(0);
+  o.episode(0);
+  std::vector<float> values(46);
+  std::vector<double> us;
+  for (int i = 0; i < n + 200; ++i) {
+    for (float& v : values) v = g(rng);
+    o.step(static_cast<uint32_t>(i));
+    o.values(values);
+    const auto start = Clock::now();
+    obs_pub.publish(o);
+    std::unique_lock<std::mutex> lock(answers.m);
+    if (!answers.cv.wait_for(lock, 5s,
+                             [&] { return answers.answered > static_cast<uint32_t>(i); })) {
+      std::fprintf(stderr, "policy_roundtrip: no answer to request %d\n", i);
+      return {};
+    }
+    if (i >= 200)
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+  }
+  std::sort(us.begin(), us.end());
+  return us;
+}
+
+// What one weights publication costs the learner (the message built from the actor and
+// written: the learner's share of learner.publish_every), with the policy node receiving:
+// the median of 200, microseconds.
+double publish_cost_us(qm::Publisher<qm::msg::PolicyWeights>& weights, const qc::ActorWeights& w) {
+  std::vector<double> publish_us;
+  for (int i = 0; i < 200; ++i) {
+    const auto start = Clock::now();
+    weights.publish(qc::to_message(w, static_cast<uint64_t>(2 + i)));
+    publish_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+    std::this_thread::sleep_for(20ms);  // about the learner's update time at publish_every 1
+  }
+  std::sort(publish_us.begin(), publish_us.end());
+  return publish_us[publish_us.size() / 2];
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 5000;
   if (n <= 0) {
@@ -39,30 +113,15 @@ int main(int argc, char** argv) {
       qm::topics::qos(qm::topics::Topic::kPolicyWeights));
   auto obs_pub =
       node.create_publisher<qm::msg::Observation>("/bench/observation", qm::Qos::reliable());
-  std::mutex m;
-  std::condition_variable cv;
-  uint32_t answered = 0;
-  auto sub = node.create_subscription<qm::msg::Action>("/bench/action", qm::Qos::reliable(),
-                                                       [&](const qm::msg::Action& a) {
-                                                         std::lock_guard<std::mutex> lock(m);
-                                                         answered = a.step() + 1;
-                                                         cv.notify_all();
-                                                       });
-  qc::ActorWeights w;
-  w.obs_dim = 46;
-  w.act_dim = 7;
+  Answers answers;
+  auto sub = node.create_subscription<qm::msg::Action>(
+      "/bench/action", qm::Qos::reliable(), [&](const qm::msg::Action& a) {
+        std::lock_guard<std::mutex> lock(answers.m);
+        answers.answered = a.step() + 1;
+        answers.cv.notify_all();
+      });
   std::mt19937_64 rng(1);
-  std::normal_distribution<float> g(0.0f, 0.05f);
-  int64_t in = 46;
-  for (int64_t out : {256, 256, 14}) {
-    qc::DenseLayer l;
-    l.in = in;
-    l.out = out;
-    for (int64_t i = 0; i < in * out; ++i) l.weight.push_back(g(rng));
-    l.bias.assign(static_cast<size_t>(out), 0.0f);
-    w.layers.push_back(l);
-    in = out;
-  }
+  const qc::ActorWeights w = random_door_actor(rng);
   weights->publish(qc::to_message(w, 1));
   qm::testing::Child policy(policy_node, {"-p", "namespace:=bench", "-p", "mode:=deploy"}, domain);
   if (policy.read_line() != "policy_node ready" || !obs_pub->wait_for_matched(1, 20s) ||
@@ -70,38 +129,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "policy_roundtrip: the policy node did not come up\n");
     return 1;
   }
-  qm::msg::Observation o;
-  o.env_id(0);
-  o.episode(0);
-  std::vector<float> values(46);
-  std::vector<double> us;
-  for (int i = 0; i < n + 200; ++i) {
-    for (float& v : values) v = g(rng) * 20.0f;
-    o.step(static_cast<uint32_t>(i));
-    o.values(values);
-    const auto start = Clock::now();
-    obs_pub->publish(o);
-    std::unique_lock<std::mutex> lock(m);
-    if (!cv.wait_for(lock, 5s, [&] { return answered > static_cast<uint32_t>(i); })) {
-      std::fprintf(stderr, "policy_roundtrip: no answer to request %d\n", i);
-      return 1;
-    }
-    if (i >= 200)
-      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
-  }
-  // What one weights publication costs the learner (the message built from the actor and
-  // written: the learner's share of learner.publish_every), with the policy node receiving.
-  std::vector<double> publish_us;
-  for (int i = 0; i < 200; ++i) {
-    const auto start = Clock::now();
-    weights->publish(qc::to_message(w, static_cast<uint64_t>(2 + i)));
-    publish_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
-    std::this_thread::sleep_for(20ms);  // about the learner's update time at publish_every 1
-  }
-  std::sort(publish_us.begin(), publish_us.end());
+  const std::vector<double> us = round_trips(*obs_pub, answers, n, rng);
+  if (us.empty()) return 1;
+  const double publish_us = publish_cost_us(*weights, w);
   policy.signal(SIGINT);
   policy.wait(10s);
-  std::sort(us.begin(), us.end());
   double load = 0;
   std::ifstream("/proc/loadavg") >> load;
   const auto at = [&](double q) { return us[static_cast<size_t>(q * (us.size() - 1))]; };
@@ -109,6 +141,6 @@ int main(int argc, char** argv) {
       "{\"bench\":\"policy_roundtrip\",\"metric\":\"p50_us\",\"value\":%.4g,\"p99_us\":%.4g,"
       "\"max_us\":%.4g,\"requests\":%d,\"weights_publish_p50_us\":%.4g,"
       "\"loadavg_1min\":%.2f}\n",
-      at(0.5), at(0.99), us.back(), n, publish_us[publish_us.size() / 2], load);
+      at(0.5), at(0.99), us.back(), n, publish_us, load);
   return 0;
 }

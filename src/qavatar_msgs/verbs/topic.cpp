@@ -199,6 +199,48 @@ void resolve(qm::Node& node, qm::ShutdownSignal& shutdown, const char* verb, Top
   target->qos = qi::reader_qos_for(writers);
 }
 
+// Samples are printed on the listener thread (the callback's reference dies with it) and
+// written to stdout from the main one, without the lock: a slow stdout (a pager) must not stall
+// the DDS thread. Past kMaxPending unwritten samples the newest are dropped and counted.
+class EchoInbox {
+ public:
+  explicit EchoInbox(size_t limit) : limit_(limit) {}
+  // Listener thread: whether the next sample is to be shown (not past the limit, room left).
+  bool admit() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (limit_ > 0 && accepted_ >= limit_) return false;  // not printed: it will not be shown
+    if (pending_.size() >= kMaxPending) {
+      ++dropped_;
+      return false;
+    }
+    ++accepted_;
+    return true;
+  }
+  void push(std::string text) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_.push_back(std::move(text));
+    arrived_.notify_one();
+  }
+  // Main thread: what arrived within 100 ms; `dropped`: how many were dropped so far.
+  std::deque<std::string> take(uint64_t* dropped) {
+    std::deque<std::string> batch;
+    std::unique_lock<std::mutex> lock(mutex_);
+    arrived_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !pending_.empty(); });
+    batch.swap(pending_);
+    *dropped = dropped_;
+    return batch;
+  }
+
+ private:
+  static constexpr size_t kMaxPending = 1000;
+  const size_t limit_;
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::deque<std::string> pending_;
+  size_t accepted_ = 0;
+  uint64_t dropped_ = 0;
+};
+
 int echo(ArgCursor& args, qm::ShutdownSignal& shutdown) {
   const char* verb = "qavatar topic echo";
   TopicTarget target;
@@ -220,47 +262,22 @@ int echo(ArgCursor& args, qm::ShutdownSignal& shutdown) {
   qm::Node node(kCliNodeName);
   resolve(node, shutdown, verb, &target);
   if (target.type == nullptr) return qm::kExitSuccess;
-
-  // Samples are printed on the listener thread (the callback's reference dies with it) and
-  // written to stdout from this one, without the lock: a slow stdout (a pager) must not stall
-  // the DDS thread. Past kMaxPending unwritten samples the newest are dropped and counted.
-  constexpr size_t kMaxPending = 1000;
-  std::mutex mutex;
-  std::condition_variable arrived;
-  std::deque<std::string> pending;
-  size_t accepted = 0;
-  uint64_t dropped = 0;
+  EchoInbox inbox(limit);
   auto sub = target.type->subscribe(node, target.topic, target.qos, [&](const qi::Sample& sample) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (limit > 0 && accepted >= limit) return;  // not printed: it will not be shown
-      if (pending.size() >= kMaxPending) {
-        ++dropped;
-        return;
-      }
-      ++accepted;
-    }
+    if (!inbox.admit()) return;
     std::ostringstream text;
     sample.print(text, options);
-    std::lock_guard<std::mutex> lock(mutex);
-    pending.push_back(text.str());
-    arrived.notify_one();
+    inbox.push(text.str());
   });
   size_t printed = 0;
   uint64_t dropped_reported = 0;
   while (!shutdown.requested() && (limit == 0 || printed < limit)) {
-    std::deque<std::string> batch;
-    uint64_t dropped_now = 0;
-    {
-      std::unique_lock<std::mutex> lock(mutex);
-      arrived.wait_for(lock, std::chrono::milliseconds(100), [&] { return !pending.empty(); });
-      batch.swap(pending);
-      dropped_now = dropped;
-    }
-    if (dropped_now > dropped_reported) {
-      std::cerr << verb << ": output too slow, " << dropped_now - dropped_reported
+    uint64_t dropped = 0;
+    const std::deque<std::string> batch = inbox.take(&dropped);
+    if (dropped > dropped_reported) {
+      std::cerr << verb << ": output too slow, " << dropped - dropped_reported
                 << " sample(s) not shown\n";
-      dropped_reported = dropped_now;
+      dropped_reported = dropped;
     }
     for (const auto& text : batch) {
       std::cout << text << "---\n" << std::flush;

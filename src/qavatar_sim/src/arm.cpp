@@ -26,70 +26,11 @@ ReturnType MujocoArm::on_configure() {
                 " actuators and rest angles, found " + std::to_string(spec_.actuators.size()) +
                 " and " + std::to_string(spec_.rest_pose.size()));
   }
-  joint_id_.clear();
-  qpos_adr_.clear();
-  dof_adr_.clear();
-  actuator_id_.clear();
   std::vector<double> tmin, tmax;
-  for (size_t i = 0; i < n; ++i) {
-    const int j = mj_name2id(m_, mjOBJ_JOINT, spec_.joints[i].c_str());
-    if (j < 0) return fail("expected joint '" + spec_.joints[i] + "' in the model, found none");
-    if (m_->jnt_type[j] != mjJNT_HINGE)
-      return fail("expected joint '" + spec_.joints[i] + "' to be a hinge");
-    const int a = mj_name2id(m_, mjOBJ_ACTUATOR, spec_.actuators[i].c_str());
-    if (a < 0)
-      return fail("expected actuator '" + spec_.actuators[i] + "' in the model, found none");
-    if (m_->actuator_trnid[2 * a] != j) {
-      return fail("expected actuator '" + spec_.actuators[i] + "' to drive joint '" +
-                  spec_.joints[i] + "'");
-    }
-    if (!m_->actuator_ctrllimited[a])
-      return fail("expected actuator '" + spec_.actuators[i] + "' to be ctrllimited");
-    joint_id_.push_back(j);
-    qpos_adr_.push_back(m_->jnt_qposadr[j]);
-    dof_adr_.push_back(m_->jnt_dofadr[j]);
-    actuator_id_.push_back(a);
-    tmin.push_back(m_->actuator_ctrlrange[2 * a]);
-    tmax.push_back(m_->actuator_ctrlrange[2 * a + 1]);
-  }
-  gripper_qpos_adr_.clear();
-  gripper_dof_adr_.clear();
-  gripper_actuator_id_.clear();
-  if (with_gripper_) {
-    for (const auto& name : spec_.gripper.joints) {
-      const int j = mj_name2id(m_, mjOBJ_JOINT, name.c_str());
-      if (j < 0) return fail("expected gripper joint '" + name + "' in the model, found none");
-      gripper_qpos_adr_.push_back(m_->jnt_qposadr[j]);
-      gripper_dof_adr_.push_back(m_->jnt_dofadr[j]);
-    }
-    for (const auto& name : spec_.gripper.actuators) {
-      const int a = mj_name2id(m_, mjOBJ_ACTUATOR, name.c_str());
-      if (a < 0) return fail("expected gripper actuator '" + name + "' in the model, found none");
-      gripper_actuator_id_.push_back(a);
-    }
-    if (spec_.gripper.open_ctrl.size() != gripper_actuator_id_.size() ||
-        spec_.gripper.closed_ctrl.size() != gripper_actuator_id_.size()) {
-      return fail("robot '" + spec_.name + "': expected open/closed setpoints for " +
-                  std::to_string(gripper_actuator_id_.size()) + " gripper actuators");
-    }
-    gripper_ = std::make_unique<GripperController>();
-  }
-  hand_body_ = mj_name2id(m_, mjOBJ_BODY, spec_.hand_body.c_str());
-  if (hand_body_ < 0)
-    return fail("expected body '" + spec_.hand_body + "' in the model, found none");
-  eef_site_id_ = mj_name2id(m_, mjOBJ_SITE, eef_site_name_.c_str());
-  if (eef_site_id_ < 0)
-    return fail("expected site '" + eef_site_name_ + "' in the model, found none");
-  const int base = mj_name2id(m_, mjOBJ_BODY, spec_.base_body.c_str());
-  if (base < 0) return fail("expected body '" + spec_.base_body + "' in the model, found none");
-  // Arm bodies: the chain from the hand up to the base.
-  arm_bodies_.clear();
-  for (int b = hand_body_; b > 0; b = m_->body_parentid[b]) {
-    arm_bodies_.push_back(b);
-    if (b == base) break;
-  }
-  if (arm_bodies_.back() != base)
-    return fail("expected body '" + spec_.hand_body + "' below '" + spec_.base_body + "'");
+  std::string why = bind_joints(&tmin, &tmax);
+  if (why.empty()) why = bind_gripper();
+  if (why.empty()) why = bind_bodies();
+  if (!why.empty()) return fail(why);
   velocity_ = std::make_unique<JointVelocityController>(tmin, tmax, kMaxJointVelocity, controller_);
   qvel_.assign(n, 0.0);
   bias_.assign(n, 0.0);
@@ -97,6 +38,79 @@ ReturnType MujocoArm::on_configure() {
   target_.assign(n, 0.0);
   configured_ = true;
   return ReturnType::kOk;
+}
+
+std::string MujocoArm::bind_joints(std::vector<double>* tmin, std::vector<double>* tmax) {
+  const size_t n = spec_.joints.size();
+  joint_id_.clear();
+  qpos_adr_.clear();
+  dof_adr_.clear();
+  actuator_id_.clear();
+  for (size_t i = 0; i < n; ++i) {
+    const int j = mj_name2id(m_, mjOBJ_JOINT, spec_.joints[i].c_str());
+    if (j < 0) return "expected joint '" + spec_.joints[i] + "' in the model, found none";
+    if (m_->jnt_type[j] != mjJNT_HINGE)
+      return "expected joint '" + spec_.joints[i] + "' to be a hinge";
+    const int a = mj_name2id(m_, mjOBJ_ACTUATOR, spec_.actuators[i].c_str());
+    if (a < 0) return "expected actuator '" + spec_.actuators[i] + "' in the model, found none";
+    if (m_->actuator_trnid[2 * a] != j) {
+      return "expected actuator '" + spec_.actuators[i] + "' to drive joint '" + spec_.joints[i] +
+             "'";
+    }
+    if (!m_->actuator_ctrllimited[a])
+      return "expected actuator '" + spec_.actuators[i] + "' to be ctrllimited";
+    joint_id_.push_back(j);
+    qpos_adr_.push_back(m_->jnt_qposadr[j]);
+    dof_adr_.push_back(m_->jnt_dofadr[j]);
+    actuator_id_.push_back(a);
+    tmin->push_back(m_->actuator_ctrlrange[2 * a]);
+    tmax->push_back(m_->actuator_ctrlrange[2 * a + 1]);
+  }
+  return "";
+}
+
+std::string MujocoArm::bind_gripper() {
+  gripper_qpos_adr_.clear();
+  gripper_dof_adr_.clear();
+  gripper_actuator_id_.clear();
+  if (with_gripper_) {
+    for (const auto& name : spec_.gripper.joints) {
+      const int j = mj_name2id(m_, mjOBJ_JOINT, name.c_str());
+      if (j < 0) return "expected gripper joint '" + name + "' in the model, found none";
+      gripper_qpos_adr_.push_back(m_->jnt_qposadr[j]);
+      gripper_dof_adr_.push_back(m_->jnt_dofadr[j]);
+    }
+    for (const auto& name : spec_.gripper.actuators) {
+      const int a = mj_name2id(m_, mjOBJ_ACTUATOR, name.c_str());
+      if (a < 0) return "expected gripper actuator '" + name + "' in the model, found none";
+      gripper_actuator_id_.push_back(a);
+    }
+    if (spec_.gripper.open_ctrl.size() != gripper_actuator_id_.size() ||
+        spec_.gripper.closed_ctrl.size() != gripper_actuator_id_.size()) {
+      return "robot '" + spec_.name + "': expected open/closed setpoints for " +
+             std::to_string(gripper_actuator_id_.size()) + " gripper actuators";
+    }
+    gripper_ = std::make_unique<GripperController>();
+  }
+  return "";
+}
+
+std::string MujocoArm::bind_bodies() {
+  hand_body_ = mj_name2id(m_, mjOBJ_BODY, spec_.hand_body.c_str());
+  if (hand_body_ < 0) return "expected body '" + spec_.hand_body + "' in the model, found none";
+  eef_site_id_ = mj_name2id(m_, mjOBJ_SITE, eef_site_name_.c_str());
+  if (eef_site_id_ < 0) return "expected site '" + eef_site_name_ + "' in the model, found none";
+  const int base = mj_name2id(m_, mjOBJ_BODY, spec_.base_body.c_str());
+  if (base < 0) return "expected body '" + spec_.base_body + "' in the model, found none";
+  // Arm bodies: the chain from the hand up to the base.
+  arm_bodies_.clear();
+  for (int b = hand_body_; b > 0; b = m_->body_parentid[b]) {
+    arm_bodies_.push_back(b);
+    if (b == base) break;
+  }
+  if (arm_bodies_.back() != base)
+    return "expected body '" + spec_.hand_body + "' below '" + spec_.base_body + "'";
+  return "";
 }
 
 ReturnType MujocoArm::on_activate() {

@@ -95,6 +95,69 @@ void set_camera(const std::string& task, mjvCamera* cam) {
   }
 }
 
+// An offscreen MuJoCo renderer on a hidden GLFW window: each save() renders the env's current
+// state and writes <out>/<name> as a PNG.
+class OffscreenRenderer {
+ public:
+  OffscreenRenderer(qs::SimEnv& env, const Options& o) : env_(env), out_(o.out) {
+    if (!glfwInit()) {
+      throw std::runtime_error("cannot initialise GLFW (no display?): run under xvfb-run -a");
+    }
+    glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
+    window_ = glfwCreateWindow(64, 64, "qavatar render", nullptr, nullptr);
+    if (window_ == nullptr) {
+      glfwTerminate();
+      throw std::runtime_error("cannot create an OpenGL context: run under xvfb-run -a");
+    }
+    glfwMakeContextCurrent(window_);
+    mjModel* m = env.model();
+    width_ = std::min(o.width, m->vis.global.offwidth);
+    height_ = std::min(o.height, m->vis.global.offheight);
+    mjv_defaultScene(&scene_);
+    mjv_defaultOption(&opt_);
+    mjr_defaultContext(&con_);
+    mjv_makeScene(m, &scene_, 2000);
+    mjr_makeContext(m, &con_, mjFONTSCALE_100);
+    mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+    set_camera(o.task, &cam_);
+    opt_.sitegroup[2] = 1;  // grip and handle sites
+    pixels_.resize(3 * width_ * height_);
+    flipped_.resize(pixels_.size());
+  }
+  ~OffscreenRenderer() {
+    mjr_freeContext(&con_);
+    mjv_freeScene(&scene_);
+    glfwDestroyWindow(window_);
+    glfwTerminate();
+  }
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  void save(const std::string& name) {
+    const mjrRect viewport = {0, 0, width_, height_};
+    mjv_updateScene(env_.model(), env_.data(), &opt_, nullptr, &cam_, mjCAT_ALL, &scene_);
+    mjr_render(viewport, &scene_, &con_);
+    mjr_readPixels(pixels_.data(), nullptr, viewport, &con_);
+    for (int y = 0; y < height_; ++y) {  // OpenGL rows are bottom-up
+      std::memcpy(&flipped_[3 * width_ * y], &pixels_[3 * width_ * (height_ - 1 - y)], 3 * width_);
+    }
+    const std::string path = (std::filesystem::path(out_) / name).string();
+    qs::write_png(path, width_, height_, flipped_);
+    std::cout << path << "\n";
+  }
+
+ private:
+  qs::SimEnv& env_;
+  std::string out_;
+  GLFWwindow* window_ = nullptr;
+  int width_ = 0, height_ = 0;
+  mjvScene scene_;
+  mjvOption opt_;
+  mjvCamera cam_;
+  mjrContext con_;
+  std::vector<uint8_t> pixels_, flipped_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -108,47 +171,10 @@ int main(int argc, char** argv) {
     const Options o = parse(argc, argv);
     auto env = qs::make_env(o.task, o.robot);  // ConfigError for unknown names / bad models
     std::filesystem::create_directories(o.out);
-    if (!glfwInit()) {
-      throw std::runtime_error("cannot initialise GLFW (no display?): run under xvfb-run -a");
-    }
-    glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
-    GLFWwindow* window = glfwCreateWindow(64, 64, "qavatar render", nullptr, nullptr);
-    if (window == nullptr) {
-      glfwTerminate();
-      throw std::runtime_error("cannot create an OpenGL context: run under xvfb-run -a");
-    }
-    glfwMakeContextCurrent(window);
-    mjModel* m = env->model();
-    const int width = std::min(o.width, m->vis.global.offwidth);
-    const int height = std::min(o.height, m->vis.global.offheight);
-    mjvScene scene;
-    mjvOption opt;
-    mjvCamera cam;
-    mjrContext con;
-    mjv_defaultScene(&scene);
-    mjv_defaultOption(&opt);
-    mjr_defaultContext(&con);
-    mjv_makeScene(m, &scene, 2000);
-    mjr_makeContext(m, &con, mjFONTSCALE_100);
-    mjr_setBuffer(mjFB_OFFSCREEN, &con);
-    set_camera(o.task, &cam);
-    opt.sitegroup[2] = 1;  // grip and handle sites
-    std::vector<uint8_t> pixels(3 * width * height), flipped(pixels.size());
-    auto save = [&](const std::string& name) {
-      const mjrRect viewport = {0, 0, width, height};
-      mjv_updateScene(m, env->data(), &opt, nullptr, &cam, mjCAT_ALL, &scene);
-      mjr_render(viewport, &scene, &con);
-      mjr_readPixels(pixels.data(), nullptr, viewport, &con);
-      for (int y = 0; y < height; ++y) {  // OpenGL rows are bottom-up
-        std::memcpy(&flipped[3 * width * y], &pixels[3 * width * (height - 1 - y)], 3 * width);
-      }
-      const std::string path = (std::filesystem::path(o.out) / name).string();
-      qs::write_png(path, width, height, flipped);
-      std::cout << path << "\n";
-    };
+    OffscreenRenderer renderer(*env, o);
     env->reset(o.seed);
     const std::string stem = o.task + "_" + o.robot;
-    save(stem + ".png");
+    renderer.save(stem + ".png");
     std::mt19937_64 rng(o.seed);
     std::uniform_real_distribution<double> u(-0.3, 0.3);
     std::vector<double> a(env->spec().action_space.dim());
@@ -157,13 +183,9 @@ int main(int argc, char** argv) {
       const auto r = env->step(a);
       char name[64];
       std::snprintf(name, sizeof name, "%s_%04d.png", stem.c_str(), t);
-      save(name);
+      renderer.save(name);
       if (r.terminated || r.truncated) break;
     }
-    mjr_freeContext(&con);
-    mjv_freeScene(&scene);
-    glfwDestroyWindow(window);
-    glfwTerminate();
     return 0;
   });
 }

@@ -58,6 +58,12 @@ class MujocoArm : public ArmInterface {
 
  private:
   ReturnType fail(const std::string& message);
+  // on_configure's steps: each binds its part of the model and returns what is wrong ("" when
+  // nothing): the arm's joints and actuators (their control ranges into `tmin`, `tmax`), the
+  // gripper's, and the hand, end-effector site and arm bodies.
+  std::string bind_joints(std::vector<double>* tmin, std::vector<double>* tmax);
+  std::string bind_gripper();
+  std::string bind_bodies();
 
   const mjModel* m_;
   mjData* d_;

@@ -124,21 +124,7 @@ void TransitionSender::run() {
     }
     auto batch = queue_.take_for_sending(256, 50ms);
     if (batch.empty()) continue;
-    bool interrupted = false;
-    for (const auto& entry : batch) {
-      while (!writer_.publish(entry.second)) {  // history full: the readers are slow
-        ++retries_;
-        log_.warn_throttled(history_throttle_, "transition history full, the sender waits (queue ",
-                            queue_.bytes() / 1024, " KiB of ", queue_.capacity_bytes() / 1024,
-                            " KiB)");
-        if (stop_ || writer_.stats().readers_lost != lost) {
-          interrupted = true;
-          break;
-        }
-      }
-      if (interrupted) break;
-      ++sent_;
-    }
+    bool interrupted = !publish_batch(batch, lost);
     // With the learner protocol, delivery is the learner's business: what its checkpoint
     // holds is released and the rest is re-sent to a restarted learner, so the sender does not
     // wait for DDS acknowledgements (a round trip per batch would pace the whole graph once the
@@ -147,11 +133,7 @@ void TransitionSender::run() {
       if (interrupted) requeue_unconfirmed();
       continue;
     }
-    // Delivered when every matched reader acknowledged, and none of them left meanwhile.
-    while (!interrupted && !stop_) {
-      if (writer_.wait_for_acknowledgments(100ms)) break;
-      if (writer_.stats().readers_lost != lost) interrupted = true;
-    }
+    if (!interrupted) interrupted = !acknowledged(lost);
     if (!interrupted && !stop_ && writer_.stats().readers_lost == lost && writer_.matched() > 0) {
       confirmed.push_back({batch.back().first, lost, Clock::now()});
     } else if (!stop_) {
@@ -159,6 +141,30 @@ void TransitionSender::run() {
       confirmed.clear();
     }
   }
+}
+
+bool TransitionSender::publish_batch(
+    const std::vector<std::pair<uint64_t, qm::msg::Transition>>& batch, uint64_t lost) {
+  for (const auto& entry : batch) {
+    while (!writer_.publish(entry.second)) {  // history full: the readers are slow
+      ++retries_;
+      log_.warn_throttled(history_throttle_, "transition history full, the sender waits (queue ",
+                          queue_.bytes() / 1024, " KiB of ", queue_.capacity_bytes() / 1024,
+                          " KiB)");
+      if (stop_ || writer_.stats().readers_lost != lost) return false;
+    }
+    ++sent_;
+  }
+  return true;
+}
+
+// Delivered when every matched reader acknowledged, and none of them left meanwhile.
+bool TransitionSender::acknowledged(uint64_t lost) {
+  while (!stop_) {
+    if (writer_.wait_for_acknowledgments(100ms)) return true;
+    if (writer_.stats().readers_lost != lost) return false;
+  }
+  return true;  // stopping: the caller checks stop_ itself
 }
 
 }  // namespace qavatar_sim

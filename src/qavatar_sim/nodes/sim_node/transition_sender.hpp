@@ -56,6 +56,12 @@ class TransitionSender {
 
  private:
   void run();
+  // Publishes a batch, waiting while the history is full; false when interrupted (a reader
+  // left, `lost` being the readers lost before, or a stop).
+  bool publish_batch(const std::vector<std::pair<uint64_t, qavatar_msgs::msg::Transition>>& batch,
+                     uint64_t lost);
+  // Without the learner protocol: whether every matched reader acknowledged, none leaving.
+  bool acknowledged(uint64_t lost);
   void requeue_unconfirmed();
 
   qavatar_msgs::Publisher<qavatar_msgs::msg::Transition>& writer_;

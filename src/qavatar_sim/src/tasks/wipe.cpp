@@ -193,20 +193,52 @@ bool WipeEnv::unwiped_stats(double centroid[3], double* radius) const {
   return true;
 }
 
-Evaluation WipeEnv::evaluate() {
+bool WipeEnv::near_joint_limit() const {
   const mjModel* m = model_.get();
   const mjData* d = data_.get();
-  Evaluation e;
-  const ContactSummary con = contacts();
-  const int ncon = d->ncon;  // robosuite counts the whole scene's contacts
-  bool near_limit = false;
   for (int j : arm_->joint_ids()) {
     const double q = d->qpos[m->jnt_qposadr[j]];
     if (!(q - m->jnt_range[2 * j] > kJointLimitMargin_rad &&
           m->jnt_range[2 * j + 1] - q > kJointLimitMargin_rad)) {
-      near_limit = true;
+      return true;
     }
   }
+  return false;
+}
+
+int WipeEnv::wipe_covered_markers() {
+  double face[3], n[3];
+  pad_face(face, n);
+  int wiped = 0;
+  for (int i = 0; i < kMarkers; ++i) {
+    if (wiped_[i] || !inside_face(n, markers_[i])) continue;
+    wiped_[i] = true;
+    show_marker(i, false);
+    ++wiped;
+  }
+  return wiped;
+}
+
+// robosuite's: a small bonus for touching with force, a penalty above the maximum force, and a
+// pressure bonus (more with many contacts).
+double WipeEnv::force_reward(double force, int ncon) const {
+  double reward = 0.0;
+  if (ncon != 0 && force_contact()) reward += 0.01;
+  if (force > kMaxForce_n) {
+    reward -= 0.05 * force;
+  } else if (force > kPressureForce_n && ncon > 1) {
+    reward += 0.01 + 0.01 * force;
+    if (ncon > 50) reward += 0.1;
+  }
+  return reward;
+}
+
+Evaluation WipeEnv::evaluate() {
+  const mjData* d = data_.get();
+  Evaluation e;
+  const ContactSummary con = contacts();
+  const int ncon = d->ncon;  // robosuite counts the whole scene's contacts
+  const bool near_limit = near_joint_limit();
   const double force = step_start_force_;  // raw |F| at the start of the step
   int new_wiped = 0;
   double r = 0.0;
@@ -214,16 +246,7 @@ Evaluation WipeEnv::evaluate() {
     r = kArmPenalty;
     e.terminated = true;
   } else {
-    if (ncon != 0) {
-      double face[3], n[3];
-      pad_face(face, n);
-      for (int i = 0; i < kMarkers; ++i) {
-        if (wiped_[i] || !inside_face(n, markers_[i])) continue;
-        wiped_[i] = true;
-        show_marker(i, false);
-        ++new_wiped;
-      }
-    }
+    if (ncon != 0) new_wiped = wipe_covered_markers();
     r += kUnitWipedReward * new_wiped;
     double centroid[3], radius;
     const bool remaining = unwiped_stats(centroid, &radius);
@@ -232,18 +255,9 @@ Evaluation WipeEnv::evaluate() {
       const double v[3] = {centroid[0] - eef[0], centroid[1] - eef[1], centroid[2] - eef[2]};
       r += 5.0 * (1.0 - std::tanh(5.0 * norm3(v)));
     }
-    double force_reward = 0.0;
-    if (config_.reward_shaping) {
-      if (ncon != 0 && force_contact()) force_reward += 0.01;
-      if (force > kMaxForce_n) {
-        force_reward -= 0.05 * force;
-      } else if (force > kPressureForce_n && ncon > 1) {
-        force_reward += 0.01 + 0.01 * force;
-        if (ncon > 50) force_reward += 0.1;
-      }
-    }
-    r += force_reward;
-    e.metrics["force_reward"] = force_reward;
+    const double fr = config_.reward_shaping ? force_reward(force, ncon) : 0.0;
+    r += fr;
+    e.metrics["force_reward"] = fr;
     if (!remaining) {
       r += kTaskCompleteReward;
       e.terminated = true;

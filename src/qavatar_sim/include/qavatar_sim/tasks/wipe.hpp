@@ -68,6 +68,11 @@ class WipeEnv : public SimEnv {
   void show_marker(int i, bool visible);
   // Centroid and spread (max distance to the centroid) of unwiped markers; false when none.
   bool unwiped_stats(double centroid[3], double* radius) const;
+  // evaluate()'s parts: an arm joint within kJointLimitMargin_rad of its range's ends; the
+  // markers the pad newly covers (marked wiped, hidden; how many); the shaped force reward.
+  bool near_joint_limit() const;
+  int wipe_covered_markers();
+  double force_reward(double force, int ncon) const;
 
   std::array<int, 4> corner_geom_{};  // robosuite's wiping_corner1..4
   int force_sensor_adr_;
