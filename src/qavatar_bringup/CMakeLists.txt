@@ -9,11 +9,12 @@ find_package(qavatar_msgs REQUIRED)
 find_package(qavatar_core REQUIRED)
 find_package(qavatar_sim REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)  # every JSON the verbs write
+find_package(CLI11 2 REQUIRED)  # the verbs' flags
 
 # --- verbs: `qavatar train`, `qavatar eval` (in-process; no DDS) ---------------------------
 add_library(qavatar_verb_support STATIC verbs/verb_support.cpp verbs/training_verb.cpp)
 target_link_libraries(qavatar_verb_support PUBLIC qavatar_core::core qavatar_sim::sim qavatar_msgs::base
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json PRIVATE CLI11::CLI11)
 target_compile_options(qavatar_verb_support PRIVATE ${QAVATAR_WARNINGS})
 foreach(verb train eval transfer fit_flow)
   add_executable(qavatar_verb_${verb} verbs/${verb}.cpp)
@@ -52,7 +53,7 @@ install(TARGETS qavatar_verb_launch DESTINATION lib/qavatar/verbs)
 
 # `qavatar experiment`: the grid runner (yaml-cpp and msgs' base only).
 add_executable(qavatar_verb_experiment verbs/experiment.cpp)
-target_link_libraries(qavatar_verb_experiment PRIVATE qavatar_msgs::base)
+target_link_libraries(qavatar_verb_experiment PRIVATE qavatar_msgs::base CLI11::CLI11)
 target_compile_options(qavatar_verb_experiment PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_verb_experiment PROPERTIES OUTPUT_NAME experiment)
 install(TARGETS qavatar_verb_experiment DESTINATION lib/qavatar/verbs)
@@ -65,7 +66,7 @@ target_include_directories(qavatar_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qavatar_report PUBLIC qavatar_msgs::base nlohmann_json::nlohmann_json)
 target_compile_options(qavatar_report PRIVATE ${QAVATAR_WARNINGS})
 add_executable(qavatar_verb_report verbs/report.cpp)
-target_link_libraries(qavatar_verb_report PRIVATE qavatar_report)
+target_link_libraries(qavatar_verb_report PRIVATE qavatar_report CLI11::CLI11)
 target_compile_options(qavatar_verb_report PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_verb_report PROPERTIES OUTPUT_NAME report)
 install(TARGETS qavatar_verb_report DESTINATION lib/qavatar/verbs)

@@ -16,6 +16,7 @@
   <depend>qavatar_core</depend>
   <depend>qavatar_sim</depend>
   <depend>nlohmann-json-dev</depend>
+  <depend>libcli11-dev</depend>
   <test_depend>libgtest-dev</test_depend>
 
   <export>

@@ -28,8 +28,8 @@ check "without baselines: no IQM" 0 "Not computed" \
 check "no runs" 2 "no run directories" "$report" --out "$tmp/d"
 check "no --out" 2 "--out DIR is required" "$report" "$r/scratch_door_ur5e_s0"
 check "not a run directory" 2 "config.yaml' not found" "$report" "$tmp" --out "$tmp/d"
-check "bad option" 2 "unknown option '--nope'" "$report" --nope
-check "bad resamples" 2 "--resamples expects" "$report" "$r/scratch_door_ur5e_s0" --resamples 0 --out "$tmp/d"
+check "bad option" 2 "--nope" "$report" --nope
+check "bad resamples" 2 "--resamples" "$report" "$r/scratch_door_ur5e_s0" --resamples 0 --out "$tmp/d"
 check "help" 0 "usage: qavatar report" "$report" --help
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

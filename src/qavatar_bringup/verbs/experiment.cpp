@@ -23,6 +23,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
+#include <CLI/CLI.hpp>
 
 #include <fcntl.h>
 #include <fnmatch.h>
@@ -279,40 +280,37 @@ struct Options {
   std::string config;
   int jobs = 0;
   bool dry_run = false;
-  std::optional<std::string> only;  // --only PATTERNS
+  std::optional<std::string> only;  // --only PATTERNS (absent: every run)
 };
 
 // The command line; false after --help (printed).
 bool parse_options(int argc, char** argv, Options* o) {
-  std::string& config = o->config;
-  int& jobs = o->jobs;
-  bool& dry_run = o->dry_run;
-  std::optional<std::string>& only = o->only;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::cout << "usage: qavatar experiment --config F [--jobs N] [--only PATTERNS] "
-                   "[--dry-run]\n\n"
-                   "Runs the grid of F (see config/experiments/): finished runs are skipped,\n"
-                   "interrupted ones resumed, at most N at a time; a progress table every\n"
-                   "60 s; each run's output in <out>/<run>.log. --only keeps the runs whose\n"
-                   "names (<task>_<method>[_<name>]_s<seed>) match one of the comma-separated\n"
-                   "shell patterns, e.g. --only '*_s2,door_qavatar_graph_s0'.\n";
-      return false;
-    } else if (a == "--config" && i + 1 < argc) {
-      config = argv[++i];
-    } else if (a == "--jobs" && i + 1 < argc) {
-      jobs = std::atoi(argv[++i]);
-      if (jobs <= 0) throw qm::ConfigError("--jobs needs a positive number");
-    } else if (a == "--only" && i + 1 < argc) {
-      only = argv[++i];
-    } else if (a == "--dry-run") {
-      dry_run = true;
-    } else {
-      throw qm::ConfigError("unknown argument '" + a + "' (see --help)");
-    }
+  CLI::App app("", "qavatar experiment");
+  app.set_help_flag();  // the usage below is ours
+  bool help = false;
+  app.add_flag("-h,--help", help);
+  app.add_option("--config", o->config);
+  app.add_option("--jobs", o->jobs)->check(CLI::Range(1, 1000));
+  std::string only;
+  app.add_option("--only", only);
+  app.add_flag("--dry-run", o->dry_run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    throw qm::ConfigError(std::string(e.what()) + " (see --help)");
   }
-  if (config.empty()) throw qm::ConfigError("--config F is required (see --help)");
+  if (app.count("--only") > 0) o->only = only;
+  if (help) {
+    std::cout << "usage: qavatar experiment --config F [--jobs N] [--only PATTERNS] "
+                 "[--dry-run]\n\n"
+                 "Runs the grid of F (see config/experiments/): finished runs are skipped,\n"
+                 "interrupted ones resumed, at most N at a time; a progress table every\n"
+                 "60 s; each run's output in <out>/<run>.log. --only keeps the runs whose\n"
+                 "names (<task>_<method>[_<name>]_s<seed>) match one of the comma-separated\n"
+                 "shell patterns, e.g. --only '*_s2,door_qavatar_graph_s0'.\n";
+    return false;
+  }
+  if (o->config.empty()) throw qm::ConfigError("--config F is required (see --help)");
   return true;
 }
 

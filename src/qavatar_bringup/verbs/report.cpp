@@ -1,6 +1,8 @@
 // qavatar report RUN_DIR... --out DIR: learning curves, time to threshold, final returns and
 // the IQM across tasks of a set of run directories, as one self-contained HTML page plus
 // report.csv and report.json. Links only yaml-cpp and qavatar_msgs::base.
+#include <CLI/CLI.hpp>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -51,55 +53,31 @@ struct Options {
   bool help = false;
 };
 
-double parse_number(const std::string& flag, const std::string& v) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(x)) {
-    throw qm::ConfigError(flag + " expects a number, found '" + v + "'");
-  }
-  return x;
-}
-
 Options parse_options(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw qm::ConfigError(a + " needs a value (see qavatar report --help)");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      o.help = true;
-    } else if (a == "--out") {
-      o.out = value();
-    } else if (a == "--baselines") {
-      o.baselines = value();
-    } else if (a == "--split-by") {
-      o.analysis.split_by.push_back(value());
-    } else if (a == "--resamples") {
-      const double n = parse_number(a, value());
-      if (n < 1 || n > 1e7 || n != std::floor(n)) {
-        throw qm::ConfigError("--resamples expects an integer in [1, 1e7], found " +
-                              std::string(argv[i]));
-      }
-      o.analysis.resamples = static_cast<int>(n);
-    } else if (a == "--seed") {
-      const double s = parse_number(a, value());
-      if (s < 0 || s != std::floor(s)) {
-        throw qm::ConfigError("--seed expects an integer >= 0, found " + std::string(argv[i]));
-      }
-      o.analysis.seed = static_cast<uint64_t>(s);
-    } else if (a == "--relative-fraction") {
-      o.analysis.relative_fraction = parse_number(a, value());
-      if (o.analysis.relative_fraction <= 0 || o.analysis.relative_fraction > 1) {
-        throw qm::ConfigError("--relative-fraction expects a value in (0, 1], found " +
-                              std::string(argv[i]));
-      }
-    } else if (a.size() > 1 && a[0] == '-') {
-      throw qm::ConfigError("unknown option '" + a + "' (see qavatar report --help)");
-    } else {
-      o.runs.push_back(a);
-    }
+  qr::AnalysisOptions& x = o.analysis;
+  CLI::App app("", "qavatar report");
+  app.set_help_flag();  // kUsage is ours
+  app.add_flag("-h,--help", o.help);
+  app.add_option("runs", o.runs, "run directories");
+  app.add_option("--out", o.out);
+  app.add_option("--baselines", o.baselines);
+  app.add_option("--split-by", x.split_by)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--resamples", x.resamples)->check(CLI::Range(1, 10000000));
+  app.add_option("--seed", x.seed)->check(CLI::NonNegativeNumber);
+  app.add_option("--relative-fraction", x.relative_fraction)
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            const double f = std::stod(v);
+            return f > 0 && f <= 1 ? std::string() : "expects a value in (0, 1], found " + v;
+          },
+          "(0, 1]"));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    throw qm::ConfigError(std::string(e.what()) + " (see qavatar report --help)");
   }
   return o;
 }

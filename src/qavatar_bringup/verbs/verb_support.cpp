@@ -1,10 +1,13 @@
 #include "verb_support.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "qavatar_core/blas_backend.hpp"
@@ -20,34 +23,53 @@ namespace qavatar_bringup {
 
 bool parse_verb_args(qavatar_msgs::Parameters& params, const std::vector<Flag>& flags, int argc,
                      const char* const* argv) {
-  // Translate into the runtime's own grammar: files first, then overrides in order.
-  std::vector<std::string> args = {argv[0]};
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--config") {
-      if (i + 1 >= argc) throw qavatar_msgs::ConfigError("--config needs a file");
-      args.push_back("--params-file");
-      args.push_back(argv[++i]);
-      continue;
-    }
-    bool matched = false;
-    for (const auto& f : flags) {
-      if (arg != f.name) continue;
-      matched = true;
-      if (f.takes_value) {
-        if (i + 1 >= argc) throw qavatar_msgs::ConfigError(f.name + " needs a value");
-        args.push_back("-p");
-        args.push_back(f.parameter + ":=" + argv[++i]);
-      } else {
-        args.push_back("-p");
-        args.push_back(f.parameter + ":=true");
+  // CLI11 reads the flags; they become the runtime's own grammar, files first, then the
+  // overrides in the order given (a later one wins), as ROS 2 applies them.
+  CLI::App app("", argv[0]);
+  app.set_help_flag();  // our --help also prints the parameters
+  bool help = false, ros_args = false;
+  app.add_flag("-h,--help", help);
+  app.add_flag("--ros-args", ros_args);  // accepted for ROS 2 familiarity
+  std::vector<std::string> unused;
+  auto many = [&](const std::string& name) {
+    return app.add_option(name, unused)
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->allow_extra_args(false);
+  };
+  const CLI::Option* config = many("--config,--params-file");
+  const CLI::Option* param = many("-p,--param");
+  std::vector<std::pair<const CLI::Option*, const Flag*>> flag_options;
+  for (const Flag& f : flags) {
+    CLI::Option* o = f.takes_value ? many(f.name) : app.add_flag(f.name);
+    flag_options.push_back({o, &f});
+  }
+  try {
+    std::vector<std::string> args(argv + 1, argv + argc);
+    std::reverse(args.begin(), args.end());  // CLI11 takes them back to front
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    throw qavatar_msgs::ConfigError(e.what());
+  }
+  std::vector<std::string> files, overrides;
+  std::map<const CLI::Option*, size_t> taken;  // values of each option used so far
+  for (const CLI::Option* o : app.parse_order()) {
+    const size_t i = taken[o]++;
+    if (o == config) {
+      files.push_back(o->results().at(i));
+    } else if (o == param) {
+      overrides.push_back(o->results().at(i));
+    } else {
+      for (const auto& [option, f] : flag_options) {
+        if (option != o) continue;
+        overrides.push_back(f->parameter + ":=" + (f->takes_value ? o->results().at(i) : "true"));
       }
     }
-    if (!matched) args.push_back(arg);
   }
-  std::vector<const char*> c_args;
-  for (const auto& a : args) c_args.push_back(a.c_str());
-  return params.parse_command_line(static_cast<int>(c_args.size()), c_args.data());
+  if (help) return true;
+  for (const std::string& f : files) params.load_file(f);
+  for (const std::string& a : overrides) params.set_override(a);
+  return false;
 }
 
 std::string flags_help(const std::vector<Flag>& flags) {

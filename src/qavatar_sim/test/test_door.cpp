@@ -311,87 +311,113 @@ struct OpeningResult {
 // sign that moves the lever's end down. The grip site is held `kAbove` over the handle site
 // along the latch's z (the closed fingertips reach 1.8 cm past the grip site, the lever's top
 // face is 2 cm over its axis), the hand pointing down the latch's z, the fingers along its y.
-OpeningResult open_door(qs::DoorEnv& env) {
-  constexpr double kAbove = 0.035;
-  constexpr double kTurnGoal = 1.6;     // past the latch's 1.57 limit: keep pressing
-  constexpr double kPressDepth = 0.02;  // how far into the lever's face the goal is
-  constexpr double kKeep = 0.5;         // the share of the lever's turn the hand follows
-  constexpr double kSwingRate = 0.004;  // rad per control step (0.08 rad/s) of the swing goal
-  OpeningResult out;
-  const int latch_body = mj_name2id(env.model(), mjOBJ_BODY, "latch");
-  const int latch_q = env.latch_qpos_address(), hinge_q = env.hinge_qpos_address();
-  auto latch_rotation = [&] {
+class DoorOpener {
+ public:
+  explicit DoorOpener(qs::DoorEnv& env)
+      : env_(env),
+        latch_body_(mj_name2id(env.model(), mjOBJ_BODY, "latch")),
+        latch_q_(env.latch_qpos_address()),
+        hinge_q_(env.hinge_qpos_address()),
+        finger_sign_(grip_pose(env).r.col(1).dot(latch_rotation().col(1)) >= 0 ? 1.0 : -1.0) {
+    // Which turn lowers the lever's end: the handle site's motion for a small turn about the axis.
+    const Vector3d axis = joint_axis(env, "latch"), anchor0 = joint_anchor(env, "latch");
+    const Vector3d site0 = site_pos(env, "handle");
+    down_ = (rotation_about(axis, 0.1) * (site0 - anchor0))[2] < (site0 - anchor0)[2] ? 1 : -1;
+  }
+
+  OpeningResult open() {
+    reach();
+    press();
+    drag();
+    return out_;
+  }
+
+ private:
+  static constexpr double kAbove = 0.035;
+  static constexpr double kTurnGoal = 1.6;     // past the latch's 1.57 limit: keep pressing
+  static constexpr double kPressDepth = 0.02;  // how far into the lever's face the goal is
+  static constexpr double kKeep = 0.5;         // the share of the lever's turn the hand follows
+  static constexpr double kSwingRate =
+      0.004;  // rad per control step (0.08 rad/s) of the swing goal
+
+  Matrix3d latch_rotation() const {
     return Matrix3d(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
-        env.data()->xmat + 9 * latch_body));
-  };
-  const double finger_sign = grip_pose(env).r.col(1).dot(latch_rotation().col(1)) >= 0 ? 1.0 : -1.0;
-  const Vector3d handle_local(0.125, -0.10, 0.0);  // the handle site, latch frame
-  auto contact_pose = [&](double lift) {
+        env_.data()->xmat + 9 * latch_body_));
+  }
+  Pose contact_pose(double lift) const {
+    const Vector3d handle_local(0.125, -0.10, 0.0);  // the handle site, latch frame
     const Matrix3d l = latch_rotation();
     Pose g;
-    g.p = body_pos(env, "latch") + l * (handle_local + Vector3d(0, 0, kAbove + lift));
+    g.p = body_pos(env_, "latch") + l * (handle_local + Vector3d(0, 0, kAbove + lift));
     g.r.col(2) = -l.col(2);
-    g.r.col(1) = finger_sign * l.col(1);
+    g.r.col(1) = finger_sign_ * l.col(1);
     g.r.col(0) = g.r.col(1).cross(g.r.col(2));
     return g;
-  };
-  // Which turn lowers the lever's end: the handle site's motion for a small turn about the axis.
-  const Vector3d axis = joint_axis(env, "latch"), anchor0 = joint_anchor(env, "latch");
-  const Vector3d site0 = site_pos(env, "handle");
-  const double down =
-      (rotation_about(axis, 0.1) * (site0 - anchor0))[2] < (site0 - anchor0)[2] ? 1 : -1;
-  std::vector<double> a;
-  auto step = [&](const Pose& target) {
-    const double err = servo(env, target, 1.0, &a);  // the gripper closed throughout
-    const auto r = env.step(a);
-    out.latch_min = std::min(out.latch_min, -std::abs(env.data()->qpos[latch_q]));
-    out.hinge_max = std::max(out.hinge_max, env.data()->qpos[hinge_q]);
-    out.success = out.success || r.info.success;
-    return err;
-  };
-
-  // 1. 8 cm above the lever's end; 2. down onto its top face (a goal lowered over 3 s).
-  for (int t = 0; t < 300; ++t) {
-    if (step(contact_pose(0.08)) < 0.01) break;
   }
-  for (int t = 0; t < 100; ++t)
-    out.reach_error = step(contact_pose(std::max(0.0, 0.08 * (1.0 - t / 60.0))));
-  // 3. Press: the contact pose turned about the latch axis to a goal that ramps to kTurnGoal at
-  // 0.6 rad/s, kPressDepth into the face (the soft arm follows a moving goal with a lag; a goal
-  // set from the measured angle would crawl). The hand turns by only kKeep of the lever's angle
-  // (a wrist turned as far as the lever leaves the arm's reach); the fingertips slide along the
-  // lever's top face.
-  auto pressing_pose = [&](double goal) {
-    const double q = down * env.data()->qpos[latch_q];
-    const Vector3d anchor = joint_anchor(env, "latch");
-    const Vector3d axis = joint_axis(env, "latch");
-    const Matrix3d turn = rotation_about(axis, down * (goal - q));
+  // The contact pose turned about the latch axis to `goal`, kPressDepth into the face; the hand
+  // turns by only kKeep of the lever's angle (a wrist turned as far as the lever leaves the
+  // arm's reach); the fingertips slide along the lever's top face.
+  Pose pressing_pose(double goal) const {
+    const double q = down_ * env_.data()->qpos[latch_q_];
+    const Vector3d anchor = joint_anchor(env_, "latch");
+    const Vector3d axis = joint_axis(env_, "latch");
+    const Matrix3d turn = rotation_about(axis, down_ * (goal - q));
     Pose g = contact_pose(-kPressDepth);
     g.p = anchor + turn * (g.p - anchor);
-    g.r = rotation_about(axis, -down * (1.0 - kKeep) * goal) * turn * g.r;
+    g.r = rotation_about(axis, -down_ * (1.0 - kKeep) * goal) * turn * g.r;
     return g;
-  };
-  double turn_goal = 0.0;
-  for (int t = 0; t < 200 && std::abs(env.data()->qpos[latch_q]) < 1.3; ++t) {
-    turn_goal = std::min(turn_goal + 0.03, kTurnGoal);
-    step(pressing_pose(turn_goal));
+  }
+  double step(const Pose& target) {
+    const double err = servo(env_, target, 1.0, &a_);  // the gripper closed throughout
+    const auto r = env_.step(a_);
+    out_.latch_min = std::min(out_.latch_min, -std::abs(env_.data()->qpos[latch_q_]));
+    out_.hinge_max = std::max(out_.hinge_max, env_.data()->qpos[hinge_q_]);
+    out_.success = out_.success || r.info.success;
+    return err;
+  }
+  // 1. 8 cm above the lever's end; 2. down onto its top face (a goal lowered over 3 s).
+  void reach() {
+    for (int t = 0; t < 300; ++t) {
+      if (step(contact_pose(0.08)) < 0.01) break;
+    }
+    for (int t = 0; t < 100; ++t)
+      out_.reach_error = step(contact_pose(std::max(0.0, 0.08 * (1.0 - t / 60.0))));
+  }
+  // 3. Press: to a goal that ramps to kTurnGoal at 0.6 rad/s (the soft arm follows a moving
+  // goal with a lag; a goal set from the measured angle would crawl).
+  void press() {
+    double turn_goal = 0.0;
+    for (int t = 0; t < 200 && std::abs(env_.data()->qpos[latch_q_]) < 1.3; ++t) {
+      turn_goal = std::min(turn_goal + 0.03, kTurnGoal);
+      step(pressing_pose(turn_goal));
+    }
   }
   // 4. Drag: the pressing pose swung about the hinge to a goal that ramps to 0.36 rad at
   // 0.08 rad/s, still pressing the lever (faster, the latch falls back under 1.23 rad and the
   // tip catches the post again).
-  double swing_goal = 0.0;
-  for (int t = 0; t < 300 && !out.success; ++t) {
-    swing_goal = std::min(swing_goal + kSwingRate, 0.36);
-    const double q = env.data()->qpos[hinge_q];
-    const Vector3d hinge_anchor = joint_anchor(env, "door_hinge");
-    const Matrix3d swing = rotation_about(joint_axis(env, "door_hinge"), swing_goal - q);
-    Pose g = pressing_pose(kTurnGoal);
-    g.p = hinge_anchor + swing * (g.p - hinge_anchor);
-    g.r = swing * g.r;
-    step(g);
+  void drag() {
+    double swing_goal = 0.0;
+    for (int t = 0; t < 300 && !out_.success; ++t) {
+      swing_goal = std::min(swing_goal + kSwingRate, 0.36);
+      const double q = env_.data()->qpos[hinge_q_];
+      const Vector3d hinge_anchor = joint_anchor(env_, "door_hinge");
+      const Matrix3d swing = rotation_about(joint_axis(env_, "door_hinge"), swing_goal - q);
+      Pose g = pressing_pose(kTurnGoal);
+      g.p = hinge_anchor + swing * (g.p - hinge_anchor);
+      g.r = swing * g.r;
+      step(g);
+    }
   }
-  return out;
-}
+
+  qs::DoorEnv& env_;
+  const int latch_body_, latch_q_, hinge_q_;
+  const double finger_sign_;
+  double down_ = 1.0;
+  std::vector<double> a_;
+  OpeningResult out_;
+};
+
+OpeningResult open_door(qs::DoorEnv& env) { return DoorOpener(env).open(); }
 
 }  // namespace
 
