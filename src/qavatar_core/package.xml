@@ -18,6 +18,7 @@
   <depend>libyaml-cpp-dev</depend>
   <depend>zlib1g-dev</depend>
   <depend>qavatar_msgs</depend>
+  <build_depend>nlohmann-json-dev</build_depend>  <!-- the benchmarks' JSON lines -->
   <exec_depend>libopenblas0-pthread</exec_depend>
   <test_depend>libgtest-dev</test_depend>
 

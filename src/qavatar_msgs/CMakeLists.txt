@@ -167,7 +167,8 @@ endforeach()
 
 # --- benchmark ------------------------------------------------------------------------------
 add_executable(bench_dds_roundtrip bench/dds_roundtrip.cpp)
-target_link_libraries(bench_dds_roundtrip PRIVATE qavatar_msgs_runtime)
+find_package(nlohmann_json 3 REQUIRED)  # the figures' JSON lines
+target_link_libraries(bench_dds_roundtrip PRIVATE qavatar_msgs_runtime nlohmann_json::nlohmann_json)
 target_compile_options(bench_dds_roundtrip PRIVATE ${QAVATAR_WARNINGS})
 
 # --- fuzz targets (scripts/fuzz): libFuzzer, clang only, in a build directory of their own ----

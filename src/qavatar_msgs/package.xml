@@ -17,6 +17,7 @@
   <depend>libfastrtps-dev</depend>
   <depend>libfastcdr-dev</depend>
   <depend>libyaml-cpp-dev</depend>
+  <build_depend>nlohmann-json-dev</build_depend>  <!-- the benchmarks' JSON lines -->
   <test_depend>libgtest-dev</test_depend>
 
   <export>

@@ -92,7 +92,7 @@ set_target_properties(qavatar_sim_driver_check PROPERTIES OUTPUT_NAME driver-che
 
 # --- benchmark ------------------------------------------------------------------------------
 add_executable(bench_env_step bench/env_step.cpp)
-target_link_libraries(bench_env_step PRIVATE qavatar_sim)
+target_link_libraries(bench_env_step PRIVATE qavatar_sim nlohmann_json::nlohmann_json)
 target_compile_options(bench_env_step PRIVATE ${QAVATAR_WARNINGS})
 
 # --- install and export ---------------------------------------------------------------------

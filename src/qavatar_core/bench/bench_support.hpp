@@ -5,12 +5,14 @@
 // command line.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <string>
 #include <vector>
 
 #include <torch/torch.h>
+#include <nlohmann/json.hpp>
 
 #include "qavatar_core/blas_backend.hpp"
 
@@ -61,10 +63,20 @@ inline std::string fmt(double v) {
   return text;
 }
 
+// A figure's fields (nlohmann, in the order written); numbers with 4 significant digits.
+using Json = nlohmann::ordered_json;
+inline Json num(double v) { return std::isfinite(v) ? Json(std::stod(fmt(v))) : Json(nullptr); }
+// `a` with the fields of `b` added after its own.
+inline Json with(Json a, const Json& b) {
+  for (const auto& [k, v] : b.items()) a[k] = v;
+  return a;
+}
+
+// One JSON line: {"bench": ..., "metric": ..., "value": ..., <extra's fields>}.
 inline void emit(const std::string& bench, const std::string& metric, double value,
-                 const std::string& extra = "") {
-  std::printf("{\"bench\":\"%s\",\"metric\":\"%s\",\"value\":%s%s}\n", bench.c_str(),
-              metric.c_str(), fmt(value).c_str(), extra.c_str());
+                 const Json& extra = Json::object()) {
+  const Json line = with({{"bench", bench}, {"metric", metric}, {"value", num(value)}}, extra);
+  std::printf("%s\n", line.dump().c_str());
   std::fflush(stdout);
 }
 
@@ -96,12 +108,14 @@ inline int parse_update_bench_args(int argc, char** argv, const char* program, U
 // --default-blas-kernel), one compute thread, and the JSON fields every figure carries (threads,
 // BLAS backend, kernel and threads) in `context`. -1 to go on, else the exit code.
 inline int start_update_bench(int argc, char** argv, const char* program, UpdateBenchArgs* a,
-                              std::string* context) {
+                              Json* context) {
   if (const int rc = parse_update_bench_args(argc, argv, program, a); rc >= 0) return rc;
   if (!a->default_kernel) reexec_with_faster_blas_kernel(argv);
   const int blas_threads = set_compute_threads(1);
-  *context = ",\"threads\":1,\"blas\":\"" + blas_backend() + "\",\"blas_core\":\"" + blas_core() +
-             "\",\"blas_threads\":" + std::to_string(blas_threads);
+  *context = {{"threads", 1},
+              {"blas", blas_backend()},
+              {"blas_core", blas_core()},
+              {"blas_threads", blas_threads}};
   return -1;
 }
 

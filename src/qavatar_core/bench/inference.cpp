@@ -46,10 +46,11 @@ int main() {
         sink = sink + static_cast<float>(a[0]);
       },
       2000);
-  const std::string extra =
-      ",\"baseline\":\"libtorch_sac_act\",\"baseline_value\":" + qb::fmt(torch_us) +
-      ",\"ratio\":" + qb::fmt(eigen_us / torch_us) + ",\"blas\":\"" + qc::blas_backend() +
-      "\",\"kernel\":\"" + qc::blas_core() + "\"";
+  const qb::Json extra = {{"baseline", "libtorch_sac_act"},
+                          {"baseline_value", qb::num(torch_us)},
+                          {"ratio", qb::num(eigen_us / torch_us)},
+                          {"blas", qc::blas_backend()},
+                          {"kernel", qc::blas_core()}};
   qb::emit("inference", "us_per_action_eigen", eigen_us, extra);
   return 0;
 }

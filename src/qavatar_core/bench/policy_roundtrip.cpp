@@ -5,7 +5,10 @@
 // the median cost of publishing those weights (the learner's side of learner.publish_every).
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
@@ -137,10 +140,19 @@ int main(int argc, char** argv) {
   double load = 0;
   std::ifstream("/proc/loadavg") >> load;
   const auto at = [&](double q) { return us[static_cast<size_t>(q * (us.size() - 1))]; };
-  std::printf(
-      "{\"bench\":\"policy_roundtrip\",\"metric\":\"p50_us\",\"value\":%.4g,\"p99_us\":%.4g,"
-      "\"max_us\":%.4g,\"requests\":%d,\"weights_publish_p50_us\":%.4g,"
-      "\"loadavg_1min\":%.2f}\n",
-      at(0.5), at(0.99), us.back(), n, publish_us, load);
+  auto g4 = [](double v) {  // four significant digits, as the other figures
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+    return std::stod(buf);
+  };
+  const nlohmann::ordered_json line = {{"bench", "policy_roundtrip"},
+                                       {"metric", "p50_us"},
+                                       {"value", g4(at(0.5))},
+                                       {"p99_us", g4(at(0.99))},
+                                       {"max_us", g4(us.back())},
+                                       {"requests", n},
+                                       {"weights_publish_p50_us", g4(publish_us)},
+                                       {"loadavg_1min", std::round(load * 100) / 100}};
+  std::printf("%s\n", line.dump().c_str());
   return 0;
 }

@@ -125,7 +125,7 @@ std::string make_source(const std::vector<Profile>& profiles) {
 
 int main(int argc, char** argv) {
   qavatar_core::bench::UpdateBenchArgs args{30, 5};
-  std::string context;
+  qb::Json context;
   if (const int rc = qavatar_core::bench::start_update_bench(argc, argv, "bench_qavatar_update",
                                                              &args, &context);
       rc >= 0)
@@ -179,8 +179,9 @@ int main(int argc, char** argv) {
   const double sac_step = qb::median(sac_ms), sac_fl = sac_flops();
   qb::emit("qavatar_update", "sgemm_peak_gflops", peak, context);
   qb::emit("qavatar_update", "sac_ms_per_update", sac_step,
-           ",\"gflop\":" + qb::fmt(sac_fl / 1e9) + ",\"floor_ms\":" + qb::fmt(sac_fl / peak / 1e6) +
-               ",\"fraction_of_peak\":" + qb::fmt(sac_fl / (sac_step * 1e-3) / 1e9 / peak));
+           {{"gflop", qb::num(sac_fl / 1e9)},
+            {"floor_ms", qb::num(sac_fl / peak / 1e6)},
+            {"fraction_of_peak", qb::num(sac_fl / (sac_step * 1e-3) / 1e9 / peak)}});
   for (size_t k = 0; k < agents.size(); ++k) {
     const Profile& p = *agents[k].profile;
     std::vector<double> alpha_ms;
@@ -195,14 +196,18 @@ int main(int argc, char** argv) {
                       alpha_flops(p.alpha_samples, p.flow_hidden) / kAlphaInterval;
     const double floor_ms = fl / peak / 1e6;
     qb::emit("qavatar_update", "qavatar_ms_per_update", step,
-             ",\"profile\":\"" + p.name + "\",\"flow_hidden\":" + std::to_string(p.flow_hidden) +
-                 ",\"alpha_samples\":" + std::to_string(p.alpha_samples) +
-                 ",\"step_ms_without_alpha\":" + qb::fmt(qb::median(qa_ms[k])) +
-                 ",\"alpha_estimate_ms\":" + qb::fmt(alpha_once) +
-                 ",\"gflop\":" + qb::fmt(fl / 1e9) + ",\"floor_ms\":" + qb::fmt(floor_ms) +
-                 ",\"ratio_to_floor\":" + qb::fmt(step / floor_ms) + ",\"fraction_of_peak\":" +
-                 qb::fmt(floor_ms / step) + ",\"ratio_to_sac\":" + qb::fmt(step / sac_step) +
-                 ",\"flop_ratio_to_sac\":" + qb::fmt(fl / sac_fl) + context);
+             qb::with({{"profile", p.name},
+                       {"flow_hidden", p.flow_hidden},
+                       {"alpha_samples", p.alpha_samples},
+                       {"step_ms_without_alpha", qb::num(qb::median(qa_ms[k]))},
+                       {"alpha_estimate_ms", qb::num(alpha_once)},
+                       {"gflop", qb::num(fl / 1e9)},
+                       {"floor_ms", qb::num(floor_ms)},
+                       {"ratio_to_floor", qb::num(step / floor_ms)},
+                       {"fraction_of_peak", qb::num(floor_ms / step)},
+                       {"ratio_to_sac", qb::num(step / sac_step)},
+                       {"flop_ratio_to_sac", qb::num(fl / sac_fl)}},
+                      context));
   }
   std::filesystem::remove_all(dir);
   return 0;

@@ -164,13 +164,14 @@ struct NaiveSac {
   double sink = 0;
 };
 
-void emit(const std::string& metric, double value, const std::string& extra = "") {
+void emit(const std::string& metric, double value, const Json& extra = Json::object()) {
   qavatar_core::bench::emit("sac_update", metric, value, extra);
 }
 
-std::string vs_baseline(double baseline_value, double value) {
-  return ",\"baseline\":\"naive_libtorch\",\"baseline_value\":" + fmt(baseline_value) +
-         ",\"ratio\":" + fmt(value / baseline_value);
+Json vs_baseline(double baseline_value, double value) {
+  return {{"baseline", "naive_libtorch"},
+          {"baseline_value", num(baseline_value)},
+          {"ratio", num(value / baseline_value)}};
 }
 
 // Runs `body` in a forked child and returns the double it reports (NaN on failure).
@@ -198,7 +199,7 @@ double in_child(F body) {
 
 int main(int argc, char** argv) {
   qavatar_core::bench::UpdateBenchArgs args{100, 7};
-  std::string context;
+  Json context;
   if (const int rc =
           qavatar_core::bench::start_update_bench(argc, argv, "bench_sac_update", &args, &context);
       rc >= 0)
@@ -261,15 +262,16 @@ int main(int argc, char** argv) {
   const double gflops_ours = flops_ours / (ours * 1e-3) / 1e9,
                gflops_naive = flops_naive / (base * 1e-3) / 1e9;
   const double best_peak = std::max(peak, peak_after);
-  emit("sgemm_peak_gflops", best_peak,
-       ",\"shape\":\"256x256x256\",\"before\":" + fmt(peak) + ",\"after\":" + fmt(peak_after) +
-           context);
+  emit(
+      "sgemm_peak_gflops", best_peak,
+      with({{"shape", "256x256x256"}, {"before", num(peak)}, {"after", num(peak_after)}}, context));
   emit("ms_per_update", ours,
-       vs_baseline(base, ours) +
-           ",\"min\":" + fmt(*std::min_element(ours_ms.begin(), ours_ms.end())) +
-           ",\"baseline_min\":" + fmt(*std::min_element(naive_ms.begin(), naive_ms.end())) +
-           ",\"updates\":" + std::to_string(updates) + ",\"rounds\":" + std::to_string(rounds) +
-           context);
+       with(with(vs_baseline(base, ours),
+                 {{"min", num(*std::min_element(ours_ms.begin(), ours_ms.end()))},
+                  {"baseline_min", num(*std::min_element(naive_ms.begin(), naive_ms.end()))},
+                  {"updates", updates},
+                  {"rounds", rounds}}),
+            context));
   emit("cpu_ms_per_update", median(ours_cpu_ms),
        vs_baseline(median(naive_cpu_ms), median(ours_cpu_ms)));
   emit("gflop_per_update", flops_ours / 1e9, vs_baseline(flops_naive / 1e9, flops_ours / 1e9));
@@ -278,7 +280,7 @@ int main(int argc, char** argv) {
        vs_baseline(gflops_naive / best_peak, gflops_ours / best_peak));
   emit("floor_ms_at_sgemm_peak", flops_ours / best_peak / 1e6);
   emit("naive_ms_per_update_default_malloc", naive_default_malloc_ms,
-       ",\"note\":\"naive baseline in a child process with glibc default malloc settings\"" +
-           context);
+       with({{"note", "naive baseline in a child process with glibc default malloc settings"}},
+            context));
   return 0;
 }

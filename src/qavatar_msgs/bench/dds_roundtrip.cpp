@@ -8,6 +8,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <condition_variable>
 #include <cstdio>
@@ -267,11 +269,19 @@ std::vector<double> run_plain(const char* self, size_t count) {
 }
 
 void print(const char* metric, double value, double baseline) {
-  std::printf(
-      "{\"bench\":\"dds_roundtrip\",\"metric\":\"%s\",\"value\":%.2f,\"baseline\":\"plain_"
-      "fastdds\","
-      "\"baseline_value\":%.2f,\"ratio\":%.3f}\n",
-      metric, value, baseline, value / baseline);
+  // As printf's %.2f and %.3f wrote them.
+  auto fixed = [](double v, int digits) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return std::stod(buf);
+  };
+  const nlohmann::ordered_json line = {{"bench", "dds_roundtrip"},
+                                       {"metric", metric},
+                                       {"value", fixed(value, 2)},
+                                       {"baseline", "plain_fastdds"},
+                                       {"baseline_value", fixed(baseline, 2)},
+                                       {"ratio", fixed(value / baseline, 3)}};
+  std::printf("%s\n", line.dump().c_str());
 }
 
 }  // namespace
@@ -305,8 +315,9 @@ int main(int argc, char** argv) {
       ours_us.insert(ours_us.end(), o.begin(), o.end());
     }
     const Stats ours = stats(ours_us), plain = stats(plain_us);
-    std::printf("{\"bench\":\"dds_roundtrip\",\"metric\":\"round_trips\",\"value\":%zu}\n",
-                ours_us.size());
+    const nlohmann::ordered_json trips = {
+        {"bench", "dds_roundtrip"}, {"metric", "round_trips"}, {"value", ours_us.size()}};
+    std::printf("%s\n", trips.dump().c_str());
     print("p50_us", ours.p50_us, plain.p50_us);
     print("p99_us", ours.p99_us, plain.p99_us);
     print("mean_us", ours.mean_us, plain.mean_us);

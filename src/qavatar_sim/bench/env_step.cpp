@@ -4,6 +4,8 @@
 // reward work). The two are measured in alternating slices so that a shared machine's load
 // affects both alike; wall-clock rates are the values, thread-CPU rates are reported beside.
 // Prints one JSON object per measurement.
+#include <nlohmann/json.hpp>
+
 #include <time.h>
 
 #include <chrono>
@@ -157,11 +159,18 @@ int main(int argc, char** argv) {
                    b = physics_rate.steps / physics_rate.wall_s;
       const double vc = env_rate.steps / env_rate.cpu_s,
                    bc = physics_rate.steps / physics_rate.cpu_s;
-      std::printf(
-          "{\"bench\":\"env_step\",\"metric\":\"%s_%s_steps_per_s\",\"value\":%.1f,"
-          "\"baseline\":\"physics_only\",\"baseline_value\":%.1f,\"ratio\":%.3f,"
-          "\"cpu_value\":%.1f,\"cpu_baseline_value\":%.1f,\"cpu_ratio\":%.3f}\n",
-          task.c_str(), robot.c_str(), v, b, v / b, vc, bc, vc / bc);
+      auto fixed = [](double x, int digits) {  // as printf's %.1f and %.3f wrote them
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.*f", digits, x);
+        return std::stod(buf);
+      };
+      const nlohmann::ordered_json line = {
+          {"bench", "env_step"},           {"metric", task + "_" + robot + "_steps_per_s"},
+          {"value", fixed(v, 1)},          {"baseline", "physics_only"},
+          {"baseline_value", fixed(b, 1)}, {"ratio", fixed(v / b, 3)},
+          {"cpu_value", fixed(vc, 1)},     {"cpu_baseline_value", fixed(bc, 1)},
+          {"cpu_ratio", fixed(vc / bc, 3)}};
+      std::printf("%s\n", line.dump().c_str());
       std::fflush(stdout);
     }
     return 0;
