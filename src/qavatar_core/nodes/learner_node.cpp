@@ -46,6 +46,7 @@
 #include "qavatar_core/rl/sac_config.hpp"
 #include "qavatar_core/rl/trainer.hpp"
 #include "qavatar_core/rl/training_run.hpp"
+#include "qavatar_msgs/config_table.hpp"
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/learner_protocol.hpp"
 #include "qavatar_msgs/node.hpp"
@@ -81,40 +82,91 @@ bool finite(const std::vector<float>& v) {
   return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
 }
 
+// The learner's own parameters (the training run's are training_run.hpp's).
+struct LearnerConfig {
+  std::string task = "door", robot = "ur5e";
+  std::string out;
+  bool resume_if_present = false;
+  std::string qos_profiles_file;
+  std::vector<std::string> namespaces{"ur5e"};
+  std::string eval_namespace;
+  int64_t obs_dim = 0, act_dim = 0;  // 0: those of the first admitted sim
+  double eval_timeout_s = 600.0;
+  double all_sims_wait_s = 30.0;
+  int64_t credit_window = lp::kDefaultCreditWindow;
+  int64_t publish_every = 1;
+  int64_t max_backlog = 10000;
+};
+
+const qm::ConfigTable<LearnerConfig>& learner_table() {
+  using C = LearnerConfig;
+  static const auto table =
+      qm::ConfigTable<C>("learner config")
+          .text("task", &C::task, "task the sims must run: door | wipe")
+          .text("robot", &C::robot, "robot the sims must run")
+          .text("out", &C::out, "run directory", false)
+          .flag("resume_if_present", &C::resume_if_present,
+                "resume when the run directory has a checkpoint, else start the run (a learner "
+                "the launcher respawns after a crash)")
+          .text("qos_profiles_file", &C::qos_profiles_file, "Fast DDS XML profiles file", false)
+          .strings("learner.namespaces", &C::namespaces,
+                   "namespaces of the training sims (/<ns>/transition, /<ns>/env_spec)")
+          .text("learner.eval_namespace", &C::eval_namespace,
+                "namespace of the evaluation sim (empty: no evaluations)", false)
+          .range("learner.obs_dim", &C::obs_dim, 0, 65536,
+                 "observation size the sims must have (0: that of the first admitted sim)")
+          .range("learner.act_dim", &C::act_dim, 0, 32768,
+                 "action size the sims must have (0: that of the first admitted sim)")
+          .range("learner.eval_timeout_s", &C::eval_timeout_s, 1.0, 1e6,
+                 "an evaluation not complete after this long is abandoned and training goes on "
+                 "(a real arm's 5 episodes of 1000 steps at 20 Hz take 250 s)")
+          .range("learner.all_sims_wait_s", &C::all_sims_wait_s, 0.0, 1e6,
+                 "before the first step, how long to wait for a sim on every namespace once one "
+                 "is admitted (then training starts with those admitted)")
+          .range("learner.credit_window", &C::credit_window, 1, 1e9,
+                 "transitions a lockstep sim may run ahead of the learner")
+          // 1: the policy node acts with the newest actor, as SAC in-process does. Measured
+          // (bench policy_roundtrip): a publication of the Door actor costs the learner ~0.5 ms,
+          // about 1 % of a QAvatar update here.
+          .range("learner.publish_every", &C::publish_every, 1, 1e9,
+                 "updates between policy weight publications")
+          .range("learner.max_backlog", &C::max_backlog, 1, 1e9,
+                 "waiting transitions beyond which updates are skipped (realtime sims)");
+  return table;
+}
+
 class LearnerNode {
  public:
-  LearnerNode(qm::ShutdownSignal& shutdown, const qm::Parameters& p, int argc, char** argv)
+  LearnerNode(qm::ShutdownSignal& shutdown, const qm::Parameters& p, const LearnerConfig& c,
+              int argc, char** argv)
       : shutdown_(shutdown),
         params_(p),
         argc_(argc),
         argv_(argv),
-        task_(p.get<std::string>("task")),
-        robot_(p.get<std::string>("robot")),
-        out_(p.get<std::string>("out")),
+        task_(c.task),
+        robot_(c.robot),
+        out_(c.out),
         resume_(p.get<bool>("resume") ||
-                (p.get<bool>("resume_if_present") &&
-                 std::filesystem::exists(p.get<std::string>("out") + "/checkpoints/latest"))),
-        window_(static_cast<uint64_t>(p.get<int64_t>("learner.credit_window"))),
-        publish_every_(p.get<int64_t>("learner.publish_every")),
-        max_backlog_(static_cast<size_t>(p.get<int64_t>("learner.max_backlog"))),
-        eval_ns_(p.get<std::string>("learner.eval_namespace")),
-        eval_timeout_(p.get<double>("learner.eval_timeout_s")),
-        all_sims_wait_(p.get<double>("learner.all_sims_wait_s")),
-        expected_obs_(static_cast<uint32_t>(p.get<int64_t>("learner.obs_dim"))),
-        expected_act_(static_cast<uint32_t>(p.get<int64_t>("learner.act_dim"))),
+                (c.resume_if_present && std::filesystem::exists(c.out + "/checkpoints/latest"))),
+        window_(static_cast<uint64_t>(c.credit_window)),
+        publish_every_(c.publish_every),
+        max_backlog_(static_cast<size_t>(c.max_backlog)),
+        eval_ns_(c.eval_namespace),
+        eval_timeout_(c.eval_timeout_s),
+        all_sims_wait_(c.all_sims_wait_s),
+        expected_obs_(static_cast<uint32_t>(c.obs_dim)),
+        expected_act_(static_cast<uint32_t>(c.act_dim)),
         session_(lp::random_session()) {
     run_config_ = qc::training_run_config_from_parameters(p);
     run_config_.resume = resume_;
     run_config_.flags = {"-p resume:=true", "-p out:=DIR", "-p source:=DIR"};
     qc::validate(run_config_);  // before any DDS entity
-    namespaces_ = p.get<std::vector<std::string>>("learner.namespaces");
-    if (namespaces_.empty()) throw qm::ConfigError("learner.namespaces is empty");
+    namespaces_ = c.namespaces;
     using qm::topics::Topic, qm::topics::name, qm::topics::qos;
     for (const auto& ns : namespaces_) qm::dds_topic_name(name(Topic::kTransition, ns));
     if (!eval_ns_.empty()) qm::dds_topic_name(name(Topic::kEpisode, eval_ns_));
 
-    node_ = std::make_unique<qm::Node>(
-        "learner_node", qm::NodeOptions{-1, p.get<std::string>("qos_profiles_file")});
+    node_ = std::make_unique<qm::Node>("learner_node", qm::NodeOptions{-1, c.qos_profiles_file});
     weights_pub_ = node_->create_publisher<qm::msg::PolicyWeights>(name(Topic::kPolicyWeights),
                                                                    qos(Topic::kPolicyWeights));
     feedback_pub_ = node_->create_publisher<qm::msg::LearnerFeedback>(name(Topic::kLearnerFeedback),
@@ -751,40 +803,11 @@ int main(int argc, char** argv) {
   return qm::node_main(
       "learner_node", argc, argv,
       [](qm::Parameters& p) {
-        p.declare("task", std::string("door"), "task the sims must run: door | wipe");
-        p.declare("robot", std::string("ur5e"), "robot the sims must run");
-        p.declare("out", std::string(), "run directory");
-        p.declare("resume_if_present", false,
-                  "resume when the run directory has a checkpoint, else start the run (a learner "
-                  "the launcher respawns after a crash)");
-        p.declare("qos_profiles_file", std::string(), "Fast DDS XML profiles file");
-        p.declare("learner.namespaces", std::vector<std::string>{"ur5e"},
-                  "namespaces of the training sims (/<ns>/transition, /<ns>/env_spec)");
-        p.declare("learner.eval_namespace", std::string(),
-                  "namespace of the evaluation sim (empty: no evaluations)");
-        p.declare_range("learner.obs_dim", int64_t{0}, 0, 65536,
-                        "observation size the sims must have (0: that of the first admitted sim)");
-        p.declare_range("learner.act_dim", int64_t{0}, 0, 32768,
-                        "action size the sims must have (0: that of the first admitted sim)");
-        p.declare_range("learner.eval_timeout_s", 600.0, 1.0, 1e6,
-                        "an evaluation not complete after this long is abandoned and training goes "
-                        "on (a real arm's 5 episodes of 1000 steps at 20 Hz take 250 s)");
-        p.declare_range("learner.all_sims_wait_s", 30.0, 0.0, 1e6,
-                        "before the first step, how long to wait for a sim on every namespace once "
-                        "one is admitted (then training starts with those admitted)");
-        p.declare_range("learner.credit_window", lp::kDefaultCreditWindow, 1, 1e9,
-                        "transitions a lockstep sim may run ahead of the learner");
-        // 1: the policy node acts with the newest actor, as SAC in-process does. Measured
-        // (bench policy_roundtrip): a publication of the Door actor costs the learner ~0.5 ms,
-        // about 1 % of a QAvatar update here.
-        p.declare_range("learner.publish_every", int64_t{1}, 1, 1e9,
-                        "updates between policy weight publications");
-        p.declare_range("learner.max_backlog", int64_t{10000}, 1, 1e9,
-                        "waiting transitions beyond which updates are skipped (realtime sims)");
+        learner_table().declare(p, "");
         qc::declare_training_run_parameters(p, true);
       },
       [&](qm::ShutdownSignal& shutdown, const qm::Parameters& p) {
-        LearnerNode node(shutdown, p, argc, argv);
+        LearnerNode node(shutdown, p, learner_table().read(p, ""), argc, argv);
         return node.run();
       });
 }

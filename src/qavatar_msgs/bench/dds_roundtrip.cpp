@@ -78,8 +78,9 @@ struct Mailbox {
 };
 
 // ---------------------------------------------------------------- plain Fast DDS
-fdds::DataWriterQos plain_writer_qos(fdds::Publisher* p) {
-  fdds::DataWriterQos q = p->get_default_datawriter_qos();
+// Reliable, volatile, keep last 10, preallocated-with-realloc history: ours, set by hand.
+template <typename Qos>
+Qos plain_qos(Qos q) {
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
@@ -88,15 +89,11 @@ fdds::DataWriterQos plain_writer_qos(fdds::Publisher* p) {
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   return q;
 }
+fdds::DataWriterQos plain_writer_qos(fdds::Publisher* p) {
+  return plain_qos(p->get_default_datawriter_qos());
+}
 fdds::DataReaderQos plain_reader_qos(fdds::Subscriber* s) {
-  fdds::DataReaderQos q = s->get_default_datareader_qos();
-  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 10;
-  q.endpoint().history_memory_policy =
-      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  return q;
+  return plain_qos(s->get_default_datareader_qos());
 }
 
 // A hand-written participant with one writer and one reader, as the Fast DDS examples do it.

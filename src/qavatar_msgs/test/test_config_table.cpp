@@ -21,6 +21,7 @@ struct Demo {
   std::string kind = "a";
   std::vector<int64_t> widths{8, 8};
   Colour colour = Colour::kBlue;
+  std::vector<std::string> tags{"t"};
 };
 
 const qm::ConfigTable<Demo>& table() {
@@ -38,7 +39,8 @@ const qm::ConfigTable<Demo>& table() {
                                 "a kind")
                             .list("widths", &Demo::widths, 1, 64, "widths")
                             .names("colour", &Demo::colour,
-                                   {{"red", Colour::kRed}, {"blue", Colour::kBlue}}, "a colour");
+                                   {{"red", Colour::kRed}, {"blue", Colour::kBlue}}, "a colour")
+                            .strings("tags", &Demo::tags, "tags");
   return t;
 }
 
@@ -68,7 +70,7 @@ TEST(ConfigTable, EveryFieldIsReadFromItsParameter) {
   qm::Parameters p("demo");
   table().declare(p, "");
   for (const char* o : {"rate:=0.25", "steps:=7", "on:=false", "name:=y", "path:=/tmp/m", "kind:=b",
-                        "widths:=[4, 16, 2]", "colour:=red"})
+                        "widths:=[4, 16, 2]", "colour:=red", "tags:=[u, v]"})
     p.set_override(o);
   const Demo d = table().read(p, "");
   EXPECT_EQ(d.rate, 0.25);
@@ -79,6 +81,7 @@ TEST(ConfigTable, EveryFieldIsReadFromItsParameter) {
   EXPECT_EQ(d.kind, "b");
   EXPECT_EQ(d.widths, (std::vector<int64_t>{4, 16, 2}));
   EXPECT_EQ(d.colour, Colour::kRed);
+  EXPECT_EQ(d.tags, (std::vector<std::string>{"u", "v"}));
 }
 
 TEST(ConfigTable, TheDeclaredRangesAndChoicesRefuseWhatValidateRefuses) {
@@ -103,6 +106,9 @@ TEST(ConfigTable, TheDeclaredRangesAndChoicesRefuseWhatValidateRefuses) {
   d.widths = {8, 0};
   EXPECT_EQ(config_error([&] { table().validate(d); }),
             "demo config: widths entry 0 is not in [1, 64]");
+  d = Demo{};
+  d.tags.clear();
+  EXPECT_EQ(config_error([&] { table().validate(d); }), "demo config: tags is empty");
 }
 
 // What the parameter system cannot check on assignment (a list's entries, an empty text) is

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <deque>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -199,6 +200,17 @@ void resolve(qm::Node& node, qm::ShutdownSignal& shutdown, const char* verb, Top
   target->qos = qi::reader_qos_for(writers);
 }
 
+// The node a topic verb listens with, once the target's type is known; null when none came
+// before a stop.
+std::unique_ptr<qm::Node> listen_on(TopicTarget& target, const char* verb,
+                                    qm::ShutdownSignal& shutdown) {
+  check_topic(target, verb);
+  auto node = std::make_unique<qm::Node>(kCliNodeName);
+  resolve(*node, shutdown, verb, &target);
+  if (target.type == nullptr) return nullptr;
+  return node;
+}
+
 // Samples are printed on the listener thread (the callback's reference dies with it) and
 // written to stdout from the main one, without the lock: a slow stdout (a pager) must not stall
 // the DDS thread. Past kMaxPending unwritten samples the newest are dropped and counted.
@@ -258,12 +270,10 @@ int echo(ArgCursor& args, qm::ShutdownSignal& shutdown) {
       throw qm::verbs::unknown_argument(verb, args.peek());
     }
   }
-  check_topic(target, verb);
-  qm::Node node(kCliNodeName);
-  resolve(node, shutdown, verb, &target);
-  if (target.type == nullptr) return qm::kExitSuccess;
+  const std::unique_ptr<qm::Node> node = listen_on(target, verb, shutdown);
+  if (!node) return qm::kExitSuccess;
   EchoInbox inbox(limit);
-  auto sub = target.type->subscribe(node, target.topic, target.qos, [&](const qi::Sample& sample) {
+  auto sub = target.type->subscribe(*node, target.topic, target.qos, [&](const qi::Sample& sample) {
     if (!inbox.admit()) return;
     std::ostringstream text;
     sample.print(text, options);
@@ -299,15 +309,13 @@ int hz(ArgCursor& args, qm::ShutdownSignal& shutdown) {
       throw qm::verbs::unknown_argument(verb, args.peek());
     }
   }
-  check_topic(target, verb);
-  qm::Node node(kCliNodeName);
-  resolve(node, shutdown, verb, &target);
-  if (target.type == nullptr) return qm::kExitSuccess;
+  const std::unique_ptr<qm::Node> node = listen_on(target, verb, shutdown);
+  if (!node) return qm::kExitSuccess;
 
   std::mutex mutex;
   qi::RateWindow rates(window);
   const auto start = std::chrono::steady_clock::now();
-  auto sub = target.type->subscribe(node, target.topic, target.qos, [&](const qi::Sample&) {
+  auto sub = target.type->subscribe(*node, target.topic, target.qos, [&](const qi::Sample&) {
     const double t =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::lock_guard<std::mutex> lock(mutex);

@@ -113,6 +113,14 @@ class ConfigTable {
     });
   }
 
+  // A list of strings; `required`: it must not be empty.
+  ConfigTable& strings(std::string name, std::vector<std::string> Config::*member,
+                       std::string description, bool required = true) {
+    return plain(std::move(name), member, std::move(description), [=](const Config& c) {
+      return required && (c.*member).empty() ? std::string("is empty") : std::string();
+    });
+  }
+
   // Declares `<prefix><name>` for every field, with the defaults of Config{}.
   void declare(Parameters& p, const std::string& prefix) const {
     const Config defaults{};
