@@ -102,24 +102,24 @@ flows:
     state:
       file: flow_paper_authors_state.ckpt
       dim: 46
-      epochs: 1005
+      epochs: 1753
       epochs_planned: 5000
       finished: false
       best_epoch: 14
-      val_nll: 41467.7
-      recall: 0.985333
+      val_nll: 42040.8
+      recall: 0.974
       accuracy: 0
-      fit_seconds: 7214.32
+      fit_seconds: 15334.5
       skipped_steps: 0
     action:
       file: flow_paper_authors_action.ckpt
       dim: 8
-      epochs: 1272
+      epochs: 2232
       epochs_planned: 5000
       finished: false
       best_epoch: 4
-      val_nll: 2469.45
-      recall: 0.972
-      accuracy: 0.6826
-      fit_seconds: 7217.81
+      val_nll: 7648.95
+      recall: 0.958667
+      accuracy: 0.6459
+      fit_seconds: 15338.1
       skipped_steps: 0
