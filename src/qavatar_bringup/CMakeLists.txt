@@ -73,6 +73,7 @@ install(TARGETS qavatar_verb_report DESTINATION lib/qavatar/verbs)
 
 install(PROGRAMS scripts/qavatar DESTINATION bin)
 install(PROGRAMS bench/graph.sh DESTINATION lib/qavatar/bench RENAME bench_graph)
+install(PROGRAMS bench/threads.sh DESTINATION lib/qavatar/bench RENAME bench_threads)
 install(DIRECTORY sources/ DESTINATION share/qavatar_bringup/sources PATTERN "*.fitstate" EXCLUDE)
 install(FILES package.xml DESTINATION share/qavatar_bringup)
 

@@ -87,8 +87,11 @@ std::string flags_help(const std::vector<Flag>& flags) {
 
 void report_blas(const std::string& program) {
   const std::string backend = qavatar_core::blas_backend();
+  const std::string core = qavatar_core::blas_core();
   std::cerr << program << ": blas: " << backend << " (" << qavatar_core::blas_library_path()
-            << ")\n";
+            << (core.empty() ? "" : ", kernel " + core) << "), compute threads "
+            << qavatar_core::compute_threads() << " (LibTorch intra-op "
+            << qavatar_core::intra_op_threads() << ")\n";
   if (backend == "reference" || backend == "none") {
     std::cerr << program << ": warning: LibTorch is using the reference BLAS: training will be "
               << "~15x slower. Install libopenblas0-pthread (scripts/install-deps).\n";
@@ -103,7 +106,7 @@ std::vector<Flag> training_flags() {
       {"--seed", "seed", true, "seed of the agent and the env episodes"},
       {"--out", "out", true, "run directory"},
       {"--resume", "resume", false, "continue from the run directory's newest checkpoint"},
-      {"--threads", "threads", true, "LibTorch and BLAS threads"},
+      {"--threads", "threads", true, "cores for this run's matmuls and parallel passes"},
   };
 }
 

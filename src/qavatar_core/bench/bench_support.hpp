@@ -80,39 +80,49 @@ inline void emit(const std::string& bench, const std::string& metric, double val
   std::fflush(stdout);
 }
 
-// The update benchmarks' command line: --updates N --rounds R --default-blas-kernel. Returns
-// -1 to go on, else the exit code (usage printed: 0 for --help, 2 for anything else).
+// The update benchmarks' command line: --updates N --rounds R --threads T
+// --faster-blas-kernel. Returns -1 to go on, else the exit code (usage printed: 0 for --help,
+// 2 for anything else).
 struct UpdateBenchArgs {
-  int updates = 0, rounds = 0;
-  bool default_kernel = false;
+  int updates = 0, rounds = 0, threads = 1;
+  bool faster_kernel = false;
 };
 inline int parse_update_bench_args(int argc, char** argv, const char* program, UpdateBenchArgs* a) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--default-blas-kernel") {
-      a->default_kernel = true;
+    if (arg == "--faster-blas-kernel") {
+      a->faster_kernel = true;
     } else if (arg == "--updates" && i + 1 < argc) {
       a->updates = std::stoi(argv[++i]);
     } else if (arg == "--rounds" && i + 1 < argc) {
       a->rounds = std::stoi(argv[++i]);
+    } else if (arg == "--threads" && i + 1 < argc) {
+      a->threads = std::stoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: %s [--updates N] [--rounds R] [--default-blas-kernel]\n",
+      std::fprintf(stderr,
+                   "usage: %s [--updates N] [--rounds R] [--threads T] [--faster-blas-kernel]\n",
                    program);
       return arg == "--help" || arg == "-h" ? 0 : 2;
     }
   }
+  if (a->threads < 1 || a->updates < 1 || a->rounds < 1) {
+    std::fprintf(stderr, "%s: --updates, --rounds and --threads must be positive\n", program);
+    return 2;
+  }
   return -1;
 }
 
-// An update benchmark's start: its command line, the faster BLAS kernel (re-executing, unless
-// --default-blas-kernel), one compute thread, and the JSON fields every figure carries (threads,
-// BLAS backend, kernel and threads) in `context`. -1 to go on, else the exit code.
+// An update benchmark's start: its command line, the BLAS kernel `train` and `transfer` use
+// (the AVX-512 one only with --faster-blas-kernel, re-executing), the compute threads, and the
+// JSON fields every figure carries (threads, BLAS backend, kernel and threads) in `context`.
+// -1 to go on, else the exit code.
 inline int start_update_bench(int argc, char** argv, const char* program, UpdateBenchArgs* a,
                               Json* context) {
   if (const int rc = parse_update_bench_args(argc, argv, program, a); rc >= 0) return rc;
-  if (!a->default_kernel) reexec_with_faster_blas_kernel(argv);
-  const int blas_threads = set_compute_threads(1);
-  *context = {{"threads", 1},
+  if (a->faster_kernel) reexec_with_faster_blas_kernel(argv);
+  const int blas_threads = set_compute_threads(a->threads);
+  *context = {{"threads", a->threads},
+              {"intra_op_threads", intra_op_threads()},
               {"blas", blas_backend()},
               {"blas_core", blas_core()},
               {"blas_threads", blas_threads}};

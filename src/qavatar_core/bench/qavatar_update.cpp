@@ -1,11 +1,11 @@
 // `qavatar bench qavatar_update`: one QAvatar gradient step at the Door shapes (target UR5e obs
 // 51 / act 7, source Panda obs 46 / act 8, batch 256, SAC 256-256, mapping 128/256, flows of
-// both profiles) beside one SAC step, same process, single thread; α's periodic estimate over
+// both profiles) beside one SAC step, same process, on --threads T (default 1); α's estimate over
 // 1e5 replay samples timed on its own and amortised over N_α = 1000 steps. FLOPs per step
 // (matmuls only), the time that would take at this machine's sgemm peak, and the fraction of
 // the peak reached. One JSON object per line.
 //
-// Usage: bench_qavatar_update [--updates N] [--rounds R] [--default-blas-kernel]
+// Usage: bench_qavatar_update [--updates N] [--rounds R] [--threads T] [--faster-blas-kernel]
 #include <ATen/CPUGeneratorImpl.h>
 
 #include <unistd.h>

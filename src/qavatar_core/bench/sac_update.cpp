@@ -1,14 +1,15 @@
 // `qavatar bench sac_update`: time of one SAC gradient step at the UR5e Door shapes (obs 51,
-// act 7, batch 256, 256-256 MLPs), single thread, side by side with the machine's sgemm peak
+// act 7, batch 256, 256-256 MLPs), on --threads T (default 1), side by side with the sgemm peak
 // and a naive LibTorch implementation of the same update. One JSON object per line.
 //
-// Usage: bench_sac_update [--updates N] [--rounds R] [--default-blas-kernel]
+// Usage: bench_sac_update [--updates N] [--rounds R] [--threads T] [--faster-blas-kernel]
 //
-// Unless --default-blas-kernel is given, the process re-executes itself with the AVX-512
-// OpenBLAS kernel when OpenBLAS misdetects the CPU (see blas_backend.hpp); both
-// implementations and the sgemm peak then use the same kernel. The naive baseline is timed
-// twice: interleaved with ours in this process (same allocator settings, the ratio reported),
-// and first in a forked child with glibc's default malloc settings (before Sac tunes them).
+// The BLAS kernel is the one `qavatar train` uses; with --faster-blas-kernel the process
+// re-executes itself with the AVX-512 OpenBLAS kernel when OpenBLAS misdetects the CPU (see
+// blas_backend.hpp). Both implementations and the sgemm peak use the same kernel. The naive
+// baseline is timed twice: interleaved with ours in this process (same allocator settings, the
+// ratio reported), and first in a forked child with glibc's default malloc settings (before Sac
+// tunes them).
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -11,8 +11,10 @@
 #include <fstream>
 #include <memory>
 #include <numeric>
+#include <optional>
 
 #include "point_mass_2d_env.hpp"
+#include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/io/checkpoint.hpp"
 #include "qavatar_core/nn/mapping.hpp"
 #include "qavatar_core/rl/evaluation.hpp"
@@ -218,12 +220,13 @@ TEST_F(QAvatarTest, EachLossStepsOnlyItsOwnParametersAndTheSourcesNeverChange) {
     decoded_before = src.model.impl().decoder->decode(z);
   }
 
-  // The mapping loss alone (the hook between the critic and actor steps).
+  // The mapping loss alone (the hook's work beside and after the critic step).
   const torch::Tensor actor0 = sac.actor().parameters().flat().clone();
   const torch::Tensor critic0 = sac.critic().parameters().flat().clone();
   const torch::Tensor mapping0 = src.mapping->parameters().flat().clone();
   qc::Metrics m;
   qc::SacBatch unused;
+  qavatar.hook().beside_critic_step();
   qavatar.hook().after_critic_step(unused, m);
   EXPECT_TRUE(torch::equal(sac.actor().parameters().flat(), actor0));
   EXPECT_TRUE(torch::equal(sac.critic().parameters().flat(), critic0));
@@ -250,6 +253,79 @@ TEST_F(QAvatarTest, EachLossStepsOnlyItsOwnParametersAndTheSourcesNeverChange) {
   EXPECT_TRUE(torch::equal(src.model.sac().actor().parameters().flat(), src_actor));
   torch::NoGradGuard no_grad;
   EXPECT_TRUE(torch::equal(src.model.impl().decoder->decode(z), decoded_before));
+}
+
+// A seeded QAvatar transfer to the permuted target with both test sources.
+struct SeededTransfer {
+  SeededTransfer(uint64_t seed, const qc::QAvatarConfig& config,
+                 std::vector<qc::SourceModel> sources)
+      : sac(small_sac(seed), qc::sac_dims_from_spec(target.env.spec())),
+        qavatar(config, sac, std::move(sources)) {}
+  PermutedTarget target;
+  qc::Sac sac;
+  qc::QAvatar qavatar;
+};
+
+// The α pass shared among two threads (chunks of 64 rows, their sums added in chunk order)
+// gives the same ε_td and ε_cd, to the last bit, as on one thread.
+TEST_F(QAvatarTest, TheAlphaEstimateIsTheSameOnOneThreadAndOnTwo) {
+  auto estimate = [&](int threads) {
+    qc::QAvatarConfig config = small_qavatar("qavatar", 8);
+    config.alpha_chunk = 64;
+    config.alpha_samples = 250;  // a subsample: the rows are drawn too
+    SeededTransfer t(8, config, sources({*good_, *negated_}));
+    qc::set_compute_threads(1);
+    train(t.sac, t.target.env, 400, 8);
+    qc::set_compute_threads(threads);
+    t.qavatar.hook().estimate_alpha_now();
+    qc::set_compute_threads(1);
+    std::vector<double> out = {t.qavatar.eps_td()};
+    for (double e : t.qavatar.eps_cd()) out.push_back(e);
+    out.push_back(static_cast<double>(t.qavatar.alpha_estimates()));
+    // What comes after draws from the same generator state.
+    out.push_back(t.sac.actor().noise(1, t.qavatar.hook().generator()).sum().item<double>());
+    return out;
+  };
+  const std::vector<double> one = estimate(1), two = estimate(2);
+  ASSERT_EQ(one.size(), 5u);
+  EXPECT_EQ(one[3], 2.0);  // estimated at the 200th update (of 300) and now
+  for (size_t i = 0; i < one.size(); ++i) EXPECT_EQ(one[i], two[i]) << "value " << i;
+}
+
+// Two compute threads train as one does: after 100 seeded updates every parameter of the
+// actor, the critics and the mappings agrees to 1e-4 relative. With the test's narrow flows
+// the mapping updates run beside the critic step and the α pass is shared; plain SAC (no
+// source) runs its matmuls on two BLAS threads.
+TEST_F(QAvatarTest, TwoComputeThreadsTrainAsOneDoes) {
+  auto trained = [&](int threads, bool with_sources) {
+    qc::QAvatarConfig config = small_qavatar("qavatar", 12);
+    config.alpha_interval = 25;
+    SeededTransfer t(12, config, sources({*good_, *negated_}));
+    std::optional<qc::Sac> plain;
+    if (!with_sources) plain.emplace(small_sac(12), qc::sac_dims_from_spec(t.target.env.spec()));
+    qc::Sac& sac = with_sources ? t.sac : *plain;
+    EXPECT_EQ(t.qavatar.hook().runs_beside_critic_step(), true);
+    qc::set_compute_threads(threads);
+    train(sac, t.target.env, 200, 12);  // updates from step 101
+    qc::set_compute_threads(1);
+    EXPECT_EQ(sac.n_updates(), 100);
+    std::vector<torch::Tensor> p = {sac.actor().parameters().flat().clone(),
+                                    sac.critic().parameters().flat().clone()};
+    if (with_sources) {
+      for (auto& s : t.qavatar.hook().sources())
+        p.push_back(s.mapping->parameters().flat().clone());
+    }
+    return p;
+  };
+  for (bool with_sources : {true, false}) {
+    const auto one = trained(1, with_sources), two = trained(2, with_sources);
+    ASSERT_EQ(one.size(), with_sources ? 4u : 2u);
+    for (size_t i = 0; i < one.size(); ++i) {
+      const double scale = one[i].abs().max().item<double>();
+      const double diff = (one[i] - two[i]).abs().max().item<double>();
+      EXPECT_LE(diff, 1e-4 * scale) << "parameter set " << i << (with_sources ? "" : " (SAC)");
+    }
+  }
 }
 
 TEST_F(QAvatarTest, ANonFiniteMappingSkipsTheStepAndIsCounted) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "point_mass_env.hpp"
 #include "qavatar_core/io/checkpoint.hpp"
@@ -250,6 +251,93 @@ TEST(Trainer, ResumeWithoutCheckpointReportsFalse) {
   qc::Sac sac(small_sac(1), qc::sac_dims_from_spec(train_env.spec()));
   qc::Trainer trainer(small_trainer(100), sac, train_env, eval_env, dir);
   EXPECT_FALSE(trainer.resume());
+}
+
+// An evaluation env that takes its time, so a concurrent evaluation is still running while
+// training writes further rows (they must wait for it).
+class SlowPointMassEnv : public qc::test::PointMassEnv {
+ public:
+  qc::StepResult step(const std::vector<double>& action) override {
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+    return PointMassEnv::step(action);
+  }
+};
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Evaluation every 50 steps, rows every 100, checkpoints every 200: the same run with the
+// evaluation on the training thread and on a second thread.
+void train_with_evaluation(bool concurrent, const std::string& dir) {
+  SlowPointMassEnv train_env, eval_env;
+  qc::Sac sac(small_sac(4), qc::sac_dims_from_spec(train_env.spec()));
+  auto config = qc::test::small_trainer(600, 50, 200);
+  config.concurrent_evaluation = concurrent;
+  qc::Trainer trainer(config, sac, train_env, eval_env, dir);
+  trainer.run([] { return false; }, nullptr);
+}
+
+TEST(Trainer, AConcurrentEvaluationWritesWhatASerialOneWrites) {
+  const std::string serial = temp_dir("eval_serial"), concurrent = temp_dir("eval_concurrent");
+  train_with_evaluation(false, serial);
+  train_with_evaluation(true, concurrent);
+  const auto a = lines_of(serial + "/progress.csv"), b = lines_of(concurrent + "/progress.csv");
+  ASSERT_EQ(a.size(), 7u);  // header + 6 rows
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(without_time_columns(a[i]), without_time_columns(b[i])) << "row " << i;
+  }
+  // best/ is the agent as it was at the best evaluation's step, not when that one finished.
+  for (const char* file : {"/best/sac.ckpt", "/best/eval.yaml", "/final/sac.ckpt",
+                           "/checkpoints/latest", "/checkpoints/ckpt_00000400.sac"}) {
+    const std::string x = file_bytes(serial + file), y = file_bytes(concurrent + file);
+    EXPECT_FALSE(x.empty()) << file;
+    EXPECT_TRUE(x == y) << file << " differs";
+  }
+  // The loop state holds each run's wall time; everything else in it must agree.
+  const qc::CheckpointReader sx(serial + "/checkpoints/ckpt_00000400.state"),
+      sy(concurrent + "/checkpoints/ckpt_00000400.state");
+  EXPECT_EQ(sx.section("trainer.eval"), sy.section("trainer.eval"));
+  EXPECT_EQ(sx.section("trainer.recent"), sy.section("trainer.recent"));
+  fs::remove_all(serial);
+  fs::remove_all(concurrent);
+}
+
+TEST(Checkpoint, AnImageTakenInMemoryIsTheFileItWouldHaveWritten) {
+  const std::string dir = temp_dir("image");
+  fs::create_directories(dir);
+  qc::test::PointMassEnv env;
+  qc::Sac sac(small_sac(2), qc::sac_dims_from_spec(env.spec()));
+  for (int i = 0; i < 40; ++i) {
+    sac.observe({{0.1 * i}, {0.0}, -1.0, {0.1 * i + 0.1}, false, false});
+  }
+  sac.update();
+  sac.save_checkpoint(dir + "/direct.ckpt", true);
+  const std::string image = sac.checkpoint_image(true);
+  EXPECT_EQ(image, file_bytes(dir + "/direct.ckpt"));
+  qc::write_file_atomically(dir + "/later.ckpt", image);
+  qc::Sac restored(small_sac(9), qc::sac_dims_from_spec(env.spec()));
+  restored.load_checkpoint(dir + "/later.ckpt");
+  EXPECT_EQ(restored.env_steps(), 40);
+  EXPECT_EQ(restored.replay_buffer().size(), 40);
+  fs::remove_all(dir);
+}
+
+TEST(Sac, APolicyCopyActsAsTheActorDidWhenItWasTaken) {
+  qc::test::PointMassEnv env;
+  qc::Sac sac(small_sac(6), qc::sac_dims_from_spec(env.spec()));
+  for (int i = 0; i < 60; ++i)
+    sac.observe({{0.02 * i}, {0.5}, -0.5, {0.02 * i + 0.1}, false, false});
+  const auto copy = sac.deterministic_policy_copy();
+  const std::vector<double> before = sac.act({0.3}, true);
+  for (int i = 0; i < 5; ++i) sac.train_step();
+  EXPECT_NE(sac.act({0.3}, true), before);  // the actor moved on
+  std::vector<double> from_thread;
+  std::thread([&] { from_thread = copy({0.3}); }).join();
+  EXPECT_EQ(from_thread, before);  // bit for bit
+  EXPECT_THROW(copy({0.3, 0.1}), std::invalid_argument);
 }
 
 TEST(Trainer, OnlyTheNewestCheckpointsAreKept) {

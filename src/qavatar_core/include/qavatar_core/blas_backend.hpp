@@ -4,6 +4,7 @@
 // the generic libblas.so.3, which the alternatives system points at OpenBLAS or at the slow
 // reference BLAS; build info (torch::show_config) cannot tell them apart, so this resolves
 // `sgemm_` the way the dynamic linker does for libtorch and names the library that defines it.
+#include <functional>
 #include <string>
 
 namespace qavatar_core {
@@ -27,11 +28,36 @@ std::string blas_core();
 // exec fails. Call first thing in main(), before threads exist.
 void reexec_with_faster_blas_kernel(char** argv);
 
-// Sets LibTorch's intra-op threads AND the BLAS library's own pool (OpenBLAS keeps a pthread
-// pool that torch::set_num_threads does not touch; left alone it spins on every core and
-// slows small matmuls down). Returns the BLAS thread count now in effect (-1 when the BLAS
-// has no such control).
+// The process's compute threads: `threads` cores for its matmuls and its own parallel work.
+// With OpenBLAS's pthread build (Debian's default), the GEMMs get `threads` BLAS threads and
+// LibTorch's intra-op (OpenMP) pool stays at 1: the two pools spin against each other
+// otherwise (libgomp's idle workers busy-wait without yielding and take the core OpenBLAS's
+// worker needs: a SAC update measured 29.9 ms with 2 + 2 threads against 7.5 ms with 1 + 1).
+// With an OpenMP OpenBLAS (one pool for both) or another BLAS, LibTorch gets `threads` too.
+// Returns the BLAS thread count now in effect (-1 when the BLAS has no such control).
 int set_compute_threads(int threads);
+// The `threads` last given to set_compute_threads (1 before): how many workers the process's
+// own embarrassingly parallel passes (the α estimate) may use.
+int compute_threads();
+// LibTorch's intra-op threads as set_compute_threads chose them, for the log line.
+int intra_op_threads();
+// The BLAS's own threads only, for a scope (compute_threads() unchanged): where the matmuls
+// are too small to split, the BLAS stays at 1 and the other cores do parallel work of ours.
+class BlasThreadsScope {
+ public:
+  explicit BlasThreadsScope(int threads);
+  ~BlasThreadsScope();
+  BlasThreadsScope(const BlasThreadsScope&) = delete;
+  BlasThreadsScope& operator=(const BlasThreadsScope&) = delete;
+
+ private:
+  int before_;  // -1: no BLAS control, nothing to restore
+};
+
+// Runs fn(0) ... fn(parts - 1), part 0 on the calling thread and the others on their own
+// threads, with the BLAS at one thread meanwhile (each part is one core's work); rethrows the
+// first exception after all have finished. `parts` <= 1 runs fn(0) here.
+void run_parts(int parts, const std::function<void(int)>& fn);
 
 // Makes glibc malloc keep freed memory instead of returning it to the kernel (raises
 // M_MMAP_THRESHOLD to 32 MiB, glibc's maximum, and M_TRIM_THRESHOLD to 1 GiB). LibTorch on CPU has

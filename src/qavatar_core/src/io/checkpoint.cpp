@@ -22,16 +22,31 @@ uint32_t crc32(const void* data, size_t bytes, uint32_t crc) {
   return static_cast<uint32_t>(::crc32_z(crc, static_cast<const Bytef*>(data), bytes));
 }
 
-CheckpointWriter::CheckpointWriter(std::string path) : file_(std::move(path)) {
+CheckpointWriter::CheckpointWriter(std::string path) {
+  file_.emplace(std::move(path));
   write(kMagic, sizeof(kMagic));
   const uint32_t version = kCheckpointFormatVersion;
   write(&version, sizeof(version));
 }
 
+CheckpointWriter::CheckpointWriter() {
+  write(kMagic, sizeof(kMagic));
+  const uint32_t version = kCheckpointFormatVersion;
+  write(&version, sizeof(version));
+}
+
+void CheckpointWriter::put(const void* data, size_t bytes) {
+  if (file_) {
+    file_->write(data, bytes);
+  } else {
+    image_.append(static_cast<const char*>(data), bytes);
+  }
+}
+
 void CheckpointWriter::write(const void* data, size_t bytes) {
   crc_ = crc32(data, bytes, crc_);
   length_ += bytes;
-  file_.write(data, bytes);
+  put(data, bytes);
 }
 
 void CheckpointWriter::add_pieces(const std::string& name,
@@ -54,8 +69,8 @@ void CheckpointWriter::commit() {
   const uint64_t length = length_;
   write(&length, sizeof(length));
   const uint32_t crc = crc_;
-  file_.write(&crc, sizeof(crc));  // not through write(): the CRC does not cover itself
-  file_.commit();
+  put(&crc, sizeof(crc));  // not through write(): the CRC does not cover itself
+  if (file_) file_->commit();
 }
 
 CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {

@@ -45,8 +45,15 @@ std::pair<torch::Tensor, torch::Tensor> TanhGaussianActor::distribution(
 }
 
 ActorSample TanhGaussianActor::sample(const torch::Tensor& obs, torch::Generator& generator) const {
+  return sample(obs, noise(obs.size(0), generator));
+}
+
+torch::Tensor TanhGaussianActor::noise(int64_t rows, torch::Generator& generator) const {
+  return at::normal(0.0, 1.0, {rows, act_dim_}, generator, torch::dtype(torch::kFloat32));
+}
+
+ActorSample TanhGaussianActor::sample(const torch::Tensor& obs, const torch::Tensor& eps) const {
   auto [mean, log_std] = distribution(obs);
-  const torch::Tensor eps = at::normal(0.0, 1.0, mean.sizes(), generator, mean.options());
   const torch::Tensor u = torch::addcmul(mean, torch::exp(log_std), eps);
   // (u - mean) / std == eps exactly in the reparameterisation, so the Gaussian term needs
   // neither a division nor a gradient path through u.
@@ -56,7 +63,13 @@ ActorSample TanhGaussianActor::sample(const torch::Tensor& obs, torch::Generator
 }
 
 torch::Tensor TanhGaussianActor::deterministic(const torch::Tensor& obs) const {
-  return torch::tanh(net_.forward(obs).narrow(1, 0, act_dim_));
+  return deterministic(obs, net_.parameters().trainable(), act_dim_);
+}
+
+torch::Tensor TanhGaussianActor::deterministic(const torch::Tensor& obs,
+                                               const std::vector<torch::Tensor>& weights,
+                                               int64_t act_dim) {
+  return torch::tanh(mlp_forward(obs, weights).narrow(1, 0, act_dim));
 }
 
 TwinCritic::TwinCritic(int64_t obs_dim, int64_t act_dim, const std::vector<int64_t>& hidden,

@@ -1,5 +1,7 @@
 #include "qavatar_core/nn/mapping.hpp"
 
+#include <algorithm>
+
 #include <stdexcept>
 #include <string>
 
@@ -73,6 +75,12 @@ torch::Tensor SourceDecoder::decode(const torch::Tensor& z) const {
   const torch::Tensor a =
       fa.normalisation.denormalise(fa.flow.inverse(z.narrow(1, obs_dim_, act_dim_)));
   return torch::cat({s, a.clamp(-1.0, 1.0)}, 1);
+}
+
+int64_t SourceDecoder::flow_width() const {
+  int64_t width = 0;
+  for (const FittedFlow& f : flows_) width = std::max(width, f.flow.shape().hidden);
+  return width;
 }
 
 }  // namespace qavatar_core

@@ -82,6 +82,54 @@ struct Sac::Impl {
     return m;
   }
 
+  // What the critic step leaves for the actor step; `skipped` names why it was skipped.
+  struct CriticStep {
+    const char* skipped = nullptr;
+    ActorSample pi;  // the actor's sample on the batch's observations, with its graph
+    torch::Tensor q, target;
+    double log_prob_mean = 0.0, critic_loss = 0.0;
+    double ent_coef_loss = 0.0;  // with the coefficient before its step
+  };
+
+  // The actor's samples, the soft TD target, the critic's loss and step, and the entropy
+  // coefficient's step.
+  CriticStep critic_step(double ent_coef) {
+    CriticStep c;
+    // Actor on the batch's observations (SB3 samples this before the targets).
+    c.pi = actor.sample(batch.obs, generator);
+    c.log_prob_mean = c.pi.log_prob.detach().mean().item<double>();
+    c.ent_coef_loss = -log_ent_coef * (c.log_prob_mean + target_entropy);
+
+    // Soft TD target with the target critics; no graph.
+    {
+      torch::NoGradGuard no_grad;
+      ActorSample next = actor.sample(batch.next_obs, generator);
+      torch::Tensor next_q =
+          std::get<0>(critic.q_target(torch::cat({batch.next_obs, next.action}, 1)).min(0));
+      next_q.sub_(next.log_prob, ent_coef);
+      c.target = torch::addcmul(batch.reward, batch.mask, next_q, dims.gamma);  // [batch]
+    }
+
+    // Critic: 0.5 * sum_j MSE(Q_j, target) == mean over both members of the squared error.
+    c.q = critic.q(batch.obs_act);  // [2, batch]
+    torch::Tensor critic_loss = (c.q - c.target).square().mean();
+    c.critic_loss = critic_loss.item<double>();
+    if (!std::isfinite(c.critic_loss) || !std::isfinite(c.log_prob_mean)) {
+      c.skipped = "skipped_nonfinite_loss";
+      return c;
+    }
+    critic.parameters().zero_grad();
+    critic_loss.backward();
+    if (!finite_sum(critic.parameters().flat_grad())) {
+      c.skipped = "skipped_nonfinite_grad";
+      return c;
+    }
+    // Entropy coefficient (SB3 steps it first; it does not affect the losses above).
+    if (config.learn_ent_coef) ent_optim.apply(log_ent_coef, -(c.log_prob_mean + target_entropy));
+    critic_optim.step();
+    return c;
+  }
+
   Metrics train_step() {
     torch::AutoGradMode enable_grad(true);  // also when a caller holds a NoGradGuard
     if (buffer.size() == 0) throw std::logic_error("Sac::train_step: the replay buffer is empty");
@@ -89,38 +137,29 @@ struct Sac::Impl {
       return skipped_metrics("skipped_nonfinite_batch");
     }
     const double ent_coef = std::exp(log_ent_coef);
-
-    // Actor on the batch's observations (SB3 samples this before the targets).
-    ActorSample pi = actor.sample(batch.obs, generator);
-    const double log_prob_mean = pi.log_prob.detach().mean().item<double>();
-    const double ent_coef_loss = -log_ent_coef * (log_prob_mean + target_entropy);
-
-    // Soft TD target with the target critics; no graph.
-    torch::Tensor target;
-    {
-      torch::NoGradGuard no_grad;
-      ActorSample next = actor.sample(batch.next_obs, generator);
-      torch::Tensor next_q =
-          std::get<0>(critic.q_target(torch::cat({batch.next_obs, next.action}, 1)).min(0));
-      next_q.sub_(next.log_prob, ent_coef);
-      target = torch::addcmul(batch.reward, batch.mask, next_q, dims.gamma);  // [batch]
+    CriticStep c;
+    // Such a hook's matmuls are too small to split: the whole step keeps the BLAS at one
+    // thread and the second core runs its work beside the critic step.
+    std::optional<BlasThreadsScope> small_gemms;
+    if (hook && hook->runs_beside_critic_step() && compute_threads() >= 2) {
+      small_gemms.emplace(1);
+      run_parts(2, [&](int part) {
+        if (part == 0) {
+          c = critic_step(ent_coef);
+        } else {
+          hook->beside_critic_step();
+        }
+      });
+    } else {
+      c = critic_step(ent_coef);
+      if (hook) hook->beside_critic_step();
     }
-
-    // Critic: 0.5 * sum_j MSE(Q_j, target) == mean over both members of the squared error.
-    torch::Tensor q = critic.q(batch.obs_act);  // [2, batch]
-    torch::Tensor critic_loss = (q - target).square().mean();
-    const double critic_loss_value = critic_loss.item<double>();
-    if (!std::isfinite(critic_loss_value) || !std::isfinite(log_prob_mean)) {
-      return skipped_metrics("skipped_nonfinite_loss");
-    }
-    critic.parameters().zero_grad();
-    critic_loss.backward();
-    if (!finite_sum(critic.parameters().flat_grad()))
-      return skipped_metrics("skipped_nonfinite_grad");
-
-    // Entropy coefficient (SB3 steps it first; it does not affect the losses above).
-    if (config.learn_ent_coef) ent_optim.apply(log_ent_coef, -(log_prob_mean + target_entropy));
-    critic_optim.step();
+    if (c.skipped != nullptr) return skipped_metrics(c.skipped);
+    const ActorSample& pi = c.pi;
+    const torch::Tensor& q = c.q;
+    const torch::Tensor& target = c.target;
+    const double log_prob_mean = c.log_prob_mean, critic_loss_value = c.critic_loss;
+    const double ent_coef_loss = c.ent_coef_loss;
 
     Metrics metrics;
     if (hook) hook->after_critic_step(batch, metrics);
@@ -161,6 +200,15 @@ struct Sac::Impl {
     metrics["n_updates"] = static_cast<double>(n_updates);
     metrics["n_skipped"] = static_cast<double>(n_skipped);
     return metrics;
+  }
+
+  void write_checkpoint(CheckpointWriter& writer, bool include_replay_buffer) {
+    Manifest m = manifest();
+    m["replay_buffer"] = include_replay_buffer ? "included" : "omitted";
+    writer.add("manifest", format_manifest(m));
+    state().save(writer);  // (the list binds the state; saving only reads it)
+    if (include_replay_buffer) buffer.write_sections(writer);
+    writer.commit();
   }
 
   // Everything a checkpoint holds besides the manifest and the replay buffer, in one list.
@@ -275,14 +323,39 @@ Metrics Sac::train_step() { return impl_->train_step(); }
 Manifest Sac::manifest() const { return impl_->manifest(); }
 
 void Sac::save_checkpoint(const std::string& path, bool include_replay_buffer) const {
-  const Impl& s = *impl_;
   CheckpointWriter writer(path);
-  Manifest manifest = s.manifest();
-  manifest["replay_buffer"] = include_replay_buffer ? "included" : "omitted";
-  writer.add("manifest", format_manifest(manifest));
-  impl_->state().save(writer);  // (the list binds the state; saving only reads it)
-  if (include_replay_buffer) s.buffer.write_sections(writer);
-  writer.commit();
+  impl_->write_checkpoint(writer, include_replay_buffer);
+}
+
+std::string Sac::checkpoint_image(bool include_replay_buffer) const {
+  CheckpointWriter writer;
+  impl_->write_checkpoint(writer, include_replay_buffer);
+  return writer.image();
+}
+
+std::function<std::vector<double>(const std::vector<double>&)> Sac::deterministic_policy_copy()
+    const {
+  const Impl& s = *impl_;
+  std::vector<torch::Tensor> weights;
+  {
+    torch::NoGradGuard no_grad;
+    for (const torch::Tensor& p : s.actor.parameters().frozen()) weights.push_back(p.clone());
+  }
+  const int64_t obs_dim = s.dims.obs_dim, act_dim = s.dims.act_dim;
+  return [obs_dim, act_dim, weights](const std::vector<double>& observation) {
+    if (static_cast<int64_t>(observation.size()) != obs_dim) {
+      throw std::invalid_argument("Sac policy copy: observation has " +
+                                  std::to_string(observation.size()) + " values, expected " +
+                                  std::to_string(obs_dim));
+    }
+    torch::NoGradGuard no_grad;  // grad mode is per thread
+    torch::Tensor obs = torch::empty({1, obs_dim}, torch::kFloat32);
+    float* o = obs.data_ptr<float>();
+    for (size_t i = 0; i < observation.size(); ++i) o[i] = static_cast<float>(observation[i]);
+    const torch::Tensor a = TanhGaussianActor::deterministic(obs, weights, act_dim).contiguous();
+    const float* p = a.data_ptr<float>();
+    return std::vector<double>(p, p + a.numel());
+  };
 }
 
 void Sac::load_checkpoint(const std::string& path) {

@@ -23,7 +23,14 @@ struct SacBatch {
 class ActorQHook {
  public:
   virtual ~ActorQHook() = default;
-  // After the critic step, before the actor loss (e.g. QAvatar's mapping update, α).
+  // Work that shares nothing with SAC's critic step (QAvatar's mapping updates: their own
+  // parameters, optimiser, batches and generator; they read the actor, which the critic step
+  // does not change). Right after the critic step, or, on two or more compute threads when
+  // runs_beside_critic_step(), on a second thread while the critic steps; either way before
+  // after_critic_step and with the same result (also when the critic step is skipped).
+  virtual void beside_critic_step() {}
+  virtual bool runs_beside_critic_step() const { return false; }
+  // After the critic step (and beside_critic_step), before the actor loss (e.g. QAvatar's α).
   // May add entries to `metrics`.
   virtual void after_critic_step(const SacBatch& batch, Metrics& metrics) {
     (void)batch;

@@ -8,7 +8,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
+#include <optional>
 
+#include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/io/atomic_file.hpp"
 #include "qavatar_core/io/checkpoint.hpp"
 #include "qavatar_core/io/progress_log.hpp"
@@ -63,6 +66,8 @@ const qavatar_msgs::ConfigTable<TrainerConfig>& trainer_table() {
           .range("log_interval", &C::log_interval, 1, 1e9, "steps between progress.csv rows")
           .range("checkpoint_interval", &C::checkpoint_interval, 0, 1e9,
                  "steps between checkpoints (0: only at the end)")
+          .flag("concurrent_evaluation", &C::concurrent_evaluation,
+                "evaluate on a second thread while training goes on (same results)")
           .flag("checkpoint_replay_buffer", &C::checkpoint_replay_buffer,
                 "store the replay buffer in checkpoints (needed for exact resume)")
           .range("keep_checkpoints", &C::keep_checkpoints, 1, 1000,
@@ -73,6 +78,17 @@ const qavatar_msgs::ConfigTable<TrainerConfig>& trainer_table() {
 }  // namespace
 
 void validate(const TrainerConfig& c) { trainer_table().validate(c); }
+
+struct Trainer::Background {
+  bool checkpoints = false;   // save_checkpoint() hands the files to `writing`
+  std::future<void> writing;  // the checkpoint being written
+  std::future<EvaluationResult> evaluation;
+  int64_t evaluation_step = 0;
+  // While it runs the evaluation has a core of its own: the BLAS stays at one thread (two
+  // BLAS threads beside it made SAC 6 % slower than one thread, measured end to end).
+  std::optional<BlasThreadsScope> evaluation_core;
+  std::deque<std::map<std::string, double>> rows;  // held until the evaluation is in
+};
 
 void declare_trainer_parameters(qavatar_msgs::Parameters& p, const std::string& prefix) {
   trainer_table().declare(p, prefix);
@@ -89,7 +105,8 @@ Trainer::Trainer(const TrainerConfig& config, Sac& agent, Env& train_env, Env& e
       agent_(agent),
       train_env_(&train_env),
       eval_env_(&eval_env),
-      run_dir_(std::move(run_dir)) {
+      run_dir_(std::move(run_dir)),
+      background_(std::make_unique<Background>()) {
   fs::create_directories(checkpoint_dir());
   fs::create_directories(run_dir_ + "/best");
 }
@@ -99,7 +116,8 @@ Trainer::Trainer(const TrainerConfig& config, Sac& agent, std::string run_dir)
       agent_(agent),
       train_env_(nullptr),
       eval_env_(nullptr),
-      run_dir_(std::move(run_dir)) {
+      run_dir_(std::move(run_dir)),
+      background_(std::make_unique<Background>()) {
   fs::create_directories(checkpoint_dir());
   fs::create_directories(run_dir_ + "/best");
 }
@@ -198,16 +216,39 @@ void Trainer::load_legacy_loop_state(const CheckpointReader& state, int64_t* ste
 }
 
 void Trainer::save_checkpoint() {
+  wait_for_evaluation();  // the loop state includes every evaluation due so far
   const int64_t steps = agent_.env_steps();
   const std::string name = checkpoint_name(steps);
-  const std::string base = checkpoint_dir() + "/" + name;
-  agent_.save_checkpoint(base + ".sac", config_.checkpoint_replay_buffer);
   int64_t saved_steps = steps;
-  CheckpointWriter state(base + ".state");
+  CheckpointWriter state;  // in memory: small
   state.add("manifest",
             format_manifest({{"kind", "trainer_state"}, {"steps", std::to_string(steps)}}));
   loop_state(&saved_steps).save(state);
   state.commit();
+  Background& b = *background_;
+  if (b.writing.valid()) b.writing.get();  // one write at a time; its error surfaces here
+  if (b.checkpoints) {
+    // Taken now (a copy of the agent and its buffer), written while training goes on.
+    b.writing =
+        std::async(std::launch::async,
+                   [this, name, agent = agent_.checkpoint_image(config_.checkpoint_replay_buffer),
+                    loop = state.image()] { write_checkpoint_files(name, &agent, loop); });
+  } else {
+    write_checkpoint_files(name, nullptr, state.image());
+  }
+}
+
+// The agent's file (from `agent_bytes`, or streamed from the agent when null), the loop
+// state's, then `latest`, then the old checkpoints go. Reads nothing that training changes.
+void Trainer::write_checkpoint_files(const std::string& name, const std::string* agent_bytes,
+                                     const std::string& state_bytes) {
+  const std::string base = checkpoint_dir() + "/" + name;
+  if (agent_bytes != nullptr) {
+    write_file_atomically(base + ".sac", *agent_bytes);
+  } else {
+    agent_.save_checkpoint(base + ".sac", config_.checkpoint_replay_buffer);
+  }
+  write_file_atomically(base + ".state", state_bytes);
   // Only now does `latest` move: a crash before this line leaves the previous one in force.
   write_file_atomically(checkpoint_dir() + "/latest", name + "\n");
   // Keep the newest keep_checkpoints (names sort by step: zero-padded).
@@ -234,35 +275,86 @@ void Trainer::evaluate_now() {
       static_cast<int>(config_.eval_episodes), config_.seed, evaluation_stream()));
 }
 
+void Trainer::start_evaluation() {
+  wait_for_evaluation();  // one at a time
+  Background& b = *background_;
+  b.evaluation_step = agent_.env_steps();
+  b.evaluation_core.emplace(1);
+  b.evaluation = std::async(
+      std::launch::async, [this, policy = agent_.deterministic_policy_copy(),
+                           best = best_eval_mean_, candidate = agent_.checkpoint_image(false),
+                           stream = evaluation_stream(), step = b.evaluation_step] {
+        EvaluationResult result = evaluate_policy(
+            *eval_env_, policy, static_cast<int>(config_.eval_episodes), config_.seed, stream);
+        if (result.mean_return() > best) {  // best/ as of the evaluation's step
+          write_file_atomically(run_dir_ + "/best/sac.ckpt", candidate);
+          write_best_eval_yaml(result, step);
+        }
+        return result;
+      });
+}
+
+void Trainer::complete_evaluation_if_done() {
+  Background& b = *background_;
+  if (b.evaluation.valid() &&
+      b.evaluation.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    wait_for_evaluation();
+  }
+}
+
+void Trainer::wait_for_evaluation() {
+  Background& b = *background_;
+  if (!b.evaluation.valid()) return;
+  const EvaluationResult result = b.evaluation.get();
+  b.evaluation_core.reset();
+  record_evaluation_at(result, b.evaluation_step);
+  // The rows held meanwhile, the first with the evaluation's columns, as a serial run has them.
+  while (!b.rows.empty()) {
+    std::map<std::string, double> row = std::move(b.rows.front());
+    b.rows.pop_front();
+    add_eval_columns(row);
+    log_->write(row);
+  }
+}
+
 void Trainer::record_evaluation(const EvaluationResult& result) {
+  const int64_t step = agent_.env_steps();
+  if (result.mean_return() > best_eval_mean_) {
+    agent_.save_checkpoint(run_dir_ + "/best/sac.ckpt", false);
+    write_best_eval_yaml(result, step);
+  }
+  record_evaluation_at(result, step);
+}
+
+void Trainer::record_evaluation_at(const EvaluationResult& result, int64_t step) {
   ++evaluations_;
   last_eval_ = result;
   eval_in_row_ = true;
   progress_.has_eval = true;
-  progress_.last_eval_step = agent_.env_steps();
+  progress_.last_eval_step = step;
   progress_.last_eval_mean = last_eval_.mean_return();
   progress_.last_eval_std = last_eval_.std_return();
-  if (last_eval_.mean_return() > best_eval_mean_) {
-    best_eval_mean_ = last_eval_.mean_return();
-    agent_.save_checkpoint(run_dir_ + "/best/sac.ckpt", false);
-    // The emitter quotes and escapes the env's names as YAML needs (they are free text).
-    YAML::Emitter yaml;
-    yaml.SetDoublePrecision(10);
-    // The env's names in-process; the learner node (no env) has them from the sims' spec.
-    const std::string& task = eval_env_ ? eval_env_->spec().task : agent_.dims().task;
-    const std::string& robot = eval_env_ ? eval_env_->spec().robot : agent_.dims().robot;
-    yaml << YAML::BeginMap << YAML::Key << "task" << YAML::Value << task << YAML::Key << "robot"
-         << YAML::Value << robot << YAML::Key << "steps" << YAML::Value << agent_.env_steps()
-         << YAML::Key << "eval_episodes" << YAML::Value << config_.eval_episodes << YAML::Key
-         << "eval_mean_return" << YAML::Value << last_eval_.mean_return() << YAML::Key
-         << "eval_std_return" << YAML::Value << last_eval_.std_return() << YAML::Key
-         << "eval_success_rate" << YAML::Value << last_eval_.success_rate() << YAML::EndMap;
-    write_file_atomically(run_dir_ + "/best/eval.yaml", std::string(yaml.c_str()) + "\n");
-  }
+  best_eval_mean_ = std::max(best_eval_mean_, last_eval_.mean_return());
   progress_.best_eval_mean = best_eval_mean_;
 }
 
-void Trainer::write_log_row() {
+void Trainer::write_best_eval_yaml(const EvaluationResult& result, int64_t step) const {
+  // The emitter quotes and escapes the env's names as YAML needs (they are free text).
+  YAML::Emitter yaml;
+  yaml.SetDoublePrecision(10);
+  // The env's names in-process; the learner node (no env) has them from the sims' spec.
+  const std::string& task = eval_env_ ? eval_env_->spec().task : agent_.dims().task;
+  const std::string& robot = eval_env_ ? eval_env_->spec().robot : agent_.dims().robot;
+  yaml << YAML::BeginMap << YAML::Key << "task" << YAML::Value << task << YAML::Key << "robot"
+       << YAML::Value << robot << YAML::Key << "steps" << YAML::Value << step << YAML::Key
+       << "eval_episodes" << YAML::Value << config_.eval_episodes << YAML::Key << "eval_mean_return"
+       << YAML::Value << result.mean_return() << YAML::Key << "eval_std_return" << YAML::Value
+       << result.std_return() << YAML::Key << "eval_success_rate" << YAML::Value
+       << result.success_rate() << YAML::EndMap;
+  write_file_atomically(run_dir_ + "/best/eval.yaml", std::string(yaml.c_str()) + "\n");
+}
+
+std::map<std::string, double> Trainer::log_row() {
   std::map<std::string, double> row;
   row["time/total_timesteps"] = static_cast<double>(agent_.env_steps());
   row["time/time_elapsed"] = elapsed_s_;
@@ -280,15 +372,6 @@ void Trainer::write_log_row() {
     row["rollout/ep_len_mean"] = len / n;
     row["rollout/success_rate"] = succ / n;
   }
-  if (eval_in_row_) {
-    row["eval/mean_reward"] = last_eval_.mean_return();
-    row["eval/std_reward"] = last_eval_.std_return();
-    double len = 0;
-    for (int l : last_eval_.lengths) len += l;
-    row["eval/mean_ep_length"] = last_eval_.lengths.empty() ? 0 : len / last_eval_.lengths.size();
-    row["eval/success_rate"] = last_eval_.success_rate();
-    eval_in_row_ = false;
-  }
   row["train/n_updates"] = static_cast<double>(agent_.n_updates());
   row["train/n_skipped"] = static_cast<double>(agent_.n_skipped());
   if (metric_count_ > 0) {
@@ -302,6 +385,28 @@ void Trainer::write_log_row() {
   }
   metric_sums_.clear();
   metric_count_ = 0;
+  return row;
+}
+
+// The last evaluation's columns go in the first row written after it.
+void Trainer::add_eval_columns(std::map<std::string, double>& row) {
+  if (!eval_in_row_) return;
+  row["eval/mean_reward"] = last_eval_.mean_return();
+  row["eval/std_reward"] = last_eval_.std_return();
+  double len = 0;
+  for (int l : last_eval_.lengths) len += l;
+  row["eval/mean_ep_length"] = last_eval_.lengths.empty() ? 0 : len / last_eval_.lengths.size();
+  row["eval/success_rate"] = last_eval_.success_rate();
+  eval_in_row_ = false;
+}
+
+void Trainer::write_log_row() {
+  std::map<std::string, double> row = log_row();
+  if (background_->evaluation.valid()) {  // its columns belong in this row: hold it
+    background_->rows.push_back(std::move(row));
+    return;
+  }
+  add_eval_columns(row);
   log_->write(row);
 }
 
@@ -369,6 +474,8 @@ bool Trainer::finish_step() {
 }
 
 void Trainer::end() {
+  wait_for_evaluation();
+  background_->checkpoints = false;  // the last one is written before end() returns
   save_checkpoint();
   if (agent_.env_steps() >= config_.total_steps) {
     fs::create_directories(run_dir_ + "/final");
@@ -381,6 +488,7 @@ void Trainer::run(const std::function<bool()>& stop,
                   double progress_period_s) {
   if (train_env_ == nullptr) throw std::logic_error("Trainer::run needs environments");
   begin();
+  background_->checkpoints = true;
   // An episode starts at the top of the loop, so a checkpoint taken at an episode boundary
   // resumes exactly where an uninterrupted run would continue.
   std::vector<double> obs;
@@ -410,8 +518,15 @@ void Trainer::run(const std::function<bool()>& stop,
     } else {
       obs = std::move(step.observation);
     }
-    if (record_step(metrics, done ? &episode : nullptr)) evaluate_now();
+    if (record_step(metrics, done ? &episode : nullptr)) {
+      if (config_.concurrent_evaluation) {
+        start_evaluation();
+      } else {
+        evaluate_now();
+      }
+    }
     finish_step();
+    complete_evaluation_if_done();
     const auto now = std::chrono::steady_clock::now();
     if (progress && std::chrono::duration<double>(now - last_report).count() >= progress_period_s) {
       progress(progress_);

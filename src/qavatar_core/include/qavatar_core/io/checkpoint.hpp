@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -38,6 +39,9 @@ class CheckpointWriter {
   // Opens `<path>.tmp.<pid>` next to `path`; nothing at `path` changes until commit(), and
   // destroying the writer without commit() removes the temp file.
   explicit CheckpointWriter(std::string path);
+  // In memory: the same bytes go to image() instead of a file, so that a checkpoint can be
+  // taken now and written later, off the thread that took it (write_file_atomically).
+  CheckpointWriter();
 
   void add(const std::string& name, const std::string& bytes) {
     add_pieces(name, {{bytes.data(), bytes.size()}});
@@ -45,12 +49,17 @@ class CheckpointWriter {
   // A section given as several pieces (avoids copying large arrays into one buffer).
   void add_pieces(const std::string& name,
                   const std::vector<std::pair<const void*, size_t>>& pieces);
-  // Writes the trailer, fsyncs, renames over `path`, fsyncs the directory.
+  // Writes the trailer, fsyncs, renames over `path`, fsyncs the directory (in memory: the
+  // trailer only).
   void commit();
+  // The whole file after commit() of an in-memory writer.
+  const std::string& image() const { return image_; }
 
  private:
   void write(const void* data, size_t bytes);
-  AtomicFile file_;
+  void put(const void* data, size_t bytes);
+  std::optional<AtomicFile> file_;
+  std::string image_;
   uint64_t length_ = 0;
   uint32_t crc_ = 0;
 };

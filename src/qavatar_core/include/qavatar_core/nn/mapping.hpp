@@ -53,6 +53,8 @@ class SourceDecoder {
   int64_t obs_dim() const { return obs_dim_; }
   int64_t act_dim() const { return act_dim_; }
   int64_t latent_dim() const { return obs_dim_ + act_dim_; }
+  // The widest coupling network of its flows (their matmuls' size).
+  int64_t flow_width() const;
 
  private:
   SourceDecoder() = default;

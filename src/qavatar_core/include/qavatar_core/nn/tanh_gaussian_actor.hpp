@@ -45,8 +45,16 @@ class TanhGaussianActor {
   std::pair<torch::Tensor, torch::Tensor> distribution(const torch::Tensor& obs) const;
   // Reparameterised sample a = tanh(mean + std * eps), eps ~ N(0, I) from `generator`.
   ActorSample sample(const torch::Tensor& obs, torch::Generator& generator) const;
+  // The same with eps drawn beforehand by noise(rows, generator): the generator's draws in
+  // order on one thread, the samples on others, the same values as sample(obs, generator).
+  ActorSample sample(const torch::Tensor& obs, const torch::Tensor& eps) const;
+  torch::Tensor noise(int64_t rows, torch::Generator& generator) const;
   // tanh(mean): the deterministic (evaluation) action. [batch, act_dim] float32.
   torch::Tensor deterministic(const torch::Tensor& obs) const;
+  // The same for an actor's network weights (e.g. a copy taken earlier): an evaluation on
+  // another thread then acts exactly as the actor did when the copy was taken.
+  static torch::Tensor deterministic(const torch::Tensor& obs,
+                                     const std::vector<torch::Tensor>& weights, int64_t act_dim);
 
   int64_t obs_dim() const { return obs_dim_; }
   int64_t act_dim() const { return act_dim_; }

@@ -12,6 +12,7 @@
 //   for each step: a = sac.act(obs); r = env.step(a); sac.observe({obs, a, r.reward,
 //     r.observation, r.terminated, r.truncated}); metrics = sac.update(); obs = ...
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -44,6 +45,9 @@ class Sac {
   // Action in [-1, 1]^act_dim for one observation [obs_dim]. deterministic: tanh(mean)
   // (evaluation). Otherwise a sample; uniform random while env_steps() < learning_starts.
   std::vector<double> act(const std::vector<double>& observation, bool deterministic = false);
+  // act(observation, true) of the actor as it is now, on a copy of its weights: it may run on
+  // another thread while this agent trains on (each call allocates its own tensors).
+  std::function<std::vector<double>(const std::vector<double>&)> deterministic_policy_copy() const;
   // Stores a transition and counts an env step.
   void observe(const Transition& transition);
   // One update round when due (SB3: env_steps() > learning_starts and on train_freq): runs
@@ -57,6 +61,9 @@ class Sac {
 
   // Everything needed to resume exactly; the replay buffer only when asked (it can be GBs).
   void save_checkpoint(const std::string& path, bool include_replay_buffer) const;
+  // The same checkpoint as the bytes of its file, taken now, to be written later (on another
+  // thread) with write_file_atomically.
+  std::string checkpoint_image(bool include_replay_buffer) const;
   // Restores a checkpoint of the same dims, hidden sizes and gamma (else ConfigError naming
   // both sides); the replay buffer too when the file has one. A corrupt file -> CheckpointError
   // and this object is unchanged.

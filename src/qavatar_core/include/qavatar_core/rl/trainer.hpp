@@ -46,6 +46,10 @@ struct TrainerConfig {
   bool checkpoint_replay_buffer = true;  // exact resume needs it; costs disk
   int64_t keep_checkpoints = 2;          // older ones are deleted
   uint64_t seed = 0;                     // env episode seeds; the agent has its own
+  // run(): evaluate on another thread, on a copy of the actor taken at the evaluation's step,
+  // while training goes on (the same episodes and results, in the same progress.csv row and
+  // best/ as a serial evaluation); false evaluates on the training thread.
+  bool concurrent_evaluation = true;
   // Further keys of the agent's update metrics (e.g. QAvatar's alpha) logged as train/<key>
   // columns and reported in TrainingProgress::metrics. Not a parameter: set by the caller.
   std::vector<std::string> extra_metrics = {};
@@ -132,7 +136,18 @@ class Trainer {
 
  private:
   void evaluate_now();
+  // run()'s concurrent evaluation: started at the step it is due, completed (its result
+  // recorded as of that step) when it has finished, or at once by wait_for_evaluation().
+  void start_evaluation();
+  void complete_evaluation_if_done();
+  void wait_for_evaluation();
+  void record_evaluation_at(const EvaluationResult& result, int64_t step);
+  void write_best_eval_yaml(const EvaluationResult& result, int64_t step) const;
+  std::map<std::string, double> log_row();
+  void add_eval_columns(std::map<std::string, double>& row);
   void write_log_row();
+  void write_checkpoint_files(const std::string& name, const std::string* agent_bytes,
+                              const std::string& state_bytes);
   // The checkpointed loop state as one list; `steps` is the loop's step count (checked against
   // the agent's on resume).
   StateList loop_state(int64_t* steps);
@@ -162,6 +177,10 @@ class Trainer {
   bool eval_in_row_ = false;
   EvaluationResult last_eval_;
   TrainingProgress progress_;
+
+  // off the training thread (run() only): one evaluation and one checkpoint write at a time
+  struct Background;
+  std::unique_ptr<Background> background_;
 
   // rates (this process)
   std::chrono::steady_clock::time_point start_, window_start_;

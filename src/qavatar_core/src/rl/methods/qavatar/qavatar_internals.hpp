@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "qavatar_core/blas_backend.hpp"
 #include "qavatar_core/nn/mapping.hpp"
 #include "qavatar_core/rl/qavatar.hpp"
 #include "qavatar_msgs/errors.hpp"
@@ -111,6 +112,15 @@ class QAvatarHook : public ActorQHook {
     }
     const BatchLayout& l = target.replay_buffer().layout();
     mapping_batch_ = torch::empty({config_.mapping_batch_size, l.width()}, torch::kFloat32);
+    // With narrow flows (the `cpu` profile's 64) the matmuls are too small to split: measured
+    // on 2 cores, a step took 29.3 ms on one thread, 31.2 with the BLAS on two, 26.4 with the
+    // BLAS on one and the mapping updates beside the critic step. With the paper's 256-wide
+    // flows the BLAS on two threads pays (69.8 against 77.9 ms) and running beside does not.
+    int64_t width = 0;
+    for (Source& s : sources_) {
+      if (s.mapping) width = std::max(width, s.model.impl().decoder->flow_width());
+    }
+    beside_ = width > 0 && width < kWideFlow;
     adaptive_ = variant.alpha == qavatar_detail::AlphaRule::kAdaptive;
     if (variant.alpha == qavatar_detail::AlphaRule::kOne) set_fixed_alphas(1.0);
     if (variant.alpha == qavatar_detail::AlphaRule::kFixed) set_fixed_alphas(config_.fixed_alpha);
@@ -133,11 +143,16 @@ class QAvatarHook : public ActorQHook {
     return qavatar_detail::min_q(s.model.sac().critic(), to_source(s, obs, act, train));
   }
 
-  void after_critic_step(const SacBatch&, Metrics& metrics) override {
-    ++steps_;
+  bool runs_beside_critic_step() const override { return beside_; }
+
+  void beside_critic_step() override {
     for (Source& s : sources_) {
       if (s.mapping) update_mapping(s);
     }
+  }
+
+  void after_critic_step(const SacBatch&, Metrics& metrics) override {
+    ++steps_;
     if (steps_ % config_.alpha_interval == 0) estimate_alpha();
     report(metrics);
   }
@@ -197,6 +212,8 @@ class QAvatarHook : public ActorQHook {
   std::vector<Source>& sources() { return sources_; }
   // One α estimate now (benchmarks time it on its own).
   void estimate_alpha_now() { estimate_alpha(); }
+  // The generator of a' in the mapping and α targets (tests check where it stands).
+  torch::Generator& generator() { return generator_; }
 
  private:
   void set_fixed_alphas(double total) {
@@ -241,6 +258,35 @@ class QAvatarHook : public ActorQHook {
     s.mapping_loss = value;
   }
 
+  // One α chunk's sums: out[0] = Σ clamped TD errors of the target's critics, out[1 + i] the
+  // same with source i's Q_src∘m. `data` rows in BatchLayout, `eps` the chunk's a' noise.
+  // Reads only (the actor, critics, mappings, flows): several chunks may run at once.
+  void alpha_chunk_sums(const torch::Tensor& data, const torch::Tensor& eps, double* out) {
+    const BatchLayout& l = target_.replay_buffer().layout();
+    const torch::Tensor obs = data.narrow(1, l.obs_col(), l.obs_dim);
+    const torch::Tensor act = data.narrow(1, l.action_col(), l.act_dim);
+    const torch::Tensor reward = data.select(1, l.reward_col());
+    const torch::Tensor mask = data.select(1, l.mask_col());
+    const torch::Tensor next_obs = data.narrow(1, l.next_obs_col(), l.obs_dim);
+    const torch::Tensor next_act = target_.actor().sample(next_obs, eps).action;
+    const TwinCritic& critic = target_.critic();
+    const torch::Tensor td =
+        (qavatar_detail::min_q(critic, data.narrow(1, l.obs_col(), l.obs_dim + l.act_dim)) -
+         (reward +
+          gamma_ * mask * qavatar_detail::min_q(critic, torch::cat({next_obs, next_act}, 1))))
+            .abs()
+            .clamp(qavatar_detail::kErrorMin, qavatar_detail::kErrorMax);
+    out[0] = td.sum().item<double>();
+    for (size_t i = 0; i < sources_.size(); ++i) {
+      Source& s = sources_[i];  // q_source with train = false only reads it
+      const torch::Tensor cd = (q_source(s, obs, act, false) -
+                                (reward + gamma_ * mask * q_source(s, next_obs, next_act, false)))
+                                   .abs()
+                                   .clamp(qavatar_detail::kErrorMin, qavatar_detail::kErrorMax);
+      out[1 + i] = cd.sum().item<double>();
+    }
+  }
+
   // ε_td = mean |min Q_tar(s, a) - (r + γ(1 - d) min Q_tar(s', a'))| with the online critics,
   // ε_cd the same with Q_src∘m, per-sample errors clamped; over the whole replay buffer, or
   // alpha_samples transitions drawn without replacement from it.
@@ -259,40 +305,45 @@ class QAvatarHook : public ActorQHook {
       }
       rows.resize(static_cast<size_t>(n));
     }
+    // The chunks' a' noise drawn here in order, the chunks shared among the process's compute
+    // threads, their sums added in chunk order: the same doubles on any number of threads.
+    const int64_t chunks = (n + config_.alpha_chunk - 1) / config_.alpha_chunk;
+    std::vector<torch::Tensor> noise;
+    for (int64_t c = 0; c < chunks; ++c) {
+      noise.push_back(target_.actor().noise(
+          std::min(config_.alpha_chunk, n - c * config_.alpha_chunk), generator_));
+    }
+    const size_t columns = 1 + sources_.size();  // ε_td's sum, then each source's ε_cd sum
+    std::vector<double> sums(static_cast<size_t>(chunks) * columns, 0.0);
+    std::vector<uint8_t> copied(static_cast<size_t>(chunks), 1);
+    const int parts = static_cast<int>(std::min<int64_t>(compute_threads(), chunks));
+    run_parts(parts, [&](int part) {
+      torch::NoGradGuard no_grad_here;  // grad mode is per thread
+      for (int64_t c = part; c < chunks; c += parts) {
+        const int64_t begin = c * config_.alpha_chunk;
+        const int64_t count = noise[static_cast<size_t>(c)].size(0);
+        torch::Tensor data = torch::empty({count, l.width()}, torch::kFloat32);
+        const bool ok =
+            rows.empty() ? buffer.copy_rows(begin, count, data.data_ptr<float>())
+                         : buffer.copy_rows_at(rows.data() + begin, count, data.data_ptr<float>());
+        if (!ok) {
+          copied[static_cast<size_t>(c)] = 0;
+          continue;
+        }
+        alpha_chunk_sums(data, noise[static_cast<size_t>(c)],
+                         &sums[static_cast<size_t>(c) * columns]);
+      }
+    });
+    if (std::find(copied.begin(), copied.end(), 0) != copied.end()) {
+      ++alpha_skipped_;
+      return;
+    }
     double td_sum = 0.0;
     std::vector<double> cd_sum(sources_.size(), 0.0);
-    for (int64_t begin = 0; begin < n; begin += config_.alpha_chunk) {
-      const int64_t count = std::min(config_.alpha_chunk, n - begin);
-      torch::Tensor data = torch::empty({count, l.width()}, torch::kFloat32);
-      const bool ok = rows.empty()
-                          ? buffer.copy_rows(begin, count, data.data_ptr<float>())
-                          : buffer.copy_rows_at(rows.data() + begin, count, data.data_ptr<float>());
-      if (!ok) {
-        ++alpha_skipped_;
-        return;
-      }
-      const torch::Tensor obs = data.narrow(1, l.obs_col(), l.obs_dim);
-      const torch::Tensor act = data.narrow(1, l.action_col(), l.act_dim);
-      const torch::Tensor reward = data.select(1, l.reward_col());
-      const torch::Tensor mask = data.select(1, l.mask_col());
-      const torch::Tensor next_obs = data.narrow(1, l.next_obs_col(), l.obs_dim);
-      const torch::Tensor next_act = target_.actor().sample(next_obs, generator_).action;
-      const TwinCritic& critic = target_.critic();
-      const torch::Tensor td =
-          (qavatar_detail::min_q(critic, data.narrow(1, l.obs_col(), l.obs_dim + l.act_dim)) -
-           (reward +
-            gamma_ * mask * qavatar_detail::min_q(critic, torch::cat({next_obs, next_act}, 1))))
-              .abs()
-              .clamp(qavatar_detail::kErrorMin, qavatar_detail::kErrorMax);
-      td_sum += td.sum().item<double>();
-      for (size_t i = 0; i < sources_.size(); ++i) {
-        Source& s = sources_[i];
-        const torch::Tensor cd = (q_source(s, obs, act, false) -
-                                  (reward + gamma_ * mask * q_source(s, next_obs, next_act, false)))
-                                     .abs()
-                                     .clamp(qavatar_detail::kErrorMin, qavatar_detail::kErrorMax);
-        cd_sum[i] += cd.sum().item<double>();
-      }
+    for (int64_t c = 0; c < chunks; ++c) {
+      const double* row = &sums[static_cast<size_t>(c) * columns];
+      td_sum += row[0];
+      for (size_t i = 0; i < sources_.size(); ++i) cd_sum[i] += row[1 + i];
     }
     const double eps_td = td_sum / static_cast<double>(n);
     std::vector<double> eps_cd(sources_.size());
@@ -337,6 +388,8 @@ class QAvatarHook : public ActorQHook {
 
   QAvatarConfig config_;
   bool adaptive_ = true;  // α re-estimated (qavatar, identity_mapping), else fixed
+  static constexpr int64_t kWideFlow = 256;  // flows this wide split their matmuls well
+  bool beside_ = false;                      // the mapping updates run beside the critic step
   Sac& target_;
   double gamma_;
   torch::Generator init_generator_;  // mapping initialisation
