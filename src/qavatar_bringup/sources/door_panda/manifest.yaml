@@ -102,24 +102,24 @@ flows:
     state:
       file: flow_paper_authors_state.ckpt
       dim: 46
-      epochs: 1753
+      epochs: 2162
       epochs_planned: 5000
       finished: false
       best_epoch: 14
-      val_nll: 42040.8
-      recall: 0.974
+      val_nll: 47682.7
+      recall: 0.97
       accuracy: 0
-      fit_seconds: 15334.5
+      fit_seconds: 23222.9
       skipped_steps: 0
     action:
       file: flow_paper_authors_action.ckpt
       dim: 8
-      epochs: 2232
+      epochs: 2757
       epochs_planned: 5000
       finished: false
       best_epoch: 4
-      val_nll: 7648.95
-      recall: 0.958667
-      accuracy: 0.6459
-      fit_seconds: 15338.1
+      val_nll: 6972.8
+      recall: 0.963667
+      accuracy: 0.6277
+      fit_seconds: 23234.2
       skipped_steps: 0
