@@ -210,9 +210,11 @@ TEST_F(HostileSimNode, SecondPublisherOnTheNamespaceIsCountedAndExclusiveRefuses
   const int domain = qm::testing::private_domain(5);
   auto first = start_sim(domain, {"mode:=realtime"});
   ASSERT_EQ(first->read_until("sim_node ready"), "sim_node ready");
-  // A second sim on the same namespace: with exclusive:=true it refuses (exit 1).
+  // A second sim on the same namespace: with exclusive:=true it refuses (exit 1). Under ASan
+  // beside two niced flow fits and the suite's other tests it once took over 30 s to start and
+  // refuse (8 s when the machine was idle): the wait is only a bound.
   auto second = start_sim(domain, {"mode:=realtime", "exclusive:=true"});
-  EXPECT_EQ(second->wait(30s), 1);
+  EXPECT_EQ(second->wait(90s), 1);
   // Without it, it runs, and the first one counts it.
   auto third = start_sim(domain, {"mode:=realtime"});
   ASSERT_EQ(third->read_until("sim_node ready"), "sim_node ready");
