@@ -54,9 +54,10 @@ class BlasThreadsScope {
   int before_;  // -1: no BLAS control, nothing to restore
 };
 
-// Runs fn(0) ... fn(parts - 1), part 0 on the calling thread and the others on their own
-// threads, with the BLAS at one thread meanwhile (each part is one core's work); rethrows the
-// first exception after all have finished. `parts` <= 1 runs fn(0) here.
+// Runs fn(0) ... fn(parts - 1), part 0 on the calling thread and the others on worker threads
+// kept for the process (made on first use), with the BLAS at one thread meanwhile (each part
+// is one core's work); rethrows the first exception after all have finished. `parts` <= 1
+// runs fn(0) here. One caller at a time (others wait).
 void run_parts(int parts, const std::function<void(int)>& fn);
 
 // Makes glibc malloc keep freed memory instead of returning it to the kernel (raises
