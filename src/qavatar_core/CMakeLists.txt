@@ -55,8 +55,16 @@ target_include_directories(qavatar_core_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(qavatar_core_core PUBLIC qavatar_core_env torch Eigen3::Eigen qavatar_msgs::base
   PRIVATE ${CMAKE_DL_LIBS} ZLIB::ZLIB)
 target_compile_options(qavatar_core_core PRIVATE ${QAVATAR_WARNINGS})
-# LibTorch's headers dominate compile time; parse them once per target.
+# LibTorch's headers dominate compile time: the sources that include them share one PCH
+# (measured here: parsing torch/torch.h 12 s per translation unit, loading its 570 MB PCH 5 s);
+# the sources that do not include them skip it (1-3 s each instead of 7-13 s).
 target_precompile_headers(qavatar_core_core PRIVATE <torch/torch.h>)
+set_source_files_properties(
+  src/io/checkpoint.cpp src/io/progress_log.cpp src/io/run_directory.cpp
+  src/rl/replay_buffer.cpp src/rl/sac_config.cpp src/rl/qavatar_config.cpp
+  src/rl/methods/registry.cpp src/rl/methods/sac/sac_method.cpp src/rl/source_manifest.cpp
+  src/rl/evaluation.cpp src/rl/progress_line.cpp src/rl/training_run.cpp
+  PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 set_target_properties(qavatar_core_core PROPERTIES EXPORT_NAME core)
 add_library(qavatar_core::core ALIAS qavatar_core_core)
 
@@ -99,14 +107,14 @@ add_executable(weights_node nodes/weights_node.cpp)
 target_link_libraries(weights_node PRIVATE qavatar_core_core qavatar_msgs::runtime)
 target_compile_options(weights_node PRIVATE ${QAVATAR_WARNINGS})
 install(TARGETS policy_node learner_node weights_node DESTINATION lib/${PROJECT_NAME})
-# Reusing the library's PCH needs the library's code model (-fPIC, not -fPIE).
+# Reusing the library's PCH needs the library's code model (-fPIC, not -fPIE). Only for the
+# programs whose sources include LibTorch's headers (see the PCH above).
 function(qavatar_core_reuse_pch target)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE OFF)
   target_compile_options(${target} PRIVATE -fPIC)
   target_precompile_headers(${target} REUSE_FROM qavatar_core_core)
 endfunction()
 qavatar_core_reuse_pch(learner_node)
-qavatar_core_reuse_pch(weights_node)
 
 # --- benchmarks: `qavatar bench policy_roundtrip | sac_update | qavatar_update | inference` ---
 # Off in builds that only test (scripts/sanitize): four more LibTorch programs to compile.
@@ -169,14 +177,16 @@ if(BUILD_TESTING)
                         qavatar_msgs::runtime GTest::gtest_main)
   target_include_directories(test_inference PRIVATE nodes)
   target_compile_options(test_inference PRIVATE ${QAVATAR_WARNINGS})
-  qavatar_core_reuse_pch(test_inference)
   add_test(NAME test_inference COMMAND test_inference --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_inference.gtest.xml)
-  foreach(t test_nn test_replay_buffer test_sac test_checkpoint test_trainer test_flow test_training_run)
+  set(core_torch_tests test_nn test_sac test_checkpoint test_flow)
+  foreach(t ${core_torch_tests} test_replay_buffer test_trainer test_training_run)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE qavatar_core_core GTest::gtest_main)
     target_include_directories(${t} PRIVATE src)  # the private headers they look inside
     target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})
-    qavatar_core_reuse_pch(${t})
+    if(t IN_LIST core_torch_tests)
+      qavatar_core_reuse_pch(${t})
+    endif()
     add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
     set_tests_properties(${t} PROPERTIES TIMEOUT 300)
   endforeach()
