@@ -56,9 +56,10 @@ target_link_libraries(qavatar_core_core PUBLIC qavatar_core_env torch Eigen3::Ei
   PRIVATE ${CMAKE_DL_LIBS} ZLIB::ZLIB)
 target_compile_options(qavatar_core_core PRIVATE ${QAVATAR_WARNINGS})
 # LibTorch's headers dominate compile time: the sources that include them share one PCH
-# (measured here: parsing torch/torch.h 12 s per translation unit, loading its 570 MB PCH 5 s);
+# (measured here: parsing them takes 9 s per translation unit, loading their 420 MB PCH 3 s);
 # the sources that do not include them skip it (1-3 s each instead of 7-13 s).
-target_precompile_headers(qavatar_core_core PRIVATE <torch/torch.h>)
+target_precompile_headers(qavatar_core_core PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/include/qavatar_core/nn/torch_api.hpp)
 set_source_files_properties(
   src/io/checkpoint.cpp src/io/progress_log.cpp src/io/run_directory.cpp
   src/rl/replay_buffer.cpp src/rl/sac_config.cpp src/rl/qavatar_config.cpp

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include <torch/torch.h>
 #include <nlohmann/json.hpp>
+#include "qavatar_core/nn/torch_api.hpp"
 
 #include "qavatar_core/blas_backend.hpp"
 

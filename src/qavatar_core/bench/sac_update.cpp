@@ -23,7 +23,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <torch/torch.h>
+#include <torch/nn/modules/activation.h>  // the plain LibTorch reference path's modules
+#include <torch/nn/modules/container/sequential.h>
 
 #include "bench_support.hpp"
 #include "qavatar_core/blas_backend.hpp"

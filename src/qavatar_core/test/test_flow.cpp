@@ -1,8 +1,8 @@
 // RealNVP flow, its prior and fit, the mapping network and the source decoder.
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 #include <unistd.h>
+#include "qavatar_core/nn/torch_api.hpp"
 
 #include <cmath>
 #include <filesystem>

@@ -2,8 +2,8 @@
 // the same task with permuted and scaled dimensions as the target; a source trained on the
 // negated reward as a useless (adversarial) source.
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 #include <unistd.h>
+#include "qavatar_core/nn/torch_api.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,7 +1,7 @@
 #pragma once
 
 // Torch-level pieces of SAC for algorithms built on it (QAvatar's hybrid critic).
-#include <torch/torch.h>
+#include "qavatar_core/nn/torch_api.hpp"
 
 #include "qavatar_core/io/state_list.hpp"
 #include "qavatar_core/nn/tanh_gaussian_actor.hpp"

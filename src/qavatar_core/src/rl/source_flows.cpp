@@ -3,7 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <ATen/CPUGeneratorImpl.h>
-#include <torch/torch.h>
+#include "qavatar_core/nn/torch_api.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include <torch/torch.h>
+#include "qavatar_core/nn/torch_api.hpp"
 
 #include "qavatar_core/io/checkpoint.hpp"
 

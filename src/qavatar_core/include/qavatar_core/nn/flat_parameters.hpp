@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include <torch/torch.h>
+#include "qavatar_core/nn/torch_api.hpp"
 
 #include "qavatar_core/io/state_list.hpp"
 

@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include <torch/torch.h>
+#include "qavatar_core/nn/torch_api.hpp"
 
 #include "qavatar_core/nn/flat_parameters.hpp"
 
