@@ -102,24 +102,24 @@ flows:
     state:
       file: flow_paper_authors_state.ckpt
       dim: 46
-      epochs: 2162
+      epochs: 2791
       epochs_planned: 5000
       finished: false
       best_epoch: 14
-      val_nll: 47682.7
-      recall: 0.97
+      val_nll: 50769.5
+      recall: 0.966
       accuracy: 0
-      fit_seconds: 23222.9
+      fit_seconds: 32031.5
       skipped_steps: 0
     action:
       file: flow_paper_authors_action.ckpt
       dim: 8
-      epochs: 2757
+      epochs: 3558
       epochs_planned: 5000
       finished: false
       best_epoch: 4
-      val_nll: 6972.8
-      recall: 0.963667
-      accuracy: 0.6277
-      fit_seconds: 23234.2
+      val_nll: 12380.4
+      recall: 0.958333
+      accuracy: 0.6074
+      fit_seconds: 32043.2
       skipped_steps: 0
