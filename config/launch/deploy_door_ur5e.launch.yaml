@@ -11,6 +11,7 @@ launch:
     exec: sim_node
     name: sim
     namespace: ur5e
+    enclave: /ur5e/sim   # DDS-Security when ROS_SECURITY_ENABLE=true (docs/security.md)
     required: true
     param:
     - from: $(dirname)/../graph_door_ur5e.yaml
@@ -22,11 +23,13 @@ launch:
     exec: policy_node
     name: policy
     namespace: ur5e
+    enclave: /ur5e/policy
     param:
     - {name: mode, value: deploy}
 - node:
     pkg: qavatar_core
     exec: weights_node
     name: weights
+    enclave: /weights
     param:
     - {name: policy, value: $(var policy)}

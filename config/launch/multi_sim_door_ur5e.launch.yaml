@@ -11,6 +11,7 @@ launch:
     exec: sim_node
     name: sim_0
     namespace: ur5e_0
+    enclave: /ur5e_0/sim   # DDS-Security when ROS_SECURITY_ENABLE=true (docs/security.md)
     respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
     respawn_delay: 2
     param:
@@ -23,6 +24,7 @@ launch:
     exec: policy_node
     name: policy_0
     namespace: ur5e_0
+    enclave: /ur5e_0/policy
     respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
     respawn_delay: 2
     param:
@@ -32,6 +34,7 @@ launch:
     exec: sim_node
     name: sim_1
     namespace: ur5e_1
+    enclave: /ur5e_1/sim
     respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
     respawn_delay: 2
     param:
@@ -44,6 +47,7 @@ launch:
     exec: policy_node
     name: policy_1
     namespace: ur5e_1
+    enclave: /ur5e_1/policy
     respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
     respawn_delay: 2
     param:
@@ -53,6 +57,7 @@ launch:
     exec: sim_node
     name: eval_sim
     namespace: ur5e_eval
+    enclave: /ur5e_eval/sim
     respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
     respawn_delay: 2
     param:
@@ -65,6 +70,7 @@ launch:
     exec: policy_node
     name: eval_policy
     namespace: ur5e_eval
+    enclave: /ur5e_eval/policy
     respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
     respawn_delay: 2
     param:
@@ -73,6 +79,7 @@ launch:
     pkg: qavatar_core
     exec: learner_node
     name: learner
+    enclave: /learner
     # Restarted when it fails (kill -9, a crash): it resumes from its newest checkpoint and the
     # sims, which keep what no checkpoint holds, re-send it. Its clean end ends the launch.
     required: true

@@ -15,6 +15,7 @@ launch:
     exec: sim_node
     name: sim
     namespace: ur5e
+    enclave: /ur5e/sim   # DDS-Security when ROS_SECURITY_ENABLE=true (docs/security.md)
     respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
     respawn_delay: 2
     param:
@@ -26,6 +27,7 @@ launch:
     exec: policy_node
     name: policy
     namespace: ur5e
+    enclave: /ur5e/policy
     respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
     respawn_delay: 2
     param:
@@ -36,6 +38,7 @@ launch:
     exec: sim_node
     name: eval_sim
     namespace: ur5e_eval
+    enclave: /ur5e_eval/sim
     respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
     respawn_delay: 2
     param:
@@ -48,6 +51,7 @@ launch:
     exec: policy_node
     name: eval_policy
     namespace: ur5e_eval
+    enclave: /ur5e_eval/policy
     respawn: true   # e.g. after a Fast DDS deadlock (exit 3): qavatar_msgs/README.md
     respawn_delay: 2
     param:
@@ -56,6 +60,7 @@ launch:
     pkg: qavatar_core
     exec: learner_node
     name: learner
+    enclave: /learner
     # Restarted when it fails (kill -9, a crash): it resumes from its newest checkpoint and the
     # sims, which keep what no checkpoint holds, re-send it. Its clean end ends the launch.
     required: true

@@ -10,6 +10,8 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL 3 REQUIRED)  # DDS-Security keystores and their checks (security/)
+find_package(tinyxml2 REQUIRED)   # sros2 policies and DDS-Security permissions documents
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 # --- message types: generated from msg/*.idl at build time, never committed --------------
@@ -122,6 +124,7 @@ add_library(qavatar_msgs_base
   src/errors.cpp
   src/logging.cpp
   src/parameters.cpp
+  src/security/process_enclave.cpp
   src/shutdown.cpp)
 target_include_directories(qavatar_msgs_base PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -130,12 +133,25 @@ target_link_libraries(qavatar_msgs_base PUBLIC yaml-cpp Threads::Threads)
 target_compile_options(qavatar_msgs_base PRIVATE ${QAVATAR_WARNINGS})
 set_target_properties(qavatar_msgs_base PROPERTIES EXPORT_NAME base)
 
+# --- security: sros2-layout keystores, policies, and the checks of a node's enclave (OpenSSL) -
+add_library(qavatar_msgs_security
+  src/security/enclave.cpp
+  src/security/files.cpp
+  src/security/keystore.cpp
+  src/security/openssl.cpp
+  src/security/policy.cpp)
+target_link_libraries(qavatar_msgs_security PUBLIC qavatar_msgs_base PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2)
+target_compile_options(qavatar_msgs_security PRIVATE ${QAVATAR_WARNINGS})
+set_target_properties(qavatar_msgs_security PROPERTIES EXPORT_NAME security)
+add_library(qavatar_msgs::security ALIAS qavatar_msgs_security)
+
 # --- node runtime: participant, typed pub/sub, QoS, topic names ----------------------------
 add_library(qavatar_msgs_runtime
   src/node.cpp
   src/qos.cpp
   src/wire.cpp)
-target_link_libraries(qavatar_msgs_runtime PUBLIC qavatar_msgs_base qavatar_msgs_types)
+target_link_libraries(qavatar_msgs_runtime PUBLIC qavatar_msgs_base qavatar_msgs_types
+                      PRIVATE qavatar_msgs_security)
 target_compile_options(qavatar_msgs_runtime PRIVATE ${QAVATAR_WARNINGS})
 # The QoS profiles every node loads (dds/qavatar_qos.xml; config/dds/ links to it).
 target_compile_definitions(qavatar_msgs_runtime PRIVATE
@@ -156,7 +172,7 @@ add_library(qavatar_msgs::types ALIAS qavatar_msgs_types)
 add_library(qavatar_msgs::runtime ALIAS qavatar_msgs_runtime)
 
 # --- verbs: `qavatar topic`, `qavatar node` (found by the dispatcher in lib/qavatar/verbs) ---
-foreach(verb topic node)
+foreach(verb topic node security)
   add_executable(qavatar_msgs_verb_${verb} verbs/${verb}.cpp)
   target_link_libraries(qavatar_msgs_verb_${verb} PRIVATE qavatar_msgs_introspection)
   target_compile_options(qavatar_msgs_verb_${verb} PRIVATE ${QAVATAR_WARNINGS})
@@ -164,6 +180,7 @@ foreach(verb topic node)
                         RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/verbs)
   install(TARGETS qavatar_msgs_verb_${verb} DESTINATION lib/qavatar/verbs)
 endforeach()
+target_link_libraries(qavatar_msgs_verb_security PRIVATE qavatar_msgs_security)
 
 # --- benchmark ------------------------------------------------------------------------------
 add_executable(bench_dds_roundtrip bench/dds_roundtrip.cpp)
@@ -204,7 +221,7 @@ install(FILES dds/qavatar_qos.xml DESTINATION share/qavatar_msgs/dds)
 install(TARGETS qavatar_msgs_base qavatar_msgs_testing EXPORT qavatar_msgs_baseTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
 install(DIRECTORY testing/ DESTINATION share/qavatar_msgs/testing)
-install(TARGETS qavatar_msgs_types qavatar_msgs_runtime qavatar_msgs_introspection
+install(TARGETS qavatar_msgs_types qavatar_msgs_security qavatar_msgs_runtime qavatar_msgs_introspection
         EXPORT qavatar_msgs_runtimeTargets
         LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
 install(TARGETS bench_dds_roundtrip DESTINATION lib/qavatar/bench)
@@ -237,6 +254,15 @@ if(BUILD_TESTING)
     add_test(NAME ${t} COMMAND ${t} --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
     set_tests_properties(${t} PROPERTIES TIMEOUT 120)
   endforeach()
+  add_executable(test_security test/test_security.cpp)
+  target_link_libraries(test_security PRIVATE qavatar_msgs_runtime qavatar_msgs_security
+                        qavatar_msgs_testing GTest::gtest_main)
+  target_compile_options(test_security PRIVATE ${QAVATAR_WARNINGS})
+  target_compile_definitions(test_security PRIVATE
+    QAVATAR_SHIPPED_POLICY="${CMAKE_CURRENT_SOURCE_DIR}/../../config/security/policy_ur5e.xml")
+  add_test(NAME test_security COMMAND test_security
+           --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_security.gtest.xml)
+  set_tests_properties(test_security PROPERTIES TIMEOUT 120)
   add_executable(test_topics test/test_topics.cpp)
   target_link_libraries(test_topics PRIVATE qavatar_msgs_runtime GTest::gtest_main)
   target_compile_options(test_topics PRIVATE ${QAVATAR_WARNINGS})

@@ -17,6 +17,8 @@
   <depend>libfastrtps-dev</depend>
   <depend>libfastcdr-dev</depend>
   <depend>libyaml-cpp-dev</depend>
+  <depend>libssl-dev</depend>       <!-- DDS-Security keystores and enclave checks -->
+  <depend>tinyxml2</depend>         <!-- sros2 policies, DDS-Security permissions -->
   <build_depend>nlohmann-json-dev</build_depend>  <!-- the benchmarks' JSON lines -->
   <test_depend>libgtest-dev</test_depend>
 

@@ -170,8 +170,8 @@ class Parser {
   NodeEntry parse_node(const YAML::Node& map, int line) const {
     if (!map.IsMap()) fail(line, "'node' must be a map {pkg: ..., exec: ..., ...}");
     check_keys(map,
-               {"pkg", "exec", "name", "namespace", "param", "args", "respawn", "respawn_delay",
-                "required", "output"},
+               {"pkg", "exec", "name", "namespace", "enclave", "param", "args", "respawn",
+                "respawn_delay", "required", "output"},
                "node");
     NodeEntry n;
     n.line = line;
@@ -194,6 +194,13 @@ class Parser {
       if (!ns.empty() && ns.front() == '/') ns.erase(0, 1);  // ROS 2 spelling; ours is relative
       if (ns.empty()) fail(line_of(map["namespace"]), "empty namespace");
       n.ns = ns;
+    }
+    if (map["enclave"]) {
+      n.enclave = scalar(map, "enclave");
+      if (n.enclave.empty() || n.enclave.front() != '/') {
+        fail(line_of(map["enclave"]),
+             "enclave '" + n.enclave + "' must start with / (e.g. /ur5e/sim)");
+      }
     }
     if (map["param"]) n.params = parse_params(map["param"]);
     if (map["args"]) {
@@ -417,6 +424,7 @@ std::vector<std::string> node_command(const NodeEntry& node, const std::string& 
     }
   }
   if (node.ns) argv.insert(argv.end(), {"-p", "namespace:=" + *node.ns});
+  if (!node.enclave.empty()) argv.insert(argv.end(), {"--enclave", node.enclave});
   argv.insert(argv.end(), node.args.begin(), node.args.end());
   return argv;
 }

@@ -9,6 +9,7 @@
 //       exec: sim_node
 //       name: sim                 # label of its output lines and reports (default: exec)
 //       namespace: ur5e           # passed as -p namespace:=ur5e (our nodes take it as a parameter)
+//       enclave: /ur5e/sim        # passed as --enclave /ur5e/sim (DDS-Security; docs/security.md)
 //       param:
 //       - from: $(find-pkg-share qavatar_sim)/config/sim.yaml    # --params-file F
 //       - {name: robot, value: $(var robot)}                      # -p robot:=ur5e
@@ -50,6 +51,7 @@ struct NodeEntry {
   std::string exec;
   std::string name;
   std::optional<std::string> ns;  // leading '/' removed
+  std::string enclave;            // DDS-Security enclave; empty: none given
   std::vector<NodeParameter> params;
   std::vector<std::string> args;
   bool respawn = false;
@@ -94,7 +96,7 @@ std::string find_executable(const std::string& pkg, const std::string& exec,
                             const std::vector<std::string>& prefixes);
 
 // The node's argv: executable, then --params-file/-p for each param in order, -p namespace:=NS,
-// then args.
+// --enclave E, then args.
 std::vector<std::string> node_command(const NodeEntry& node, const std::string& executable);
 
 // `words` joined for a shell, each quoted when it needs to be.

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "qavatar_msgs/text.hpp"
+
 namespace qavatar_bringup::report {
 
 struct PlotSeries {
@@ -45,7 +47,6 @@ struct PlotSpec {
 
 std::string render_svg(const PlotSpec& spec);
 
-// "&lt;" etc. for text inside HTML or SVG.
-std::string escape_xml(const std::string& text);
+using qavatar_msgs::escape_xml;  // for text inside HTML or SVG
 
 }  // namespace qavatar_bringup::report

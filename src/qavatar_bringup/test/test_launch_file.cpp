@@ -155,6 +155,19 @@ launch:
   EXPECT_EQ(parse(text, {{"ns", "x"}}).nodes[0].ns, "x");
 }
 
+TEST(LaunchFile, AnEnclaveIsPassedToTheNodeAsRos2Does) {
+  const auto d = parse(
+      "launch:\n- node: {pkg: qavatar_sim, exec: sim_node, namespace: ur5e, enclave: /ur5e/sim}\n");
+  EXPECT_EQ(d.nodes[0].enclave, "/ur5e/sim");
+  EXPECT_EQ(command(d.nodes[0]), (std::vector<std::string>{"/x/exe", "-p", "namespace:=ur5e",
+                                                           "--enclave", "/ur5e/sim"}));
+  EXPECT_TRUE(parse("launch:\n- node: {pkg: a, exec: b}\n").nodes[0].enclave.empty());
+  const std::string e =
+      error_of("launch:\n- node:\n    pkg: a\n    exec: b\n    enclave: ur5e/sim\n");
+  EXPECT_NE(e.find(":5:"), std::string::npos) << e;
+  EXPECT_NE(e.find("must start with /"), std::string::npos) << e;
+}
+
 TEST(LaunchFile, MissingRequiredArgIsAnErrorNamingIt) {
   const std::string text =
       "launch:\n- arg: {name: source, description: source model directory}\n"
@@ -206,7 +219,7 @@ launch:
 TEST(LaunchFile, UnknownKeysAreErrorsNamingKeyAndLine) {
   EXPECT_EQ(error_of("launch:\n- node:\n    pkg: p\n    exec: e\n    parm: []\n"),
             "/cfg/demo.launch.yaml:5: unknown key 'parm' in node (known: pkg, exec, name, "
-            "namespace, param, args, respawn, respawn_delay, required, output)");
+            "namespace, enclave, param, args, respawn, respawn_delay, required, output)");
   EXPECT_EQ(error_of("launch:\n- arg: {name: a, defualt: 1}\n"),
             "/cfg/demo.launch.yaml:2: unknown key 'defualt' in arg (known: name, default, "
             "description)");

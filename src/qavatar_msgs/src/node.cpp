@@ -26,6 +26,8 @@
 
 #include "qavatar_msgs/call_watchdog.hpp"
 #include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/security/enclave.hpp"
+#include "qavatar_msgs/security/process_enclave.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
@@ -180,6 +182,9 @@ class Discovery final : public fdds::DomainParticipantListener {
                                 rtps::ParticipantDiscoveryInfo&& info) override;
   void on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override;
   void on_subscriber_discovery(fdds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override;
+  // DDS-Security: Fast DDS says only that a remote participant was refused, and its GUID.
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                   rtps::ParticipantAuthenticationInfo&& info) override;
 
  private:
   NodeImpl* node_;
@@ -216,6 +221,14 @@ struct NodeImpl {
   std::map<rtps::GuidPrefix_t, std::string> remote_participants;  // prefix -> name
   std::map<std::string, int> local_writer_topics;  // DDS topic -> writers of this node
   Throttle foreign_writer_throttle{5.0};
+  // DDS-Security (NodeOptions::enclave): what the enclave's permissions grant, for naming a
+  // topic they refuse, and the peers that failed authentication.
+  bool secured = false;
+  std::string enclave;
+  std::string permissions_file;
+  security::Grant grant;
+  std::atomic<uint64_t> unauthorized_peers{0};
+  Throttle unauthorized_throttle{5.0};
   fdds::DomainParticipant* participant = nullptr;
   fdds::Publisher* publisher = nullptr;
   fdds::Subscriber* subscriber = nullptr;
@@ -359,6 +372,19 @@ void Discovery::on_participant_discovery(fdds::DomainParticipant*,
       }
       break;
     }
+  }
+}
+
+void Discovery::onParticipantAuthentication(fdds::DomainParticipant*,
+                                            rtps::ParticipantAuthenticationInfo&& info) {
+  if (info.status != rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+  const uint64_t n = ++node_->unauthorized_peers;
+  uint64_t suppressed = 0;
+  if (node_->unauthorized_throttle.allow(&suppressed)) {
+    node_->logger.warn("DDS-Security: participant ", prefix_text(info.guid.guidPrefix),
+                       " failed authentication (", n,
+                       " so far): no certificate of this keystore's identity CA, or refused "
+                       "by its permissions");
   }
 }
 
@@ -553,6 +579,48 @@ class DdsReader final : public Reader, public fdds::DataReaderListener {
 }  // namespace
 }  // namespace detail
 
+namespace {
+
+// DDS-Security from the environment (enclave.hpp), checked before the participant exists: with
+// Enforce a missing or invalid enclave is a ConfigError naming the file and the reason; with
+// Permissive the node warns and starts unsecured, as ROS 2 nodes do.
+void apply_security(detail::NodeImpl& node, const NodeOptions& options,
+                    fdds::DomainParticipantQos& qos) {
+  const std::string argument =
+      !options.enclave.empty() ? options.enclave : security::process_enclave();
+  const auto config = security::SecurityConfig::from_environment(argument);
+  if (!config.enabled) return;
+  try {
+    if (config.keystore.empty()) {
+      throw ConfigError("ROS_SECURITY_ENABLE=true, but ROS_SECURITY_KEYSTORE names no keystore");
+    }
+    const auto files = security::EnclaveFiles::in(config.keystore, config.enclave);
+    node.grant = security::check_enclave(files, config.enclave, node.domain_id, std::time(nullptr));
+    for (const auto& [name, value] : security::participant_properties(files)) {
+      qos.properties().properties().emplace_back(name, value);
+    }
+    node.secured = true;
+    node.enclave = config.enclave;
+    node.permissions_file = files.permissions;
+  } catch (const ConfigError& e) {
+    if (config.enforce) throw;
+    node.logger.warn(e.what(), "; ROS_SECURITY_STRATEGY is not Enforce: starting WITHOUT security");
+  }
+}
+
+// With security on, a topic the enclave's permissions refuse is named here, before Fast DDS
+// refuses it with a log line of its own.
+void check_permitted(const detail::NodeImpl& node, const std::string& ros_topic,
+                     const std::string& dds_topic, bool publish) {
+  if (!node.secured || node.grant.allows(node.domain_id, dds_topic, publish)) return;
+  throw ConfigError("node '" + node.name + "': enclave " + node.enclave + ": " +
+                    node.permissions_file + " does not allow " +
+                    (publish ? "publishing " : "subscribing to ") + ros_topic + " (" + dds_topic +
+                    "): topic not permitted");
+}
+
+}  // namespace
+
 Node::Node(const std::string& name, const NodeOptions& options)
     : impl_(std::make_shared<detail::NodeImpl>(name)) {
   // Fast DDS 2.9 can deadlock in a writer when a reader leaves (call_watchdog.hpp): nothing in
@@ -590,6 +658,7 @@ Node::Node(const std::string& name, const NodeOptions& options)
   } else if (transport != "builtin") {
     throw ConfigError("unknown DDS transport '" + transport + "' (known: udp, builtin)");
   }
+  apply_security(*impl_, options, qos);
   // Discovery callbacks only; data statuses stay with each reader's and writer's listener.
   impl_->participant = factory->create_participant(impl_->domain_id, qos, &impl_->discovery,
                                                    fdds::StatusMask::none());
@@ -610,6 +679,10 @@ Node::~Node() = default;
 const std::string& Node::name() const { return impl_->name; }
 int Node::domain_id() const { return impl_->domain_id; }
 const Logger& Node::logger() const { return impl_->logger; }
+
+SecurityStatus Node::security() const {
+  return {impl_->secured, impl_->enclave, impl_->unauthorized_peers.load()};
+}
 
 GraphSnapshot Node::graph() const {
   GraphSnapshot g;
@@ -663,6 +736,7 @@ std::unique_ptr<detail::Writer> Node::make_writer(const std::string& topic, cons
   std::string source;
   fdds::DataWriterQos wqos = writer_qos(*impl_, qos, &source);
   wqos.user_data().data_vec(detail::user_data_bytes(type.hash));
+  check_permitted(*impl_, topic, dds_topic_name(topic), /*publish=*/true);
   fdds::Topic* t = impl_->acquire_topic(topic, type.name, type.factory);
   auto writer = std::make_unique<detail::DdsWriter>(impl_, topic, t);
   fdds::DataWriter* w = impl_->publisher->create_datawriter(t, wqos, writer.get());
@@ -679,6 +753,7 @@ std::unique_ptr<detail::Reader> Node::make_reader(const std::string& topic, cons
   std::string source;
   fdds::DataReaderQos rqos = reader_qos(*impl_, qos, &source);
   rqos.user_data().data_vec(detail::user_data_bytes(type.hash));
+  check_permitted(*impl_, topic, dds_topic_name(topic), /*publish=*/false);
   fdds::Topic* t = impl_->acquire_topic(topic, type.name, type.factory);
   auto reader = std::make_unique<detail::DdsReader>(impl_, topic, t, type.hash,
                                                     type.accept_unannounced, std::move(on_sample));

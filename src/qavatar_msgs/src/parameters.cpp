@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/security/process_enclave.hpp"
 
 namespace qavatar_msgs {
 
@@ -179,7 +180,12 @@ std::string to_string(const ParameterValue& value) {
       value);
 }
 
-Parameters::Parameters(std::string node_name) : node_name_(std::move(node_name)) {}
+Parameters::Parameters(std::string node_name) : node_name_(std::move(node_name)) {
+  // Every node's, as in ROS 2 (--enclave, -p enclave:=): which keystore enclave its
+  // participant uses when ROS_SECURITY_ENABLE=true (docs/security.md).
+  declare("enclave", std::string(),
+          "DDS-Security enclave, e.g. /ur5e/sim (empty: /; ROS_SECURITY_ENCLAVE_OVERRIDE wins)");
+}
 
 void Parameters::declare(const std::string& name, ParameterValue default_value,
                          std::string description) {
@@ -361,20 +367,24 @@ bool Parameters::parse_command_line(int argc, const char* const* argv) {
       files.push_back(arg.substr(14));
     } else if (arg == "-p" || arg == "--param") {
       overrides.push_back(next(arg));
+    } else if (arg == "--enclave" || arg == "-e") {
+      overrides.push_back("enclave:=" + next(arg));
     } else {
       throw ConfigError("unknown argument '" + arg + "' (usage: " + node_name_ +
-                        " [--params-file F]... [-p name:=value]... [--help])");
+                        " [--params-file F]... [-p name:=value]... [--enclave E] [--help])");
     }
   }
   if (help) return true;
   for (const auto& f : files) load_file(f);
   for (const auto& o : overrides) set_override(o);
+  security::set_process_enclave(get<std::string>("enclave"));
   return false;
 }
 
 std::string Parameters::help() const {
   std::ostringstream out;
-  out << "usage: " << node_name_ << " [--params-file F]... [-p name:=value]... [--help]\n\n"
+  out << "usage: " << node_name_
+      << " [--params-file F]... [-p name:=value]... [--enclave E] [--help]\n\n"
       << "parameters (ROS 2 YAML: " << node_name_ << ": ros__parameters: {...}):\n";
   for (const auto& [name, e] : entries_) {
     out << "  " << name << " (" << type_name(e.value) << ", default " << to_string(e.value);

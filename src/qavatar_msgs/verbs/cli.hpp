@@ -8,12 +8,29 @@
 #include <string>
 
 #include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/node.hpp"
 
 namespace qavatar_msgs::verbs {
 
 // The CLI's own participant. Names starting with '_' are hidden from `qavatar node list`, as
 // ROS 2 hides its CLI's nodes.
 inline const char* const kCliNodeName = "_qavatar_cli";
+// Its options: with ROS_SECURITY_ENABLE=true, the read-only enclave of the shipped policy
+// (config/security/policy_ur5e.xml); ROS_SECURITY_ENCLAVE_OVERRIDE picks another.
+inline NodeOptions cli_node_options() {
+  NodeOptions o;
+  o.enclave = "/introspection";
+  return o;
+}
+
+// Whether the command line asks for help: -h or --help anywhere, or `help` as the subcommand.
+inline bool asks_for_help(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help" || (i == 1 && a == "help")) return true;
+  }
+  return false;
+}
 
 class ArgCursor {
  public:

@@ -37,7 +37,7 @@ int list(qm::verbs::ArgCursor& args) {
     }
   }
   qm::ShutdownSignal shutdown;
-  qm::Node node(qm::verbs::kCliNodeName);
+  qm::Node node(qm::verbs::kCliNodeName, qm::verbs::cli_node_options());
   if (shutdown.wait_for(std::chrono::duration<double>(wait_s))) return qm::kExitSuccess;
   for (const auto& name : qm::introspection::node_names(node.graph(), all)) {
     std::cout << name << "\n";
@@ -50,12 +50,9 @@ int list(qm::verbs::ArgCursor& args) {
 int main(int argc, char** argv) {
   return qm::guarded_main("qavatar node", [&] {
     const std::string sub = argc > 1 ? argv[1] : "";
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help" || (i == 1 && a == "help")) {
-        std::cout << kUsage;
-        return qm::kExitSuccess;
-      }
+    if (qm::verbs::asks_for_help(argc, argv)) {
+      std::cout << kUsage;
+      return qm::kExitSuccess;
     }
     qm::verbs::ArgCursor args(argc, argv, 2);
     if (sub == "list") return list(args);

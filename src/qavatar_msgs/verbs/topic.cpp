@@ -68,7 +68,7 @@ int list(ArgCursor& args, qm::ShutdownSignal& shutdown) {
       throw qm::verbs::unknown_argument("qavatar topic list", args.peek());
     }
   }
-  qm::Node node(kCliNodeName);
+  qm::Node node(kCliNodeName, qm::verbs::cli_node_options());
   if (!wait_discovery(shutdown, wait_s)) return qm::kExitSuccess;
   const auto topics = qi::summarize_topics(node.graph());
   auto type_text = [](const qi::TopicSummary& t) {
@@ -205,7 +205,7 @@ void resolve(qm::Node& node, qm::ShutdownSignal& shutdown, const char* verb, Top
 std::unique_ptr<qm::Node> listen_on(TopicTarget& target, const char* verb,
                                     qm::ShutdownSignal& shutdown) {
   check_topic(target, verb);
-  auto node = std::make_unique<qm::Node>(kCliNodeName);
+  auto node = std::make_unique<qm::Node>(kCliNodeName, qm::verbs::cli_node_options());
   resolve(*node, shutdown, verb, &target);
   if (target.type == nullptr) return nullptr;
   return node;

@@ -36,6 +36,16 @@ struct NodeOptions {
   // acknowledgements) running longer than this means Fast DDS deadlocked (call_watchdog.hpp):
   // the node logs it and exits with kExitDdsHung (3) so that a launcher respawns it. 0: never.
   double dds_call_timeout_s = 30.0;
+  // DDS-Security enclave (docs/security.md); empty: the process's (--enclave), else "/".
+  // Used only when ROS_SECURITY_ENABLE=true; ROS_SECURITY_ENCLAVE_OVERRIDE wins.
+  std::string enclave;
+};
+
+// This node's DDS-Security, as it started.
+struct SecurityStatus {
+  bool enabled = false;             // the participant authenticates, is access-controlled
+  std::string enclave;              // and encrypts, with this enclave's files
+  uint64_t unauthorized_peers = 0;  // remote participants that failed authentication
 };
 
 // What a subscription accepted and rejected, each drop class on its own (all since creation).
@@ -107,6 +117,7 @@ class Node {
   const Logger& logger() const;
   // The other participants and their endpoints as discovered so far.
   GraphSnapshot graph() const;
+  SecurityStatus security() const;
   // The QoS a writer / reader of this node created with `qos` gets (qos.hpp, EffectiveQos).
   EffectiveQos effective_writer_qos(const Qos& qos) const;
   EffectiveQos effective_reader_qos(const Qos& qos) const;

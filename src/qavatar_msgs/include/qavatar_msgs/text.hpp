@@ -18,4 +18,28 @@ inline std::vector<std::string> split_list(const std::string& list) {
   return out;
 }
 
+// "&lt;" etc. for text inside XML, HTML or SVG (attribute values in double quotes included).
+inline std::string escape_xml(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
 }  // namespace qavatar_msgs
