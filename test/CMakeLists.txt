@@ -123,12 +123,27 @@ if(BUILD_TESTING)
     set_tests_properties(test_ros2_control.${case} PROPERTIES TIMEOUT 90 RESOURCE_LOCK timing)
   endforeach()
 
+  # DDS-Security (docs/security.md): keystores made with `qavatar security`, the graph secured.
+  find_package(qavatar_msgs REQUIRED COMPONENTS runtime)
+  add_executable(test_security_graph security/test_security_graph.cpp)
+  target_link_libraries(test_security_graph PRIVATE qavatar_msgs::runtime qavatar_msgs::security
+                        qavatar_msgs::testing GTest::gtest_main)
+  target_compile_options(test_security_graph PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_definitions(test_security_graph PRIVATE QAVATAR_SIM_NODE="${QAVATAR_SIM_NODE}"
+    QAVATAR_POLICY_NODE="${QAVATAR_POLICY_NODE}" QAVATAR_LEARNER_NODE="${QAVATAR_LEARNER_NODE}"
+    QAVATAR_SHIPPED_POLICY="${CMAKE_CURRENT_SOURCE_DIR}/../config/security/policy_ur5e.xml")
+  add_test(NAME test_security_graph COMMAND test_security_graph
+           --gtest_output=xml:${results}/test_security_graph.gtest.xml)
+  # A graph run among them, and a capture of loopback: never beside another timing test.
+  set_tests_properties(test_security_graph PROPERTIES TIMEOUT 600 RESOURCE_LOCK timing)
+
   # `qavatar launch` (qavatar_bringup) on real processes, through the installed command line: a
   # test-only node (never installed; the test puts it in a throw-away prefix) and sim_node.
   # qavatar_bringup installs no CMake config, so colcon puts only its bin/ on PATH.
   find_program(QAVATAR_CLI qavatar REQUIRED)
   target_compile_definitions(test_graph PRIVATE QAVATAR_CLI="${QAVATAR_CLI}")
   target_compile_definitions(test_hostile_learner PRIVATE QAVATAR_CLI="${QAVATAR_CLI}")
+  target_compile_definitions(test_security_graph PRIVATE QAVATAR_CLI="${QAVATAR_CLI}")
   add_executable(launch_test_node launch/launch_test_node.cpp)
   target_compile_options(launch_test_node PRIVATE -Wall -Wextra -Wpedantic)
   add_executable(test_launcher launch/test_launcher.cpp)
