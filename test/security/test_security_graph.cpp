@@ -362,6 +362,11 @@ TEST(SecuredGraph, ObservationsOnTheWireAreEncrypted) {
       EXPECT_EQ(echo.wait(30s), 0);
     });
     EXPECT_EQ(echoed, 3u) << "the subscriber process did not receive the observations";
+    if (secure) {  // `qavatar node` on the secured domain, as /introspection
+      std::string nodes;
+      EXPECT_EQ(qavatar({"node", "list", "--wait", "3"}, domain, &nodes), 0) << nodes;
+      EXPECT_NE(nodes.find("wire_sim"), std::string::npos) << nodes;
+    }
     EXPECT_GT(bytes.size(), 10000u);
     return bytes.find(needle) != std::string::npos;
   };

@@ -109,7 +109,11 @@ int main(int argc, char** argv) {
   // <prefix>/lib/qavatar/bench/this -> <prefix>/lib/qavatar_core/policy_node
   const auto self = std::filesystem::read_symlink("/proc/self/exe");
   const std::string policy_node = (self.parent_path() / "../../qavatar_core/policy_node").string();
-  const int domain = qm::testing::private_domain(7);
+  // A private domain; with DDS-Security on, the caller's (its keystore's permissions name it).
+  const char* secured = std::getenv("ROS_SECURITY_ENABLE");
+  const int domain = secured != nullptr && std::string(secured) == "true"
+                         ? qm::domain_id_from_environment()
+                         : qm::testing::private_domain(7);
   qm::Node node("bench_policy_roundtrip", qm::NodeOptions{domain});
   auto weights = node.create_publisher<qm::msg::PolicyWeights>(
       qm::topics::name(qm::topics::Topic::kPolicyWeights),

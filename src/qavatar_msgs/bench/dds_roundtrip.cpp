@@ -300,9 +300,12 @@ int main(int argc, char** argv) {
         throw qm::ConfigError("unknown argument '" + a + "' (usage: dds_roundtrip [--count N])");
       }
     }
-    // A private domain, so other processes on the machine do not disturb the figures.
-    const std::string domain = std::to_string(100 + getpid() % 100);
-    setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
+    // A private domain, so other processes on the machine do not disturb the figures; with
+    // DDS-Security on, the caller's (its keystore's permissions name it; no outsider joins).
+    const char* secured = std::getenv("ROS_SECURITY_ENABLE");
+    if (secured == nullptr || std::string(secured) != "true") {
+      setenv("ROS_DOMAIN_ID", std::to_string(100 + getpid() % 100).c_str(), 1);
+    }
     // Interleave the two implementations so drifts in machine load hit both alike.
     std::vector<double> ours_us, plain_us;
     for (int round = 0; round < 2; ++round) {
