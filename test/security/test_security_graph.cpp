@@ -227,6 +227,34 @@ TEST(SecuredGraph, RefusedEnclavesStopTheNodeWithTheirReason) {
   }
 }
 
+// The command line's bad input: exit 2 and what is wrong (a policy's line, a name, a keystore).
+TEST(SecuredGraph, TheSecurityCommandsRefuseBadInputWithExit2) {
+  const std::string dir = temp_dir("secured_cli");
+  const int domain = qm::testing::private_domain();
+  const std::string ks = dir + "/keystore";
+  std::string out;
+  ASSERT_EQ(qavatar({"security", "create-keystore", ks}, domain, &out), 0) << out;
+  ASSERT_EQ(qavatar({"security", "create-enclave", ks, "/arm"}, domain, &out), 0) << out;
+  std::ofstream(dir + "/bad.xml") << "<policy>\n<enclaves>\n<enclave path=\"/arm\">\n"
+                                     "<profiles><profile><topics publish=\"YES\">\n";
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"security", "create-permission", ks, "/arm", dir + "/bad.xml"}, "bad.xml:"},
+      {{"security", "create-enclave", ks, "arm"}, "does not start with /"},
+      {{"security", "create-enclave", dir + "/nowhere", "/arm"}, "not a keystore"},
+      {{"security", "create-keystore", ks}, "a keystore is there already"},
+      {{"security", "create-enclave", ks, "/arm", "--days", "0"}, "--days"},
+      {{"security", "rotate", ks}, "unknown subcommand 'rotate'"},
+      {{"security", "list-enclaves"}, "takes 1 argument, not 0"}};
+  for (const auto& [args, text] : cases) {
+    EXPECT_EQ(qavatar(args, domain, &out), 2) << out;
+    EXPECT_NE(out.find(text), std::string::npos) << out;
+  }
+  EXPECT_EQ(qavatar({"security", "list-enclaves", ks}, domain, &out), 0);
+  EXPECT_EQ(out, "/arm\n");
+  EXPECT_EQ(qavatar({"security", "check-enclave", ks, "/arm"}, domain, &out), 0) << out;
+  EXPECT_NE(out.find("enclave /arm: valid (CN=/arm, until "), std::string::npos) << out;
+}
+
 // The participant properties of an enclave, for a plain Fast DDS participant (no qavatar
 // checks in between: what Fast DDS itself enforces).
 fdds::DomainParticipant* raw_participant(int domain, const std::string& keystore,

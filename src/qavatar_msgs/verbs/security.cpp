@@ -66,7 +66,8 @@ Positionals parse(qm::verbs::ArgCursor& args, size_t count, bool certificates,
   }
   if (p.values.size() != count) {
     throw qm::ConfigError("qavatar security " + verb + " takes " + std::to_string(count) +
-                          " arguments, not " + std::to_string(p.values.size()) + " (see --help)");
+                          (count == 1 ? " argument" : " arguments") + ", not " +
+                          std::to_string(p.values.size()) + " (see --help)");
   }
   return p;
 }

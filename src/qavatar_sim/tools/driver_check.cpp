@@ -259,7 +259,11 @@ class DriverCheck {
     const dc::Topics topics = dc::topics(o.interface, o.ns);
     state_topic_ = topics.state;
     command_topic_ = topics.command;
-    node_ = std::make_unique<qm::Node>("driver_check");
+    qm::NodeOptions options;
+    // With DDS-Security on: the shipped policy's enclave for checking this arm
+    // (config/security/policy_ur5e.xml); ROS_SECURITY_ENCLAVE_OVERRIDE picks another.
+    options.enclave = (o.ns.empty() ? "" : "/" + o.ns) + "/driver_check";
+    node_ = std::make_unique<qm::Node>("driver_check", options);
     if (o.interface == dc::Interface::kQavatar) {
       state_sub_ = node_->create_subscription<qm::msg::RobotState>(
           topics.state, qm::Qos::sensor_data(), [this](const qm::msg::RobotState& m) {
