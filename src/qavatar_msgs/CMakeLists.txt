@@ -259,7 +259,8 @@ if(BUILD_TESTING)
                         qavatar_msgs_testing GTest::gtest_main)
   target_compile_options(test_security PRIVATE ${QAVATAR_WARNINGS})
   target_compile_definitions(test_security PRIVATE
-    QAVATAR_SHIPPED_POLICY="${CMAKE_CURRENT_SOURCE_DIR}/../../config/security/policy_ur5e.xml")
+    QAVATAR_SHIPPED_POLICY="${CMAKE_CURRENT_SOURCE_DIR}/../../config/security/policy_ur5e.xml"
+    QAVATAR_SHIPPED_LAUNCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/launch")
   add_test(NAME test_security COMMAND test_security
            --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_security.gtest.xml)
   set_tests_properties(test_security PROPERTIES TIMEOUT 120)

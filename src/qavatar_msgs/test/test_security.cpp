@@ -196,6 +196,21 @@ TEST(Policy, TheShippedPolicyGivesEachNodeExactlyItsTopics) {
   const qs::Grant learner = qs::grant_from_policy(kPolicy, "/learner", 0);
   EXPECT_TRUE(learner.allows(0, "rt/qavatar/policy", true));
   EXPECT_FALSE(learner.allows(0, "rt/ur5e/action", true));
+  // Every enclave a shipped launch file gives a node is in the shipped policy.
+  size_t named = 0;
+  for (const auto& f : fs::directory_iterator(QAVATAR_SHIPPED_LAUNCH_DIR)) {
+    std::istringstream lines(read(f.path().string()));
+    for (std::string line; std::getline(lines, line);) {
+      const size_t at = line.find("enclave: ");
+      if (at == std::string::npos) continue;
+      std::string e = line.substr(at + 9);
+      e = e.substr(0, e.find_first_of(" #"));
+      ++named;
+      EXPECT_NE(std::find(enclaves.begin(), enclaves.end(), e), enclaves.end())
+          << f.path() << " names enclave " << e << ", which the policy lacks";
+    }
+  }
+  EXPECT_GE(named, 15u);
   const qs::Grant look = qs::grant_from_policy(kPolicy, "/introspection", 0);
   EXPECT_TRUE(look.allows(0, "rt/ur5e/observation", false));
   EXPECT_FALSE(look.allows(0, "rt/ur5e/action", true));  // reads everything, writes nothing
