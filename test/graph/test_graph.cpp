@@ -345,13 +345,13 @@ TEST(Graph, RestartedPolicyNodeGetsTheLatestWeightsAndBadInputIsCounted) {
                                                          actions.push_back(a);
                                                        });
   ASSERT_TRUE(weights->publish(small_weights(7)));  // once: never republished below
-  auto answered = [&](size_t n) {
+  auto answered = [&](size_t n, std::chrono::duration<double> timeout = 20s) {
     return eventually(
         [&] {
           std::lock_guard<std::mutex> lock(m);
           return actions.size() >= n;
         },
-        20s);
+        timeout);
   };
   for (int round = 0; round < 2; ++round) {  // start, kill -9, start again
     {
@@ -365,11 +365,12 @@ TEST(Graph, RestartedPolicyNodeGetsTheLatestWeightsAndBadInputIsCounted) {
     ASSERT_EQ(policy->read_until_containing("policy_node ready"), "policy_node ready");
     ASSERT_TRUE(obs->wait_for_matched(1, 20s));
     ASSERT_TRUE(sub->wait_for_matched(1, 20s));
-    // Deploy mode holds until weights arrive; the latched ones arrive without a republish.
+    // Deploy mode holds until weights arrive; the latched ones arrive without a republish. An
+    // observation taken before them is not answered: sent again every 0.5 s, as a sim does.
     bool got = false;
     for (int i = 0; i < 100 && !got; ++i) {
       obs->publish(observation(0, 0, {0.1f, 0.2f, 0.3f}));
-      got = answered(1) || got;
+      got = answered(1, 500ms) || got;
     }
     ASSERT_TRUE(got) << "round " << round;
     {

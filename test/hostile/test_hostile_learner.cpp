@@ -5,6 +5,7 @@
 // on timings (generous bounds on how long to wait).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <random>
 
 #include "../graph/graph_harness.hpp"
@@ -255,9 +256,13 @@ TEST(HostileLearner, ReadersThatNeverTakeOnEveryTopicStallNothing) {
 )";
   qm::Node watcher("watcher", qm::NodeOptions{domain});
   StatusWatch status(watcher);
+  // The deadlock, when it comes, is waited out for 10 s instead of 30 (every legitimate DDS
+  // call of the nodes is bounded by 2 s): the graph's nodes inherit this.
+  setenv("QAVATAR_DDS_CALL_TIMEOUT_S", "10", 1);
   Child launch(QAVATAR_CLI,
                {"launch", dir + "/graph.launch.yaml", "out:=" + dir + "/run", "--grace", "5"},
                domain, /*merge_stderr=*/true);
+  unsetenv("QAVATAR_DDS_CALL_TIMEOUT_S");
   std::mutex m;
   std::string log;
   std::thread reader([&] {

@@ -619,6 +619,20 @@ void check_permitted(const detail::NodeImpl& node, const std::string& ros_topic,
                     "): topic not permitted");
 }
 
+// NodeOptions::dds_call_timeout_s, resolved: negative means the environment's, else 30 s.
+double dds_call_timeout(const NodeOptions& options) {
+  if (options.dds_call_timeout_s >= 0) return options.dds_call_timeout_s;
+  const char* env = std::getenv("QAVATAR_DDS_CALL_TIMEOUT_S");
+  if (env == nullptr || *env == '\0') return 30.0;
+  char* end = nullptr;
+  const double s = std::strtod(env, &end);
+  if (*end != '\0' || !(s >= 0) || s > 3600) {
+    throw ConfigError(std::string("QAVATAR_DDS_CALL_TIMEOUT_S '") + env +
+                      "' is not seconds in 0..3600");
+  }
+  return s;
+}
+
 }  // namespace
 
 Node::Node(const std::string& name, const NodeOptions& options)
@@ -627,7 +641,7 @@ Node::Node(const std::string& name, const NodeOptions& options)
   // the process can recover, and an orderly exit would block on the same locks.
   const Logger* log = &impl_->logger;
   impl_->watchdog = std::make_unique<CallWatchdog>(
-      std::chrono::duration<double>(options.dds_call_timeout_s),
+      std::chrono::duration<double>(dds_call_timeout(options)),
       [log](const std::string& what, double seconds) {
         log->error("a DDS call (", what, ") has not returned for ", static_cast<int>(seconds),
                    " s: Fast DDS deadlocked (a known 2.9 bug when a reader leaves); exiting with "

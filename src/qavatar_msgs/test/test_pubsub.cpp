@@ -128,3 +128,27 @@ TEST(Domains, RosDomainIdIsValidated) {
 }
 
 }  // namespace
+
+namespace {
+
+// QAVATAR_DDS_CALL_TIMEOUT_S sets the DDS call watchdog of nodes that leave it to the
+// environment; a value that is not seconds is a configuration error naming it.
+TEST(PubSub, TheCallWatchdogTimeoutFromTheEnvironmentIsChecked) {
+  const int domain = qm::testing::private_domain();
+  setenv("QAVATAR_DDS_CALL_TIMEOUT_S", "ten", 1);
+  try {
+    qm::Node n("watchdog_env", qm::NodeOptions{domain});
+    ADD_FAILURE() << "QAVATAR_DDS_CALL_TIMEOUT_S=ten was accepted";
+  } catch (const qm::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("QAVATAR_DDS_CALL_TIMEOUT_S 'ten'"), std::string::npos);
+  }
+  setenv("QAVATAR_DDS_CALL_TIMEOUT_S", "1.5", 1);
+  EXPECT_NO_THROW(qm::Node("watchdog_env", qm::NodeOptions{domain}));
+  qm::NodeOptions explicit_zero{domain};
+  explicit_zero.dds_call_timeout_s = 0;  // set in code: the environment is not read
+  setenv("QAVATAR_DDS_CALL_TIMEOUT_S", "ten", 1);
+  EXPECT_NO_THROW(qm::Node("watchdog_env", explicit_zero));
+  unsetenv("QAVATAR_DDS_CALL_TIMEOUT_S");
+}
+
+}  // namespace

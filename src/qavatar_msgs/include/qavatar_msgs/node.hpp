@@ -35,7 +35,8 @@ struct NodeOptions {
   // A call into DDS by one of this node's writers (publish, its status, waiting for
   // acknowledgements) running longer than this means Fast DDS deadlocked (call_watchdog.hpp):
   // the node logs it and exits with kExitDdsHung (3) so that a launcher respawns it. 0: never.
-  double dds_call_timeout_s = 30.0;
+  // Negative: QAVATAR_DDS_CALL_TIMEOUT_S when set (tests shorten it), else 30 s.
+  double dds_call_timeout_s = -1.0;
   // DDS-Security enclave (docs/security.md); empty: the process's (--enclave), else "/".
   // Used only when ROS_SECURITY_ENABLE=true; ROS_SECURITY_ENCLAVE_OVERRIDE wins.
   std::string enclave;
