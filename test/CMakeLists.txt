@@ -137,6 +137,17 @@ if(BUILD_TESTING)
   # A graph run among them, and a capture of loopback: never beside another timing test.
   set_tests_properties(test_security_graph PROPERTIES TIMEOUT 600 RESOURCE_LOCK timing)
 
+  # The graph across hosts (network namespaces, a Fast DDS discovery server; root needed).
+  add_executable(test_multihost multihost/test_multihost.cpp)
+  target_link_libraries(test_multihost PRIVATE qavatar_msgs::runtime qavatar_msgs::testing
+                        GTest::gtest_main)
+  target_compile_options(test_multihost PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_definitions(test_multihost PRIVATE QAVATAR_SIM_NODE="${QAVATAR_SIM_NODE}"
+    QAVATAR_POLICY_NODE="${QAVATAR_POLICY_NODE}" QAVATAR_LEARNER_NODE="${QAVATAR_LEARNER_NODE}")
+  add_test(NAME test_multihost COMMAND test_multihost
+           --gtest_output=xml:${results}/test_multihost.gtest.xml)
+  set_tests_properties(test_multihost PROPERTIES TIMEOUT 600 RESOURCE_LOCK timing)
+
   # `qavatar launch` (qavatar_bringup) on real processes, through the installed command line: a
   # test-only node (never installed; the test puts it in a throw-away prefix) and sim_node.
   # qavatar_bringup installs no CMake config, so colcon puts only its bin/ on PATH.
@@ -144,6 +155,7 @@ if(BUILD_TESTING)
   target_compile_definitions(test_graph PRIVATE QAVATAR_CLI="${QAVATAR_CLI}")
   target_compile_definitions(test_hostile_learner PRIVATE QAVATAR_CLI="${QAVATAR_CLI}")
   target_compile_definitions(test_security_graph PRIVATE QAVATAR_CLI="${QAVATAR_CLI}")
+  target_compile_definitions(test_multihost PRIVATE QAVATAR_CLI="${QAVATAR_CLI}")
   add_executable(launch_test_node launch/launch_test_node.cpp)
   target_compile_options(launch_test_node PRIVATE -Wall -Wextra -Wpedantic)
   add_executable(test_launcher launch/test_launcher.cpp)

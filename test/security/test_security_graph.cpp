@@ -172,6 +172,10 @@ TEST(SecuredGraph, TrainsWhileAnOutsiderNeitherHearsNorMovesIt) {
   EXPECT_EQ(l.at("evaluations"), 2u);
   for (const char* f : {"progress.csv", "checkpoints/latest", "best/eval.yaml"})
     EXPECT_TRUE(fs::exists(run + "/" + f)) << f;
+  std::ifstream csv(run + "/progress.csv");
+  size_t rows = 0;
+  for (std::string row; std::getline(csv, row);) ++rows;
+  EXPECT_EQ(rows, 1u + 4u);  // the header and a row every 500 steps
   EXPECT_GE(s[2].at("answered"), 200u) << "fewer than 200 observation/action pairs";
   EXPECT_GT(outsider.sent, 100u);
   EXPECT_EQ(outsider.heard.load(), 0u) << "a participant without a certificate heard the graph";

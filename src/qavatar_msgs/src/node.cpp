@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -619,6 +620,25 @@ void check_permitted(const detail::NodeImpl& node, const std::string& ros_topic,
                     "): topic not permitted");
 }
 
+// ROS_DISCOVERY_SERVER (docs/node_graph.md, "Across hosts"): Fast DDS makes every participant a
+// client of those servers itself; the value is checked here with the same parser, so that a
+// malformed one is a usage error naming it instead of a node that silently discovers nothing.
+// A super client (the CLI) is configured here: Fast DDS 2.9 reads no ROS_SUPER_CLIENT.
+void apply_discovery_server(const NodeOptions& options, fdds::DomainParticipantQos& qos) {
+  const char* env = std::getenv("ROS_DISCOVERY_SERVER");
+  if (env == nullptr || *env == '\0') return;
+  eprosima::fastdds::rtps::RemoteServerList_t servers;
+  if (!eprosima::fastdds::rtps::load_environment_server_info(servers) || servers.empty()) {
+    throw ConfigError(std::string("ROS_DISCOVERY_SERVER '") + env +
+                      "' is not a list of servers HOST[:PORT] separated by ';', one per "
+                      "position (its server id), e.g. 10.0.0.2:11811 or ;10.0.0.3");
+  }
+  if (!options.discovery_super_client) return;
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SUPER_CLIENT;
+  builtin.discovery_config.m_DiscoveryServers = servers;
+}
+
 // NodeOptions::dds_call_timeout_s, resolved: negative means the environment's, else 30 s.
 double dds_call_timeout(const NodeOptions& options) {
   if (options.dds_call_timeout_s >= 0) return options.dds_call_timeout_s;
@@ -672,6 +692,7 @@ Node::Node(const std::string& name, const NodeOptions& options)
   } else if (transport != "builtin") {
     throw ConfigError("unknown DDS transport '" + transport + "' (known: udp, builtin)");
   }
+  apply_discovery_server(options, qos);
   apply_security(*impl_, options, qos);
   // Discovery callbacks only; data statuses stay with each reader's and writer's listener.
   impl_->participant = factory->create_participant(impl_->domain_id, qos, &impl_->discovery,

@@ -16,10 +16,12 @@ namespace qavatar_msgs::verbs {
 // ROS 2 hides its CLI's nodes.
 inline const char* const kCliNodeName = "_qavatar_cli";
 // Its options: with ROS_SECURITY_ENABLE=true, the read-only enclave of the shipped policy
-// (config/security/policy_ur5e.xml); ROS_SECURITY_ENCLAVE_OVERRIDE picks another.
+// (config/security/policy_ur5e.xml; ROS_SECURITY_ENCLAVE_OVERRIDE picks another); with
+// ROS_DISCOVERY_SERVER, a super client.
 inline NodeOptions cli_node_options() {
   NodeOptions o;
   o.enclave = "/introspection";
+  o.discovery_super_client = true;  // through a discovery server: the whole graph, as ROS 2's CLI
   return o;
 }
 

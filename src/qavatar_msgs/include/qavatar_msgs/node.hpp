@@ -37,6 +37,9 @@ struct NodeOptions {
   // the node logs it and exits with kExitDdsHung (3) so that a launcher respawns it. 0: never.
   // Negative: QAVATAR_DDS_CALL_TIMEOUT_S when set (tests shorten it), else 30 s.
   double dds_call_timeout_s = -1.0;
+  // With ROS_DISCOVERY_SERVER: a super client (sees every participant and endpoint the servers
+  // know, for introspection) instead of a client (only the endpoints it matches).
+  bool discovery_super_client = false;
   // DDS-Security enclave (docs/security.md); empty: the process's (--enclave), else "/".
   // Used only when ROS_SECURITY_ENABLE=true; ROS_SECURITY_ENCLAVE_OVERRIDE wins.
   std::string enclave;
