@@ -145,6 +145,21 @@ TEST_F(Launcher, EachNodesLinesArePrefixedAndWholeAndTheLaunchEndsWithTheNodes) 
   EXPECT_EQ(next_b, 2000);
 }
 
+// An executable entry (any program; the graph's discovery server is one) gets what set_env
+// entries before it set, and the ones after it do not leak back.
+TEST_F(Launcher, AnExecutableSeesTheVariablesSetBeforeIt) {
+  auto c = launch(
+      "launch:\n"
+      "- executable: {cmd: \"sh -c 'echo before=$QA_LAUNCH_VAR'\", name: first}\n"
+      "- set_env: {name: QA_LAUNCH_VAR, value: hello}\n"
+      "- executable: {cmd: \"sh -c 'echo after=$QA_LAUNCH_VAR'\", name: second}\n");
+  read_all(*c);
+  EXPECT_EQ(c->wait(10s), 0) << log();
+  EXPECT_EQ(count("[first] before="), 1u) << log();
+  EXPECT_EQ(count("[first] before=hello"), 0u) << log();
+  EXPECT_EQ(count("[second] after=hello"), 1u) << log();
+}
+
 TEST_F(Launcher, CtrlCEscalatesToSigtermThenSigkillAndLeavesNoProcess) {
   auto c = launch("launch:\n" + node("polite", "") + node("deaf_int", "--ignore int") +
                   node("deaf_all", "--ignore int --ignore term"));

@@ -41,11 +41,12 @@ class Parser {
   // declarations_only: the arg entries as written (no substitution, nothing required), and no
   // nodes; for --show-args.
   Parser(std::string source, const std::map<std::string, std::string>& arg_values,
-         const LaunchEnvironment& env, bool declarations_only = false)
+         const LaunchEnvironment& env, bool declarations_only = false, int depth = 0)
       : source_(std::move(source)),
         arg_values_(arg_values),
         env_(env),
-        declarations_only_(declarations_only) {}
+        declarations_only_(declarations_only),
+        depth_(depth) {}
 
   LaunchDescription parse(const std::string& text) {
     YAML::Node root;
@@ -72,8 +73,19 @@ class Parser {
         out.arguments.push_back(parse_arg(kv.second, line_of(kv.first)));
       } else if (kind == "node") {
         if (!declarations_only_) out.nodes.push_back(parse_node(kv.second, line_of(kv.first)));
+      } else if (kind == "executable") {
+        if (!declarations_only_) {
+          out.nodes.push_back(parse_executable(kv.second, line_of(kv.first)));
+        }
+      } else if (kind == "set_env") {
+        if (!declarations_only_) parse_set_env(kv.second, line_of(kv.first));
+      } else if (kind == "include") {
+        if (!declarations_only_) {
+          for (auto& n : parse_include(kv.second, line_of(kv.first))) out.nodes.push_back(n);
+        }
       } else {
-        fail(line_of(kv.first), "unknown launch entry '" + kind + "' (supported: arg, node)");
+        fail(line_of(kv.first), "unknown launch entry '" + kind +
+                                    "' (supported: arg, node, executable, set_env, include)");
       }
     }
     for (const auto& [name, value] : arg_values_) {
@@ -167,6 +179,61 @@ class Parser {
     return a;
   }
 
+  // ROS 2's IncludeLaunchDescription: {file: F, arg: [{name: N, value: V}, ...]}; the included
+  // file's nodes and executables, with the variables set so far in this file added to theirs.
+  std::vector<NodeEntry> parse_include(const YAML::Node& map, int line) {
+    if (!map.IsMap()) fail(line, "'include' must be a map {file: F, arg: [...]}");
+    check_keys(map, {"file", "arg"}, "include");
+    if (!map["file"]) fail(line, "include without 'file'");
+    const std::string file = scalar(map, "file");
+    std::map<std::string, std::string> args;
+    if (map["arg"]) {
+      if (!map["arg"].IsSequence()) fail(line_of(map["arg"]), "'arg' must be a list");
+      for (const YAML::Node& a : map["arg"]) {
+        if (!a.IsMap() || !a["name"] || !a["value"]) {
+          fail(line_of(a), "an include arg is {name: N, value: V}");
+        }
+        args[scalar(a, "name")] = scalar(a, "value");
+      }
+    }
+    if (++depth_ > 8) fail(line, "includes nested more than 8 deep (a cycle?)");
+    std::vector<NodeEntry> nodes =
+        Parser(file, args, env_, false, depth_).parse(read_launch_file(file)).nodes;
+    --depth_;
+    for (auto& n : nodes)
+      for (const auto& [k, v] : set_env_) n.env.emplace(k, v);  // the included file's own win
+    return nodes;
+  }
+
+  // ROS 2's SetEnvironmentVariable: {name: N, value: V} for every node and executable after it.
+  void parse_set_env(const YAML::Node& map, int line) {
+    if (!map.IsMap()) fail(line, "'set_env' must be a map {name: N, value: V}");
+    check_keys(map, {"name", "value"}, "set_env");
+    if (!map["name"] || !map["value"]) fail(line, "set_env needs name and value");
+    const std::string name = scalar(map, "name");
+    if (name.empty() || name.find_first_of("= \t") != std::string::npos) {
+      fail(line_of(map["name"]), "invalid environment variable name '" + name + "'");
+    }
+    set_env_[name] = scalar(map, "value");
+  }
+
+  // ROS 2's `executable` action: any program, e.g. {cmd: "fastdds discovery -i 0", name: ds}.
+  NodeEntry parse_executable(const YAML::Node& map, int line) const {
+    if (!map.IsMap()) fail(line, "'executable' must be a map {cmd: ..., name: ..., ...}");
+    check_keys(map, {"cmd", "name", "args", "respawn", "respawn_delay", "required", "output"},
+               "executable");
+    if (!map["cmd"]) fail(line, "executable without 'cmd'");
+    const auto words = shell_split(scalar(map, "cmd"));
+    if (!words) fail(line_of(map["cmd"]), "cmd: unterminated quote");
+    if (words->empty()) fail(line_of(map["cmd"]), "cmd is empty");
+    NodeEntry n;
+    n.line = line;
+    n.cmd = *words;
+    n.name = map["name"] ? scalar(map, "name") : fs::path(n.cmd.front()).filename().string();
+    parse_process_keys(map, n);
+    return n;
+  }
+
   NodeEntry parse_node(const YAML::Node& map, int line) const {
     if (!map.IsMap()) fail(line, "'node' must be a map {pkg: ..., exec: ..., ...}");
     check_keys(map,
@@ -186,9 +253,6 @@ class Parser {
                      "', exec '" + n.exec + "')");
     }
     n.name = map["name"] ? scalar(map, "name") : n.exec;
-    if (n.name.empty() || n.name.find_first_of(" \t[]") != std::string::npos) {
-      fail(line, "invalid node name '" + n.name + "' (no spaces or brackets)");
-    }
     if (map["namespace"]) {
       std::string ns = scalar(map, "namespace");
       if (!ns.empty() && ns.front() == '/') ns.erase(0, 1);  // ROS 2 spelling; ours is relative
@@ -203,6 +267,16 @@ class Parser {
       }
     }
     if (map["param"]) n.params = parse_params(map["param"]);
+    parse_process_keys(map, n);
+    return n;
+  }
+
+  // What nodes and executables share: name, args, respawn, respawn_delay, required, output.
+  void parse_process_keys(const YAML::Node& map, NodeEntry& n) const {
+    n.env = set_env_;
+    if (n.name.empty() || n.name.find_first_of(" \t[]") != std::string::npos) {
+      fail(n.line, "invalid node name '" + n.name + "' (no spaces or brackets)");
+    }
     if (map["args"]) {
       auto words = shell_split(scalar(map, "args"));
       if (!words) fail(line_of(map["args"]), "args: unterminated quote");
@@ -226,7 +300,6 @@ class Parser {
         fail(line_of(map["output"]), "output '" + output + "' is not supported (only screen)");
       }
     }
-    return n;
   }
 
   std::vector<NodeParameter> parse_params(const YAML::Node& list) const {
@@ -339,7 +412,9 @@ class Parser {
   const std::map<std::string, std::string>& arg_values_;
   const LaunchEnvironment& env_;
   bool declarations_only_;
-  std::map<std::string, std::string> args_;  // declared so far -> resolved value
+  std::map<std::string, std::string> args_;     // declared so far -> resolved value
+  std::map<std::string, std::string> set_env_;  // set_env entries so far
+  int depth_;                                   // of includes
 };
 
 }  // namespace
@@ -414,7 +489,29 @@ std::string find_executable(const std::string& pkg, const std::string& exec,
                     join(looked, ", ") + ")");
 }
 
+std::string find_program(const std::string& program) {
+  if (program.find('/') != std::string::npos) {
+    if (::access(program.c_str(), X_OK) == 0) return program;
+    throw ConfigError("executable '" + program + "' does not exist or cannot be run");
+  }
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path != nullptr ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const fs::path candidate = fs::path(dir.empty() ? "." : dir) / program;
+    if (fs::is_regular_file(candidate) && ::access(candidate.c_str(), X_OK) == 0) {
+      return candidate.string();
+    }
+  }
+  throw ConfigError("executable '" + program + "' is not on PATH");
+}
+
 std::vector<std::string> node_command(const NodeEntry& node, const std::string& executable) {
+  if (!node.cmd.empty()) {  // an executable entry: its own command line, then args
+    std::vector<std::string> argv = node.cmd;
+    argv.front() = executable;
+    argv.insert(argv.end(), node.args.begin(), node.args.end());
+    return argv;
+  }
   std::vector<std::string> argv = {executable};
   for (const auto& p : node.params) {
     if (!p.file.empty()) {

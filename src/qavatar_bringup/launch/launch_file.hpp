@@ -19,6 +19,12 @@
 //                                 # (both: restarted when it fails, the launch ends when it
 //                                 # exits 0: a learner that resumes after a crash)
 //       output: screen            # the only output supported
+//   - executable:                 # ROS 2's executable action: any program on PATH
+//       cmd: fastdds discovery -i 0 -p 11811
+//       name: discovery_server    # default: the program's file name
+//       respawn: true             # args, respawn, respawn_delay, required, output as a node's
+//   - set_env: {name: ROS_DISCOVERY_SERVER, value: "10.0.0.2:11811"}   # for every entry after it
+//   - include: {file: "$(dirname)/half.launch.yaml", arg: [{name: server, value: "$(var server)"}]}
 //
 // Substitutions: $(var NAME), $(env NAME), $(env NAME default text), $(find-pkg-share PKG),
 // $(dirname) (the launch file's directory); they nest. Every error is a ConfigError naming the
@@ -47,6 +53,8 @@ struct NodeParameter {
 };
 
 struct NodeEntry {
+  std::vector<std::string> cmd;  // an `executable` entry's command line (pkg, exec unused)
+  std::map<std::string, std::string> env;  // set_env entries before it (added to the launcher's)
   std::string pkg;
   std::string exec;
   std::string name;
@@ -95,8 +103,13 @@ LaunchDescription load_launch_file(const std::string& path,
 std::string find_executable(const std::string& pkg, const std::string& exec,
                             const std::vector<std::string>& prefixes);
 
+// The path of a program as a shell finds it (with a '/': as given; else along PATH);
+// ConfigError naming it otherwise.
+std::string find_program(const std::string& program);
+
 // The node's argv: executable, then --params-file/-p for each param in order, -p namespace:=NS,
-// --enclave E, then args.
+// --enclave E, then args. An executable entry: its cmd (the program replaced by `executable`),
+// then args.
 std::vector<std::string> node_command(const NodeEntry& node, const std::string& executable);
 
 // `words` joined for a shell, each quoted when it needs to be.

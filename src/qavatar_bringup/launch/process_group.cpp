@@ -151,7 +151,16 @@ void ProcessGroup::start(Child& c) {
   for (auto& a : c.spec.argv) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
+  std::vector<std::string> env_s;  // the launcher's environment, then the entry's set_env
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string kv = *e;
+    if (c.spec.env.count(kv.substr(0, kv.find('='))) == 0) env_s.push_back(kv);
+  }
+  for (const auto& [k, v] : c.spec.env) env_s.push_back(k + "=" + v);
+  std::vector<char*> envp;
+  for (auto& e : env_s) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  const int rc = posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
   ::close(out[1]);

@@ -5,6 +5,7 @@
 // prefixed "[name] " and written whole, exits reported, respawn and required honoured, and an
 // escalating stop (SIGINT, then SIGTERM, then SIGKILL, `grace_s` apart) that leaves nothing
 // running.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,8 @@ struct ProcessSpec {
   std::vector<std::string> argv;  // argv[0]: the executable's path
   bool respawn = false;           // restart it whenever it exits, after respawn_delay_s
   double respawn_delay_s = 1.0;
-  bool required = false;  // when it exits, stop every process
+  bool required = false;                   // when it exits, stop every process
+  std::map<std::string, std::string> env;  // set in its environment (over the launcher's)
 };
 
 // Splits a byte stream into lines; a line longer than kMaxLine is cut (memory stays bounded).

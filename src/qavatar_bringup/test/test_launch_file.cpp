@@ -229,8 +229,10 @@ TEST(LaunchFile, UnknownKeysAreErrorsNamingKeyAndLine) {
   EXPECT_EQ(error_of("launch:\n- node:\n    pkg: p\n    exec: e\n    param:\n"
                      "    - {from: f.yaml, name: a}\n"),
             "/cfg/demo.launch.yaml:6: unknown key 'name' in param {from: ...} (known: from)");
-  EXPECT_EQ(error_of("launch:\n- group: {}\n"),
-            "/cfg/demo.launch.yaml:2: unknown launch entry 'group' (supported: arg, node)");
+  EXPECT_EQ(
+      error_of("launch:\n- group: {}\n"),
+      "/cfg/demo.launch.yaml:2: unknown launch entry 'group' (supported: arg, node, executable, "
+      "set_env, include)");
   EXPECT_EQ(error_of("lunch:\n- node: {pkg: p, exec: e}\n"),
             "/cfg/demo.launch.yaml:1: unknown key 'lunch' in the top level (known: launch)");
   EXPECT_EQ(error_of("launch:\n- node:\n    pkg: p\n    exec: e\n    exec: f\n"),
@@ -312,3 +314,64 @@ launch:
   EXPECT_EQ(args[1].default_value, "$(env HOME)/runs");
   EXPECT_EQ(args[1].line, 4);
 }
+
+namespace {
+
+// ROS 2's executable action runs any program (the discovery server), and set_env sets a
+// variable for every entry after it.
+TEST(LaunchFile, ExecutablesAndSetEnvAsRos2HasThem) {
+  const auto d = parse(
+      "launch:\n"
+      "- arg: {name: server, default: \"10.0.0.2:11811\"}\n"
+      "- executable: {cmd: \"fastdds discovery -i 0 -p 11811\", name: ds, respawn: true}\n"
+      "- set_env: {name: ROS_DISCOVERY_SERVER, value: $(var server)}\n"
+      "- node: {pkg: qavatar_sim, exec: sim_node}\n");
+  ASSERT_EQ(d.nodes.size(), 2u);
+  EXPECT_EQ(d.nodes[0].name, "ds");
+  EXPECT_TRUE(d.nodes[0].respawn);
+  EXPECT_TRUE(d.nodes[0].env.empty());  // set_env acts on what follows it only
+  EXPECT_EQ(qb::node_command(d.nodes[0], "/usr/bin/fastdds"),
+            (std::vector<std::string>{"/usr/bin/fastdds", "discovery", "-i", "0", "-p", "11811"}));
+  EXPECT_EQ(d.nodes[1].env.at("ROS_DISCOVERY_SERVER"), "10.0.0.2:11811");
+  EXPECT_EQ(parse("launch:\n- executable: {cmd: /bin/true}\n").nodes[0].name, "true");
+  EXPECT_NE(error_of("launch:\n- executable: {name: x}\n").find(":2: executable without 'cmd'"),
+            std::string::npos);
+  EXPECT_NE(error_of("launch:\n- set_env: {name: \"A B\", value: 1}\n").find("invalid environment"),
+            std::string::npos);
+  EXPECT_EQ(qb::find_program("sh").rfind("/", 0), 0u);
+  try {
+    qb::find_program("no_such_program_here");
+    ADD_FAILURE() << "a missing program was found";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'no_such_program_here' is not on PATH"),
+              std::string::npos);
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// ROS 2's include: the included file's entries with the args given, the includer's set_env
+// added to theirs (theirs win); a missing file names the line.
+TEST_F(TempPrefix, AnIncludedFileGetsItsArgsAndTheVariablesSetBeforeIt) {
+  const std::string half = (root_ / "half.launch.yaml").string();
+  std::ofstream(half) << "launch:\n- arg: {name: who}\n"
+                         "- set_env: {name: OWN, value: mine}\n"
+                         "- node: {pkg: qavatar_sim, exec: sim_node, name: sim_$(var who)}\n";
+  const auto d = parse(
+      "launch:\n- set_env: {name: OWN, value: theirs}\n"
+      "- set_env: {name: ROS_DISCOVERY_SERVER, value: \"h:1\"}\n"
+      "- include: {file: " +
+      half + ", arg: [{name: who, value: a}]}\n");
+  ASSERT_EQ(d.nodes.size(), 1u);
+  EXPECT_EQ(d.nodes[0].name, "sim_a");
+  EXPECT_EQ(d.nodes[0].env.at("ROS_DISCOVERY_SERVER"), "h:1");
+  EXPECT_EQ(d.nodes[0].env.at("OWN"), "mine");
+  EXPECT_NE(error_of("launch:\n- include: {file: /nonexistent.launch.yaml}\n").find("nonexistent"),
+            std::string::npos);
+  EXPECT_NE(error_of("launch:\n- include: {file: " + half + "}\n").find("'who' has no default"),
+            std::string::npos);
+}
+
+}  // namespace

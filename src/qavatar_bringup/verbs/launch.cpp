@@ -141,18 +141,22 @@ int main(int argc, char** argv) {
     if (launch.nodes.empty()) throw qm::ConfigError(o.file + ": no node to launch");
     std::vector<qb::ProcessSpec> specs;
     for (const auto& n : launch.nodes) {
-      const std::string exe = qb::find_executable(n.pkg, n.exec, env.prefixes);
+      const std::string exe = n.cmd.empty() ? qb::find_executable(n.pkg, n.exec, env.prefixes)
+                                            : qb::find_program(n.cmd.front());
       for (const auto& p : n.params) {
         if (!p.file.empty() && !std::filesystem::is_regular_file(p.file)) {
           throw qm::ConfigError(o.file + ":" + std::to_string(p.line) + ": params file '" + p.file +
                                 "' of node '" + n.name + "' does not exist");
         }
       }
-      specs.push_back({n.name, qb::node_command(n, exe), n.respawn, n.respawn_delay_s, n.required});
+      specs.push_back(
+          {n.name, qb::node_command(n, exe), n.respawn, n.respawn_delay_s, n.required, n.env});
     }
     if (o.print) {
       for (const auto& s : specs) {
-        std::cout << s.name << ": " << qb::shell_join(s.argv);
+        std::cout << s.name << ": ";
+        for (const auto& [k, v] : s.env) std::cout << qb::shell_join({k + "=" + v}) << " ";
+        std::cout << qb::shell_join(s.argv);
         if (s.respawn) std::cout << "  # respawn after " << s.respawn_delay_s << " s";
         if (s.required) std::cout << "  # required";
         std::cout << "\n";
