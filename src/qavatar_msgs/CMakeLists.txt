@@ -149,6 +149,7 @@ add_library(qavatar_msgs::security ALIAS qavatar_msgs_security)
 add_library(qavatar_msgs_runtime
   src/node.cpp
   src/qos.cpp
+  src/server_watch.cpp
   src/wire.cpp)
 target_link_libraries(qavatar_msgs_runtime PUBLIC qavatar_msgs_base qavatar_msgs_types
                       PRIVATE qavatar_msgs_security)

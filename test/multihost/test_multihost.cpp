@@ -245,6 +245,37 @@ TEST(MultiHost, AKilledServerAndACutLinkLoseNoTransition) {
   g.stop_arm();
 }
 
+// An unreachable server is reported within the lease (20 s; the first report after 5 s) and
+// retried: once a server is started there, the node reaches it.
+TEST(MultiHost, AnUnreachableServerIsReportedAndReachedOnceItIsUp) {
+  const int domain = qm::testing::private_domain();
+  const std::string port = std::to_string(20000 + getpid() % 20000);
+  DiscoveryServerVariable variable("127.0.0.1:" + port);
+  Child sim(QAVATAR_SIM_NODE, with_params({"task:=door", "robot:=ur5e", "namespace:=ur5e"}), domain,
+            /*merge_stderr=*/true);
+  std::atomic<bool> done{false};
+  std::thread deadline([&] {  // never a hang: the node is stopped after 60 s
+    for (int i = 0; i < 600 && !done; ++i) std::this_thread::sleep_for(100ms);
+    if (!done) sim.signal(SIGINT);
+  });
+  const auto start = std::chrono::steady_clock::now();
+  std::string log;
+  const std::string warning = sim.read_until_containing("no discovery server reached yet", &log);
+  const double after_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_NE(warning.find("127.0.0.1:" + port), std::string::npos) << log;
+  EXPECT_LT(after_s, 20.0);
+  Child server(kFastdds, {"discovery", "-i", "0", "-l", "127.0.0.1", "-p", port}, domain, true);
+  const std::string reached = sim.read_until_containing("reached the discovery server", &log);
+  EXPECT_FALSE(reached.empty()) << log;
+  done = true;
+  deadline.join();
+  sim.signal(SIGINT);
+  EXPECT_EQ(sim.wait(30s), 0);
+  server.signal(SIGINT);
+  server.wait(30s);
+}
+
 // A malformed ROS_DISCOVERY_SERVER is a usage error naming it, in every node and the CLI.
 TEST(MultiHost, AMalformedDiscoveryServerValueIsAUsageError) {
   const int domain = qm::testing::private_domain();

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -29,6 +30,7 @@
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/security/enclave.hpp"
 #include "qavatar_msgs/security/process_enclave.hpp"
+#include "server_watch.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
@@ -238,6 +240,8 @@ struct NodeImpl {
   std::map<std::string, std::pair<fdds::Topic*, int>> topics;  // name -> topic, users
   // Every writer call into DDS runs under it (NodeOptions::dds_call_timeout_s).
   std::unique_ptr<CallWatchdog> watchdog;
+  // With ROS_DISCOVERY_SERVER: whether a server was reached (server_watch.hpp).
+  std::unique_ptr<ServerWatch> server_watch;
 
   explicit NodeImpl(const std::string& n) : name(n), logger(n) {}
 
@@ -358,6 +362,11 @@ void Discovery::on_participant_discovery(fdds::DomainParticipant*,
                                          rtps::ParticipantDiscoveryInfo&& info) {
   const rtps::GuidPrefix_t prefix = info.info.m_guid.guidPrefix;
   if (prefix == node_->own_prefix) return;
+  if (node_->server_watch) {
+    const bool present = info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
+                         info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT;
+    node_->server_watch->seen(prefix, present);
+  }
   std::lock_guard<std::mutex> lock(node_->discovery_mutex);
   switch (info.status) {
     case rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT:
@@ -624,7 +633,8 @@ void check_permitted(const detail::NodeImpl& node, const std::string& ros_topic,
 // client of those servers itself; the value is checked here with the same parser, so that a
 // malformed one is a usage error naming it instead of a node that silently discovers nothing.
 // A super client (the CLI) is configured here: Fast DDS 2.9 reads no ROS_SUPER_CLIENT.
-void apply_discovery_server(const NodeOptions& options, fdds::DomainParticipantQos& qos) {
+void apply_discovery_server(detail::NodeImpl& node, const NodeOptions& options,
+                            fdds::DomainParticipantQos& qos) {
   const char* env = std::getenv("ROS_DISCOVERY_SERVER");
   if (env == nullptr || *env == '\0') return;
   eprosima::fastdds::rtps::RemoteServerList_t servers;
@@ -633,6 +643,11 @@ void apply_discovery_server(const NodeOptions& options, fdds::DomainParticipantQ
                       "' is not a list of servers HOST[:PORT] separated by ';', one per "
                       "position (its server id), e.g. 10.0.0.2:11811 or ;10.0.0.3");
   }
+  std::set<rtps::GuidPrefix_t> prefixes;
+  for (const auto& server : servers) prefixes.insert(server.guidPrefix);
+  // Within the participants' lease (20 s): first after 5 s, then every 20 s while unreached.
+  node.server_watch = std::make_unique<detail::ServerWatch>(
+      node.logger, prefixes, env, std::chrono::seconds(5), std::chrono::seconds(20));
   if (!options.discovery_super_client) return;
   auto& builtin = qos.wire_protocol().builtin;
   builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SUPER_CLIENT;
@@ -692,7 +707,7 @@ Node::Node(const std::string& name, const NodeOptions& options)
   } else if (transport != "builtin") {
     throw ConfigError("unknown DDS transport '" + transport + "' (known: udp, builtin)");
   }
-  apply_discovery_server(options, qos);
+  apply_discovery_server(*impl_, options, qos);
   apply_security(*impl_, options, qos);
   // Discovery callbacks only; data statuses stay with each reader's and writer's listener.
   impl_->participant = factory->create_participant(impl_->domain_id, qos, &impl_->discovery,
