@@ -102,24 +102,24 @@ flows:
     state:
       file: flow_paper_authors_state.ckpt
       dim: 46
-      epochs: 2791
+      epochs: 3933
       epochs_planned: 5000
       finished: false
       best_epoch: 14
-      val_nll: 50769.5
-      recall: 0.966
+      val_nll: 74154.4
+      recall: 0.976333
       accuracy: 0
-      fit_seconds: 32031.5
+      fit_seconds: 41577.2
       skipped_steps: 0
     action:
       file: flow_paper_authors_action.ckpt
       dim: 8
-      epochs: 3558
+      epochs: 5000
       epochs_planned: 5000
-      finished: false
+      finished: true
       best_epoch: 4
-      val_nll: 12380.4
-      recall: 0.958333
-      accuracy: 0.6074
-      fit_seconds: 32043.2
+      val_nll: 18358.9
+      recall: 0.959
+      accuracy: 0.5835
+      fit_seconds: 41545.4
       skipped_steps: 0
