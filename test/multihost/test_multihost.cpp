@@ -19,9 +19,7 @@ const char* kFastdds = "/usr/bin/fastdds";
 // Runs `ip ARGS...`; its exit code (output into `*out`).
 int ip(const std::vector<std::string>& args, std::string* out = nullptr) {
   Child c(kIp, args, 0, /*merge_stderr=*/true);
-  std::string text;
-  for (std::string l = c.read_line(); !c.at_end() || !l.empty(); l = c.read_line())
-    text += l + "\n";
+  std::string text = c.read_all();
   if (out != nullptr) *out = text;
   return c.wait(30s);
 }
@@ -92,8 +90,7 @@ class Hosts {
   }
   static void must_bridge(const std::vector<std::string>& args) {
     Child c(kBridge, args, 0, /*merge_stderr=*/true);
-    std::string text;
-    for (std::string l = c.read_line(); !c.at_end() || !l.empty(); l = c.read_line()) text += l;
+    std::string text = c.read_all();
     if (c.wait(30s) != 0) throw std::runtime_error("bridge " + args.back() + " failed: " + text);
   }
   void in_sw(std::vector<std::string> args) const {
@@ -127,9 +124,7 @@ struct DiscoveryServerVariable {
 // The topics `qavatar topic list` sees from `host`.
 std::string topics_seen(const Hosts& hosts, const std::string& host, int domain) {
   auto cli = hosts.run(host, QAVATAR_CLI, {"topic", "list", "--wait", "4"}, domain, true);
-  std::string text;
-  for (std::string l = cli->read_line(); !cli->at_end() || !l.empty(); l = cli->read_line())
-    text += l + "\n";
+  std::string text = cli->read_all();
   EXPECT_EQ(cli->wait(30s), 0) << text;
   return text;
 }
@@ -282,16 +277,12 @@ TEST(MultiHost, AMalformedDiscoveryServerValueIsAUsageError) {
   DiscoveryServerVariable variable("10.0.0.1:notaport");
   for (const char* exe : {QAVATAR_SIM_NODE, QAVATAR_POLICY_NODE}) {
     Child node(exe, {}, domain, /*merge_stderr=*/true);
-    std::string text;
-    for (std::string l = node.read_line(); !node.at_end() || !l.empty(); l = node.read_line())
-      text += l + "\n";
+    std::string text = node.read_all();
     EXPECT_EQ(node.wait(30s), 2) << exe << "\n" << text;
     EXPECT_NE(text.find("ROS_DISCOVERY_SERVER '10.0.0.1:notaport'"), std::string::npos) << text;
   }
   Child cli(QAVATAR_CLI, {"node", "list", "--wait", "0"}, domain, /*merge_stderr=*/true);
-  std::string text;
-  for (std::string l = cli.read_line(); !cli.at_end() || !l.empty(); l = cli.read_line())
-    text += l + "\n";
+  std::string text = cli.read_all();
   EXPECT_EQ(cli.wait(30s), 2) << text;
 }
 

@@ -29,9 +29,7 @@ const char* kPolicy = QAVATAR_SHIPPED_POLICY;
 // Runs `qavatar ARGS...` on `domain` and returns its exit code (its output into `*out`).
 int qavatar(const std::vector<std::string>& args, int domain, std::string* out = nullptr) {
   Child c(QAVATAR_CLI, args, domain, /*merge_stderr=*/true);
-  std::string text;
-  for (std::string line = c.read_line(); !c.at_end() || !line.empty(); line = c.read_line())
-    text += line + "\n";
+  std::string text = c.read_all();
   if (out != nullptr) *out = text;
   return c.wait(60s);
 }
@@ -222,9 +220,7 @@ TEST(SecuredGraph, RefusedEnclavesStopTheNodeWithTheirReason) {
       {"/missing", "identity_ca.cert.pem is missing"}};
   for (const auto& [e, reason] : cases) {
     Child node(QAVATAR_SIM_NODE, {"--enclave", e}, domain, /*merge_stderr=*/true);
-    std::string text;
-    for (std::string l = node.read_line(); !node.at_end() || !l.empty(); l = node.read_line())
-      text += l + "\n";
+    std::string text = node.read_all();
     EXPECT_EQ(node.wait(30s), 2) << text;
     EXPECT_NE(text.find("enclave " + e + ": "), std::string::npos) << text;
     EXPECT_NE(text.find(reason), std::string::npos) << text;

@@ -5,6 +5,7 @@
 
 #include "cli.hpp"
 #include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/node.hpp"  // domain_id_from_environment: what sros2 writes for
 #include "qavatar_msgs/security/enclave.hpp"
 #include "qavatar_msgs/security/keystore.hpp"
 #include "qavatar_msgs/security/policy.hpp"
@@ -75,17 +76,17 @@ Positionals parse(qm::verbs::ArgCursor& args, size_t count, bool certificates,
 int run(const std::string& verb, qm::verbs::ArgCursor& args) {
   if (verb == "create-keystore") {
     const Positionals p = parse(args, 1, true, verb);
-    qs::create_keystore(p.values[0], qs::domain_from_environment(), p.validity);
+    qs::create_keystore(p.values[0], qm::domain_id_from_environment(), p.validity);
     std::cout << "created keystore " << p.values[0] << "\n";
   } else if (verb == "create-enclave") {
     const Positionals p = parse(args, 2, true, verb);
-    qs::create_enclave(p.values[0], p.values[1], qs::domain_from_environment(), p.validity,
+    qs::create_enclave(p.values[0], p.values[1], qm::domain_id_from_environment(), p.validity,
                        p.renew);
     std::cout << "created enclave " << p.values[1] << " in "
               << qs::enclave_dir(p.values[0], p.values[1]) << "\n";
   } else if (verb == "create-permission") {
     const Positionals p = parse(args, 3, false, verb);
-    qs::create_permission(p.values[0], p.values[1], p.values[2], qs::domain_from_environment());
+    qs::create_permission(p.values[0], p.values[1], p.values[2], qm::domain_id_from_environment());
     std::cout << "signed permissions of " << p.values[1] << " from " << p.values[2] << "\n";
   } else if (verb == "list-enclaves") {
     const Positionals p = parse(args, 1, false, verb);
@@ -95,7 +96,7 @@ int run(const std::string& verb, qm::verbs::ArgCursor& args) {
     qs::check_enclave_name(p.values[1]);
     const qs::Grant g =
         qs::check_enclave(qs::EnclaveFiles::in(p.values[0], p.values[1]), p.values[1],
-                          qs::domain_from_environment(), std::time(nullptr));
+                          qm::domain_id_from_environment(), std::time(nullptr));
     std::cout << "enclave " << p.values[1] << ": valid (" << g.subject_name << ", until "
               << qs::iso_utc(g.not_after) << " UTC)\n";
   } else if (verb.empty()) {

@@ -191,17 +191,6 @@ std::string enclave_dir(const std::string& keystore, const std::string& enclave)
   return relative.empty() ? keystore + "/enclaves" : keystore + "/enclaves/" + relative;
 }
 
-int domain_from_environment() {
-  const char* env = std::getenv("ROS_DOMAIN_ID");
-  if (env == nullptr || *env == '\0') return 0;
-  char* end = nullptr;
-  const long id = std::strtol(env, &end, 10);
-  if (*end != '\0' || id < 0 || id > 232) {
-    throw ConfigError(std::string("ROS_DOMAIN_ID '") + env + "' is not a domain id 0..232");
-  }
-  return static_cast<int>(id);
-}
-
 void create_keystore(const std::string& dir, int domain_id, const Validity& validity) {
   if (is_keystore(dir)) throw ConfigError(dir + ": a keystore is there already");
   const fs::path root(dir);

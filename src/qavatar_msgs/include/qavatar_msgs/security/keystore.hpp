@@ -32,9 +32,6 @@ bool is_keystore(const std::string& dir);
 void check_enclave_name(const std::string& enclave);
 // The enclave's directory: <keystore>/enclaves/<enclave without its leading slash>.
 std::string enclave_dir(const std::string& keystore, const std::string& enclave);
-// ROS_DOMAIN_ID (0 when unset), the domain governance and permissions are written for, as
-// sros2 does. ConfigError for a value that is not 0..232.
-int domain_from_environment();
 
 // Creates the keystore at `dir` (refused when one is there). The CA's subject is CN=sros2CA.
 void create_keystore(const std::string& dir, int domain_id, const Validity& validity = {});

@@ -127,6 +127,13 @@ class Child {
     return read_until_match([&](const std::string& l) { return l.find(text) != std::string::npos; },
                             seen);
   }
+  // Every line left until end of file, each followed by '\n'.
+  std::string read_all() {
+    std::string text;
+    for (std::string line = read_line(); !at_end() || !line.empty(); line = read_line())
+      text += line + "\n";
+    return text;
+  }
   // Whether the child's stdout reached end of file.
   bool at_end() const { return std::feof(out_) != 0; }
   void signal(int sig) { kill(pid_, sig); }
