@@ -147,6 +147,7 @@ add_library(qavatar_msgs::security ALIAS qavatar_msgs_security)
 
 # --- node runtime: participant, typed pub/sub, QoS, topic names ----------------------------
 add_library(qavatar_msgs_runtime
+  src/discovery.cpp
   src/node.cpp
   src/qos.cpp
   src/server_watch.cpp
@@ -245,7 +246,7 @@ if(BUILD_TESTING)
   target_link_libraries(msgs_test_peer PRIVATE qavatar_msgs_runtime)
   target_compile_options(msgs_test_peer PRIVATE ${QAVATAR_WARNINGS})
   foreach(t test_serialization test_ros2_types test_parameters test_config_table test_pubsub test_multiprocess test_qos
-            test_logging test_call_watchdog)
+            test_logging test_call_watchdog test_discovery)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE qavatar_msgs_runtime qavatar_msgs_testing GTest::gtest_main)
     target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})

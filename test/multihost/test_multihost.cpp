@@ -5,6 +5,7 @@
 #include <sys/types.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <set>
 
 #include "../graph/graph_harness.hpp"
@@ -113,12 +114,23 @@ class Hosts {
   std::map<std::string, size_t> index_;
 };
 
-// ROS_DISCOVERY_SERVER for the children started in its scope (unset: multicast discovery).
-struct DiscoveryServerVariable {
-  explicit DiscoveryServerVariable(const std::string& value) {
-    setenv("ROS_DISCOVERY_SERVER", value.c_str(), 1);
+// An environment variable for the children started in its scope.
+struct ScopedVariable {
+  ScopedVariable(std::string name, const std::string& value) : name_(std::move(name)) {
+    setenv(name_.c_str(), value.c_str(), 1);
   }
-  ~DiscoveryServerVariable() { unsetenv("ROS_DISCOVERY_SERVER"); }
+  ~ScopedVariable() { unsetenv(name_.c_str()); }
+  ScopedVariable(const ScopedVariable&) = delete;
+  ScopedVariable& operator=(const ScopedVariable&) = delete;
+
+ private:
+  std::string name_;
+};
+
+// ROS_DISCOVERY_SERVER for the children started in its scope (unset: multicast discovery).
+struct DiscoveryServerVariable : ScopedVariable {
+  explicit DiscoveryServerVariable(const std::string& value)
+      : ScopedVariable("ROS_DISCOVERY_SERVER", value) {}
 };
 
 // The topics `qavatar topic list` sees from `host`.
@@ -284,6 +296,152 @@ TEST(MultiHost, AMalformedDiscoveryServerValueIsAUsageError) {
   Child cli(QAVATAR_CLI, {"node", "list", "--wait", "0"}, domain, /*merge_stderr=*/true);
   std::string text = cli.read_all();
   EXPECT_EQ(cli.wait(30s), 2) << text;
+}
+
+// So are a malformed discovery range, static peer or lease.
+TEST(MultiHost, AMalformedRangePeerOrLeaseIsAUsageError) {
+  const int domain = qm::testing::private_domain();
+  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
+           {"ROS_AUTOMATIC_DISCOVERY_RANGE", "everywhere"},
+           {"ROS_STATIC_PEERS", "10.0.0.2:7410"},
+           {"QAVATAR_DDS_LEASE_S", "0"}}) {
+    ScopedVariable variable(name, value);
+    Child node(QAVATAR_SIM_NODE, {}, domain, /*merge_stderr=*/true);
+    std::string text = node.read_all();
+    EXPECT_EQ(node.wait(30s), 2) << name << "\n" << text;
+    EXPECT_NE(text.find(name), std::string::npos) << text;
+  }
+}
+
+// Without a server and with multicast off on the links: ROS_AUTOMATIC_DISCOVERY_RANGE=OFF and
+// each host naming the other in ROS_STATIC_PEERS, the CLI on one host sees the other's sim.
+TEST(MultiHost, StaticPeersCrossHostsWithMulticastOff) {
+  Hosts hosts({"arm", "learner"});
+  const int domain = qm::testing::private_domain();
+  const std::string dir = temp_dir("multihost_peers");
+  ScopedVariable range("ROS_AUTOMATIC_DISCOVERY_RANGE", "OFF");
+  std::unique_ptr<Child> sim;
+  {
+    ScopedVariable peers("ROS_STATIC_PEERS", hosts.address("learner"));
+    sim = hosts.run("arm", QAVATAR_SIM_NODE, sim_args(dir + "/run"), domain);
+  }
+  EXPECT_EQ(sim->read_until_containing("sim_node ready"), "sim_node ready");
+  ScopedVariable peers("ROS_STATIC_PEERS", hosts.address("arm"));
+  const std::string seen = topics_seen(hosts, "learner", domain);
+  EXPECT_NE(seen.find("/ur5e/robot_state"), std::string::npos)
+      << "the static peer " << hosts.address("arm") << " was not discovered:\n"
+      << seen;
+  sim->signal(SIGINT);
+  EXPECT_EQ(sim->wait(30s), 0);
+}
+
+// A discovery server whose participant announces a short lease (so that its clients notice a
+// restart within it, as the nodes do with QAVATAR_DDS_LEASE_S).
+std::string server_profile(const std::string& dir, int lease_s) {
+  const std::string path = dir + "/discovery_server.xml";
+  std::ofstream(path)
+      << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
+         "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>\n"
+         "<participant profile_name=\"server\" is_default_profile=\"true\"><rtps><builtin>\n"
+         "<discovery_config><discoveryProtocol>SERVER</discoveryProtocol>\n"
+         "<leaseDuration><sec>"
+      << lease_s
+      << "</sec></leaseDuration>\n"
+         "<leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>\n"
+         "</discovery_config></builtin></rtps></participant></profiles></dds>\n";
+  return path;
+}
+
+// Two arms on two hosts feed one learner, every node with a 3 s lease. The discovery server is
+// killed and restarted, and a sim started after that joins the running learner; then the first
+// arm's host is lost (its processes killed, its link deleted): the learner says so within the
+// lease, lists it in TrainingStatus.sims_lost and trains on with the other arm.
+TEST(MultiHost, ASimJoinsAfterAServerRestartAndALostHostIsNoticedWithinTheLease) {
+  constexpr int kLeaseS = 3;
+  Hosts hosts({"arm_a", "arm_b", "learner", "server"});
+  const int domain = qm::testing::private_domain();
+  const std::string dir = temp_dir("multihost_lost_host"), run = dir + "/run";
+  ScopedVariable lease("QAVATAR_DDS_LEASE_S", std::to_string(kLeaseS));
+  const std::string profile = server_profile(dir, kLeaseS);
+  auto start_server = [&] {
+    return hosts.run(
+        "server", kFastdds,
+        {"discovery", "-i", "0", "-l", hosts.address("server"), "-p", "11811", "-x", profile},
+        domain, true);
+  };
+  auto server = start_server();
+  DiscoveryServerVariable variable(hosts.address("server") + ":11811");
+  auto arm = [&](const std::string& host, const std::string& ns, int env_id) {
+    std::vector<std::unique_ptr<Child>> nodes;
+    nodes.push_back(
+        hosts.run(host, QAVATAR_SIM_NODE,
+                  with_params({"task:=door", "robot:=ur5e", "horizon:=100", "namespace:=" + ns,
+                               "env_id:=" + std::to_string(env_id), "learner_protocol:=true",
+                               "run:=" + run, "seed:=" + std::to_string(3 + env_id)}),
+                  domain));
+    nodes.push_back(hosts.run(host, QAVATAR_POLICY_NODE,
+                              with_params({"namespace:=" + ns, "mode:=training"}), domain));
+    EXPECT_EQ(nodes[0]->read_until_containing("sim_node ready"), "sim_node ready");
+    return nodes;
+  };
+  auto arm_a = arm("arm_a", "ur5e_a", 0);
+  const std::string params = learner_params(dir, 1000000, 0);
+  std::ofstream(params, std::ios::app)
+      << "    learner: {namespaces: [ur5e_a, ur5e_b], all_sims_wait_s: 0}\n";
+  auto learner = hosts.run("learner", QAVATAR_LEARNER_NODE,
+                           {"--params-file", params, "-p", "out:=" + run}, domain, true);
+  std::string log;
+  ASSERT_NE(learner->read_until_containing("admitted env 0", &log), "") << log;
+
+  server->signal(SIGKILL);
+  server->wait(10s);
+  std::this_thread::sleep_for(1s);
+  server = start_server();
+  auto arm_b = arm("arm_b", "ur5e_b", 1);
+  ASSERT_NE(learner->read_until_containing("admitted env 1", &log), "")
+      << "a sim started after the server's restart did not join:\n"
+      << log;
+  std::this_thread::sleep_for(2s);  // both arms train
+
+  for (auto& c : arm_a) c->signal(SIGKILL);
+  for (auto& c : arm_a) c->wait(10s);
+  ASSERT_EQ(ip({"-n", hosts.ns("arm_a"), "link", "del", "qa" + std::to_string(getpid()) + "h0"}),
+            0);
+  const auto lost_at = std::chrono::steady_clock::now();
+  ASSERT_NE(learner->read_until_containing("lost the sim on /ur5e_a", &log), "") << log;
+  const double noticed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - lost_at).count();
+  std::cout << "the lost host was noticed " << noticed_s << " s after its link was deleted\n";
+  EXPECT_LT(noticed_s, kLeaseS + 3.0) << "the learner noticed the lost host after " << noticed_s
+                                      << " s (lease " << kLeaseS << " s)";
+
+  auto echo =
+      hosts.run("learner", QAVATAR_CLI,
+                {"topic", "echo", "/qavatar/status", "--once", "--wait", "6"}, domain, true);
+  const std::string status = echo->read_all();
+  EXPECT_EQ(echo->wait(30s), 0) << status;
+  EXPECT_NE(status.find("sims_live: 1"), std::string::npos) << status;
+  const size_t lost = status.find("sims_lost:");
+  ASSERT_NE(lost, std::string::npos) << status;
+  EXPECT_NE(status.find("- ur5e_a", lost), std::string::npos) << status;
+  const size_t steps = status.find("env_steps: ");
+  ASSERT_NE(steps, std::string::npos) << status;
+  const uint64_t steps_at_loss = std::strtoull(status.c_str() + steps + 11, nullptr, 10);
+
+  std::this_thread::sleep_for(3s);  // training goes on with arm_b
+  learner->signal(SIGINT);
+  const std::string line = learner->read_until_containing("learner_node stats", &log);
+  ASSERT_EQ(learner->wait(60s), 0) << log;
+  const Stats l = parse_stats(line);
+  EXPECT_EQ(l.at("sims_lost"), 1u);
+  EXPECT_GT(l.at("steps"), steps_at_loss + 100) << "training stopped with the lost host";
+  EXPECT_GT(l.at("inserted_env1"), 0u);
+  EXPECT_EQ(l.at("duplicates"), 0u);
+  EXPECT_EQ(l.at("gaps"), 0u);
+  for (auto& c : arm_b) c->signal(SIGINT);
+  for (auto& c : arm_b) EXPECT_EQ(c->wait(30s), 0);
+  server->signal(SIGINT);
+  server->wait(30s);
 }
 
 }  // namespace

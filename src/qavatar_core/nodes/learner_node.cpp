@@ -34,6 +34,7 @@
 #include <mutex>
 #include <optional>
 #include <random>
+#include <set>
 
 #include "policy_weights.hpp"
 #include "qavatar_core/blas_backend.hpp"
@@ -235,7 +236,7 @@ class LearnerNode {
               << " evaluations_abandoned=" << evaluations_abandoned_
               << " lag_skipped_updates=" << lag_skipped_ << " policy_version=" << version_
               << " evaluations=" << evaluations_ << " received=" << received_.load()
-              << " buffer=" << sac_->replay_buffer().size()
+              << " buffer=" << sac_->replay_buffer().size() << " sims_lost=" << sims_lost_.size()
               << " update_ratio_ppm=" << static_cast<uint64_t>(std::llround(update_ratio() * 1e6));
     for (const auto& [env, n] : inserted_per_env_) std::cout << " inserted_env" << env << "=" << n;
     std::cout << std::endl;
@@ -706,7 +707,34 @@ class LearnerNode {
     return after > 0 ? static_cast<double>(sac_->n_updates()) / static_cast<double>(after) : 0.0;
   }
 
+  // Which training namespaces have a sim (a matched transition writer) now. A sim that leaves —
+  // its process ended, or its host silent for the lease it announced (QAVATAR_DDS_LEASE_S) — is
+  // said once and listed in TrainingStatus.sims_lost until one is back; training goes on with
+  // the others (lockstep credit is per sim).
+  void watch_sims() {
+    if (sims_seen_.size() != namespaces_.size()) sims_seen_.assign(namespaces_.size(), false);
+    for (size_t i = 0; i < namespaces_.size(); ++i) {
+      const bool present = transition_subs_[i]->matched() > 0;
+      const std::string& ns = namespaces_[i];
+      if (present && sims_lost_.erase(ns) > 0) log().info("a sim on /", ns, " is back");
+      if (!present && sims_seen_[i] && sims_lost_.insert(ns).second) {
+        log().warn("lost the sim on /", ns,
+                   ": its transition writer is gone (the process ended, or its host was silent "
+                   "for its lease); training goes on with ",
+                   live_sims(), " other sim(s)");
+      }
+      if (present) sims_seen_[i] = true;
+    }
+  }
+
+  uint32_t live_sims() const {
+    uint32_t n = 0;
+    for (const auto& sub : transition_subs_) n += sub->matched() > 0 ? 1 : 0;
+    return n;
+  }
+
   void publish_status() {
+    watch_sims();
     if (!sac_) return;
     const qc::TrainingProgress& p = trainer_->last_progress();
     auto get = [&](const char* k, double fallback = 0.0) {
@@ -735,6 +763,8 @@ class LearnerNode {
     s.not_admitted(not_admitted_);
     s.rejected_specs(rejected_specs_);
     s.phase(phase_);
+    s.sims_live(live_sims());
+    s.sims_lost(std::vector<std::string>(sims_lost_.begin(), sims_lost_.end()));
     status_pub_->publish(s);
   }
 
@@ -791,6 +821,8 @@ class LearnerNode {
   uint64_t holes_repaired_ = 0, out_of_order_ = 0;  // gap repair (wait_for_hole)
   uint64_t evaluations_ = 0, evaluations_abandoned_ = 0, eval_request_ = 0;
   std::string phase_ = "training";
+  std::vector<bool> sims_seen_;      // per namespace: a sim was matched there once
+  std::set<std::string> sims_lost_;  // namespaces whose sim left and is not back
   std::vector<uint64_t> eval_seeds_;
   bool paused_ = false, eval_warned_ = false;
   qm::Throttle reject_throttle_{2.0}, gap_throttle_{2.0}, lag_throttle_{2.0}, eval_throttle_{30.0},

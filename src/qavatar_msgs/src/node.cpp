@@ -12,6 +12,7 @@
 #include <thread>
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/common/Locator.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -26,7 +27,10 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <fastrtps/utils/IPLocator.h>
+
 #include "qavatar_msgs/call_watchdog.hpp"
+#include "qavatar_msgs/discovery.hpp"
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/security/enclave.hpp"
 #include "qavatar_msgs/security/process_enclave.hpp"
@@ -633,7 +637,7 @@ void check_permitted(const detail::NodeImpl& node, const std::string& ros_topic,
 // client of those servers itself; the value is checked here with the same parser, so that a
 // malformed one is a usage error naming it instead of a node that silently discovers nothing.
 // A super client (the CLI) is configured here: Fast DDS 2.9 reads no ROS_SUPER_CLIENT.
-void apply_discovery_server(detail::NodeImpl& node, const NodeOptions& options,
+void apply_discovery_server(detail::NodeImpl& node, const NodeOptions& options, double lease_s,
                             fdds::DomainParticipantQos& qos) {
   const char* env = std::getenv("ROS_DISCOVERY_SERVER");
   if (env == nullptr || *env == '\0') return;
@@ -645,13 +649,64 @@ void apply_discovery_server(detail::NodeImpl& node, const NodeOptions& options,
   }
   std::set<rtps::GuidPrefix_t> prefixes;
   for (const auto& server : servers) prefixes.insert(server.guidPrefix);
-  // Within the participants' lease (20 s): first after 5 s, then every 20 s while unreached.
+  // Within the participants' lease (Fast DDS: 20 s): first after 5 s (or the lease when shorter),
+  // then every lease while unreached.
+  const double lease = lease_s > 0 ? lease_s : 20.0;
   node.server_watch = std::make_unique<detail::ServerWatch>(
-      node.logger, prefixes, env, std::chrono::seconds(5), std::chrono::seconds(20));
+      node.logger, prefixes, env, std::chrono::duration<double>(std::min(5.0, lease)),
+      std::chrono::duration<double>(lease));
   if (!options.discovery_super_client) return;
   auto& builtin = qos.wire_protocol().builtin;
   builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SUPER_CLIENT;
   builtin.discovery_config.m_DiscoveryServers = servers;
+}
+
+// ROS_AUTOMATIC_DISCOVERY_RANGE, ROS_STATIC_PEERS and QAVATAR_DDS_LEASE_S (discovery.hpp).
+// Fast DDS announces to the initial peers list, or to the multicast group when that list is
+// empty; so a range without multicast listens on unicast only and lists its peers, a peer being
+// the metatraffic ports of participant ids 0..kParticipantsPerPeer-1 on that host.
+void apply_discovery_environment(detail::NodeImpl& node, const DiscoveryEnvironment& env,
+                                 fdds::DomainParticipantQos& qos) {
+  auto& builtin = qos.wire_protocol().builtin;
+  if (env.lease_s > 0) {
+    builtin.discovery_config.leaseDuration = detail::to_dds_duration(env.lease_s);
+    builtin.discovery_config.leaseDuration_announcementperiod =
+        detail::to_dds_duration(env.lease_s / 4);
+  }
+  if (!env.customised()) return;
+  if (std::getenv("ROS_DISCOVERY_SERVER") != nullptr && *std::getenv("ROS_DISCOVERY_SERVER")) {
+    node.logger.info(
+        "ROS_DISCOVERY_SERVER is set: ROS_AUTOMATIC_DISCOVERY_RANGE and "
+        "ROS_STATIC_PEERS are not used (the servers do the discovery)");
+    return;
+  }
+  using rtps::IPLocator;
+  const auto& port = qos.wire_protocol().port;
+  const auto domain = static_cast<uint32_t>(node.domain_id);
+  auto add_host = [&](const std::string& address) {
+    for (uint32_t id = 0; id < static_cast<uint32_t>(kParticipantsPerPeer); ++id) {
+      rtps::Locator_t peer;
+      IPLocator::setIPv4(peer, address);
+      peer.port = port.getUnicastPort(domain, id);
+      builtin.initialPeersList.push_back(peer);
+    }
+  };
+  if (env.range == DiscoveryEnvironment::Range::kSubnet) {
+    rtps::Locator_t group;  // the multicast announcements the peers would otherwise replace
+    IPLocator::setIPv4(group, "239.255.0.1");
+    group.port = port.getMulticastPort(domain);
+    builtin.initialPeersList.push_back(group);
+  } else {
+    // Unicast metatraffic on every interface at this participant's port (port 0: Fast DDS
+    // fills it in), no multicast locator, so nothing is sent to or heard from the group.
+    rtps::Locator_t any;
+    IPLocator::setIPv4(any, "0.0.0.0");
+    builtin.metatrafficMulticastLocatorList.clear();
+    builtin.metatrafficUnicastLocatorList.clear();
+    builtin.metatrafficUnicastLocatorList.push_back(any);
+    if (env.range == DiscoveryEnvironment::Range::kLocalhost) add_host("127.0.0.1");
+  }
+  for (const auto& p : env.static_peers) add_host(p);
 }
 
 // NodeOptions::dds_call_timeout_s, resolved: negative means the environment's, else 30 s.
@@ -707,7 +762,9 @@ Node::Node(const std::string& name, const NodeOptions& options)
   } else if (transport != "builtin") {
     throw ConfigError("unknown DDS transport '" + transport + "' (known: udp, builtin)");
   }
-  apply_discovery_server(*impl_, options, qos);
+  const auto discovery = DiscoveryEnvironment::from_environment();
+  apply_discovery_server(*impl_, options, discovery.lease_s, qos);
+  apply_discovery_environment(*impl_, discovery, qos);
   apply_security(*impl_, options, qos);
   // Discovery callbacks only; data statuses stay with each reader's and writer's listener.
   impl_->participant = factory->create_participant(impl_->domain_id, qos, &impl_->discovery,

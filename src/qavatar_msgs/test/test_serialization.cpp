@@ -132,6 +132,8 @@ TrainingStatus make<TrainingStatus>(size_t) {
   m.entropy_coef(0.05);
   m.env_steps_per_s(120.0);
   m.updates_per_s(119.0);
+  m.sims_live(1);
+  m.sims_lost({"ur5e_b"});
   return m;
 }
 

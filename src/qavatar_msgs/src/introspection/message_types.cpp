@@ -105,6 +105,8 @@ void describe(FieldWriter& w, const msg::TrainingStatus& m) {
   w.field("not_admitted", m.not_admitted());
   w.field("rejected_specs", m.rejected_specs());
   w.field("phase", m.phase());
+  w.field("sims_live", m.sims_live());
+  w.field("sims_lost", m.sims_lost());
 }
 
 void describe(FieldWriter& w, const msg::EnvSpec& m) {
