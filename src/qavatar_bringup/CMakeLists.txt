@@ -61,7 +61,7 @@ install(TARGETS qavatar_verb_experiment DESTINATION lib/qavatar/verbs)
 # --- `qavatar report`: statistics, SVG charts and the HTML/CSV/JSON writers; yaml-cpp and
 # msgs' base only, like the launcher (it reads run directories, it trains nothing).
 add_library(qavatar_report STATIC report/stats.cpp report/run_data.cpp report/svg_plot.cpp
-            report/analysis.cpp report/html_page.cpp report/exports.cpp)
+            report/analysis.cpp report/html_page.cpp report/exports.cpp report/scaling.cpp)
 target_include_directories(qavatar_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qavatar_report PUBLIC qavatar_msgs::base nlohmann_json::nlohmann_json)
 target_compile_options(qavatar_report PRIVATE ${QAVATAR_WARNINGS})
@@ -74,6 +74,9 @@ install(TARGETS qavatar_verb_report DESTINATION lib/qavatar/verbs)
 install(PROGRAMS scripts/qavatar DESTINATION bin)
 install(PROGRAMS bench/graph.sh DESTINATION lib/qavatar/bench RENAME bench_graph)
 install(PROGRAMS bench/threads.sh DESTINATION lib/qavatar/bench RENAME bench_threads)
+install(PROGRAMS bench/scaling.sh DESTINATION lib/qavatar/bench RENAME bench_scaling)
+install(PROGRAMS bench/discovery_server.sh DESTINATION lib/qavatar/bench RENAME bench_discovery_server)
+install(FILES bench/netns.sh DESTINATION lib/qavatar/bench)
 install(DIRECTORY sources/ DESTINATION share/qavatar_bringup/sources PATTERN "*.fitstate" EXCLUDE)
 install(FILES package.xml DESTINATION share/qavatar_bringup)
 
@@ -114,7 +117,7 @@ if(BUILD_TESTING)
   # `qavatar report`: its statistics against hand-computed values, and the page as headless
   # Chromium draws it (skipped without chromium unless CI is set).
   find_package(PNG REQUIRED)
-  foreach(t test_report_stats test_report_render)
+  foreach(t test_report_stats test_report_render test_report_scaling)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE qavatar_report GTest::gtest_main)
     target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})
@@ -122,7 +125,7 @@ if(BUILD_TESTING)
              --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)
   endforeach()
   target_link_libraries(test_report_render PRIVATE PNG::PNG)
-  set_tests_properties(test_report_stats PROPERTIES TIMEOUT 30)
+  set_tests_properties(test_report_stats test_report_scaling PROPERTIES TIMEOUT 30)
   set_tests_properties(test_report_render PROPERTIES TIMEOUT 90)
   # The verb on the committed runs of docs/results: files written, exit codes.
   add_test(NAME test_report_verb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_report_verb.sh

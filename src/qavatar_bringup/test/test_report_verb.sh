@@ -31,5 +31,12 @@ check "not a run directory" 2 "config.yaml' not found" "$report" "$tmp" --out "$
 check "bad option" 2 "--nope" "$report" --nope
 check "bad resamples" 2 "--resamples" "$report" "$r/scratch_door_ur5e_s0" --resamples 0 --out "$tmp/d"
 check "help" 0 "usage: qavatar report" "$report" --help
+check "scaling page" 0 "21 scaling measurements" "$report" --scaling "$r/scaling/scaling.jsonl" --out "$tmp/s"
+check "scaling svg written" 0 "" test -s "$tmp/s/scaling.svg"
+check "scaling: arms served" 0 "sac 4; qavatar_cpu 1; qavatar_paper 0" cat "$tmp/s/scaling.html"
+check "scaling with runs" 2 "--scaling takes no run directories" \
+  "$report" "$r/scratch_door_ur5e_s0" --scaling "$r/scaling/scaling.jsonl" --out "$tmp/s"
+check "scaling: not bench lines" 2 "baselines_task_v2.jsonl:1:" \
+  "$report" --scaling "$r/baselines_task_v2.jsonl" --out "$tmp/s"
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

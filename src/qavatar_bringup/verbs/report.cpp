@@ -11,6 +11,7 @@
 
 #include "qavatar_msgs/errors.hpp"
 #include "report/analysis.hpp"
+#include "report/scaling.hpp"
 #include "report/writers.hpp"
 
 namespace qm = qavatar_msgs;
@@ -22,6 +23,7 @@ namespace {
 constexpr const char* kUsage =
     R"(usage: qavatar report RUN_DIR... --out DIR [--baselines FILE] [--split-by KEY]...
                       [--resamples N] [--seed S] [--relative-fraction F]
+       qavatar report --scaling FILE --out DIR
 
 Groups the runs by (task, robot, method) from each run's config.yaml (qavatar.method; a
 `qavatar train` run is "sac") and writes into DIR:
@@ -40,6 +42,9 @@ Groups the runs by (task, robot, method) from each run's config.yaml (qavatar.me
   --resamples N          bootstrap resamples (default 5000)
   --seed S               seed of the bootstrap generators (default 0)
   --relative-fraction F  relative threshold = motionless + F (best final - motionless) (0.1)
+  --scaling FILE         instead of runs: `qavatar bench scaling` output, drawn as
+                         DIR/scaling.html and DIR/scaling.svg (rates, update-to-data ratio and
+                         CPU shares against the number of sims)
   --help                 this text
 
 Exit codes: 0 written, 1 runtime failure, 2 bad usage or an unreadable run directory.
@@ -49,6 +54,7 @@ struct Options {
   std::vector<std::string> runs;
   std::string out;
   std::string baselines;
+  std::string scaling;
   qr::AnalysisOptions analysis;
   bool help = false;
 };
@@ -62,6 +68,7 @@ Options parse_options(int argc, char** argv) {
   app.add_option("runs", o.runs, "run directories");
   app.add_option("--out", o.out);
   app.add_option("--baselines", o.baselines);
+  app.add_option("--scaling", o.scaling);
   app.add_option("--split-by", x.split_by)
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
@@ -98,8 +105,20 @@ int main(int argc, char** argv) {
       std::cout << kUsage;
       return qm::kExitSuccess;
     }
-    if (o.runs.empty()) throw qm::ConfigError("no run directories given (see --help)");
     if (o.out.empty()) throw qm::ConfigError("--out DIR is required");
+    std::string command = "qavatar report";
+    for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+    if (!o.scaling.empty()) {
+      if (!o.runs.empty()) throw qm::ConfigError("--scaling takes no run directories");
+      const auto rows = qr::load_scaling(o.scaling);
+      fs::create_directories(o.out);
+      write_file(fs::path(o.out) / "scaling.html", qr::scaling_html(rows, command));
+      write_file(fs::path(o.out) / "scaling.svg", qr::scaling_svg_file(rows));
+      std::cout << "qavatar report: " << rows.size() << " scaling measurements; wrote " << o.out
+                << "/scaling.{html,svg}\n";
+      return qm::kExitSuccess;
+    }
+    if (o.runs.empty()) throw qm::ConfigError("no run directories given (see --help)");
     std::vector<qr::RunData> runs;
     for (const auto& dir : o.runs) runs.push_back(qr::load_run(dir));
     const qr::Baselines baselines =
@@ -108,8 +127,7 @@ int main(int argc, char** argv) {
 
     qr::ReportContext context;
     context.baselines = o.baselines;
-    context.command = "qavatar report";
-    for (int i = 1; i < argc; ++i) context.command += std::string(" ") + argv[i];
+    context.command = command;
     fs::create_directories(o.out);
     write_file(fs::path(o.out) / "report.html", qr::render_html(analysis, context));
     write_file(fs::path(o.out) / "report.csv", qr::render_csv(analysis));

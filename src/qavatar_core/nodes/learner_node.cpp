@@ -361,6 +361,7 @@ class LearnerNode {
                            " so far)");
       return;
     }
+    ++admitted_received_;
     inbox_.push_back(t);
     inbox_wake_.notify_one();
   }
@@ -744,6 +745,7 @@ class LearnerNode {
     qm::msg::TrainingStatus s;
     s.stamp(qm::now_stamp());
     s.env_steps(static_cast<uint64_t>(sac_->env_steps()));
+    s.received(admitted_received_.load());
     s.updates(static_cast<uint64_t>(sac_->n_updates()));
     s.skipped_updates(static_cast<uint64_t>(sac_->n_skipped()));
     s.alpha(get("alpha"));
@@ -797,7 +799,8 @@ class LearnerNode {
   std::mutex inbox_mutex_;
   std::condition_variable inbox_wake_;
   std::deque<qm::msg::Transition> inbox_;
-  std::atomic<uint64_t> received_{0};  // transitions that arrived (inserted or not)
+  std::atomic<uint64_t> received_{0};           // transitions that arrived (inserted or not)
+  std::atomic<uint64_t> admitted_received_{0};  // of those, from admitted sims (the inbox's)
   std::optional<qm::msg::EnvSpec> train_spec_;
   std::vector<std::vector<StreamKey>> admitted_;  // per namespace, oldest first
   std::atomic<uint64_t> rejected_specs_{0}, not_admitted_{0};

@@ -121,6 +121,7 @@ TrainingStatus make<TrainingStatus>(size_t) {
   TrainingStatus m;
   m.stamp(stamp());
   m.env_steps(100000);
+  m.received(100010);
   m.updates(99900);
   m.skipped_updates(2);
   m.alpha(0.37);

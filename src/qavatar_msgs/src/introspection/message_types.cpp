@@ -86,6 +86,7 @@ void describe(FieldWriter& w, const msg::PolicyWeights& m) {
 void describe(FieldWriter& w, const msg::TrainingStatus& m) {
   w.field("stamp", m.stamp());
   w.field("env_steps", m.env_steps());
+  w.field("received", m.received());
   w.field("updates", m.updates());
   w.field("skipped_updates", m.skipped_updates());
   w.field("alpha", m.alpha());
