@@ -34,6 +34,21 @@ expect_code "resume to 300 steps" 0 "$train" --config "$config/train_door_panda.
 grep -q "resumed .* at step 200" "$tmp/err" && ok || bad "resume not reported: $(cat "$tmp/err")"
 [ "$(wc -l < "$run/progress.csv")" -eq 4 ] && ok || bad "resumed progress.csv should have 3 rows"
 
+# Snapshots every 100 steps, evaluated afterwards by scripts/evaluate-snapshots: one line per
+# snapshot, the last equal to evaluating the final model with the same episodes.
+snap="$tmp/snap"
+expect_code "run with snapshots" 0 "$train" --config "$config/train_door_panda.yaml" --steps 200 \
+  --seed 4 --out "$snap" "${small[@]}" -p train.snapshot_interval:=100
+expect_code "evaluate the snapshots" 0 env QAVATAR_EVAL="$eval" bash "$config/../scripts/evaluate-snapshots" "$snap" 2
+[ "$(wc -l < "$snap/snapshot_evals.jsonl")" -eq 2 ] && ok || bad "snapshot_evals.jsonl: $(cat "$snap/snapshot_evals.jsonl")"
+final=$("$eval" --policy "$snap/final" --task door --robot panda --episodes 2 --seed 0 --json -p env.horizon:=50 2>/dev/null)
+no_policy() { sed 's/"policy":"[^"]*",//'; }
+[ "$(tail -1 "$snap/snapshot_evals.jsonl" | no_policy)" = "$(echo "{\"steps\":200,${final#\{}" | no_policy)" ] && ok ||
+  bad "snapshot 200 is not the final model: $(tail -1 "$snap/snapshot_evals.jsonl") vs $final"
+expect_code "evaluated again: nothing new" 0 env QAVATAR_EVAL="$eval" bash "$config/../scripts/evaluate-snapshots" "$snap" 2
+[ "$(wc -l < "$snap/snapshot_evals.jsonl")" -eq 2 ] && ok || bad "a second pass added lines"
+expect_code "no snapshots" 2 bash "$config/../scripts/evaluate-snapshots" "$run"
+
 # The SAC settings layered from config/sac.yaml (several --config, a later file wins) equal the
 # code's defaults, and a user's SAC file layered under a task config takes effect.
 sac_of() { grep -E '^ +sac\.' "$1/config.yaml" | sed 's/ *#.*//'; }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -356,6 +357,39 @@ TEST(Trainer, OnlyTheNewestCheckpointsAreKept) {
   EXPECT_FALSE(old_one.good());
   EXPECT_TRUE(kept.good());
   EXPECT_TRUE(newest.good());
+}
+
+// Snapshots: one per snapshot_interval, all kept, each the agent its step's evaluation used
+// (best/ is the snapshot of the best evaluation's step), the last one the final model.
+TEST(Trainer, SnapshotsAreTheAgentOfTheirStepAndAllAreKept) {
+  const std::string dir = temp_dir("snapshots");
+  qc::test::PointMassEnv train_env, eval_env;
+  qc::Sac sac(small_sac(1), qc::sac_dims_from_spec(train_env.spec()));
+  auto config = small_trainer(600);
+  config.snapshot_interval = 100;
+  qc::Trainer trainer(config, sac, train_env, eval_env, dir);
+  trainer.run([] { return false; }, nullptr);
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir + "/snapshots")) {
+    names.push_back(e.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  ASSERT_EQ(names.size(), 6u);
+  EXPECT_EQ(names.front(), "step_0000000100");
+  EXPECT_EQ(names.back(), "step_0000000600");
+  const YAML::Node best = YAML::LoadFile(dir + "/best/eval.yaml");
+  char best_name[32];
+  std::snprintf(best_name, sizeof best_name, "step_%010lld", best["steps"].as<long long>());
+  EXPECT_EQ(file_bytes(dir + "/snapshots/" + best_name + "/sac.ckpt"),
+            file_bytes(dir + "/best/sac.ckpt"))
+      << "the snapshot of step " << best["steps"].as<long long>() << " is not best/";
+  EXPECT_EQ(file_bytes(dir + "/snapshots/step_0000000600/sac.ckpt"),
+            file_bytes(dir + "/final/sac.ckpt"));
+  qc::Sac restored(small_sac(9), qc::sac_dims_from_spec(train_env.spec()));
+  restored.load_checkpoint(dir + "/snapshots/step_0000000300/sac.ckpt");
+  EXPECT_EQ(restored.env_steps(), 300);
+  EXPECT_EQ(restored.replay_buffer().size(), 0);  // no replay buffer in a snapshot
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -71,7 +71,10 @@ const qavatar_msgs::ConfigTable<TrainerConfig>& trainer_table() {
           .flag("checkpoint_replay_buffer", &C::checkpoint_replay_buffer,
                 "store the replay buffer in checkpoints (needed for exact resume)")
           .range("keep_checkpoints", &C::keep_checkpoints, 1, 1000,
-                 "checkpoints kept; older ones are deleted");
+                 "checkpoints kept; older ones are deleted")
+          .range("snapshot_interval", &C::snapshot_interval, 0, 1e9,
+                 "steps between kept snapshots of the agent without its replay buffer, "
+                 "snapshots/step_<steps>/sac.ckpt (0: none)");
   return table;
 }
 
@@ -462,9 +465,21 @@ bool Trainer::record_step(const Metrics& metrics, const EpisodeRecord* finished)
   return config_.eval_interval > 0 && steps % config_.eval_interval == 0;
 }
 
+// The agent as it is after this step's update: the actor an evaluation due at this step uses.
+void Trainer::save_snapshot(int64_t steps) const {
+  char name[32];
+  std::snprintf(name, sizeof name, "step_%010lld", static_cast<long long>(steps));
+  const std::string dir = run_dir_ + "/snapshots/" + name;
+  fs::create_directories(dir);
+  write_file_atomically(dir + "/sac.ckpt", agent_.checkpoint_image(false));
+}
+
 bool Trainer::finish_step() {
   const int64_t steps = agent_.env_steps();
   if (steps % config_.log_interval == 0) write_log_row();
+  if (config_.snapshot_interval > 0 && steps % config_.snapshot_interval == 0) {
+    save_snapshot(steps);
+  }
   if (config_.checkpoint_interval > 0 && steps % config_.checkpoint_interval == 0 &&
       steps < config_.total_steps) {
     save_checkpoint();

@@ -10,6 +10,7 @@
 //   checkpoints/ckpt_<steps>.sac     agent (networks, optimisers, RNG, counters, replay buffer)
 //   checkpoints/ckpt_<steps>.state   loop state (episode counter, best eval, rollout window)
 //   best/sac.ckpt, best/eval.yaml    agent with the best evaluation so far (no replay buffer)
+//   snapshots/step_<steps>/sac.ckpt  the agent every snapshot_interval steps (no replay buffer)
 //   final/sac.ckpt                   agent at the end of training (no replay buffer)
 #include <chrono>
 #include <cstdint>
@@ -45,7 +46,11 @@ struct TrainerConfig {
   int64_t checkpoint_interval = 20000;   // steps between checkpoints (0: only at the end)
   bool checkpoint_replay_buffer = true;  // exact resume needs it; costs disk
   int64_t keep_checkpoints = 2;          // older ones are deleted
-  uint64_t seed = 0;                     // env episode seeds; the agent has its own
+  // Steps between snapshots of the agent without its replay buffer, all kept, in
+  // snapshots/step_<steps>/sac.ckpt (0: none): the policy at that step, to evaluate afterwards
+  // with more episodes than the in-training evaluation (scripts/evaluate-snapshots).
+  int64_t snapshot_interval = 0;
+  uint64_t seed = 0;  // env episode seeds; the agent has its own
   // run(): evaluate on another thread, on a copy of the actor taken at the evaluation's step,
   // while training goes on (the same episodes and results, in the same progress.csv row and
   // best/ as a serial evaluation); false evaluates on the training thread.
@@ -154,6 +159,7 @@ class Trainer {
   void load_legacy_loop_state(const CheckpointReader& state, int64_t* steps);
   static std::deque<EpisodeRecord> read_recent(ByteReader& r);
   std::string checkpoint_dir() const;
+  void save_snapshot(int64_t steps) const;
 
   TrainerConfig config_;
   Sac& agent_;
