@@ -228,6 +228,40 @@ void iqm_by_method(const AnalysisOptions& options, Analysis& a) {
   }
 }
 
+// P(X > Y) for each QAvatar-family method X (its name contains "qavatar") against each other
+// method Y, on the final returns of the tasks both ran (the comparison is within a task, so
+// normalising would not change it and baselines are not needed).
+void improvement_by_pair(const AnalysisOptions& options, Analysis& a) {
+  std::map<std::string, std::map<std::string, std::vector<double>>> finals;  // method, task
+  for (const auto& g : a.groups) {
+    auto& scores = finals[g.method][g.task + "/" + g.robot];
+    for (const auto& r : g.runs) scores.push_back(r.final_return);
+  }
+  uint64_t index = 0;
+  for (const auto& [method, by_task] : finals) {
+    if (method.find("qavatar") == std::string::npos) continue;
+    for (const auto& [other, other_by_task] : finals) {
+      if (other.find("qavatar") != std::string::npos) continue;
+      ImprovementResult r;
+      r.method = method;
+      r.other = other;
+      std::vector<std::vector<double>> x, y;
+      for (const auto& [task, scores] : by_task) {
+        const auto it = other_by_task.find(task);
+        if (it == other_by_task.end() || scores.empty() || it->second.empty()) continue;
+        r.tasks.push_back(task);
+        x.push_back(scores);
+        y.push_back(it->second);
+      }
+      if (x.empty()) continue;
+      r.probability = probability_of_improvement(x, y);
+      auto rng = generator(options.seed, 3, index++);
+      r.interval = stratified_bootstrap_poi_ci(x, y, options.resamples, options.level, rng);
+      a.improvement.push_back(r);
+    }
+  }
+}
+
 }  // namespace
 
 Analysis analyse(const std::vector<RunData>& runs, const Baselines& baselines,
@@ -238,6 +272,7 @@ Analysis analyse(const std::vector<RunData>& runs, const Baselines& baselines,
   summarise_groups(options, a);
   for (auto& t : a.tasks) score_task(options, t, a);
   iqm_by_method(options, a);
+  improvement_by_pair(options, a);
   return a;
 }
 

@@ -75,12 +75,22 @@ struct IqmResult {
   std::vector<std::string> tasks;  // "door/ur5e", the strata
 };
 
+// P(X > Y) of final returns (rliable's probability of improvement) for a QAvatar-family method
+// X against another method Y, over the tasks both have runs on (each task a stratum).
+struct ImprovementResult {
+  std::string method, other;  // X, Y
+  double probability = 0.0;
+  Interval interval;
+  std::vector<std::string> tasks;
+};
+
 struct Analysis {
   AnalysisOptions options;
   std::vector<TaskResult> tasks;
   std::vector<GroupResult> groups;
-  std::vector<IqmResult> iqm;      // empty without baselines
-  std::vector<std::string> notes;  // report-wide caveats
+  std::vector<IqmResult> iqm;                  // empty without baselines
+  std::vector<ImprovementResult> improvement;  // QAvatar-family methods against the others
+  std::vector<std::string> notes;              // report-wide caveats
 };
 
 using Baselines = std::map<std::pair<std::string, std::string>, Baseline>;

@@ -223,6 +223,17 @@ std::string render_csv(const Analysis& a) {
     iqm_row("ci_hi", q.interval.hi);
     iqm_row("runs", q.runs);
   }
+  for (const auto& r : a.improvement) {
+    std::string tasks;
+    for (const auto& t : r.tasks) tasks += (tasks.empty() ? "" : " ") + t;
+    auto poi_row = [&](const std::string& name, double v) {
+      put(o, {"improvement", "", "", r.method, "", "", "", name, g10(v),
+              "P(" + r.method + " > " + r.other + "); tasks: " + tasks});
+    };
+    poi_row("probability", r.probability);
+    poi_row("ci_lo", r.interval.lo);
+    poi_row("ci_hi", r.interval.hi);
+  }
   return o.str();
 }
 
@@ -237,6 +248,14 @@ std::string render_json(const Analysis& a, const ReportContext& c) {
                    {"runs", q.runs},
                    {"tasks", q.tasks}});
   }
+  Json improvement = Json::array();
+  for (const auto& r : a.improvement) {
+    improvement.push_back({{"method", r.method},
+                           {"other", r.other},
+                           {"probability", jn(r.probability)},
+                           {"ci", {jn(r.interval.lo), jn(r.interval.hi)}},
+                           {"tasks", r.tasks}});
+  }
   const Json report = {{"command", c.command},
                        {"baselines", c.baselines.empty() ? Json(nullptr) : Json(c.baselines)},
                        {"options",
@@ -249,6 +268,7 @@ std::string render_json(const Analysis& a, const ReportContext& c) {
                          {"split_by", opt.split_by}}},
                        {"tasks", tasks},
                        {"iqm", iqm},
+                       {"improvement", improvement},
                        {"notes", a.notes}};
   return report.dump(2) + "\n";
 }

@@ -239,6 +239,24 @@ void paper_table(std::ostringstream& o, const Analysis& a, const TaskResult& t) 
   }
 }
 
+void improvement_table(std::ostringstream& o, const Analysis& a) {
+  if (a.improvement.empty()) return;
+  o << "<h2>Probability of improvement of final returns</h2>\n<table><tr><th class=l>P(X &gt; "
+       "Y)</th><th class=l>tasks (strata)</th><th>probability</th><th>"
+    << format_number(a.options.level * 100, 0) << " % CI (stratified bootstrap)</th></tr>\n";
+  for (const auto& r : a.improvement) {
+    std::string tasks;
+    for (const auto& t : r.tasks) tasks += (tasks.empty() ? "" : ", ") + t;
+    o << "<tr><td class=l>P(" << esc(r.method) << " &gt; " << esc(r.other) << ")</td><td class=l>"
+      << esc(tasks) << "</td><td>" << format_number(r.probability, 3) << "</td><td>["
+      << format_number(r.interval.lo, 3) << ", " << format_number(r.interval.hi, 3)
+      << "]</td></tr>\n";
+  }
+  o << "</table>\n<p class=note>rliable's definition: per task, the share of (X run, Y run) "
+       "pairs in which X's final return is higher (a tie counts half), averaged over the tasks. "
+       "0.5: neither is better; the interval resamples each method's runs within each task.</p>\n";
+}
+
 void iqm_table(std::ostringstream& o, const Analysis& a) {
   o << "<h2>IQM of normalised final returns across tasks</h2>\n";
   if (a.iqm.empty()) {
@@ -342,6 +360,7 @@ std::string render_html(const Analysis& a, const ReportContext& c) {
     paper_table(o, a, t);
   }
   iqm_table(o, a);
+  improvement_table(o, a);
   definitions(o, a);
   o << "</body></html>\n";
   return o.str();

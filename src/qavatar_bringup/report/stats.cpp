@@ -117,6 +117,59 @@ Interval stratified_bootstrap_iqm_ci(const std::vector<std::vector<double>>& str
   return percentile_interval(iqms, level);
 }
 
+namespace {
+
+void check_paired_strata(const std::vector<std::vector<double>>& x,
+                         const std::vector<std::vector<double>>& y) {
+  if (x.empty() || x.size() != y.size()) {
+    throw std::invalid_argument("probability of improvement needs the same tasks for both");
+  }
+  for (size_t k = 0; k < x.size(); ++k) {
+    if (x[k].empty() || y[k].empty()) {
+      throw std::invalid_argument("probability of improvement with a task without scores");
+    }
+  }
+}
+
+double pairs_won(const std::vector<double>& x, const std::vector<double>& y) {
+  double won = 0.0;
+  for (double a : x) {
+    for (double b : y) won += a > b ? 1.0 : (a == b ? 0.5 : 0.0);
+  }
+  return won / static_cast<double>(x.size() * y.size());
+}
+
+std::vector<double> resample(const std::vector<double>& v, std::mt19937_64& rng) {
+  std::vector<double> out(v.size());
+  for (double& o : out) o = v[draw_index(rng, v.size())];
+  return out;
+}
+
+}  // namespace
+
+double probability_of_improvement(const std::vector<std::vector<double>>& x,
+                                  const std::vector<std::vector<double>>& y) {
+  check_paired_strata(x, y);
+  double sum = 0.0;
+  for (size_t k = 0; k < x.size(); ++k) sum += pairs_won(x[k], y[k]);
+  return sum / static_cast<double>(x.size());
+}
+
+Interval stratified_bootstrap_poi_ci(const std::vector<std::vector<double>>& x,
+                                     const std::vector<std::vector<double>>& y, int resamples,
+                                     double level, std::mt19937_64& rng) {
+  check_resamples(resamples, level);
+  check_paired_strata(x, y);
+  std::vector<double> estimates(resamples);
+  for (double& e : estimates) {
+    double sum = 0.0;
+    for (size_t k = 0; k < x.size(); ++k)
+      sum += pairs_won(resample(x[k], rng), resample(y[k], rng));
+    e = sum / static_cast<double>(x.size());
+  }
+  return percentile_interval(estimates, level);
+}
+
 std::vector<CurvePoint> mean_curve(const std::vector<Curve>& runs, int resamples, double level,
                                    std::mt19937_64& rng) {
   std::map<int64_t, std::vector<double>> by_step;

@@ -51,6 +51,18 @@ Interval bootstrap_mean_ci(const std::vector<double>& values, int resamples, dou
 Interval stratified_bootstrap_iqm_ci(const std::vector<std::vector<double>>& strata, int resamples,
                                      double level, std::mt19937_64& rng);
 
+// Probability of improvement P(X > Y) as rliable defines it: for each task (stratum), the
+// Mann-Whitney statistic over every pair (x_i, y_j) — 1 when x_i > y_j, 1/2 on a tie, 0 else —
+// divided by n·m; then the mean over tasks. x[k] and y[k] are the two methods' scores on task k
+// (normalised or not: the statistic only compares them within a task); none may be empty.
+double probability_of_improvement(const std::vector<std::vector<double>>& x,
+                                  const std::vector<std::vector<double>>& y);
+// Its stratified bootstrap interval: each resample draws, within every task and for each method
+// independently, as many scores as it has, with replacement. Percentile interval at `level`.
+Interval stratified_bootstrap_poi_ci(const std::vector<std::vector<double>>& x,
+                                     const std::vector<std::vector<double>>& y, int resamples,
+                                     double level, std::mt19937_64& rng);
+
 // A point of a curve averaged over runs: at `step`, the mean over the runs that have an
 // evaluation there (`runs` of them), and its bootstrap interval when runs >= 2.
 struct CurvePoint {

@@ -122,6 +122,42 @@ TEST(ReportStats, StratifiedBootstrapResamplesWithinEachTask) {
   EXPECT_NEAR(ia.hi, 2.8 / 3.0, 1e-9);
 }
 
+TEST(ReportStats, ProbabilityOfImprovementIsRliablesPairwiseStatistic) {
+  // Task 1: x {1, 2, 3} against y {2, 2}: pairs won 0, 0, 1/2, 1/2, 1, 1 of 6 -> 1/2.
+  EXPECT_DOUBLE_EQ(qr::probability_of_improvement({{1, 2, 3}}, {{2, 2}}), 0.5);
+  // Task 2: x {5} beats y {1, 4} -> 1; the tasks averaged (not the pooled pairs): 3/4.
+  EXPECT_DOUBLE_EQ(qr::probability_of_improvement({{1, 2, 3}, {5}}, {{2, 2}, {1, 4}}), 0.75);
+  EXPECT_DOUBLE_EQ(qr::probability_of_improvement({{0}}, {{1}}), 0.0);
+  EXPECT_THROW(qr::probability_of_improvement({{1}}, {{1}, {2}}), std::invalid_argument);
+  EXPECT_THROW(qr::probability_of_improvement({{1}, {}}, {{1}, {2}}), std::invalid_argument);
+}
+
+TEST(ReportStats, ProbabilityOfImprovementIntervalResamplesEachMethodWithinEachTask) {
+  std::mt19937_64 rng(4);
+  // Every x above every y: every resample gives 1.
+  const auto all =
+      qr::stratified_bootstrap_poi_ci({{5, 6}, {9}}, {{1, 2}, {3, 4}}, 2000, 0.95, rng);
+  EXPECT_DOUBLE_EQ(all.lo, 1.0);
+  EXPECT_DOUBLE_EQ(all.hi, 1.0);
+  // One score each per task: resamples are the data, 1/2 for the two tasks.
+  const auto one = qr::stratified_bootstrap_poi_ci({{1}, {3}}, {{2}, {2}}, 2000, 0.95, rng);
+  EXPECT_DOUBLE_EQ(one.lo, 0.5);
+  EXPECT_DOUBLE_EQ(one.hi, 0.5);
+  // Overlapping scores: an interval around the point estimate, inside [0, 1], reproducible.
+  const std::vector<std::vector<double>> x{{0.2, 0.6, 0.9}}, y{{0.1, 0.5, 0.7}};
+  std::mt19937_64 a(9), b(9);
+  const auto ia = qr::stratified_bootstrap_poi_ci(x, y, 2000, 0.95, a);
+  const auto ib = qr::stratified_bootstrap_poi_ci(x, y, 2000, 0.95, b);
+  EXPECT_EQ(ia.lo, ib.lo);
+  EXPECT_EQ(ia.hi, ib.hi);
+  const double p = qr::probability_of_improvement(x, y);  // 6 of 9 pairs
+  EXPECT_DOUBLE_EQ(p, 6.0 / 9.0);
+  EXPECT_LT(ia.lo, p);
+  EXPECT_GT(ia.hi, p);
+  EXPECT_GE(ia.lo, 0.0);
+  EXPECT_LE(ia.hi, 1.0);
+}
+
 TEST(ReportStats, MeanCurveOfUnequalLengthsUsesTheRunsThatHaveEachStep) {
   const std::vector<qr::Curve> runs{{{2000, 4000, 6000}, {1, 2, 3}}, {{2000, 4000}, {3, 4}}};
   std::mt19937_64 rng(0);

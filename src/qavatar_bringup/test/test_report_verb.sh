@@ -20,6 +20,9 @@ check "csv: time to threshold" 0 "22000,reached" \
   grep "^run,door,ur5e,sac,scratch_door_ur5e_s0,0,,steps_to_paper_threshold," "$tmp/a/report.csv"
 check "csv: the paper's numbers" 0 "216.6" grep "^paper,door,ur5e,qavatar,.*final_mean" "$tmp/a/report.csv"
 check "json: IQM present" 0 '"iqm": [' cat "$tmp/a/report.json"
+check "csv: probability of improvement" 0 "P(qavatar > sac); tasks: door/ur5e" \
+  grep "^improvement,,,qavatar,,,,probability," "$tmp/a/report.csv"
+check "html: probability of improvement" 0 "P(qavatar &gt; sac)" cat "$tmp/a/report.html"
 check "same seed, same report" 0 "" \
   "$report" "${runs[@]}" --baselines "$r/baselines_task_v2.jsonl" --resamples 2000 --out "$tmp/b"
 check "identical csv" 0 "" cmp "$tmp/a/report.csv" "$tmp/b/report.csv"
