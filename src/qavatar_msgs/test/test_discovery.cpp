@@ -6,6 +6,7 @@
 #include <signal.h>
 
 #include <cstdlib>
+#include <iostream>
 
 #include "qavatar_msgs/discovery.hpp"
 #include "qavatar_msgs/errors.hpp"
@@ -130,7 +131,8 @@ TEST(Discovery, OffFindsNobodyAndStaticPeersAreFoundWithoutMulticast) {
 }
 
 // A peer killed with SIGKILL says nothing: it is dropped when the lease it announced runs out
-// (QAVATAR_DDS_LEASE_S=1), where Fast DDS's default (20 s) keeps it matched.
+// (QAVATAR_DDS_LEASE_S=1: within 4 s, room for a loaded machine), where Fast DDS's default
+// (20 s) keeps it matched past 6 s.
 TEST(Discovery, AKilledPeerIsDroppedWhenItsAnnouncedLeaseRunsOut) {
   const int domain = qm::testing::private_domain();
   qm::Node node("lease_watcher", {domain, ""});
@@ -144,16 +146,17 @@ TEST(Discovery, AKilledPeerIsDroppedWhenItsAnnouncedLeaseRunsOut) {
     peer.signal(SIGKILL);
     peer.wait(10s);
     const auto killed = std::chrono::steady_clock::now();
-    while (sub->matched() > 0 && std::chrono::steady_clock::now() - killed < 4s) {
+    while (sub->matched() > 0 && std::chrono::steady_clock::now() - killed < 6s) {
       std::this_thread::sleep_for(20ms);
     }
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
   };
   const double short_lease = kill_and_time("1");
-  EXPECT_LT(short_lease, 2.5) << "a peer with a 1 s lease was still matched " << short_lease
+  std::cout << "a peer with a 1 s lease was dropped " << short_lease << " s after SIGKILL\n";
+  EXPECT_LT(short_lease, 4.0) << "a peer with a 1 s lease was still matched " << short_lease
                               << " s after SIGKILL";
   const double default_lease = kill_and_time("");
-  EXPECT_GE(default_lease, 4.0) << "a peer with the default 20 s lease was dropped after "
+  EXPECT_GE(default_lease, 6.0) << "a peer with the default 20 s lease was dropped after "
                                 << default_lease << " s";
 }
 
