@@ -102,14 +102,14 @@ flows:
     state:
       file: flow_paper_authors_state.ckpt
       dim: 46
-      epochs: 3933
+      epochs: 5000
       epochs_planned: 5000
-      finished: false
+      finished: true
       best_epoch: 14
-      val_nll: 74154.4
-      recall: 0.976333
+      val_nll: 78104.2
+      recall: 0.980333
       accuracy: 0
-      fit_seconds: 41577.2
+      fit_seconds: 50256.1
       skipped_steps: 0
     action:
       file: flow_paper_authors_action.ckpt
