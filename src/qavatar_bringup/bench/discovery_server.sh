@@ -18,26 +18,11 @@ while [ $# -gt 0 ]; do
   esac
 done
 for n in $participants $settle $window; do case "$n" in ''|*[!0-9]*) usage ;; esac; done
-[ "$(id -u)" = 0 ] || { echo "qavatar bench discovery_server: needs root (network namespaces)" >&2; exit 2; }
-command -v fast-discovery-server >/dev/null ||
-  { echo "qavatar bench discovery_server: fast-discovery-server not found (fastdds-tools)" >&2; exit 2; }
-sim_node=""
-for p in ${CMAKE_PREFIX_PATH//:/ }; do [ -x "$p/lib/qavatar_sim/sim_node" ] && sim_node="$p/lib/qavatar_sim/sim_node" && break; done
-[ -n "$sim_node" ] || { echo "qavatar bench discovery_server: sim_node not found: source install/setup.bash" >&2; exit 2; }
-
 . "$(dirname "$0")/netns.sh"
+netns_require discovery_server
+sim_node=$(netns_node qavatar_sim sim_node)
 tmp=$(mktemp -d)
-pids=()
-stop_all() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do
-    for _ in $(seq 1 40); do kill -0 "$p" 2>/dev/null || break; sleep 0.25; done
-    kill -KILL "$p" 2>/dev/null || true
-  done
-  wait 2>/dev/null || true
-  pids=()
-}
-trap 'stop_all; netns_end; rm -rf "$tmp"' EXIT
+trap 'netns_stop; netns_end; rm -rf "$tmp"' EXIT
 netns_begin
 netns_add_host server
 server_addr=$host_addr server_link=$host_link
@@ -64,14 +49,14 @@ for n in $participants; do
   done
   sleep "$settle"
   b0=$(link_bytes)
-  c0=$(awk '{ print $14 + $15 }' "/proc/$server/stat")
+  c0=$(cpu_ticks "$server")
   w0=$(date +%s.%N)
   sleep "$window"
   b1=$(link_bytes)
-  c1=$(awk '{ print $14 + $15 }' "/proc/$server/stat")
+  c1=$(cpu_ticks "$server")
   w1=$(date +%s.%N)
   rss=$(awk '/^VmRSS:/ { print $2 }' "/proc/$server/status")
-  stop_all
+  netns_stop
   awk -v n="$n" -v bs="$b_start" -v b0="$b0" -v b1="$b1" -v c0="$c0" -v c1="$c1" -v t="$ticks" \
       -v w0="$w0" -v w1="$w1" -v rss="$rss" 'BEGIN {
     dt = w1 - w0;

@@ -1,5 +1,10 @@
-# Hosts as network namespaces for the benchmarks (sourced): hosts joined by veth pairs to one
-# bridge that floods no multicast, as test/multihost does. Needs root.
+# Hosts as network namespaces for the benchmarks that run across them (sourced): hosts joined by
+# veth pairs to one bridge that floods no multicast, as test/multihost does, and the processes
+# started on them. Needs root.
+#   netns_require BENCH       exit 2 unless root with fast-discovery-server (fastdds-tools)
+#   netns_node PACKAGE EXE    path of an installed node (exit 2 without the install sourced)
+#   netns_stop                stops every pid in $pids (SIGTERM, up to 10 s, SIGKILL); empties it
+#   cpu_ticks PID             user + system CPU ticks of a process so far (0 once it is gone)
 #   netns_begin               a bridge namespace "<prefix>sw" for this process
 #   netns_add_host NAME       namespace "<prefix>NAME" on the bridge; its address in $host_addr
 #   netns_exec NAME CMD...    CMD in that namespace (exec: the pid is the command's)
@@ -36,3 +41,27 @@ netns_end() {
     ip netns del "$ns"
   done
 }
+
+netns_require() {
+  [ "$(id -u)" = 0 ] || { echo "qavatar bench $1: needs root (network namespaces)" >&2; exit 2; }
+  command -v fast-discovery-server >/dev/null ||
+    { echo "qavatar bench $1: fast-discovery-server not found (fastdds-tools)" >&2; exit 2; }
+}
+netns_node() {
+  for p in ${CMAKE_PREFIX_PATH//:/ }; do
+    [ -x "$p/lib/$1/$2" ] && { echo "$p/lib/$1/$2"; return; }
+  done
+  echo "qavatar bench: $2 not found: source install/setup.bash" >&2; exit 2
+}
+pids=()
+# SIGTERM: a script's background jobs ignore SIGINT unless they install a handler.
+netns_stop() {
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do
+    for _ in $(seq 1 40); do kill -0 "$p" 2>/dev/null || break; sleep 0.25; done
+    kill -KILL "$p" 2>/dev/null || true
+  done
+  wait 2>/dev/null || true
+  pids=()
+}
+cpu_ticks() { awk '{ print $14 + $15 }' "/proc/$1/stat" 2>/dev/null || echo 0; }

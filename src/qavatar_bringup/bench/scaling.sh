@@ -27,35 +27,19 @@ done
 for n in $sims_list $warmup $window; do case "$n" in ''|*[!0-9]*) usage ;; esac; done
 for m in $methods; do case "$m" in sac|qavatar_cpu|qavatar_paper) ;; *) echo "qavatar bench scaling: unknown method '$m' (sac, qavatar_cpu, qavatar_paper)" >&2; exit 2 ;; esac; done
 for m in $modes; do case "$m" in lockstep|realtime) ;; *) echo "qavatar bench scaling: unknown mode '$m' (lockstep, realtime)" >&2; exit 2 ;; esac; done
-[ "$(id -u)" = 0 ] || { echo "qavatar bench scaling: needs root (network namespaces)" >&2; exit 2; }
-command -v fast-discovery-server >/dev/null ||
-  { echo "qavatar bench scaling: fast-discovery-server not found (fastdds-tools)" >&2; exit 2; }
+. "$(dirname "$0")/netns.sh"
+netns_require scaling
 source_dir=src/qavatar_bringup/sources/door_panda
 for f in config/sac.yaml config/graph_door_ur5e.yaml "$source_dir/manifest.yaml"; do
   [ -f "$f" ] || { echo "qavatar bench scaling: $f not found: run from the workspace root" >&2; exit 2; }
 done
-find_node() {  # find_node PACKAGE EXE
-  for p in ${CMAKE_PREFIX_PATH//:/ }; do
-    [ -x "$p/lib/$1/$2" ] && { echo "$p/lib/$1/$2"; return; }
-  done
-  echo "qavatar bench scaling: $2 not found: source install/setup.bash" >&2; exit 2
-}
-sim_node=$(find_node qavatar_sim sim_node)
-policy_node=$(find_node qavatar_core policy_node)
-learner_node=$(find_node qavatar_core learner_node)
+sim_node=$(netns_node qavatar_sim sim_node)
+policy_node=$(netns_node qavatar_core policy_node)
+learner_node=$(netns_node qavatar_core learner_node)
 qavatar_cli=$(command -v qavatar)
 
-. "$(dirname "$0")/netns.sh"
 tmp=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  sleep 2
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
-  netns_end
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
+trap 'netns_stop; netns_end; rm -rf "$tmp"' EXIT
 max_sims=0
 for n in $sims_list; do [ "$n" -gt "$max_sims" ] && max_sims=$n; done
 netns_begin
@@ -66,7 +50,6 @@ for ((i = 0; i < max_sims; i++)); do netns_add_host "arm$i"; done
 export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-$((160 + $$ % 60))}
 export ROS_DISCOVERY_SERVER="$learner_addr:11811"
 ticks=$(getconf CLK_TCK)
-cpu_ticks() { awk '{ print $14 + $15 }' "/proc/$1/stat" 2>/dev/null || echo 0; }
 field() { grep -m1 "^$1: " | awk '{ print $2 }'; }  # field NAME < echo output
 
 # The learner's status now: "stamp_s env_steps received updates".
@@ -81,23 +64,22 @@ status() {
 
 measure() {  # measure METHOD MODE N
   local method=$1 mode=$2 n=$3 run="$tmp/run_$1_$2_$3"
-  local -a roles=() procs=()
-  pids=()
+  local -a roles=()  # of each pid in $pids
   # the server itself (`fastdds discovery` is a wrapper that runs it as a child, whose CPU
   # /proc would not show here)
   netns_exec learner fast-discovery-server -i 0 -l "$learner_addr" -p 11811 \
     > "$tmp/server.log" 2>&1 &
-  pids+=($!); roles+=(server); procs+=($!)
+  pids+=($!); roles+=(server)
   local namespaces=""
   for ((i = 0; i < n; i++)); do
     namespaces+="${namespaces:+,}ur5e_$i"
     netns_exec "arm$i" "$sim_node" --params-file config/graph_door_ur5e.yaml \
       -p namespace:=ur5e_$i -p env_id:=$i -p run:="$run" -p mode:="$mode" -p seed:=$i \
       > "$tmp/sim_$i.log" 2>&1 &
-    pids+=($!); roles+=(sim); procs+=($!)
+    pids+=($!); roles+=(sim)
     netns_exec "arm$i" "$policy_node" --params-file config/graph_door_ur5e.yaml \
       -p namespace:=ur5e_$i -p seed:=$i > "$tmp/policy_$i.log" 2>&1 &
-    pids+=($!); roles+=(policy); procs+=($!)
+    pids+=($!); roles+=(policy)
   done
   local -a method_params
   case "$method" in
@@ -111,36 +93,29 @@ measure() {  # measure METHOD MODE N
     -p source:="$source_dir" "${method_params[@]}" -p threads:=1 \
     -p train.total_steps:=100000000 -p train.eval_interval:=0 -p train.checkpoint_interval:=0 \
     > "$tmp/learner.log" 2>&1 &
-  pids+=($!); roles+=(learner); procs+=($!)
+  pids+=($!); roles+=(learner)
   local waited=0
   until grep -q "sims on $n namespace" "$tmp/learner.log"; do
     sleep 1; waited=$((waited + 1))
-    if [ "$waited" -gt 120 ] || ! kill -0 "${procs[-1]}" 2>/dev/null; then
+    if [ "$waited" -gt 120 ] || ! kill -0 "${pids[-1]}" 2>/dev/null; then
       echo "qavatar bench scaling: the learner did not start ($method $mode $n):" >&2
       tail -5 "$tmp/learner.log" >&2; exit 1
     fi
   done
   sleep "$warmup"
   local -a c0=() c1=()
-  for p in "${procs[@]}"; do c0+=("$(cpu_ticks "$p")"); done
+  for p in "${pids[@]}"; do c0+=("$(cpu_ticks "$p")"); done
   local w0; w0=$(date +%s.%N)
   local s0; s0=$(status)
   sleep "$window"
   local s1; s1=$(status)
   local w1; w1=$(date +%s.%N)
-  for p in "${procs[@]}"; do c1+=("$(cpu_ticks "$p")"); done
+  for p in "${pids[@]}"; do c1+=("$(cpu_ticks "$p")"); done
   local shares=""
-  for ((k = 0; k < ${#procs[@]}; k++)); do
+  for ((k = 0; k < ${#pids[@]}; k++)); do
     shares+="${shares:+ }${roles[$k]}=$(awk -v a="${c0[$k]}" -v b="${c1[$k]}" -v t="$ticks" -v w0="$w0" -v w1="$w1" 'BEGIN { printf "%.3f", (b - a) / t / (w1 - w0) }')"
   done
-  # SIGTERM: a script's background jobs ignore SIGINT unless they install a handler
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do
-    for _ in $(seq 1 40); do kill -0 "$p" 2>/dev/null || break; sleep 0.25; done
-    kill -KILL "$p" 2>/dev/null || true
-  done
-  wait 2>/dev/null || true
-  pids=()
+  netns_stop
   local blas; blas=$(grep -m1 -o 'blas: [a-z]*' "$tmp/learner.log" | cut -d' ' -f2 || true)
   awk -v method="$method" -v mode="$mode" -v n="$n" -v s0="$s0" -v s1="$s1" -v shares="$shares" \
       -v blas="$blas" -v kernel="${OPENBLAS_CORETYPE:-auto}" 'BEGIN {

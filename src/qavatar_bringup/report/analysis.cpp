@@ -4,14 +4,14 @@
 #include <set>
 #include <sstream>
 
+#include "report/svg_plot.hpp"
+
 namespace qavatar_bringup::report {
 
 namespace {
 
 // Parameters that differ between the runs of one group by design.
 const std::set<std::string> kPerRunParameters = {"seed", "out", "resume", "threads", "source"};
-const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
-                                "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 
 // One generator per purpose and index, so a band does not change when another group is added.
 std::mt19937_64 generator(uint64_t seed, uint64_t purpose, uint64_t index) {
@@ -125,7 +125,7 @@ void group_runs(const std::vector<RunData>& runs, const Baselines& baselines,
       g.robot = run.robot;
       g.method = method;
       if (!colors.count(method)) {
-        colors[method] = kPalette[colors.size() % (sizeof(kPalette) / sizeof(kPalette[0]))];
+        colors[method] = palette_color(colors.size());
       }
       g.color = colors[method];
       a.tasks[task_index[task_key]].groups.push_back(a.groups.size());

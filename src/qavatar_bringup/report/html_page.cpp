@@ -24,9 +24,6 @@ std::string format_summary(const ThresholdSummary& s) {
 
 namespace {
 
-const char* const kRunPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
-                                   "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
-
 std::string esc(const std::string& s) { return escape_xml(s); }
 
 std::string task_title(const TaskResult& t) { return t.task + " / " + t.robot; }
@@ -120,7 +117,7 @@ std::string alpha_svgs(const Analysis& a, const TaskResult& t) {
   alpha.height_px = eps.height_px = 320;
   for (size_t i = 0; i < runs.size(); ++i) {
     const RunData& run = *runs[i]->run;
-    const std::string color = kRunPalette[i % (sizeof(kRunPalette) / sizeof(kRunPalette[0]))];
+    const std::string color = palette_color(i);
     alpha.series.push_back(column_series(run, "train/alpha", run.name, color, ""));
     eps.series.push_back(column_series(run, "train/eps_td", run.name + " ε_td", color, ""));
     eps.series.push_back(column_series(run, "train/eps_cd", run.name + " ε_cd", color, "6,3"));
@@ -128,10 +125,15 @@ std::string alpha_svgs(const Analysis& a, const TaskResult& t) {
   return "<figure>" + render_svg(alpha) + "</figure>\n<figure>" + render_svg(eps) + "</figure>\n";
 }
 
-const char* kStyle = R"(body{font-family:sans-serif;max-width:1140px;margin:16px auto;color:#222}
+}  // namespace
+
+const char* const kPageStyle =
+    R"(body{font-family:sans-serif;max-width:1140px;margin:16px auto;color:#222}
 table{border-collapse:collapse;margin:8px 0 16px}td,th{border:1px solid #ccc;padding:3px 8px;
 text-align:right}th{background:#f2f2f2}td.l,th.l{text-align:left}figure{margin:8px 0}
 .note{color:#8a4b00}code{background:#f4f4f4;padding:0 3px}dt{font-weight:bold;margin-top:6px})";
+
+namespace {
 
 void runs_table(std::ostringstream& o, const Analysis& a) {
   o << "<h2>Runs</h2>\n<table><tr><th class=l>run directory</th><th class=l>task</th>"
@@ -337,7 +339,7 @@ std::string render_html(const Analysis& a, const ReportContext& c) {
   std::ostringstream o;
   o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
        "<title>qavatar report</title>\n<style>"
-    << kStyle << "</style></head><body>\n<h1>qavatar report</h1>\n<p>" << a.groups.size()
+    << kPageStyle << "</style></head><body>\n<h1>qavatar report</h1>\n<p>" << a.groups.size()
     << " groups from ";
   size_t runs = 0;
   for (const auto& g : a.groups) runs += g.runs.size();

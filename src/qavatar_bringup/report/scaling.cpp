@@ -15,8 +15,6 @@ namespace qavatar_bringup::report {
 
 namespace {
 
-const char* const kMethodColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
-
 ScalingRow parse_row(const nlohmann::json& j) {
   ScalingRow r;
   r.method = j.at("method").get<std::string>();
@@ -45,8 +43,7 @@ std::vector<std::pair<std::string, std::string>> method_colors(
     bool known = false;
     for (const auto& m : out) known = known || m.first == r.method;
     if (!known) {
-      out.emplace_back(
-          r.method, kMethodColors[out.size() % (sizeof(kMethodColors) / sizeof(*kMethodColors))]);
+      out.emplace_back(r.method, palette_color(out.size()));
     }
   }
   return out;
@@ -149,10 +146,8 @@ std::string scaling_html(const std::vector<ScalingRow>& rows, const std::string&
   std::ostringstream o;
   o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
        "<title>qavatar scaling</title>\n<style>"
-       "body{font-family:sans-serif;max-width:1140px;margin:16px auto;color:#222}"
-       "table{border-collapse:collapse;margin:8px 0 16px}td,th{border:1px solid #ccc;"
-       "padding:3px 8px;text-align:right}th{background:#f2f2f2}td.l,th.l{text-align:left}"
-       "code{background:#f4f4f4;padding:0 3px}</style></head><body>\n"
+    << kPageStyle
+    << "</style></head><body>\n"
        "<h1>One learner, several sims</h1>\n<p>From <code>"
     << escape_xml(command) << "</code>; BLAS " << escape_xml(rows.front().blas)
     << ", OPENBLAS_CORETYPE " << escape_xml(rows.front().openblas_coretype)

@@ -8,6 +8,12 @@
 
 namespace qavatar_bringup::report {
 
+const char* palette_color(size_t i) {
+  static const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                         "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+  return kPalette[i % (sizeof(kPalette) / sizeof(kPalette[0]))];
+}
+
 namespace {
 
 constexpr double kLeft = 70, kRight = 330, kTop = 34, kBottom = 50;  // margins, px

@@ -47,6 +47,9 @@ struct PlotSpec {
 
 std::string render_svg(const PlotSpec& spec);
 
+// The report's series colours (matplotlib's first eight), cycled: colour i of a chart.
+const char* palette_color(size_t i);
+
 using qavatar_msgs::escape_xml;  // for text inside HTML or SVG
 
 }  // namespace qavatar_bringup::report

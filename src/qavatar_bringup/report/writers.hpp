@@ -14,6 +14,8 @@ struct ReportContext {
 };
 
 std::string render_html(const Analysis& analysis, const ReportContext& context);
+// The pages' CSS (report.html, scaling.html).
+extern const char* const kPageStyle;
 std::string render_csv(const Analysis& analysis);
 std::string render_json(const Analysis& analysis, const ReportContext& context);
 

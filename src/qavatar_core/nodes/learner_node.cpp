@@ -175,6 +175,7 @@ class LearnerNode {
     status_pub_ = node_->create_publisher<qm::msg::TrainingStatus>(name(Topic::kTrainingStatus),
                                                                    qos(Topic::kTrainingStatus));
     admitted_.resize(namespaces_.size());
+    sims_seen_.assign(namespaces_.size(), false);
     for (size_t i = 0; i < namespaces_.size(); ++i) {
       const std::string& ns = namespaces_[i];
       transition_subs_.push_back(node_->create_subscription<qm::msg::Transition>(
@@ -713,7 +714,8 @@ class LearnerNode {
   // said once and listed in TrainingStatus.sims_lost until one is back; training goes on with
   // the others (lockstep credit is per sim).
   void watch_sims() {
-    if (sims_seen_.size() != namespaces_.size()) sims_seen_.assign(namespaces_.size(), false);
+    sims_live_ = 0;
+    for (const auto& sub : transition_subs_) sims_live_ += sub->matched() > 0 ? 1 : 0;
     for (size_t i = 0; i < namespaces_.size(); ++i) {
       const bool present = transition_subs_[i]->matched() > 0;
       const std::string& ns = namespaces_[i];
@@ -722,16 +724,10 @@ class LearnerNode {
         log().warn("lost the sim on /", ns,
                    ": its transition writer is gone (the process ended, or its host was silent "
                    "for its lease); training goes on with ",
-                   live_sims(), " other sim(s)");
+                   sims_live_, " other sim(s)");
       }
       if (present) sims_seen_[i] = true;
     }
-  }
-
-  uint32_t live_sims() const {
-    uint32_t n = 0;
-    for (const auto& sub : transition_subs_) n += sub->matched() > 0 ? 1 : 0;
-    return n;
   }
 
   void publish_status() {
@@ -765,7 +761,7 @@ class LearnerNode {
     s.not_admitted(not_admitted_);
     s.rejected_specs(rejected_specs_);
     s.phase(phase_);
-    s.sims_live(live_sims());
+    s.sims_live(sims_live_);
     s.sims_lost(std::vector<std::string>(sims_lost_.begin(), sims_lost_.end()));
     status_pub_->publish(s);
   }
@@ -826,6 +822,7 @@ class LearnerNode {
   std::string phase_ = "training";
   std::vector<bool> sims_seen_;      // per namespace: a sim was matched there once
   std::set<std::string> sims_lost_;  // namespaces whose sim left and is not back
+  uint32_t sims_live_ = 0;           // namespaces with a sim matched, as watch_sims() saw
   std::vector<uint64_t> eval_seeds_;
   bool paused_ = false, eval_warned_ = false;
   qm::Throttle reject_throttle_{2.0}, gap_throttle_{2.0}, lag_throttle_{2.0}, eval_throttle_{30.0},

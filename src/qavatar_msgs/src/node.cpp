@@ -637,10 +637,11 @@ void check_permitted(const detail::NodeImpl& node, const std::string& ros_topic,
 // client of those servers itself; the value is checked here with the same parser, so that a
 // malformed one is a usage error naming it instead of a node that silently discovers nothing.
 // A super client (the CLI) is configured here: Fast DDS 2.9 reads no ROS_SUPER_CLIENT.
-void apply_discovery_server(detail::NodeImpl& node, const NodeOptions& options, double lease_s,
+// Whether servers are set.
+bool apply_discovery_server(detail::NodeImpl& node, const NodeOptions& options, double lease_s,
                             fdds::DomainParticipantQos& qos) {
   const char* env = std::getenv("ROS_DISCOVERY_SERVER");
-  if (env == nullptr || *env == '\0') return;
+  if (env == nullptr || *env == '\0') return false;
   eprosima::fastdds::rtps::RemoteServerList_t servers;
   if (!eprosima::fastdds::rtps::load_environment_server_info(servers) || servers.empty()) {
     throw ConfigError(std::string("ROS_DISCOVERY_SERVER '") + env +
@@ -655,10 +656,11 @@ void apply_discovery_server(detail::NodeImpl& node, const NodeOptions& options, 
   node.server_watch = std::make_unique<detail::ServerWatch>(
       node.logger, prefixes, env, std::chrono::duration<double>(std::min(5.0, lease)),
       std::chrono::duration<double>(lease));
-  if (!options.discovery_super_client) return;
+  if (!options.discovery_super_client) return true;
   auto& builtin = qos.wire_protocol().builtin;
   builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SUPER_CLIENT;
   builtin.discovery_config.m_DiscoveryServers = servers;
+  return true;
 }
 
 // ROS_AUTOMATIC_DISCOVERY_RANGE, ROS_STATIC_PEERS and QAVATAR_DDS_LEASE_S (discovery.hpp).
@@ -666,7 +668,7 @@ void apply_discovery_server(detail::NodeImpl& node, const NodeOptions& options, 
 // empty; so a range without multicast listens on unicast only and lists its peers, a peer being
 // the metatraffic ports of participant ids 0..kParticipantsPerPeer-1 on that host.
 void apply_discovery_environment(detail::NodeImpl& node, const DiscoveryEnvironment& env,
-                                 fdds::DomainParticipantQos& qos) {
+                                 bool servers, fdds::DomainParticipantQos& qos) {
   auto& builtin = qos.wire_protocol().builtin;
   if (env.lease_s > 0) {
     builtin.discovery_config.leaseDuration = detail::to_dds_duration(env.lease_s);
@@ -674,10 +676,10 @@ void apply_discovery_environment(detail::NodeImpl& node, const DiscoveryEnvironm
         detail::to_dds_duration(env.lease_s / 4);
   }
   if (!env.customised()) return;
-  if (std::getenv("ROS_DISCOVERY_SERVER") != nullptr && *std::getenv("ROS_DISCOVERY_SERVER")) {
-    node.logger.info(
-        "ROS_DISCOVERY_SERVER is set: ROS_AUTOMATIC_DISCOVERY_RANGE and "
-        "ROS_STATIC_PEERS are not used (the servers do the discovery)");
+  if (servers) {
+    node.logger.info("ROS_DISCOVERY_SERVER is set: ROS_AUTOMATIC_DISCOVERY_RANGE=",
+                     range_name(env.range), " and ROS_STATIC_PEERS (", env.static_peers.size(),
+                     " peers) are not used (the servers do the discovery)");
     return;
   }
   using rtps::IPLocator;
@@ -763,8 +765,8 @@ Node::Node(const std::string& name, const NodeOptions& options)
     throw ConfigError("unknown DDS transport '" + transport + "' (known: udp, builtin)");
   }
   const auto discovery = DiscoveryEnvironment::from_environment();
-  apply_discovery_server(*impl_, options, discovery.lease_s, qos);
-  apply_discovery_environment(*impl_, discovery, qos);
+  const bool servers = apply_discovery_server(*impl_, options, discovery.lease_s, qos);
+  apply_discovery_environment(*impl_, discovery, servers, qos);
   apply_security(*impl_, options, qos);
   // Discovery callbacks only; data statuses stay with each reader's and writer's listener.
   impl_->participant = factory->create_participant(impl_->domain_id, qos, &impl_->discovery,
