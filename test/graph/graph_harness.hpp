@@ -5,11 +5,13 @@
 // episodes, on a private domain, each in its own temporary directory.
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -38,6 +40,32 @@ inline bool eventually(const std::function<bool()>& ok, std::chrono::duration<do
   }
   return ok();
 }
+
+// Never a hang: SIGINT to `child` once `timeout` has passed, unless disarmed (or destroyed)
+// first; the child's reader then sees the end of its output and the test fails instead.
+class Deadline {
+ public:
+  Deadline(Child& child, std::chrono::seconds timeout)
+      : thread_([this, &child, timeout] {
+          std::unique_lock<std::mutex> lock(mutex_);
+          if (!wake_.wait_for(lock, timeout, [this] { return disarmed_; })) child.signal(SIGINT);
+        }) {}
+  ~Deadline() { disarm(); }
+  void disarm() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      disarmed_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool disarmed_ = false;
+  std::thread thread_;
+};
 
 inline std::vector<std::string> with_params(const std::vector<std::string>& params) {
   std::vector<std::string> args;

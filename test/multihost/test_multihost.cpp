@@ -260,11 +260,7 @@ TEST(MultiHost, AnUnreachableServerIsReportedAndReachedOnceItIsUp) {
   DiscoveryServerVariable variable("127.0.0.1:" + port);
   Child sim(QAVATAR_SIM_NODE, with_params({"task:=door", "robot:=ur5e", "namespace:=ur5e"}), domain,
             /*merge_stderr=*/true);
-  std::atomic<bool> done{false};
-  std::thread deadline([&] {  // never a hang: the node is stopped after 60 s
-    for (int i = 0; i < 600 && !done; ++i) std::this_thread::sleep_for(100ms);
-    if (!done) sim.signal(SIGINT);
-  });
+  Deadline deadline(sim, 60s);
   const auto start = std::chrono::steady_clock::now();
   std::string log;
   const std::string warning = sim.read_until_containing("no discovery server reached yet", &log);
@@ -275,8 +271,7 @@ TEST(MultiHost, AnUnreachableServerIsReportedAndReachedOnceItIsUp) {
   Child server(kFastdds, {"discovery", "-i", "0", "-l", "127.0.0.1", "-p", port}, domain, true);
   const std::string reached = sim.read_until_containing("reached the discovery server", &log);
   EXPECT_FALSE(reached.empty()) << log;
-  done = true;
-  deadline.join();
+  deadline.disarm();
   sim.signal(SIGINT);
   EXPECT_EQ(sim.wait(30s), 0);
   server.signal(SIGINT);
@@ -390,6 +385,7 @@ TEST(MultiHost, ASimJoinsAfterAServerRestartAndALostHostIsNoticedWithinTheLease)
       << "    learner: {namespaces: [ur5e_a, ur5e_b], all_sims_wait_s: 0}\n";
   auto learner = hosts.run("learner", QAVATAR_LEARNER_NODE,
                            {"--params-file", params, "-p", "out:=" + run}, domain, true);
+  Deadline deadline(*learner, 120s);  // each wait below fails rather than hangs
   std::string log;
   ASSERT_NE(learner->read_until_containing("admitted env 0", &log), "") << log;
 
@@ -429,6 +425,7 @@ TEST(MultiHost, ASimJoinsAfterAServerRestartAndALostHostIsNoticedWithinTheLease)
   const uint64_t steps_at_loss = std::strtoull(status.c_str() + steps + 11, nullptr, 10);
 
   std::this_thread::sleep_for(3s);  // training goes on with arm_b
+  deadline.disarm();
   learner->signal(SIGINT);
   const std::string line = learner->read_until_containing("learner_node stats", &log);
   ASSERT_EQ(learner->wait(60s), 0) << log;

@@ -145,6 +145,7 @@ TEST(SecuredGraph, TrainsWhileAnOutsiderNeitherHearsNorMovesIt) {
                 {"--params-file", learner_params(dir, 2000, 1000), "-p", "out:=" + run, "-p",
                  "learner.eval_namespace:=ur5e_eval", "--enclave", "/learner"},
                 domain);
+  Deadline deadline(learner, 240s);  // a hang fails with the learner's stats, not ctest's timeout
   std::atomic<bool> done{false};
   std::thread pusher([&] {
     while (!done) {
@@ -153,6 +154,7 @@ TEST(SecuredGraph, TrainsWhileAnOutsiderNeitherHearsNorMovesIt) {
     }
   });
   const std::string line = learner.read_until_containing("learner_node stats");
+  deadline.disarm();
   done = true;
   pusher.join();
   ASSERT_EQ(learner.wait(120s), 0) << line;
