@@ -19,7 +19,11 @@ ScalingRow parse_row(const nlohmann::json& j) {
   ScalingRow r;
   r.method = j.at("method").get<std::string>();
   r.mode = j.at("mode").get<std::string>();
-  r.sims = j.at("sims").get<int>();
+  const double sims = j.at("sims").get<double>();  // range-checked before it becomes an int
+  if (!(sims >= 1 && sims <= 1e6) || sims != static_cast<double>(static_cast<int>(sims))) {
+    throw std::runtime_error("sims " + std::to_string(sims) + ", expected a whole 1..1e6");
+  }
+  r.sims = static_cast<int>(sims);
   r.collected_per_s = j.at("collected_per_s").get<double>();
   r.inserted_per_s = j.at("inserted_per_s").get<double>();
   r.updates_per_s = j.at("updates_per_s").get<double>();
@@ -30,7 +34,6 @@ ScalingRow parse_row(const nlohmann::json& j) {
   r.cpu_server = j.at("cpu_server").get<double>();
   r.blas = j.value("blas", "");
   r.openblas_coretype = j.value("openblas_coretype", "");
-  if (r.sims < 1) throw std::runtime_error("sims " + std::to_string(r.sims));
   if (r.mode != "lockstep" && r.mode != "realtime") throw std::runtime_error("mode " + r.mode);
   return r;
 }

@@ -69,6 +69,11 @@ TEST(ReportScaling, AMalformedLineIsAConfigErrorNamingItsLine) {
   EXPECT_THROW(qr::load_scaling(write("mode.jsonl", {line("sac", "fast", 1, 1, 1, 1)})),
                qavatar_msgs::ConfigError);
   EXPECT_THROW(qr::load_scaling(write("empty.jsonl", {""})), qavatar_msgs::ConfigError);
+  for (const char* sims : {"0", "1e30", "2.5", "-3"}) {
+    std::string bad = line("sac", "lockstep", 1, 1, 1, 1);
+    bad.replace(bad.find("\"sims\":1"), 8, std::string("\"sims\":") + sims);
+    EXPECT_THROW(qr::load_scaling(write("sims.jsonl", {bad})), qavatar_msgs::ConfigError) << sims;
+  }
   EXPECT_THROW(qr::load_scaling("/nonexistent/scaling.jsonl"), qavatar_msgs::ConfigError);
 }
 
