@@ -7,6 +7,9 @@
 
 #include <cstdlib>
 #include <random>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "../graph/graph_harness.hpp"
 #include "hostile_client.hpp"
@@ -55,6 +58,27 @@ struct FakeLearner {
   Eavesdropper ears;
   std::unique_ptr<qm::Publisher<qm::msg::LearnerFeedback>> pub;
 };
+
+// The nodes `qavatar launch` names in "done; did not end cleanly: a, b" (none when clean).
+std::vector<std::string> nodes_not_ended_cleanly(const std::string& launch_log) {
+  const std::string marker = "[launch] done; did not end cleanly: ";
+  const size_t at = launch_log.find(marker);
+  std::vector<std::string> names;
+  if (at == std::string::npos) return names;
+  std::istringstream list(
+      launch_log.substr(at + marker.size(), launch_log.find('\n', at) - at - marker.size()));
+  for (std::string name; std::getline(list >> std::ws, name, ',');) names.push_back(name);
+  return names;
+}
+
+// Whether a line of node `name` in a launch's output contains `text`.
+bool logged_by(const std::string& launch_log, const std::string& name, const std::string& text) {
+  std::istringstream lines(launch_log);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("[" + name + "] ", 0) == 0 && line.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
 
 }  // namespace
 
@@ -212,7 +236,8 @@ TEST(HostileLearner, ForgedSpecsAndInventedSimsAreRefusedAndTheRealSimIsTrainedO
 // departure can deadlock a writer inside Fast DDS 2.9 (call_watchdog.hpp; here in 4 of 5 runs,
 // always the sim's transition writer): the node's watchdog then exits it with code 3 and the
 // launcher respawns it, so the graph runs as the shipped launch files run it, every node with
-// respawn.
+// respawn. When the deadlocked writer is only deleted at shutdown (seen in CI: the evaluation
+// policy's), the watchdog ends that node with code 3 then, and the launch is not clean for it.
 TEST(HostileLearner, ReadersThatNeverTakeOnEveryTopicStallNothing) {
   namespace qst = qavatar_system_tests;
   const std::string dir = temp_dir("hostile_stalled");
@@ -259,8 +284,9 @@ TEST(HostileLearner, ReadersThatNeverTakeOnEveryTopicStallNothing) {
   // The deadlock, when it comes, is waited out for 10 s instead of 30 (every legitimate DDS
   // call of the nodes is bounded by 2 s): the graph's nodes inherit this.
   setenv("QAVATAR_DDS_CALL_TIMEOUT_S", "10", 1);
+  // A grace longer than that, so the watchdog, not the launcher's SIGKILL, ends a hung node.
   Child launch(QAVATAR_CLI,
-               {"launch", dir + "/graph.launch.yaml", "out:=" + dir + "/run", "--grace", "5"},
+               {"launch", dir + "/graph.launch.yaml", "out:=" + dir + "/run", "--grace", "15"},
                domain, /*merge_stderr=*/true);
   unsetenv("QAVATAR_DDS_CALL_TIMEOUT_S");
   std::mutex m;
@@ -278,7 +304,14 @@ TEST(HostileLearner, ReadersThatNeverTakeOnEveryTopicStallNothing) {
   hostile.reset();
   const int rc = launch.wait(300s);
   reader.join();
-  ASSERT_EQ(rc, 0) << log;
+  // Clean, or not clean only for nodes the DDS watchdog ended (and nothing was SIGKILLed).
+  const std::vector<std::string> unclean = nodes_not_ended_cleanly(log);
+  EXPECT_EQ(rc == 0, unclean.empty()) << log;
+  for (const std::string& name : unclean) {
+    EXPECT_TRUE(logged_by(log, name, "has not returned for"))
+        << name << " did not end cleanly and not by the DDS watchdog:\n"
+        << log;
+  }
   Stats l;
   std::istringstream lines(log);
   for (std::string line; std::getline(lines, line);)

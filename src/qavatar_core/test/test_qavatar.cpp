@@ -364,25 +364,49 @@ TEST_F(QAvatarTest, AnInterruptedAndResumedRunEqualsAnUninterruptedOne) {
     PermutedTarget train_env, eval_env;
     qc::Sac sac(small_sac(resume ? 99 : 6), qc::sac_dims_from_spec(train_env.env.spec()));
     qc::QAvatar qavatar(small_qavatar("qavatar", resume ? 99 : 6), sac, sources({*good_}));
-    qc::Trainer trainer(small_trainer(600, qavatar.metric_keys()), sac, train_env.env, eval_env.env,
-                        dir);
+    qc::TrainerConfig config = small_trainer(600, qavatar.metric_keys());
+    config.event_log = qavatar.event_log();
+    qc::Trainer trainer(config, sac, train_env.env, eval_env.env, dir);
     if (resume) {
       EXPECT_TRUE(trainer.resume());
     }
     trainer.run([&] { return sac.env_steps() >= stop_at; }, nullptr);
-    return std::make_pair(sac.actor().parameters().flat().clone(), qavatar.alphas()[0]);
+    return std::make_tuple(sac.actor().parameters().flat().clone(), qavatar.alphas()[0],
+                           qavatar.alpha_estimates());
   };
   const auto straight = run(a, false, 600);
   run(b, false, 300);
   const auto resumed = run(b, true, 600);
-  EXPECT_TRUE(torch::equal(straight.first, resumed.first)) << "actor differs after resume";
-  EXPECT_EQ(straight.second, resumed.second);
-  EXPECT_GT(straight.second, 0.0) << "alpha was never estimated";
-  const auto la = lines_of(a + "/progress.csv"), lb = lines_of(b + "/progress.csv");
-  ASSERT_EQ(la.size(), lb.size());
-  EXPECT_NE(la[0].find("train/alpha"), std::string::npos) << la[0];
-  for (size_t i = 0; i < la.size(); ++i) {
-    EXPECT_EQ(without_time_columns(la[i]), without_time_columns(lb[i])) << "row " << i;
+  EXPECT_TRUE(torch::equal(std::get<0>(straight), std::get<0>(resumed)))
+      << "actor differs after resume";
+  EXPECT_EQ(std::get<1>(straight), std::get<1>(resumed));
+  EXPECT_GT(std::get<1>(straight), 0.0) << "alpha was never estimated";
+  for (const char* file : {"/progress.csv", "/alpha.csv"}) {
+    const auto la = lines_of(a + file), lb = lines_of(b + file);
+    ASSERT_EQ(la.size(), lb.size()) << file;
+    for (size_t i = 0; i < la.size(); ++i) {
+      EXPECT_EQ(without_time_columns(la[i]), without_time_columns(lb[i])) << file << " row " << i;
+    }
+  }
+  EXPECT_NE(lines_of(a + "/progress.csv")[0].find("train/alpha"), std::string::npos);
+  // alpha.csv: a row per estimate, numbered from 1 in step order, the last one the α in force.
+  const auto alpha = lines_of(a + "/alpha.csv");
+  EXPECT_EQ(alpha[0], "time/total_timesteps,alpha_estimates,alpha,eps_td,eps_cd");
+  ASSERT_EQ(static_cast<int64_t>(alpha.size()) - 1, std::get<2>(straight));
+  ASSERT_GE(alpha.size(), 3u) << "fewer than two estimates in 600 steps";
+  double previous_step = 0;
+  for (size_t i = 1; i < alpha.size(); ++i) {
+    std::istringstream row(alpha[i]);
+    std::string step, number, value;
+    std::getline(row, step, ',');
+    std::getline(row, number, ',');
+    std::getline(row, value, ',');
+    EXPECT_GT(std::stod(step), previous_step) << alpha[i];
+    previous_step = std::stod(step);
+    EXPECT_EQ(std::stod(number), static_cast<double>(i)) << alpha[i];
+    if (i + 1 == alpha.size()) {
+      EXPECT_NEAR(std::stod(value), std::get<1>(straight), 1e-6);
+    }
   }
   fs::remove_all(a);
   fs::remove_all(b);

@@ -144,6 +144,7 @@ class AwkwardlyNamedEnv : public qc::test::PointMassEnv {
   AwkwardlyNamedEnv() : spec_(PointMassEnv::spec()) {
     spec_.task = "door: \"v2\"\nsecond line";
     spec_.robot = "'panda' # not a comment";
+    spec_.task_version = 7;
   }
   const qc::EnvSpec& spec() const override { return spec_; }
 
@@ -151,7 +152,7 @@ class AwkwardlyNamedEnv : public qc::test::PointMassEnv {
   qc::EnvSpec spec_;
 };
 
-TEST(Trainer, BestEvalYamlReadsBackToTheSameValues) {
+TEST(Trainer, BestEvalAndTaskYamlReadBackToTheSameValues) {
   const std::string dir = temp_dir("eval_yaml");
   AwkwardlyNamedEnv train_env, eval_env;
   // (the agent's dims keep the plain name: this test is about eval.yaml, not the manifest)
@@ -171,6 +172,11 @@ TEST(Trainer, BestEvalYamlReadsBackToTheSameValues) {
               1e-8 * std::abs(p.last_eval_std) + 1e-12);
   const double success = yaml["eval_success_rate"].as<double>();
   EXPECT_TRUE(success == 0.0 || success == 0.5 || success == 1.0) << success;  // 2 episodes
+  // task.yaml: what the run trained on, for the report's baselines of that task version.
+  const YAML::Node task = YAML::LoadFile(dir + "/task.yaml");
+  EXPECT_EQ(task["task"].as<std::string>(), "door: \"v2\"\nsecond line");
+  EXPECT_EQ(task["robot"].as<std::string>(), "'panda' # not a comment");
+  EXPECT_EQ(task["task_version"].as<int>(), 7);
   fs::remove_all(dir);
 }
 

@@ -251,6 +251,10 @@ struct NodeImpl {
 
   ~NodeImpl() {
     if (participant == nullptr) return;
+    // A writer deadlocked by a departed reader blocks its deletion too: watched like the
+    // calls while running, so a node that finished its work cannot hang at exit.
+    static const std::string what = "deleting the participant";
+    const auto call = watchdog->watch(what);
     participant->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
   }
@@ -412,6 +416,7 @@ class DdsWriter final : public Writer, public fdds::DataWriterListener {
   }
   ~DdsWriter() override {
     if (writer_ != nullptr) {
+      const auto call = node_->watchdog->watch(delete_call_);
       writer_->set_listener(nullptr);
       node_->publisher->delete_datawriter(writer_);
     }
@@ -461,7 +466,8 @@ class DdsWriter final : public Writer, public fdds::DataWriterListener {
   // What the watchdog names when one of these calls hangs.
   const std::string publish_call_ = "publish on " + ros_topic_,
                     status_call_ = "status of the writer of " + ros_topic_,
-                    ack_call_ = "waiting for acknowledgements on " + ros_topic_;
+                    ack_call_ = "waiting for acknowledgements on " + ros_topic_,
+                    delete_call_ = "deleting the writer of " + ros_topic_;
   fdds::Topic* topic_;
   fdds::DataWriter* writer_ = nullptr;
   std::atomic<uint64_t> incompatible_qos_{0};
@@ -481,6 +487,7 @@ class DdsReader final : public Reader, public fdds::DataReaderListener {
 
   ~DdsReader() override {
     if (reader_ != nullptr) {
+      const auto call = node_->watchdog->watch(delete_call_);
       reader_->set_listener(nullptr);
       node_->subscriber->delete_datareader(reader_);
     }
@@ -575,6 +582,7 @@ class DdsReader final : public Reader, public fdds::DataReaderListener {
 
   std::shared_ptr<NodeImpl> node_;
   std::string ros_topic_;
+  const std::string delete_call_ = "deleting the reader of " + ros_topic_;
   fdds::Topic* topic_;
   const char* type_hash_;
   const bool accept_unannounced_;

@@ -341,6 +341,19 @@ void Trainer::record_evaluation_at(const EvaluationResult& result, int64_t step)
   progress_.best_eval_mean = best_eval_mean_;
 }
 
+// The run's task as the report keys its baselines: a task's version changes its scores.
+void Trainer::write_task_yaml() const {
+  const SacDims& dims = agent_.dims();
+  const std::string& task = eval_env_ ? eval_env_->spec().task : dims.task;
+  const std::string& robot = eval_env_ ? eval_env_->spec().robot : dims.robot;
+  const int version = eval_env_ ? eval_env_->spec().task_version : dims.task_version;
+  YAML::Emitter yaml;
+  yaml << YAML::BeginMap << YAML::Key << "task" << YAML::Value << task << YAML::Key << "robot"
+       << YAML::Value << robot << YAML::Key << "task_version" << YAML::Value << version
+       << YAML::EndMap;
+  write_file_atomically(run_dir_ + "/task.yaml", std::string(yaml.c_str()) + "\n");
+}
+
 void Trainer::write_best_eval_yaml(const EvaluationResult& result, int64_t step) const {
   // The emitter quotes and escapes the env's names as YAML needs (they are free text).
   YAML::Emitter yaml;
@@ -416,6 +429,13 @@ void Trainer::write_log_row() {
 void Trainer::begin() {
   log_ = std::make_unique<ProgressLog>(run_dir_ + "/progress.csv",
                                        log_columns(config_.extra_metrics), resumed_at_);
+  if (!config_.event_log.file.empty()) {
+    std::vector<std::string> columns = {"time/total_timesteps"};
+    columns.insert(columns.end(), config_.event_log.keys.begin(), config_.event_log.keys.end());
+    event_log_ = std::make_unique<ProgressLog>(run_dir_ + "/" + config_.event_log.file,
+                                               std::move(columns), resumed_at_);
+  }
+  write_task_yaml();
   progress_.total_steps = config_.total_steps;
   progress_.steps = agent_.env_steps();
   start_ = window_start_ = std::chrono::steady_clock::now();
@@ -440,6 +460,16 @@ bool Trainer::record_step(const Metrics& metrics, const EpisodeRecord* finished)
       progress_.metrics[key] = it->second;
     }
     ++metric_count_;
+  }
+  const auto flag = event_log_ ? metrics.find(config_.event_log.flag) : metrics.end();
+  if (flag != metrics.end() && flag->second == 1.0) {
+    std::map<std::string, double> row = {
+        {"time/total_timesteps", static_cast<double>(agent_.env_steps())}};
+    for (const std::string& key : config_.event_log.keys) {
+      auto it = metrics.find(key);
+      if (it != metrics.end()) row[key] = it->second;
+    }
+    event_log_->write(row);
   }
   if (finished != nullptr) {
     recent_.push_back(*finished);

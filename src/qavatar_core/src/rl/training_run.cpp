@@ -69,6 +69,7 @@ TrainingRun::TrainingRun(const TrainingRunConfig& config, const SacDims& dims, E
   sac_ = std::make_unique<Sac>(config_.sac, dims);
   method_ = attach_method(config_.method, *sac_, config_.sources);
   config_.trainer.extra_metrics = method_->metric_keys();
+  config_.trainer.event_log = method_->event_log();
   if (train_env && eval_env) {
     trainer_ =
         std::make_unique<Trainer>(config_.trainer, *sac_, *train_env, *eval_env, config_.out);

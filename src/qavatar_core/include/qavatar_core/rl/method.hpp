@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "qavatar_core/rl/qavatar_config.hpp"
+#include "qavatar_core/rl/trainer.hpp"
 
 namespace qavatar_core {
 
@@ -27,6 +28,8 @@ class TrainingMethod {
     (void)metrics;
     return "";
   }
+  // A log of the method's own events beside progress.csv (none by default).
+  virtual EventLogSpec event_log() const { return {}; }
 };
 
 struct MethodInfo {

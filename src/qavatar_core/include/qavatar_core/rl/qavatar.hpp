@@ -60,6 +60,9 @@ class QAvatar : public TrainingMethod {
   std::vector<std::string> metric_keys() const override;
   // "  alpha a  eps_td e  eps_cd c"
   std::string progress_text(const std::map<std::string, double>& metrics) const override;
+  // alpha.csv: a row per α estimate (the step, the estimate's number, α, ε_td, ε_cd and per
+  // source when there are several), what the progress rows' per-interval means hide.
+  EventLogSpec event_log() const override;
   QAvatarHook& hook() { return *hook_; }
 
  private:

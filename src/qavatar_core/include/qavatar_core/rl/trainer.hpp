@@ -6,6 +6,8 @@
 //
 // Run directory:
 //   progress.csv                     one row per log interval (SB3-like keys)
+//   task.yaml                        what the run trains on: task, robot, task version
+//   <event log>                      a method's own rows, one per event (QAvatar: alpha.csv)
 //   checkpoints/latest               name of the newest complete checkpoint ("ckpt_00012000")
 //   checkpoints/ckpt_<steps>.sac     agent (networks, optimisers, RNG, counters, replay buffer)
 //   checkpoints/ckpt_<steps>.state   loop state (episode counter, best eval, rollout window)
@@ -38,6 +40,15 @@ class ByteReader;
 class Sac;
 class ProgressLog;
 
+// A log beside progress.csv with a row per event of the method rather than per log interval
+// (QAvatar: alpha.csv, a row per α estimate): the run directory's `file`, written at each step
+// whose update metrics have `flag` == 1, its columns time/total_timesteps then `keys`.
+struct EventLogSpec {
+  std::string file;  // "" for none
+  std::string flag;
+  std::vector<std::string> keys;
+};
+
 struct TrainerConfig {
   int64_t total_steps = 500000;          // environment steps
   int64_t eval_interval = 2000;          // steps between evaluations (0: never)
@@ -58,6 +69,7 @@ struct TrainerConfig {
   // Further keys of the agent's update metrics (e.g. QAvatar's alpha) logged as train/<key>
   // columns and reported in TrainingProgress::metrics. Not a parameter: set by the caller.
   std::vector<std::string> extra_metrics = {};
+  EventLogSpec event_log = {};  // not a parameter either: the method's
 };
 
 // ConfigError naming the first field out of its range.
@@ -148,6 +160,7 @@ class Trainer {
   void wait_for_evaluation();
   void record_evaluation_at(const EvaluationResult& result, int64_t step);
   void write_best_eval_yaml(const EvaluationResult& result, int64_t step) const;
+  void write_task_yaml() const;
   std::map<std::string, double> log_row();
   void add_eval_columns(std::map<std::string, double>& row);
   void write_log_row();
@@ -167,6 +180,7 @@ class Trainer {
   Env* eval_env_;
   std::string run_dir_;
   std::unique_ptr<ProgressLog> log_;
+  std::unique_ptr<ProgressLog> event_log_;  // config_.event_log's file, when it names one
   std::function<void(StateList&)> extra_state_;
 
   // loop state (checkpointed)

@@ -84,6 +84,14 @@ std::vector<std::string> QAvatar::metric_keys() const {
   return keys;
 }
 
+EventLogSpec QAvatar::event_log() const {
+  EventLogSpec log{"alpha.csv", "alpha_estimated", {"alpha_estimates"}};
+  for (const std::string& key : metric_keys()) {
+    if (key.rfind("mapping_loss", 0) != 0) log.keys.push_back(key);
+  }
+  return log;
+}
+
 std::string QAvatar::progress_text(const std::map<std::string, double>& metrics) const {
   auto get = [&](const char* k) {
     auto it = metrics.find(k);

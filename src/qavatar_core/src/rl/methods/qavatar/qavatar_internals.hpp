@@ -153,8 +153,10 @@ class QAvatarHook : public ActorQHook {
 
   void after_critic_step(const SacBatch&, Metrics& metrics) override {
     ++steps_;
+    const int64_t estimates = alpha_estimates_;
     if (steps_ % config_.alpha_interval == 0) estimate_alpha();
     report(metrics);
+    metrics["alpha_estimated"] = alpha_estimates_ > estimates ? 1.0 : 0.0;  // alpha.csv's rows
   }
 
   torch::Tensor actor_q(const SacBatch& batch, const torch::Tensor& actions,
@@ -384,6 +386,7 @@ class QAvatarHook : public ActorQHook {
     m["eps_cd"] = cd;
     m["mapping_loss"] = loss / static_cast<double>(sources_.size());
     m["mapping_skipped"] = static_cast<double>(mapping_skipped_);
+    m["alpha_estimates"] = static_cast<double>(alpha_estimates_);
   }
 
   QAvatarConfig config_;
