@@ -39,6 +39,13 @@ RunResult run_result(const RunData& run, const AnalysisOptions& options) {
   r.final_evaluations = static_cast<int>(k);
   r.final_return = mean(std::vector<double>(eval.values.end() - k, eval.values.end()));
   r.last_step = eval.steps.back();
+  if (const auto it = run.alpha_estimates.find("alpha"); it != run.alpha_estimates.end()) {
+    const Series& alpha = it->second;
+    r.alpha_estimates = static_cast<int64_t>(alpha.values.size());
+    for (size_t i = 0; i < alpha.values.size() && !r.alpha_phase_end; ++i) {
+      if (alpha.values[i] < kAlphaPhaseLevel) r.alpha_phase_end = alpha.steps[i];
+    }
+  }
   return r;
 }
 
@@ -104,24 +111,32 @@ void group_runs(const std::vector<RunData>& runs, const Baselines& baselines,
   std::map<std::string, std::string> colors;
   for (const auto& run : runs) {
     const std::string method = method_label(run, options);
-    const auto task_key = std::make_pair(run.task, run.robot);
+    const std::string task = task_name(run);
+    const auto task_key = std::make_pair(task, run.robot);
     if (!task_index.count(task_key)) {
       task_index[task_key] = a.tasks.size();
       TaskResult t;
-      t.task = run.task;
+      t.task = task;
       t.robot = run.robot;
       t.paper = paper_result(run.task, run.robot);
-      if (const auto b = baselines.find(task_key); b != baselines.end()) {
-        t.motionless = b->second.motionless;
-        t.random = b->second.random;
+      int assumed = -1;
+      if (const Baseline* b = find_baseline(baselines, run, &assumed)) {
+        t.motionless = b->motionless;
+        t.random = b->random;
+        if (assumed >= 0) {
+          a.notes.push_back(task + "/" + run.robot +
+                            ": its runs did not record a task version "
+                            "(no task.yaml); scored against version " +
+                            std::to_string(assumed) + "'s baselines, the only version given");
+        }
       }
       a.tasks.push_back(t);
     }
-    const auto key = std::make_tuple(run.task, run.robot, method);
+    const auto key = std::make_tuple(task, run.robot, method);
     if (!group_index.count(key)) {
       group_index[key] = a.groups.size();
       GroupResult g;
-      g.task = run.task;
+      g.task = task;
       g.robot = run.robot;
       g.method = method;
       if (!colors.count(method)) {

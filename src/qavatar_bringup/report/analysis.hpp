@@ -35,7 +35,14 @@ struct RunResult {
   std::optional<ThresholdTime> paper_time;     // at the paper's threshold
   std::optional<ThresholdTime> relative_time;  // at the relative threshold
   std::optional<double> normalized_final;      // (final - motionless) / (best - motionless)
+  // The α phase, from alpha.csv: its estimates, and the step of the first one below
+  // kAlphaPhaseLevel (unset when none was, or the run has no alpha.csv).
+  int64_t alpha_estimates = 0;
+  std::optional<int64_t> alpha_phase_end;
 };
+
+// Where the α phase ends: the actor then follows the target's own critic by more than 10 %.
+constexpr double kAlphaPhaseLevel = 0.9;
 
 // Time to threshold over a group's runs. When some run never reached it, its last step stands
 // in and the mean is a lower bound.
@@ -47,7 +54,7 @@ struct ThresholdSummary {
 };
 
 struct GroupResult {
-  std::string task, robot, method;  // method: qavatar.method plus any --split-by values
+  std::string task, robot, method;  // task_name(); method: qavatar.method plus --split-by values
   std::string color;                // of its curves in every chart
   std::vector<RunResult> runs;
   std::vector<CurvePoint> curve;  // mean over runs at each step, bootstrap band for >= 2
@@ -58,7 +65,7 @@ struct GroupResult {
 };
 
 struct TaskResult {
-  std::string task, robot;
+  std::string task, robot;  // task: task_name(), with the version when the runs recorded it
   std::optional<double> motionless, random;  // from --baselines
   const PaperTaskResult* paper = nullptr;    // the paper's row, when it has one
   double best_final = 0.0;                   // best group final_mean of this task
@@ -92,8 +99,6 @@ struct Analysis {
   std::vector<ImprovementResult> improvement;  // QAvatar-family methods against the others
   std::vector<std::string> notes;              // report-wide caveats
 };
-
-using Baselines = std::map<std::pair<std::string, std::string>, Baseline>;
 
 Analysis analyse(const std::vector<RunData>& runs, const Baselines& baselines,
                  const AnalysisOptions& options);

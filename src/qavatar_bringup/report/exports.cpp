@@ -86,7 +86,9 @@ Json json_run(const RunResult& r) {
           {"last_step", r.last_step},
           {"steps_to_paper_threshold", json_time(r.paper_time)},
           {"steps_to_relative_threshold", json_time(r.relative_time)},
-          {"normalized_final", jn(r.normalized_final)}};
+          {"normalized_final", jn(r.normalized_final)},
+          {"alpha_estimates", r.alpha_estimates},
+          {"alpha_phase_end", r.alpha_phase_end ? Json(*r.alpha_phase_end) : Json(nullptr)}};
 }
 
 Json json_group(const GroupResult& g) {
@@ -189,6 +191,13 @@ void group_csv(std::ostringstream& o, const GroupResult& g, const AnalysisOption
               reached_note(*r.relative_time));
     }
     if (r.normalized_final) run_row("normalized_final", *r.normalized_final, "");
+    if (r.alpha_estimates > 0) {
+      run_row("alpha_phase_end",
+              static_cast<double>(r.alpha_phase_end ? *r.alpha_phase_end : r.last_step),
+              r.alpha_phase_end
+                  ? "first of " + std::to_string(r.alpha_estimates) + " alpha estimates below 0.9"
+                  : "not reached: no alpha estimate below 0.9");
+    }
   }
   for (const auto& c : g.curve) {
     auto curve_row = [&](const std::string& q, double v) {

@@ -104,6 +104,27 @@ PlotSeries column_series(const RunData& run, const std::string& column, const st
   return s;
 }
 
+// Per run: how long the actor followed the source critic almost alone, from the estimates
+// themselves (the plot's progress rows average them over each log interval).
+std::string alpha_phase_table(const std::vector<const RunResult*>& runs) {
+  std::ostringstream o;
+  o << "<table><tr><th class=l>run</th><th>α estimates</th><th>first estimate below "
+    << format_number(kAlphaPhaseLevel, 1) << " at step</th></tr>\n";
+  for (const RunResult* r : runs) {
+    o << "<tr><td class=l>" << esc(r->run->name) << " (seed " << r->run->seed << ")</td><td>";
+    if (r->alpha_estimates == 0) {
+      o << "—</td><td>— (no alpha.csv)</td></tr>\n";
+      continue;
+    }
+    o << r->alpha_estimates << "</td><td>"
+      << (r->alpha_phase_end ? std::to_string(*r->alpha_phase_end)
+                             : "not below by step " + std::to_string(r->last_step))
+      << "</td></tr>\n";
+  }
+  o << "</table>\n";
+  return o.str();
+}
+
 std::string alpha_svgs(const Analysis& a, const TaskResult& t) {
   const auto runs = alpha_runs(a, t);
   if (runs.empty()) return "";
@@ -122,7 +143,8 @@ std::string alpha_svgs(const Analysis& a, const TaskResult& t) {
     eps.series.push_back(column_series(run, "train/eps_td", run.name + " ε_td", color, ""));
     eps.series.push_back(column_series(run, "train/eps_cd", run.name + " ε_cd", color, "6,3"));
   }
-  return "<figure>" + render_svg(alpha) + "</figure>\n<figure>" + render_svg(eps) + "</figure>\n";
+  return "<figure>" + render_svg(alpha) + "</figure>\n<figure>" + render_svg(eps) + "</figure>\n" +
+         alpha_phase_table(runs);
 }
 
 }  // namespace

@@ -54,8 +54,8 @@ const Series* RunData::column(const std::string& name) const {
   return it == columns.end() || it->second.steps.empty() ? nullptr : &it->second;
 }
 
-std::map<std::string, Series> parse_progress_csv(const std::string& text,
-                                                 const std::string& source) {
+std::map<std::string, Series> parse_progress_csv(const std::string& text, const std::string& source,
+                                                 bool repeated_steps) {
   std::stringstream in(text);
   std::string line;
   if (!std::getline(in, line)) throw qm::ConfigError("'" + source + "' is empty");
@@ -75,7 +75,7 @@ std::map<std::string, Series> parse_progress_csv(const std::string& text,
                             line + "'");
     }
     const auto s = static_cast<int64_t>(step);
-    if (s <= last_step) {
+    if (s < last_step || (s == last_step && !repeated_steps)) {
       throw qm::ConfigError("'" + source + "' line " + std::to_string(line_no) + ": step " +
                             std::to_string(s) + " does not follow step " +
                             std::to_string(last_step));
@@ -144,13 +144,45 @@ RunData load_run(const std::string& dir) {
   if (run.eval().steps.empty()) {
     throw qm::ConfigError("'" + progress_path + "' has no eval/mean_reward values");
   }
+  const std::string alpha_path = (fs::path(dir) / "alpha.csv").string();
+  if (fs::exists(alpha_path)) {
+    run.alpha_estimates = parse_progress_csv(read_text(alpha_path), alpha_path, true);
+  }
+  const std::string task_path = (fs::path(dir) / "task.yaml").string();
+  if (fs::exists(task_path)) {
+    try {
+      run.task_version = YAML::LoadFile(task_path)["task_version"].as<int>();
+    } catch (const YAML::Exception& e) {
+      throw qm::ConfigError("'" + task_path + "': no task_version integer (" + e.what() + ")");
+    }
+  }
   return run;
 }
 
-std::map<std::pair<std::string, std::string>, Baseline> load_baselines(const std::string& path) {
+std::string task_name(const RunData& run) {
+  return run.task_version ? run.task + " v" + std::to_string(*run.task_version) : run.task;
+}
+
+const Baseline* find_baseline(const Baselines& baselines, const RunData& run, int* assumed) {
+  for (const int version : {run.task_version.value_or(-1), -1}) {
+    const auto it = baselines.find({run.task, run.robot, version});
+    if (it != baselines.end()) return &it->second;
+  }
+  if (run.task_version) return nullptr;
+  const Baseline* only = nullptr;
+  for (const auto& [key, baseline] : baselines) {
+    if (std::get<0>(key) != run.task || std::get<1>(key) != run.robot) continue;
+    if (only != nullptr) return nullptr;  // several versions: which one is unknown
+    only = &baseline;
+    *assumed = std::get<2>(key);
+  }
+  return only;
+}
+
+Baselines load_baselines(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw qm::ConfigError("cannot read baselines '" + path + "'");
-  std::map<std::pair<std::string, std::string>, Baseline> out;
+  Baselines out;
   std::string line;
   int line_no = 0;
   while (std::getline(in, line)) {
@@ -160,7 +192,8 @@ std::map<std::pair<std::string, std::string>, Baseline> load_baselines(const std
       // A JSON object is a YAML flow mapping, so yaml-cpp reads these lines.
       const YAML::Node j = YAML::Load(line);
       const std::string policy = j["policy"].as<std::string>();
-      Baseline& b = out[{j["task"].as<std::string>(), j["robot"].as<std::string>()}];
+      const int version = j["task_version"] ? j["task_version"].as<int>() : -1;
+      Baseline& b = out[{j["task"].as<std::string>(), j["robot"].as<std::string>(), version}];
       const double score = j["mean_return"].as<double>();
       if (policy == "baseline:motionless") b.motionless = score;
       if (policy == "baseline:random") b.random = score;

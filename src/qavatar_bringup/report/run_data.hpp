@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace qavatar_bringup::report {
@@ -26,6 +27,9 @@ struct RunData {
   std::string method;  // qavatar.method; "sac" when absent (a `qavatar train` run)
   int64_t seed = 0;
   std::map<std::string, Series> columns;  // every numeric progress.csv column by name
+  // alpha.csv's columns, a row per α estimate (QAvatar-family runs of builds that write it).
+  std::map<std::string, Series> alpha_estimates;
+  std::optional<int> task_version;  // task.yaml's (runs of builds that write it)
 
   // The evaluation curve (eval/mean_reward), or an empty Series.
   const Series& eval() const;
@@ -35,22 +39,35 @@ struct RunData {
   bool has_alpha() const { return column("train/alpha") != nullptr; }
 };
 
-// Reads <dir>/config.yaml and <dir>/progress.csv. ConfigError naming the file when either is
-// missing or malformed, or when config.yaml lacks task or seed.
+// Reads <dir>/config.yaml and <dir>/progress.csv, and alpha.csv and task.yaml when present.
+// ConfigError naming the file when one is malformed, when config.yaml or progress.csv is
+// missing, or when config.yaml lacks task or seed.
 RunData load_run(const std::string& dir);
 
 // Parses progress.csv text: the header names the columns, the first is the step; empty cells
-// are missing values. Exposed for tests.
-std::map<std::string, Series> parse_progress_csv(const std::string& text,
-                                                 const std::string& source);
+// are missing values. Steps increase strictly, or may repeat with `repeated_steps` (alpha.csv:
+// more than one update per transition can estimate twice at one step). Exposed for tests.
+std::map<std::string, Series> parse_progress_csv(const std::string& text, const std::string& source,
+                                                 bool repeated_steps = false);
+
+// The task as the report names it: "door", or "door v3" for a run that recorded its version
+// (runs of two versions of a task are different tasks: their scores are not comparable).
+std::string task_name(const RunData& run);
 
 // Motionless and random scores of a task on a robot, from `qavatar eval --baseline ... --json`
-// lines (baselines_task_v2.jsonl).
+// lines (baselines_task_v3.jsonl).
 struct Baseline {
   std::optional<double> motionless;
   std::optional<double> random;
 };
-// Keyed by (task, robot). ConfigError naming the file and line when a line does not parse.
-std::map<std::pair<std::string, std::string>, Baseline> load_baselines(const std::string& path);
+// Keyed by (task, robot, task version); a line without task_version has version -1 and
+// stands for any run without a recorded version.
+using Baselines = std::map<std::tuple<std::string, std::string, int>, Baseline>;
+// ConfigError naming the file and line when a line does not parse.
+Baselines load_baselines(const std::string& path);
+// A run's baseline: of its own task version, else of a line without one; for a run that did
+// not record its version, else the one version the baselines give for its task and robot
+// (with `*assumed` set to it). nullptr for none.
+const Baseline* find_baseline(const Baselines& baselines, const RunData& run, int* assumed);
 
 }  // namespace qavatar_bringup::report

@@ -1,8 +1,14 @@
 // The statistics of `qavatar report` against values computed by hand on small inputs.
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <unistd.h>
 
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "qavatar_msgs/errors.hpp"
+#include "report/analysis.hpp"
 #include "report/run_data.hpp"
 #include "report/stats.hpp"
 
@@ -185,4 +191,78 @@ TEST(ReportStats, ProgressCsvSkipsEmptyCellsAndRejectsDisorder) {
   EXPECT_EQ(cols.at("train/alpha").steps, (std::vector<int64_t>{1000, 2000}));
   EXPECT_ANY_THROW(qr::parse_progress_csv("s,v\n2000,1\n1000,2\n", "t.csv"));
   EXPECT_ANY_THROW(qr::parse_progress_csv("s,v\n2000\n", "t.csv"));
+}
+
+namespace {
+
+// A run directory with a flat curve, its progress rows' train/alpha all above 0.9 (their
+// averages hide the estimate below it) and alpha.csv's estimates as given.
+std::string alpha_run(const std::string& name, const std::string& alpha_csv,
+                      const std::string& task_yaml) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("report_alpha_" + std::to_string(::getpid())) / name;
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "config.yaml")
+      << "transfer:\n  ros__parameters:\n    task: door\n    robot: ur5e\n    seed: 1\n"
+         "    qavatar.method: qavatar\n";
+  std::ofstream(dir / "progress.csv") << "time/total_timesteps,eval/mean_reward,train/alpha\n"
+                                         "2000,5,0.99\n4000,6,0.95\n6000,7,0.93\n";
+  if (!alpha_csv.empty()) std::ofstream(dir / "alpha.csv") << alpha_csv;
+  if (!task_yaml.empty()) std::ofstream(dir / "task.yaml") << task_yaml;
+  return dir.string();
+}
+
+}  // namespace
+
+TEST(ReportStats, TheAlphaPhaseEndsAtTheFirstEstimateBelowNinetyPercent) {
+  const std::string header = "time/total_timesteps,alpha_estimates,alpha,eps_td,eps_cd\n";
+  const qr::RunData ends = qr::load_run(alpha_run(
+      "ends",
+      header + "1000,1,0.99,1,0.01\n3000,2,0.95,1,0.05\n5000,3,0.89,1,0.12\n5000,4,0.97,1,0.03\n",
+      "task: door\nrobot: ur5e\ntask_version: 3\n"));
+  const qr::RunData stays = qr::load_run(
+      alpha_run("stays", header + "1000,1,0.99,1,0.01\n3000,2,0.95,1,0.05\n", "task_version: 3\n"));
+  const qr::RunData none = qr::load_run(alpha_run("none", "", "task_version: 3\n"));
+  EXPECT_EQ(ends.task_version, std::optional<int>(3));
+  const qr::Analysis a = qr::analyse({ends, stays, none}, {}, qr::AnalysisOptions{});
+  ASSERT_EQ(a.groups.size(), 1u);
+  const auto& runs = a.groups[0].runs;
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_EQ(runs[0].alpha_estimates, 4);  // a repeated step (two updates, one transition) kept
+  EXPECT_EQ(runs[0].alpha_phase_end, std::optional<int64_t>(5000));
+  EXPECT_EQ(runs[1].alpha_estimates, 2);
+  EXPECT_FALSE(runs[1].alpha_phase_end.has_value());
+  EXPECT_EQ(runs[2].alpha_estimates, 0);
+  EXPECT_FALSE(runs[2].alpha_phase_end.has_value());
+  EXPECT_THROW(qr::load_run(alpha_run("bad", "", "task_version: three\n")),
+               qavatar_msgs::ConfigError);
+  std::filesystem::remove_all(std::filesystem::temp_directory_path() /
+                              ("report_alpha_" + std::to_string(::getpid())));
+}
+
+TEST(ReportStats, EachTaskVersionIsATaskScoredByItsOwnBaselines) {
+  const qr::RunData v2 = qr::load_run(alpha_run("v2", "", "task_version: 2\n"));
+  const qr::RunData v3 = qr::load_run(alpha_run("v3", "", "task_version: 3\n"));
+  const qr::RunData unknown = qr::load_run(alpha_run("unknown", "", ""));
+  qr::Baselines both;
+  both[{"door", "ur5e", 2}].motionless = 5.8;
+  both[{"door", "ur5e", 3}].motionless = 4.9;
+  const qr::Analysis a = qr::analyse({v2, v3, unknown}, both, qr::AnalysisOptions{});
+  ASSERT_EQ(a.tasks.size(), 3u);
+  EXPECT_EQ(a.tasks[0].task, "door v2");
+  EXPECT_EQ(a.tasks[0].motionless, std::optional<double>(5.8));
+  EXPECT_EQ(a.tasks[1].task, "door v3");
+  EXPECT_EQ(a.tasks[1].motionless, std::optional<double>(4.9));
+  EXPECT_EQ(a.tasks[2].task, "door");
+  EXPECT_FALSE(a.tasks[2].motionless.has_value()) << "two versions given: which one is unknown";
+  // One version given: a run without task.yaml is scored by it, and the report says so.
+  qr::Baselines one;
+  one[{"door", "ur5e", 2}].motionless = 5.8;
+  const qr::Analysis b = qr::analyse({unknown}, one, qr::AnalysisOptions{});
+  EXPECT_EQ(b.tasks[0].motionless, std::optional<double>(5.8));
+  bool said = false;
+  for (const auto& n : b.notes) said = said || n.find("scored against version 2") != n.npos;
+  EXPECT_TRUE(said);
+  std::filesystem::remove_all(std::filesystem::temp_directory_path() /
+                              ("report_alpha_" + std::to_string(::getpid())));
 }

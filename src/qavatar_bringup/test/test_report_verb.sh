@@ -28,6 +28,11 @@ check "same seed, same report" 0 "" \
 check "identical csv" 0 "" cmp "$tmp/a/report.csv" "$tmp/b/report.csv"
 check "without baselines: no IQM" 0 "Not computed" \
   sh -c "'$report' '$r/scratch_wipe_ur5e_s0' --out '$tmp/c' >/dev/null && cat '$tmp/c/report.html'"
+check "the same baselines twice" 2 "both score door/panda version 2" \
+  "$report" "$r/scratch_door_ur5e_s0" --baselines "$r/baselines_task_v2.jsonl" \
+  --baselines "$r/baselines_task_v2.jsonl" --out "$tmp/d"
+check "unversioned runs: the one version given, said" 0 "scored against version 2" \
+  cat "$tmp/a/report.html"
 check "no runs" 2 "no run directories" "$report" --out "$tmp/d"
 check "no --out" 2 "--out DIR is required" "$report" "$r/scratch_door_ur5e_s0"
 check "not a run directory" 2 "config.yaml' not found" "$report" "$tmp" --out "$tmp/d"

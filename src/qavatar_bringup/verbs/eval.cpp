@@ -85,14 +85,15 @@ Evaluated evaluated_policy(const std::string& baseline, std::string* name, const
 }
 
 void print_result(const qc::EvaluationResult& result, bool json, const std::string& policy,
-                  const std::string& task, const std::string& robot, int episodes, uint64_t seed,
-                  bool deterministic) {
+                  const std::string& task, const std::string& robot, int task_version, int episodes,
+                  uint64_t seed, bool deterministic) {
   if (json) {
     // Four decimals, as the baselines files have always held them.
     auto d4 = [](double v) { return std::round(v * 1e4) / 1e4; };
     const nlohmann::ordered_json line = {{"policy", policy},
                                          {"task", task},
                                          {"robot", robot},
+                                         {"task_version", task_version},
                                          {"episodes", episodes},
                                          {"seed", seed},
                                          {"deterministic", deterministic},
@@ -138,8 +139,8 @@ int main(int argc, char** argv) {
     const auto seed = static_cast<uint64_t>(params.get<int64_t>("seed"));
     const Evaluated e = evaluated_policy(baseline, &policy, env->spec(), deterministic, seed);
     const auto result = qc::evaluate_policy(*env, e.act, episodes, seed, kEvalVerbStream);
-    print_result(result, params.get<bool>("json"), policy, task, robot, episodes, seed,
-                 deterministic);
+    print_result(result, params.get<bool>("json"), policy, task, robot, env->spec().task_version,
+                 episodes, seed, deterministic);
     return 0;
   });
 }

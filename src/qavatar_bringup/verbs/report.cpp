@@ -35,8 +35,11 @@ Groups the runs by (task, robot, method) from each run's config.yaml (qavatar.me
 
   --out DIR              output directory (created)
   --baselines FILE       `qavatar eval --baseline ... --json` lines (docs/results/
-                         baselines_task_v2.jsonl): motionless and random reference lines, the
-                         relative threshold, the normalised scores and the IQM need it
+                         baselines_task_v3.jsonl): motionless and random reference lines, the
+                         relative threshold, the normalised scores and the IQM need it;
+                         repeatable (one file per task version: a run that recorded its
+                         version in task.yaml is scored against that version's lines, and
+                         the runs of each version of a task are a task of their own)
   --split-by KEY         a config.yaml parameter whose value also separates groups (e.g.
                          qavatar.flow_profile; runs without it keep their method); repeatable
   --resamples N          bootstrap resamples (default 5000)
@@ -53,7 +56,7 @@ Exit codes: 0 written, 1 runtime failure, 2 bad usage or an unreadable run direc
 struct Options {
   std::vector<std::string> runs;
   std::string out;
-  std::string baselines;
+  std::vector<std::string> baselines;
   std::string scaling;
   qr::AnalysisOptions analysis;
   bool help = false;
@@ -67,7 +70,9 @@ Options parse_options(int argc, char** argv) {
   app.add_flag("-h,--help", o.help);
   app.add_option("runs", o.runs, "run directories");
   app.add_option("--out", o.out);
-  app.add_option("--baselines", o.baselines);
+  app.add_option("--baselines", o.baselines)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--scaling", o.scaling);
   app.add_option("--split-by", x.split_by)
       ->expected(1)
@@ -121,12 +126,24 @@ int main(int argc, char** argv) {
     if (o.runs.empty()) throw qm::ConfigError("no run directories given (see --help)");
     std::vector<qr::RunData> runs;
     for (const auto& dir : o.runs) runs.push_back(qr::load_run(dir));
-    const qr::Baselines baselines =
-        o.baselines.empty() ? qr::Baselines{} : qr::load_baselines(o.baselines);
+    qr::Baselines baselines;
+    std::map<qr::Baselines::key_type, std::string> source;  // which file gave each key
+    for (const std::string& file : o.baselines) {
+      for (const auto& [key, baseline] : qr::load_baselines(file)) {
+        const auto& [task, robot, version] = key;
+        if (!baselines.emplace(key, baseline).second) {
+          throw qm::ConfigError(
+              "--baselines: " + source[key] + " and " + file + " both score " + task + "/" + robot +
+              (version < 0 ? " (no task_version)" : " version " + std::to_string(version)));
+        }
+        source[key] = file;
+      }
+    }
     const qr::Analysis analysis = qr::analyse(runs, baselines, o.analysis);
 
     qr::ReportContext context;
-    context.baselines = o.baselines;
+    for (const std::string& file : o.baselines)
+      context.baselines += (context.baselines.empty() ? "" : ", ") + file;
     context.command = command;
     fs::create_directories(o.out);
     write_file(fs::path(o.out) / "report.html", qr::render_html(analysis, context));
