@@ -246,6 +246,7 @@ struct NodeImpl {
   std::unique_ptr<CallWatchdog> watchdog;
   // With ROS_DISCOVERY_SERVER: whether a server was reached (server_watch.hpp).
   std::unique_ptr<ServerWatch> server_watch;
+  const std::string delete_call = "deleting the participant";  // what the watchdog names
 
   explicit NodeImpl(const std::string& n) : name(n), logger(n) {}
 
@@ -253,8 +254,7 @@ struct NodeImpl {
     if (participant == nullptr) return;
     // A writer deadlocked by a departed reader blocks its deletion too: watched like the
     // calls while running, so a node that finished its work cannot hang at exit.
-    static const std::string what = "deleting the participant";
-    const auto call = watchdog->watch(what);
+    const auto call = watchdog->watch(delete_call);
     participant->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
   }
