@@ -194,9 +194,9 @@ void group_csv(std::ostringstream& o, const GroupResult& g, const AnalysisOption
     if (r.alpha_estimates > 0) {
       run_row("alpha_phase_end",
               static_cast<double>(r.alpha_phase_end ? *r.alpha_phase_end : r.last_step),
-              r.alpha_phase_end
-                  ? "first of " + std::to_string(r.alpha_estimates) + " alpha estimates below 0.9"
-                  : "not reached: no alpha estimate below 0.9");
+              r.alpha_phase_end ? "first of " + std::to_string(r.alpha_estimates) +
+                                      " alpha estimates below " + g10(kAlphaPhaseLevel)
+                                : "not reached: no alpha estimate below " + g10(kAlphaPhaseLevel));
     }
   }
   for (const auto& c : g.curve) {

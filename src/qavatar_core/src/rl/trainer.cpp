@@ -341,16 +341,22 @@ void Trainer::record_evaluation_at(const EvaluationResult& result, int64_t step)
   progress_.best_eval_mean = best_eval_mean_;
 }
 
+// The env's names in-process; the learner node (no env) has them from the sims' spec.
+const std::string& Trainer::task_name() const {
+  return eval_env_ ? eval_env_->spec().task : agent_.dims().task;
+}
+const std::string& Trainer::robot_name() const {
+  return eval_env_ ? eval_env_->spec().robot : agent_.dims().robot;
+}
+
 // The run's task as the report keys its baselines: a task's version changes its scores.
 void Trainer::write_task_yaml() const {
   const SacDims& dims = agent_.dims();
-  const std::string& task = eval_env_ ? eval_env_->spec().task : dims.task;
-  const std::string& robot = eval_env_ ? eval_env_->spec().robot : dims.robot;
   const int version = eval_env_ ? eval_env_->spec().task_version : dims.task_version;
   YAML::Emitter yaml;
-  yaml << YAML::BeginMap << YAML::Key << "task" << YAML::Value << task << YAML::Key << "robot"
-       << YAML::Value << robot << YAML::Key << "task_version" << YAML::Value << version
-       << YAML::EndMap;
+  yaml << YAML::BeginMap << YAML::Key << "task" << YAML::Value << task_name() << YAML::Key
+       << "robot" << YAML::Value << robot_name() << YAML::Key << "task_version" << YAML::Value
+       << version << YAML::EndMap;
   write_file_atomically(run_dir_ + "/task.yaml", std::string(yaml.c_str()) + "\n");
 }
 
@@ -358,15 +364,12 @@ void Trainer::write_best_eval_yaml(const EvaluationResult& result, int64_t step)
   // The emitter quotes and escapes the env's names as YAML needs (they are free text).
   YAML::Emitter yaml;
   yaml.SetDoublePrecision(10);
-  // The env's names in-process; the learner node (no env) has them from the sims' spec.
-  const std::string& task = eval_env_ ? eval_env_->spec().task : agent_.dims().task;
-  const std::string& robot = eval_env_ ? eval_env_->spec().robot : agent_.dims().robot;
-  yaml << YAML::BeginMap << YAML::Key << "task" << YAML::Value << task << YAML::Key << "robot"
-       << YAML::Value << robot << YAML::Key << "steps" << YAML::Value << step << YAML::Key
-       << "eval_episodes" << YAML::Value << config_.eval_episodes << YAML::Key << "eval_mean_return"
-       << YAML::Value << result.mean_return() << YAML::Key << "eval_std_return" << YAML::Value
-       << result.std_return() << YAML::Key << "eval_success_rate" << YAML::Value
-       << result.success_rate() << YAML::EndMap;
+  yaml << YAML::BeginMap << YAML::Key << "task" << YAML::Value << task_name() << YAML::Key
+       << "robot" << YAML::Value << robot_name() << YAML::Key << "steps" << YAML::Value << step
+       << YAML::Key << "eval_episodes" << YAML::Value << config_.eval_episodes << YAML::Key
+       << "eval_mean_return" << YAML::Value << result.mean_return() << YAML::Key
+       << "eval_std_return" << YAML::Value << result.std_return() << YAML::Key
+       << "eval_success_rate" << YAML::Value << result.success_rate() << YAML::EndMap;
   write_file_atomically(run_dir_ + "/best/eval.yaml", std::string(yaml.c_str()) + "\n");
 }
 

@@ -161,6 +161,8 @@ class Trainer {
   void record_evaluation_at(const EvaluationResult& result, int64_t step);
   void write_best_eval_yaml(const EvaluationResult& result, int64_t step) const;
   void write_task_yaml() const;
+  const std::string& task_name() const;
+  const std::string& robot_name() const;
   std::map<std::string, double> log_row();
   void add_eval_columns(std::map<std::string, double>& row);
   void write_log_row();
