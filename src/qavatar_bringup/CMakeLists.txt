@@ -119,7 +119,7 @@ if(BUILD_TESTING)
   find_package(PNG REQUIRED)
   foreach(t test_report_stats test_report_render test_report_scaling)
     add_executable(${t} test/${t}.cpp)
-    target_link_libraries(${t} PRIVATE qavatar_report GTest::gtest_main)
+    target_link_libraries(${t} PRIVATE qavatar_report qavatar_msgs::testing GTest::gtest_main)
     target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})
     add_test(NAME ${t} COMMAND ${t}
              --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/${t}.gtest.xml)

@@ -182,7 +182,7 @@ if(BUILD_TESTING)
   set(core_torch_tests test_nn test_sac test_checkpoint test_flow)
   foreach(t ${core_torch_tests} test_replay_buffer test_trainer test_training_run)
     add_executable(${t} test/${t}.cpp)
-    target_link_libraries(${t} PRIVATE qavatar_core_core GTest::gtest_main)
+    target_link_libraries(${t} PRIVATE qavatar_core_core qavatar_msgs::testing GTest::gtest_main)
     target_include_directories(${t} PRIVATE src)  # the private headers they look inside
     target_compile_options(${t} PRIVATE ${QAVATAR_WARNINGS})
     if(t IN_LIST core_torch_tests)

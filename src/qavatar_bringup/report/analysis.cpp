@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "report/svg_plot.hpp"
 
@@ -45,6 +46,10 @@ RunResult run_result(const RunData& run, const AnalysisOptions& options) {
     for (size_t i = 0; i < alpha.values.size() && !r.alpha_phase_end; ++i) {
       if (alpha.values[i] < kAlphaPhaseLevel) r.alpha_phase_end = alpha.steps[i];
     }
+  }
+  if (!run.snapshots.steps.empty()) {
+    r.snapshot_final = run.snapshots.values.back();
+    r.snapshot_final_step = run.snapshots.steps.back();
   }
   return r;
 }
@@ -139,6 +144,8 @@ void group_runs(const std::vector<RunData>& runs, const Baselines& baselines,
       g.task = task;
       g.robot = run.robot;
       g.method = method;
+      g.base_task = run.task;
+      g.task_version = run.task_version;
       if (!colors.count(method)) {
         colors[method] = palette_color(colors.size());
       }
@@ -154,14 +161,22 @@ void group_runs(const std::vector<RunData>& runs, const Baselines& baselines,
 void summarise_groups(const AnalysisOptions& options, Analysis& a) {
   for (size_t gi = 0; gi < a.groups.size(); ++gi) {
     GroupResult& g = a.groups[gi];
-    std::vector<Curve> curves;
+    std::vector<Curve> curves, snapshots;
     std::vector<double> finals;
     for (const auto& r : g.runs) {
       curves.push_back({r.run->eval().steps, r.run->eval().values});
       finals.push_back(r.final_return);
+      if (r.run->snapshots.steps.empty()) continue;
+      snapshots.push_back({r.run->snapshots.steps, r.run->snapshots.values});
+      if (g.snapshot_episodes == 0) g.snapshot_episodes = r.run->snapshot_episodes;
     }
     auto rng = generator(options.seed, 1, gi);
     g.curve = mean_curve(curves, options.resamples, options.level, rng);
+    g.snapshot_runs = static_cast<int>(snapshots.size());
+    if (!snapshots.empty()) {
+      auto snapshot_rng = generator(options.seed, 4, gi);
+      g.snapshot_curve = mean_curve(snapshots, options.resamples, options.level, snapshot_rng);
+    }
     g.final_mean = mean(finals);
     g.final_std = sample_std(finals);
     describe_group(g);
@@ -277,7 +292,29 @@ void improvement_by_pair(const AnalysisOptions& options, Analysis& a) {
   }
 }
 
+// Each method that has groups on two or more recorded versions of one task and robot.
+void compare_versions(Analysis& a) {
+  std::map<std::tuple<std::string, std::string, std::string>, std::map<int, size_t>> by_version;
+  for (size_t gi = 0; gi < a.groups.size(); ++gi) {
+    const GroupResult& g = a.groups[gi];
+    if (g.task_version) by_version[{g.base_task, g.robot, g.method}][*g.task_version] = gi;
+  }
+  for (const auto& [key, groups] : by_version) {
+    if (groups.size() < 2) continue;
+    VersionComparison c{std::get<0>(key), std::get<1>(key), std::get<2>(key), {}};
+    for (const auto& [version, gi] : groups) c.groups.push_back(gi);
+    a.versions.push_back(c);
+  }
+}
+
 }  // namespace
+
+const TaskResult& task_of(const Analysis& a, const GroupResult& g) {
+  for (const auto& t : a.tasks) {
+    if (t.task == g.task && t.robot == g.robot) return t;
+  }
+  throw std::logic_error("group " + g.task + "/" + g.robot + " has no task");
+}
 
 Analysis analyse(const std::vector<RunData>& runs, const Baselines& baselines,
                  const AnalysisOptions& options) {
@@ -288,6 +325,7 @@ Analysis analyse(const std::vector<RunData>& runs, const Baselines& baselines,
   for (auto& t : a.tasks) score_task(options, t, a);
   iqm_by_method(options, a);
   improvement_by_pair(options, a);
+  compare_versions(a);
   return a;
 }
 

@@ -39,6 +39,9 @@ struct RunResult {
   // kAlphaPhaseLevel (unset when none was, or the run has no alpha.csv).
   int64_t alpha_estimates = 0;
   std::optional<int64_t> alpha_phase_end;
+  // The last snapshot's evaluation (snapshot_evals.jsonl), unset when the run has none.
+  std::optional<double> snapshot_final;
+  int64_t snapshot_final_step = 0;
 };
 
 // Where the α phase ends: the actor then follows the target's own critic by more than 10 %.
@@ -55,9 +58,15 @@ struct ThresholdSummary {
 
 struct GroupResult {
   std::string task, robot, method;  // task_name(); method: qavatar.method plus --split-by values
+  std::string base_task;            // the task without its version ("door")
+  std::optional<int> task_version;  // its runs' (task.yaml), unset when they recorded none
   std::string color;                // of its curves in every chart
   std::vector<RunResult> runs;
   std::vector<CurvePoint> curve;  // mean over runs at each step, bootstrap band for >= 2
+  // The same over the runs' snapshot evaluations (empty when none has snapshot_evals.jsonl).
+  std::vector<CurvePoint> snapshot_curve;
+  int snapshot_runs = 0;
+  int snapshot_episodes = 0;  // of the first run that has them
   double final_mean = 0.0;
   double final_std = 0.0;  // sample std over runs (n - 1); 0 for one run
   std::optional<ThresholdSummary> paper_time, relative_time;
@@ -91,14 +100,25 @@ struct ImprovementResult {
   std::vector<std::string> tasks;
 };
 
+// One method on one task and robot in two or more task versions: why grids of different
+// versions differ. Each group is scored against its own version's motionless score.
+struct VersionComparison {
+  std::string base_task, robot, method;
+  std::vector<size_t> groups;  // indices into Analysis::groups, by version
+};
+
 struct Analysis {
   AnalysisOptions options;
   std::vector<TaskResult> tasks;
   std::vector<GroupResult> groups;
   std::vector<IqmResult> iqm;                  // empty without baselines
   std::vector<ImprovementResult> improvement;  // QAvatar-family methods against the others
+  std::vector<VersionComparison> versions;     // methods run on several versions of a task
   std::vector<std::string> notes;              // report-wide caveats
 };
+
+// The task (of Analysis::tasks) a group belongs to.
+const TaskResult& task_of(const Analysis& a, const GroupResult& g);
 
 Analysis analyse(const std::vector<RunData>& runs, const Baselines& baselines,
                  const AnalysisOptions& options);

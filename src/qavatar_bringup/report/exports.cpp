@@ -88,27 +88,38 @@ Json json_run(const RunResult& r) {
           {"steps_to_relative_threshold", json_time(r.relative_time)},
           {"normalized_final", jn(r.normalized_final)},
           {"alpha_estimates", r.alpha_estimates},
-          {"alpha_phase_end", r.alpha_phase_end ? Json(*r.alpha_phase_end) : Json(nullptr)}};
+          {"alpha_phase_end", r.alpha_phase_end ? Json(*r.alpha_phase_end) : Json(nullptr)},
+          {"snapshot_final", r.snapshot_final ? Json{{"step", r.snapshot_final_step},
+                                                     {"mean_return", jn(*r.snapshot_final)},
+                                                     {"episodes", r.run->snapshot_episodes}}
+                                              : Json(nullptr)}};
 }
 
-Json json_group(const GroupResult& g) {
-  Json runs = Json::array(), curve = Json::array();
-  for (const auto& r : g.runs) runs.push_back(json_run(r));
-  for (const auto& p : g.curve) {
-    curve.push_back(
+Json json_curve(const std::vector<CurvePoint>& curve) {
+  Json out = Json::array();
+  for (const auto& p : curve) {
+    out.push_back(
         {{"step", p.step},
          {"mean", jn(p.mean)},
          {"runs", p.runs},
          {"ci", p.has_interval ? Json{jn(p.interval.lo), jn(p.interval.hi)} : Json(nullptr)}});
   }
+  return out;
+}
+
+Json json_group(const GroupResult& g) {
+  Json runs = Json::array();
+  for (const auto& r : g.runs) runs.push_back(json_run(r));
   return {{"method", g.method},
+          {"task_version", g.task_version ? Json(*g.task_version) : Json(nullptr)},
           {"final_mean", jn(g.final_mean)},
           {"final_std", jn(g.final_std)},
           {"steps_to_paper_threshold", json_summary(g.paper_time)},
           {"steps_to_relative_threshold", json_summary(g.relative_time)},
           {"notes", g.notes},
           {"runs", runs},
-          {"curve", curve}};
+          {"curve", json_curve(g.curve)},
+          {"snapshot_curve", json_curve(g.snapshot_curve)}};
 }
 
 Json json_task(const TaskResult& t, const Analysis& a) {
@@ -157,7 +168,23 @@ void task_csv(std::ostringstream& o, const TaskResult& t, const AnalysisOptions&
   }
 }
 
-// A group's rows, its runs' and its mean curve's.
+// A mean curve's rows: its mean and interval at each step.
+void curve_csv(std::ostringstream& o, const std::string& section, const GroupResult& g,
+               const std::vector<CurvePoint>& curve) {
+  for (const auto& c : curve) {
+    auto curve_row = [&](const std::string& q, double v) {
+      put(o, {section, g.task, g.robot, g.method, "", "", std::to_string(c.step), q, g10(v),
+              std::to_string(c.runs) + " runs"});
+    };
+    curve_row("mean", c.mean);
+    if (c.has_interval) {
+      curve_row("ci_lo", c.interval.lo);
+      curve_row("ci_hi", c.interval.hi);
+    }
+  }
+}
+
+// A group's rows, its runs' and its mean curves'.
 void group_csv(std::ostringstream& o, const GroupResult& g, const AnalysisOptions& options) {
   auto group_row = [&](const std::string& q, double v, const std::string& note) {
     put(o, {"group", g.task, g.robot, g.method, "", "", "", q, g10(v), note});
@@ -199,17 +226,14 @@ void group_csv(std::ostringstream& o, const GroupResult& g, const AnalysisOption
                                 : "not reached: no alpha estimate below " + g10(kAlphaPhaseLevel));
     }
   }
-  for (const auto& c : g.curve) {
-    auto curve_row = [&](const std::string& q, double v) {
-      put(o, {"curve", g.task, g.robot, g.method, "", "", std::to_string(c.step), q, g10(v),
-              std::to_string(c.runs) + " runs"});
-    };
-    curve_row("mean", c.mean);
-    if (c.has_interval) {
-      curve_row("ci_lo", c.interval.lo);
-      curve_row("ci_hi", c.interval.hi);
-    }
+  for (const auto& r : g.runs) {
+    if (!r.snapshot_final) continue;
+    put(o, {"run", g.task, g.robot, g.method, r.run->name, std::to_string(r.run->seed),
+            std::to_string(r.snapshot_final_step), "snapshot_final", g10(*r.snapshot_final),
+            "last snapshot over " + std::to_string(r.run->snapshot_episodes) + " episodes"});
   }
+  curve_csv(o, "curve", g, g.curve);
+  curve_csv(o, "snapshot_curve", g, g.snapshot_curve);
 }
 
 }  // namespace
@@ -265,6 +289,15 @@ std::string render_json(const Analysis& a, const ReportContext& c) {
                            {"ci", {jn(r.interval.lo), jn(r.interval.hi)}},
                            {"tasks", r.tasks}});
   }
+  Json versions = Json::array();
+  for (const auto& v : a.versions) {
+    Json tasks_of_versions = Json::array();
+    for (size_t gi : v.groups) tasks_of_versions.push_back(a.groups[gi].task);
+    versions.push_back({{"task", v.base_task},
+                        {"robot", v.robot},
+                        {"method", v.method},
+                        {"tasks", tasks_of_versions}});
+  }
   const Json report = {{"command", c.command},
                        {"baselines", c.baselines.empty() ? Json(nullptr) : Json(c.baselines)},
                        {"options",
@@ -278,6 +311,7 @@ std::string render_json(const Analysis& a, const ReportContext& c) {
                        {"tasks", tasks},
                        {"iqm", iqm},
                        {"improvement", improvement},
+                       {"versions_compared", versions},
                        {"notes", a.notes}};
   return report.dump(2) + "\n";
 }

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -28,41 +29,76 @@ std::string esc(const std::string& s) { return escape_xml(s); }
 
 std::string task_title(const TaskResult& t) { return t.task + " / " + t.robot; }
 
-std::string learning_curve_svg(const Analysis& a, const TaskResult& t) {
+// Which of a run's curves a chart draws: the in-training evaluations or the snapshots'.
+enum class CurveKind { kEvaluation, kSnapshots };
+
+const Series& run_curve(const RunData& run, CurveKind kind) {
+  return kind == CurveKind::kEvaluation ? run.eval() : run.snapshots;
+}
+
+// A group's runs (thin), its mean (thick) and band, each value minus `offset`.
+void add_group_curves(PlotSpec& p, const GroupResult& g, CurveKind kind, const std::string& color,
+                      const std::string& label, double offset) {
+  for (const auto& r : g.runs) {
+    const Series& c = run_curve(*r.run, kind);
+    if (c.steps.empty()) continue;
+    PlotSeries s;
+    s.color = color;
+    s.width_px = 1.0;
+    s.opacity = 0.35;
+    for (size_t i = 0; i < c.steps.size(); ++i) {
+      s.x.push_back(static_cast<double>(c.steps[i]));
+      s.y.push_back(c.values[i] - offset);
+    }
+    p.series.push_back(s);
+  }
+  const auto& curve = kind == CurveKind::kEvaluation ? g.curve : g.snapshot_curve;
+  const int runs =
+      kind == CurveKind::kEvaluation ? static_cast<int>(g.runs.size()) : g.snapshot_runs;
+  PlotSeries m;
+  m.label = label + " mean (" + std::to_string(runs) + " runs)";
+  m.color = color;
+  m.width_px = 2.5;
+  PlotBand b;
+  b.label = label + " band (>= 2 runs)";
+  b.color = color;
+  for (const auto& c : curve) {
+    m.x.push_back(static_cast<double>(c.step));
+    m.y.push_back(c.mean - offset);
+    b.x.push_back(static_cast<double>(c.step));
+    b.lo.push_back(c.has_interval ? c.interval.lo - offset : std::nan(""));
+    b.hi.push_back(c.has_interval ? c.interval.hi - offset : std::nan(""));
+  }
+  p.series.push_back(m);
+  p.bands.push_back(b);
+}
+
+bool has_snapshots(const Analysis& a, const TaskResult& t) {
+  for (size_t gi : t.groups) {
+    if (a.groups[gi].snapshot_runs > 0) return true;
+  }
+  return false;
+}
+
+std::string learning_curve_svg(const Analysis& a, const TaskResult& t, CurveKind kind) {
   PlotSpec p;
-  p.title = "Learning curves: " + task_title(t) + " (evaluation return, mean over runs, " +
-            format_number(a.options.level * 100, 0) + " % bootstrap band)";
+  const std::string band =
+      ", mean over runs, " + format_number(a.options.level * 100, 0) + " % bootstrap band)";
   p.x_label = "target-domain steps";
-  p.y_label = "eval/mean_reward";
+  if (kind == CurveKind::kEvaluation) {
+    p.title = "Learning curves: " + task_title(t) + " (evaluation return" + band;
+    p.y_label = "eval/mean_reward";
+  } else {
+    int episodes = 0;
+    for (size_t gi : t.groups) episodes = std::max(episodes, a.groups[gi].snapshot_episodes);
+    p.title = "Snapshots: " + task_title(t) + " (each saved agent over " +
+              std::to_string(episodes) + " deterministic episodes" + band;
+    p.y_label = "snapshot mean return";
+  }
   for (size_t gi : t.groups) {
     const GroupResult& g = a.groups[gi];
-    for (const auto& r : g.runs) {
-      PlotSeries s;
-      s.color = g.color;
-      s.width_px = 1.0;
-      s.opacity = 0.35;
-      for (size_t i = 0; i < r.run->eval().steps.size(); ++i) {
-        s.x.push_back(static_cast<double>(r.run->eval().steps[i]));
-        s.y.push_back(r.run->eval().values[i]);
-      }
-      p.series.push_back(s);
-    }
-    PlotSeries m;
-    m.label = g.method + " mean (" + std::to_string(g.runs.size()) + " runs)";
-    m.color = g.color;
-    m.width_px = 2.5;
-    PlotBand b;
-    b.label = g.method + " band (>= 2 runs)";
-    b.color = g.color;
-    for (const auto& c : g.curve) {
-      m.x.push_back(static_cast<double>(c.step));
-      m.y.push_back(c.mean);
-      b.x.push_back(static_cast<double>(c.step));
-      b.lo.push_back(c.has_interval ? c.interval.lo : std::nan(""));
-      b.hi.push_back(c.has_interval ? c.interval.hi : std::nan(""));
-    }
-    p.series.push_back(m);
-    p.bands.push_back(b);
+    if (kind == CurveKind::kSnapshots && g.snapshot_runs == 0) continue;
+    add_group_curves(p, g, kind, g.color, g.method, 0.0);
   }
   if (t.motionless)
     p.references.push_back(
@@ -179,13 +215,26 @@ void runs_table(std::ostringstream& o, const Analysis& a) {
   for (const auto& n : a.notes) o << "<p class=note>" << esc(n) << ".</p>\n";
 }
 
+// The runs' last snapshot evaluations, as "mean ± std (n runs)", or "—".
+std::string snapshot_summary(const GroupResult& g) {
+  std::vector<double> finals;
+  for (const auto& r : g.runs) {
+    if (r.snapshot_final) finals.push_back(*r.snapshot_final);
+  }
+  if (finals.empty()) return "—";
+  return format_number(mean(finals)) + " ± " + format_number(sample_std(finals)) + " (" +
+         std::to_string(finals.size()) + " runs)";
+}
+
 void threshold_table(std::ostringstream& o, const Analysis& a, const TaskResult& t) {
+  const bool snapshots = has_snapshots(a, t);
   o << "<table><tr><th class=l>method</th><th class=l>run</th><th>paper threshold";
   if (t.paper) o << " " << format_number(t.paper->threshold, 0);
   o << "</th><th>relative threshold";
   if (t.relative_threshold) o << " " << format_number(*t.relative_threshold);
-  o << "</th><th>final return (last " << a.options.final_window
-    << " evals)</th><th>normalised final</th></tr>\n";
+  o << "</th><th>final return (last " << a.options.final_window << " evals)</th>";
+  if (snapshots) o << "<th>last snapshot</th>";
+  o << "<th>normalised final</th></tr>\n";
   for (size_t gi : t.groups) {
     const GroupResult& g = a.groups[gi];
     for (const auto& r : g.runs) {
@@ -193,16 +242,68 @@ void threshold_table(std::ostringstream& o, const Analysis& a, const TaskResult&
         << " (seed " << r.run->seed << ")</td><td>"
         << (r.paper_time ? format_time(*r.paper_time) : "—") << "</td><td>"
         << (r.relative_time ? format_time(*r.relative_time) : "—") << "</td><td>"
-        << format_number(r.final_return) << " at " << r.last_step << "</td><td>"
-        << (r.normalized_final ? format_number(*r.normalized_final, 3) : "—") << "</td></tr>\n";
+        << format_number(r.final_return) << " at " << r.last_step << "</td>";
+      if (snapshots) {
+        o << "<td>"
+          << (r.snapshot_final ? format_number(*r.snapshot_final) + " at " +
+                                     std::to_string(r.snapshot_final_step)
+                               : "—")
+          << "</td>";
+      }
+      o << "<td>" << (r.normalized_final ? format_number(*r.normalized_final, 3) : "—")
+        << "</td></tr>\n";
     }
     o << "<tr><th class=l>" << esc(g.method) << "</th><th class=l>mean of " << g.runs.size()
       << "</th><th>" << (g.paper_time ? format_summary(*g.paper_time) : "—") << "</th><th>"
       << (g.relative_time ? format_summary(*g.relative_time) : "—") << "</th><th>"
-      << format_number(g.final_mean) << " ± " << format_number(g.final_std)
-      << "</th><th></th></tr>\n";
+      << format_number(g.final_mean) << " ± " << format_number(g.final_std) << "</th>";
+    if (snapshots) o << "<th>" << snapshot_summary(g) << "</th>";
+    o << "<th></th></tr>\n";
   }
   o << "</table>\n";
+}
+
+// A method across task versions: its curves above each version's motionless score, and a row
+// per version with the numbers each version's own section gives.
+void versions_section(std::ostringstream& o, const Analysis& a) {
+  if (a.versions.empty()) return;
+  o << "<h2>Task versions compared</h2>\n<p>Runs of one method on two or more versions of a task "
+       "(their <code>task.yaml</code>), each curve less its own version's motionless score, "
+       "since the versions' scores start from different places.</p>\n";
+  for (const auto& c : a.versions) {
+    PlotSpec p;
+    p.title = c.method + " on " + c.base_task + " / " + c.robot +
+              " by task version (evaluation return − the version's motionless score, " +
+              format_number(a.options.level * 100, 0) + " % bootstrap band)";
+    p.x_label = "target-domain steps";
+    p.y_label = "return above motionless";
+    o << "<table><tr><th class=l>version</th><th>motionless</th><th>runs</th><th>steps to "
+         "paper threshold</th><th>final return</th><th>final above motionless</th></tr>\n";
+    bool drawn = false;
+    for (size_t i = 0; i < c.groups.size(); ++i) {
+      const GroupResult& g = a.groups[c.groups[i]];
+      const TaskResult& t = task_of(a, g);
+      const std::string version = "version " + std::to_string(g.task_version.value_or(-1));
+      o << "<tr><td class=l>" << esc(version) << "</td><td>"
+        << (t.motionless ? format_number(*t.motionless) : "— (no --baselines)") << "</td><td>"
+        << g.runs.size() << "</td><td>" << (g.paper_time ? format_summary(*g.paper_time) : "—")
+        << "</td><td>" << format_number(g.final_mean) << " ± " << format_number(g.final_std)
+        << "</td><td>" << (t.motionless ? format_number(g.final_mean - *t.motionless) : "—")
+        << "</td></tr>\n";
+      if (!t.motionless) continue;
+      add_group_curves(p, g, CurveKind::kEvaluation, palette_color(i), c.method + " " + version,
+                       *t.motionless);
+      drawn = true;
+    }
+    o << "</table>\n";
+    if (drawn) {
+      p.references.push_back({"motionless", "#666666", 0.0, "6,4"});
+      o << "<figure>" << render_svg(p) << "</figure>\n";
+    } else {
+      o << "<p class=note>No chart: no version of it has a motionless score "
+           "(--baselines).</p>\n";
+    }
+  }
 }
 
 const char* paper_method(const std::string& method) {
@@ -329,6 +430,12 @@ void definitions(std::ostringstream& o, const Analysis& a) {
     << " evaluations reaches the threshold. A run that never does is shown as \"&gt; its last "
        "step\". The group mean averages the runs' steps; when a run did not reach it, its last "
        "step stands in and the mean is a lower bound (\"&gt;\").</dd>\n"
+    << "<dt>Snapshots</dt><dd>A run's saved agents (<code>train.snapshot_interval</code>), each "
+       "evaluated afterwards over more deterministic episodes than the in-training evaluation "
+       "(<code>scripts/evaluate-snapshots</code>: <code>snapshot_evals.jsonl</code>); mean curve "
+       "and band as above, over the runs that have them. The snapshot of step k is the agent "
+       "the in-training evaluation of step k used. Time to threshold and final return use the "
+       "in-training evaluations, as the paper does.</dd>\n"
     << "<dt>Thresholds</dt><dd>Paper: Door 90, Wipe 45 (QAvatar, ICLR 2026). Relative: "
        "motionless + "
     << format_number(opt.relative_fraction * 100, 0)
@@ -370,9 +477,12 @@ std::string render_html(const Analysis& a, const ReportContext& c) {
   o << ".</p>\n";
   runs_table(o, a);
   for (const auto& t : a.tasks) {
-    o << "<h2>" << esc(task_title(t)) << "</h2>\n<figure>" << learning_curve_svg(a, t)
-      << "</figure>\n"
-      << alpha_svgs(a, t);
+    o << "<h2>" << esc(task_title(t)) << "</h2>\n<figure>"
+      << learning_curve_svg(a, t, CurveKind::kEvaluation) << "</figure>\n";
+    if (has_snapshots(a, t)) {
+      o << "<figure>" << learning_curve_svg(a, t, CurveKind::kSnapshots) << "</figure>\n";
+    }
+    o << alpha_svgs(a, t);
     o << "<h3>Time to threshold and final return</h3>\n";
     if (t.relative_threshold) {
       o << "<p>Relative threshold " << format_number(*t.relative_threshold) << " = motionless "
@@ -383,6 +493,7 @@ std::string render_html(const Analysis& a, const ReportContext& c) {
     threshold_table(o, a, t);
     paper_table(o, a, t);
   }
+  versions_section(o, a);
   iqm_table(o, a);
   improvement_table(o, a);
   definitions(o, a);

@@ -2,10 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "qavatar_msgs/errors.hpp"
@@ -74,6 +76,11 @@ std::map<std::string, Series> parse_progress_csv(const std::string& text, const 
                             std::to_string(header.size()) + " cells with a step first, found '" +
                             line + "'");
     }
+    // A step is a count of transitions: whole, not negative, within what a double holds exactly.
+    if (step < 0 || step > 9.0e15 || step != std::floor(step)) {
+      throw qm::ConfigError("'" + source + "' line " + std::to_string(line_no) + ": step '" +
+                            cells[0] + "' is not a whole number of steps");
+    }
     const auto s = static_cast<int64_t>(step);
     if (s < last_step || (s == last_step && !repeated_steps)) {
       throw qm::ConfigError("'" + source + "' line " + std::to_string(line_no) + ": step " +
@@ -90,6 +97,43 @@ std::map<std::string, Series> parse_progress_csv(const std::string& text, const 
     }
   }
   return columns;
+}
+
+void parse_snapshot_evals(const std::string& text, const std::string& source, RunData& run) {
+  std::stringstream in(text);
+  std::string line;
+  int line_no = 0;
+  Series out;
+  int64_t episodes = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = "'" + source + "' line " + std::to_string(line_no) + ": ";
+    const auto j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (!j.is_object() || !j.contains("steps") || !j["steps"].is_number_unsigned() ||
+        !j.contains("episodes") || !j["episodes"].is_number_unsigned() ||
+        !j.contains("mean_return") || !j["mean_return"].is_number()) {
+      throw qm::ConfigError(where +
+                            "expected a JSON object with integer \"steps\" and \"episodes\" "
+                            "and a number \"mean_return\" (scripts/evaluate-snapshots' lines)");
+    }
+    const auto step = j["steps"].get<int64_t>();
+    const auto n = j["episodes"].get<int64_t>();
+    if (!out.steps.empty() && step <= out.steps.back()) {
+      throw qm::ConfigError(where + "step " + std::to_string(step) + " does not follow step " +
+                            std::to_string(out.steps.back()));
+    }
+    if (episodes != 0 && n != episodes) {
+      throw qm::ConfigError(where + std::to_string(n) + " episodes where the lines before have " +
+                            std::to_string(episodes) +
+                            ": one curve, one evaluation size (evaluate the snapshots again)");
+    }
+    episodes = n;
+    out.steps.push_back(step);
+    out.values.push_back(j["mean_return"].get<double>());
+  }
+  run.snapshots = std::move(out);
+  run.snapshot_episodes = static_cast<int>(std::min<int64_t>(episodes, INT32_MAX));
 }
 
 RunData load_run(const std::string& dir) {
@@ -155,6 +199,10 @@ RunData load_run(const std::string& dir) {
     } catch (const YAML::Exception& e) {
       throw qm::ConfigError("'" + task_path + "': no task_version integer (" + e.what() + ")");
     }
+  }
+  const std::string snapshots_path = (fs::path(dir) / "snapshot_evals.jsonl").string();
+  if (fs::exists(snapshots_path)) {
+    parse_snapshot_evals(read_text(snapshots_path), snapshots_path, run);
   }
   return run;
 }

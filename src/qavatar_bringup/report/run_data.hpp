@@ -30,6 +30,10 @@ struct RunData {
   // alpha.csv's columns, a row per α estimate (QAvatar-family runs of builds that write it).
   std::map<std::string, Series> alpha_estimates;
   std::optional<int> task_version;  // task.yaml's (runs of builds that write it)
+  // snapshot_evals.jsonl's mean returns by step (scripts/evaluate-snapshots: each saved agent
+  // evaluated over more episodes than the in-training evaluation), and their episodes.
+  Series snapshots;
+  int snapshot_episodes = 0;
 
   // The evaluation curve (eval/mean_reward), or an empty Series.
   const Series& eval() const;
@@ -39,9 +43,9 @@ struct RunData {
   bool has_alpha() const { return column("train/alpha") != nullptr; }
 };
 
-// Reads <dir>/config.yaml and <dir>/progress.csv, and alpha.csv and task.yaml when present.
-// ConfigError naming the file when one is malformed, when config.yaml or progress.csv is
-// missing, or when config.yaml lacks task or seed.
+// Reads <dir>/config.yaml and <dir>/progress.csv, and alpha.csv, task.yaml and
+// snapshot_evals.jsonl when present. ConfigError naming the file when one is malformed, when
+// config.yaml or progress.csv is missing, or when config.yaml lacks task or seed.
 RunData load_run(const std::string& dir);
 
 // Parses progress.csv text: the header names the columns, the first is the step; empty cells
@@ -49,6 +53,11 @@ RunData load_run(const std::string& dir);
 // more than one update per transition can estimate twice at one step). Exposed for tests.
 std::map<std::string, Series> parse_progress_csv(const std::string& text, const std::string& source,
                                                  bool repeated_steps = false);
+
+// Parses snapshot_evals.jsonl text into `run.snapshots` and `run.snapshot_episodes`: a JSON
+// object a line with integer "steps", "episodes" and a number "mean_return"; steps increase
+// strictly and every line has the same episodes. Exposed for tests.
+void parse_snapshot_evals(const std::string& text, const std::string& source, RunData& run);
 
 // The task as the report names it: "door", or "door v3" for a run that recorded its version
 // (runs of two versions of a task are different tasks: their scores are not comparable).

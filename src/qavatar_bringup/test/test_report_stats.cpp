@@ -6,11 +6,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "qavatar_msgs/errors.hpp"
+#include "qavatar_msgs/testing/config_error.hpp"
 #include "report/analysis.hpp"
 #include "report/run_data.hpp"
 #include "report/stats.hpp"
+#include "report/writers.hpp"
 
 namespace qr = qavatar_bringup::report;
 
@@ -191,26 +194,50 @@ TEST(ReportStats, ProgressCsvSkipsEmptyCellsAndRejectsDisorder) {
   EXPECT_EQ(cols.at("train/alpha").steps, (std::vector<int64_t>{1000, 2000}));
   EXPECT_ANY_THROW(qr::parse_progress_csv("s,v\n2000,1\n1000,2\n", "t.csv"));
   EXPECT_ANY_THROW(qr::parse_progress_csv("s,v\n2000\n", "t.csv"));
+  for (const char* step : {"-2000", "1500.5", "1e30"}) {
+    try {
+      qr::parse_progress_csv(std::string("s,v\n") + step + ",1\n", "t.csv");
+      ADD_FAILURE() << "step " << step << " accepted";
+    } catch (const qavatar_msgs::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("line 2: step '" + std::string(step) +
+                                           "' is not a whole number of steps"),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 namespace {
 
-// A run directory with a flat curve, its progress rows' train/alpha all above 0.9 (their
-// averages hide the estimate below it) and alpha.csv's estimates as given.
-std::string alpha_run(const std::string& name, const std::string& alpha_csv,
-                      const std::string& task_yaml) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("report_alpha_" + std::to_string(::getpid())) / name;
+std::filesystem::path scratch_root() {
+  return std::filesystem::temp_directory_path() / ("report_stats_" + std::to_string(::getpid()));
+}
+
+// A run directory of `method` on Door/UR5e with a flat curve and the extra files given.
+std::string run_dir(const std::string& name, const std::string& method,
+                    const std::map<std::string, std::string>& files) {
+  const auto dir = scratch_root() / name;
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "config.yaml")
       << "transfer:\n  ros__parameters:\n    task: door\n    robot: ur5e\n    seed: 1\n"
-         "    qavatar.method: qavatar\n";
+         "    qavatar.method: "
+      << method << "\n";
   std::ofstream(dir / "progress.csv") << "time/total_timesteps,eval/mean_reward,train/alpha\n"
                                          "2000,5,0.99\n4000,6,0.95\n6000,7,0.93\n";
-  if (!alpha_csv.empty()) std::ofstream(dir / "alpha.csv") << alpha_csv;
-  if (!task_yaml.empty()) std::ofstream(dir / "task.yaml") << task_yaml;
+  for (const auto& [file, text] : files) {
+    if (!text.empty()) std::ofstream(dir / file) << text;
+  }
   return dir.string();
 }
+
+// A QAvatar run, its progress rows' train/alpha all above 0.9 (their averages hide the
+// estimate below it) and alpha.csv's estimates as given.
+std::string alpha_run(const std::string& name, const std::string& alpha_csv,
+                      const std::string& task_yaml) {
+  return run_dir(name, "qavatar", {{"alpha.csv", alpha_csv}, {"task.yaml", task_yaml}});
+}
+
+using qavatar_msgs::testing::config_error;
 
 }  // namespace
 
@@ -236,8 +263,7 @@ TEST(ReportStats, TheAlphaPhaseEndsAtTheFirstEstimateBelowNinetyPercent) {
   EXPECT_FALSE(runs[2].alpha_phase_end.has_value());
   EXPECT_THROW(qr::load_run(alpha_run("bad", "", "task_version: three\n")),
                qavatar_msgs::ConfigError);
-  std::filesystem::remove_all(std::filesystem::temp_directory_path() /
-                              ("report_alpha_" + std::to_string(::getpid())));
+  std::filesystem::remove_all(scratch_root());
 }
 
 TEST(ReportStats, EachTaskVersionIsATaskScoredByItsOwnBaselines) {
@@ -263,6 +289,97 @@ TEST(ReportStats, EachTaskVersionIsATaskScoredByItsOwnBaselines) {
   bool said = false;
   for (const auto& n : b.notes) said = said || n.find("scored against version 2") != n.npos;
   EXPECT_TRUE(said);
-  std::filesystem::remove_all(std::filesystem::temp_directory_path() /
-                              ("report_alpha_" + std::to_string(::getpid())));
+  std::filesystem::remove_all(scratch_root());
+}
+
+TEST(ReportStats, SnapshotEvaluationsAreACurveOfTheirOwn) {
+  auto line = [](int steps, double mean_return, int episodes = 20) {
+    return "{\"steps\":" + std::to_string(steps) +
+           ",\"policy\":\"p\",\"episodes\":" + std::to_string(episodes) +
+           ",\"mean_return\":" + std::to_string(mean_return) + "}\n";
+  };
+  const qr::RunData a = qr::load_run(
+      run_dir("snap_a", "sac", {{"snapshot_evals.jsonl", line(2000, 10) + line(4000, 30)}}));
+  const qr::RunData b = qr::load_run(
+      run_dir("snap_b", "sac", {{"snapshot_evals.jsonl", line(2000, 20) + "\n" + line(4000, 50)}}));
+  const qr::RunData none = qr::load_run(run_dir("snap_none", "sac", {}));
+  EXPECT_EQ(a.snapshots.steps, (std::vector<int64_t>{2000, 4000}));
+  EXPECT_EQ(a.snapshot_episodes, 20);
+  EXPECT_TRUE(none.snapshots.steps.empty());
+  const std::vector<qr::RunData> runs = {a, b, none};  // the analysis points into them
+  const qr::Analysis an = qr::analyse(runs, {}, qr::AnalysisOptions{});
+  ASSERT_EQ(an.groups.size(), 1u);
+  const auto& g = an.groups[0];
+  EXPECT_EQ(g.snapshot_runs, 2) << "the run without snapshots is not in their curve";
+  ASSERT_EQ(g.snapshot_curve.size(), 2u);
+  EXPECT_DOUBLE_EQ(g.snapshot_curve[0].mean, 15.0);
+  EXPECT_DOUBLE_EQ(g.snapshot_curve[1].mean, 40.0);
+  EXPECT_EQ(g.snapshot_curve[1].runs, 2);
+  EXPECT_DOUBLE_EQ(g.curve[0].mean, 5.0) << "the evaluation curve is unchanged by them";
+  EXPECT_EQ(g.runs[0].snapshot_final, std::optional<double>(30.0));
+  EXPECT_EQ(g.runs[0].snapshot_final_step, 4000);
+  EXPECT_FALSE(g.runs[2].snapshot_final.has_value());
+  const std::string html = qr::render_html(an, {});
+  EXPECT_NE(html.find("Snapshots: door / ur5e (each saved agent over 20 deterministic"),
+            std::string::npos);
+  EXPECT_NE(html.find("<th>last snapshot</th>"), std::string::npos);
+  EXPECT_NE(html.find("40.0 ± 14.1 (2 runs)"), std::string::npos) << "the group's last snapshots";
+  EXPECT_NE(qr::render_csv(an).find("snapshot_curve,door,ur5e,sac,,,4000,mean,40,2 runs"),
+            std::string::npos);
+
+  qr::RunData r;
+  EXPECT_NE(config_error([&] {
+              qr::parse_snapshot_evals(line(2000, 1) + "{\"steps\":4000}\n", "s.jsonl", r);
+            }).find("'s.jsonl' line 2: expected a JSON object with integer \"steps\""),
+            std::string::npos);
+  EXPECT_NE(config_error([&] {
+              qr::parse_snapshot_evals("not json\n", "s.jsonl", r);
+            }).find("line 1: expected a JSON object"),
+            std::string::npos);
+  EXPECT_NE(config_error([&] {
+              qr::parse_snapshot_evals(line(4000, 1) + line(2000, 1), "s.jsonl", r);
+            }).find("line 2: step 2000 does not follow step 4000"),
+            std::string::npos);
+  EXPECT_NE(config_error([&] {
+              qr::parse_snapshot_evals(line(2000, 1) + line(4000, 1, 5), "s.jsonl", r);
+            }).find("line 2: 5 episodes where the lines before have 20"),
+            std::string::npos);
+  std::filesystem::remove_all(scratch_root());
+}
+
+TEST(ReportStats, AMethodOnTwoTaskVersionsIsComparedAboveEachVersionsMotionlessScore) {
+  const qr::RunData v2 =
+      qr::load_run(run_dir("sac_v2", "sac", {{"task.yaml", "task_version: 2\n"}}));
+  const qr::RunData v3 =
+      qr::load_run(run_dir("sac_v3", "sac", {{"task.yaml", "task_version: 3\n"}}));
+  const qr::RunData q3 = qr::load_run(alpha_run("qavatar_v3", "", "task_version: 3\n"));
+  const qr::RunData unversioned = qr::load_run(run_dir("sac_unversioned", "sac", {}));
+  qr::Baselines both;
+  both[{"door", "ur5e", 2}].motionless = 1.0;
+  both[{"door", "ur5e", 3}].motionless = 4.0;
+  const std::vector<qr::RunData> runs = {v3, q3, v2, unversioned};  // the analysis points into them
+  const qr::Analysis a = qr::analyse(runs, both, qr::AnalysisOptions{});
+  ASSERT_EQ(a.versions.size(), 1u) << "QAvatar ran on one version, and an unversioned run is none";
+  const auto& c = a.versions[0];
+  EXPECT_EQ(c.method, "sac");
+  EXPECT_EQ(c.base_task, "door");
+  ASSERT_EQ(c.groups.size(), 2u);
+  EXPECT_EQ(a.groups[c.groups[0]].task, "door v2") << "by version";
+  EXPECT_EQ(a.groups[c.groups[1]].task, "door v3");
+  const std::string html = qr::render_html(a, {});
+  EXPECT_NE(html.find("sac on door / ur5e by task version"), std::string::npos);
+  // Final return 6 (the last three evaluations' mean) above motionless 1 and 4.
+  EXPECT_NE(html.find("<td class=l>version 2</td><td>1.0</td><td>1</td><td>> 6000 (0/1 "
+                      "reached)</td><td>6.0 ± 0.0</td><td>5.0</td>"),
+            std::string::npos);
+  EXPECT_NE(html.find("<td class=l>version 3</td><td>4.0</td><td>1</td><td>> 6000 (0/1 "
+                      "reached)</td><td>6.0 ± 0.0</td><td>2.0</td>"),
+            std::string::npos);
+  EXPECT_NE(qr::render_json(a, {}).find("\"versions_compared\""), std::string::npos);
+  // Without baselines the table stays and the chart is left out, said so.
+  const std::vector<qr::RunData> two = {v2, v3};
+  const qr::Analysis bare = qr::analyse(two, {}, qr::AnalysisOptions{});
+  EXPECT_NE(qr::render_html(bare, {}).find("No chart: no version of it has a motionless score"),
+            std::string::npos);
+  std::filesystem::remove_all(scratch_root());
 }

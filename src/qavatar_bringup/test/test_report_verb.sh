@@ -33,6 +33,14 @@ check "the same baselines twice" 2 "both score door/panda version 2" \
   --baselines "$r/baselines_task_v2.jsonl" --out "$tmp/d"
 check "unversioned runs: the one version given, said" 0 "scored against version 2" \
   cat "$tmp/a/report.html"
+# The grids of task versions 2 and 3 (their task.yaml): SAC compared across them, each version
+# scored by its own baselines; the version-3 run's snapshot evaluations drawn.
+check "two task versions compared" 0 "5.8</td><td>1</td><td>22000 (1/1 reached)" \
+  sh -c "'$report' '$r/experiment_ur5e/door_sac_s0' '$r/experiment_ur5e_v3/door_sac_s0' \
+    --baselines '$r/baselines_task_v2.jsonl' --baselines '$r/baselines_task_v3.jsonl' \
+    --resamples 200 --out '$tmp/v' >/dev/null && cat '$tmp/v/report.html'"
+check "snapshots: the 100k snapshot over 20 episodes" 0 "100000,snapshot_final,95.8357,last snapshot over 20 episodes" \
+  grep "^run,door v3,ur5e,sac,door_sac_s0,0," "$tmp/v/report.csv"
 check "no runs" 2 "no run directories" "$report" --out "$tmp/d"
 check "no --out" 2 "--out DIR is required" "$report" "$r/scratch_door_ur5e_s0"
 check "not a run directory" 2 "config.yaml' not found" "$report" "$tmp" --out "$tmp/d"

@@ -12,6 +12,7 @@
 #include "qavatar_core/rl/training_run.hpp"
 #include "qavatar_msgs/errors.hpp"
 #include "qavatar_msgs/parameters.hpp"
+#include "qavatar_msgs/testing/config_error.hpp"
 #include "run_files.hpp"
 
 namespace qc = qavatar_core;
@@ -21,16 +22,7 @@ namespace {
 
 using qc::test::temp_dir;
 
-// The message of the ConfigError `f` throws ("" when it throws none).
-template <typename F>
-std::string config_error(F f) {
-  try {
-    f();
-  } catch (const qavatar_msgs::ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using qavatar_msgs::testing::config_error;
 
 TEST(Methods, TheRegistryListsEachMethodOnceWithWhatItNeeds) {
   EXPECT_EQ(qc::method_names(), (std::vector<std::string>{"sac", "qavatar", "dqt", "fixed_alpha",

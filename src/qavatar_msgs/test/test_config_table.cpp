@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "qavatar_msgs/config_table.hpp"
+#include "qavatar_msgs/testing/config_error.hpp"
 
 namespace qm = qavatar_msgs;
 
@@ -44,15 +45,7 @@ const qm::ConfigTable<Demo>& table() {
   return t;
 }
 
-template <typename F>
-std::string config_error(F f) {
-  try {
-    f();
-  } catch (const qm::ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using qavatar_msgs::testing::config_error;
 
 TEST(ConfigTable, TheDeclaredDefaultsAreTheStructsAndReadGivesThemBack) {
   qm::Parameters p("demo");
