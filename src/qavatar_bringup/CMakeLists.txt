@@ -98,7 +98,7 @@ if(BUILD_TESTING)
   set_tests_properties(test_transfer PROPERTIES TIMEOUT 600)
   # The grid runner: its children are `qavatar transfer` from the installed command line.
   add_test(NAME test_experiment COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_experiment.sh
-           $<TARGET_FILE:qavatar_verb_experiment>)
+           $<TARGET_FILE:qavatar_verb_experiment> ${CMAKE_CURRENT_SOURCE_DIR}/../..)
   set_tests_properties(test_experiment PROPERTIES TIMEOUT 600)
   # `qavatar tabular`: exit codes, the toy's figures, --json parses.
   add_test(NAME test_tabular_verb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/test_tabular_verb.sh

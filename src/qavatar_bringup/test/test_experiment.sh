@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # `qavatar experiment` on a tiny grid (SAC on Door/UR5e, 50-step episodes, two seeds, two at a
 # time): the runs finish, a second call skips them, raising the grid's steps resumes them
-# (with --resume, from their checkpoints), and a bad grid is refused with exit 2.
+# (with --resume, from their checkpoints), and a bad grid is refused with exit 2; the shipped
+# grids name files that exist.
+#   test_experiment.sh EXPERIMENT_EXE WORKSPACE_ROOT
 set -u
 experiment=$1
+workspace=$2  # the workspace root: its config/experiments/ grids are checked too
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "$0")/check.sh"
@@ -57,5 +60,24 @@ printf 'experiment:\n  runs:\n  - {task: door, config: x.yaml, methods: [sac], s
   > "$tmp/bad.yaml"
 check "unknown key" 2 "unknown key 'colour'" "$experiment" --config "$tmp/bad.yaml"
 check "no config" 2 "--config F is required" "$experiment"
+# Every grid the workspace ships plans its runs, and every params file, source and launch file
+# its runs name exists (a typo there would otherwise surface hours into a grid). Their `out` is
+# moved under $tmp so that runs already in the workspace do not change the plan.
+for grid in "$workspace"/config/experiments/*.yaml; do
+  grep -q '^experiment:' "$grid" || continue
+  name=$(basename "$grid" .yaml)
+  sed "s|^  out: .*|  out: $tmp/shipped/$name|" "$grid" > "$tmp/shipped_$name.yaml"
+  out=$(cd "$workspace" && "$experiment" --config "$tmp/shipped_$name.yaml" --dry-run 2>&1); rc=$?
+  missing=""
+  for f in $(grep -o -- '--config [^ ]*\|--source [^ ]*\| launch [^ ]*' <<<"$out" | awk '{print $2}' | tr ',' ' '); do
+    [ -e "$workspace/$f" ] || missing+=" $f"
+  done
+  planned=$(grep -c '^new ' <<<"$out")
+  if [ "$rc" -eq 0 ] && [ -z "$missing" ] && [ "$planned" -gt 0 ]; then
+    pass=$((pass + 1))
+  else
+    fail=$((fail + 1)); echo "FAIL shipped grid $name: rc $rc, $planned runs, missing:$missing"; echo "$out"
+  fi
+done
 echo "test_experiment: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
