@@ -34,7 +34,7 @@ std::string method_label(const RunData& run, const AnalysisOptions& options) {
 RunResult run_result(const RunData& run, const AnalysisOptions& options) {
   RunResult r;
   r.run = &run;
-  const Series& eval = run.eval();
+  const Series& eval = run.curve();
   const size_t n = eval.values.size();
   const size_t k = std::min<size_t>(n, options.final_window);
   r.final_evaluations = static_cast<int>(k);
@@ -164,7 +164,7 @@ void summarise_groups(const AnalysisOptions& options, Analysis& a) {
     std::vector<Curve> curves, snapshots;
     std::vector<double> finals;
     for (const auto& r : g.runs) {
-      curves.push_back({r.run->eval().steps, r.run->eval().values});
+      curves.push_back({r.run->curve().steps, r.run->curve().values});
       finals.push_back(r.final_return);
       if (r.run->snapshots.steps.empty()) continue;
       snapshots.push_back({r.run->snapshots.steps, r.run->snapshots.values});
@@ -202,7 +202,7 @@ void score_task(const AnalysisOptions& options, TaskResult& t, Analysis& a) {
     GroupResult& g = a.groups[gi];
     std::vector<ThresholdTime> paper_times, relative_times;
     for (auto& r : g.runs) {
-      const Series& e = r.run->eval();
+      const Series& e = r.run->curve();
       if (t.paper) {
         r.paper_time =
             time_to_threshold(e.steps, e.values, t.paper->threshold, options.smoothing_window);

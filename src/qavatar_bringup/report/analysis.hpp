@@ -16,9 +16,10 @@
 namespace qavatar_bringup::report {
 
 struct AnalysisOptions {
-  int resamples = 5000;             // bootstrap resamples (curve bands and the IQM interval)
-  double level = 0.95;              // confidence level of every interval
-  uint64_t seed = 0;                // of every bootstrap generator
+  std::string curve = "eval/mean_reward";  // the progress.csv column scored (runs' curve_column)
+  int resamples = 5000;                    // bootstrap resamples (curve bands and the IQM interval)
+  double level = 0.95;                     // confidence level of every interval
+  uint64_t seed = 0;                       // of every bootstrap generator
   int smoothing_window = 3;         // evaluations in the trailing average of time to threshold
   int final_window = 3;             // final return = mean of a run's last this-many evaluations
   double relative_fraction = 0.10;  // relative threshold: motionless + f (best final - motionless)

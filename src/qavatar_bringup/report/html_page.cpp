@@ -33,7 +33,7 @@ std::string task_title(const TaskResult& t) { return t.task + " / " + t.robot; }
 enum class CurveKind { kEvaluation, kSnapshots };
 
 const Series& run_curve(const RunData& run, CurveKind kind) {
-  return kind == CurveKind::kEvaluation ? run.eval() : run.snapshots;
+  return kind == CurveKind::kEvaluation ? run.curve() : run.snapshots;
 }
 
 // A group's runs (thin), its mean (thick) and band, each value minus `offset`.
@@ -73,6 +73,11 @@ void add_group_curves(PlotSpec& p, const GroupResult& g, CurveKind kind, const s
   p.bands.push_back(b);
 }
 
+// What the scored curve is, in the charts' titles.
+std::string curve_name(const Analysis& a) {
+  return a.options.curve == "eval/mean_reward" ? "evaluation return" : a.options.curve;
+}
+
 bool has_snapshots(const Analysis& a, const TaskResult& t) {
   for (size_t gi : t.groups) {
     if (a.groups[gi].snapshot_runs > 0) return true;
@@ -86,8 +91,8 @@ std::string learning_curve_svg(const Analysis& a, const TaskResult& t, CurveKind
       ", mean over runs, " + format_number(a.options.level * 100, 0) + " % bootstrap band)";
   p.x_label = "target-domain steps";
   if (kind == CurveKind::kEvaluation) {
-    p.title = "Learning curves: " + task_title(t) + " (evaluation return" + band;
-    p.y_label = "eval/mean_reward";
+    p.title = "Learning curves: " + task_title(t) + " (" + curve_name(a) + band;
+    p.y_label = a.options.curve;
   } else {
     int episodes = 0;
     for (size_t gi : t.groups) episodes = std::max(episodes, a.groups[gi].snapshot_episodes);
@@ -201,7 +206,7 @@ void runs_table(std::ostringstream& o, const Analysis& a) {
     for (const auto& r : g.runs) {
       o << "<tr><td class=l>" << esc(r.run->dir) << "</td><td class=l>" << esc(g.task)
         << "</td><td class=l>" << esc(g.robot) << "</td><td class=l>" << esc(g.method)
-        << "</td><td>" << r.run->seed << "</td><td>" << r.run->eval().steps.size() << "</td><td>"
+        << "</td><td>" << r.run->seed << "</td><td>" << r.run->curve().steps.size() << "</td><td>"
         << r.last_step << "</td></tr>\n";
     }
   }
@@ -272,8 +277,8 @@ void versions_section(std::ostringstream& o, const Analysis& a) {
        "since the versions' scores start from different places.</p>\n";
   for (const auto& c : a.versions) {
     PlotSpec p;
-    p.title = c.method + " on " + c.base_task + " / " + c.robot +
-              " by task version (evaluation return − the version's motionless score, " +
+    p.title = c.method + " on " + c.base_task + " / " + c.robot + " by task version (" +
+              curve_name(a) + " − the version's motionless score, " +
               format_number(a.options.level * 100, 0) + " % bootstrap band)";
     p.x_label = "target-domain steps";
     p.y_label = "return above motionless";
@@ -417,7 +422,9 @@ void definitions(std::ostringstream& o, const Analysis& a) {
   }
   o << "; the seed is <code>seed</code>.</dd>\n"
     << "<dt>Mean curve and band</dt><dd>At every evaluation step, the mean of "
-       "<code>eval/mean_reward</code> over the runs of the group that have an evaluation at "
+       "<code>"
+    << esc(opt.curve)
+    << "</code> over the runs of the group that have a value at "
        "that step (curves of unequal length: later steps average fewer runs). Band: percentile "
        "bootstrap of that mean, "
     << opt.resamples << " resamples of the runs with replacement, the "

@@ -45,9 +45,9 @@ bool parse_double(const std::string& s, double& out) {
 
 }  // namespace
 
-const Series& RunData::eval() const {
+const Series& RunData::curve() const {
   static const Series kEmpty;
-  const Series* s = column("eval/mean_reward");
+  const Series* s = column(curve_column);
   return s ? *s : kEmpty;
 }
 
@@ -136,9 +136,10 @@ void parse_snapshot_evals(const std::string& text, const std::string& source, Ru
   run.snapshot_episodes = static_cast<int>(std::min<int64_t>(episodes, INT32_MAX));
 }
 
-RunData load_run(const std::string& dir) {
+RunData load_run(const std::string& dir, const std::string& curve_column) {
   RunData run;
   run.dir = dir;
+  run.curve_column = curve_column;
   run.name = fs::path(dir).lexically_normal().filename().string();
   if (run.name.empty()) run.name = fs::path(dir).lexically_normal().parent_path().filename();
   const std::string config_path = (fs::path(dir) / "config.yaml").string();
@@ -185,8 +186,8 @@ RunData load_run(const std::string& dir) {
   }
   const std::string progress_path = (fs::path(dir) / "progress.csv").string();
   run.columns = parse_progress_csv(read_text(progress_path), progress_path);
-  if (run.eval().steps.empty()) {
-    throw qm::ConfigError("'" + progress_path + "' has no eval/mean_reward values");
+  if (run.curve().steps.empty()) {
+    throw qm::ConfigError("'" + progress_path + "' has no " + curve_column + " values");
   }
   const std::string alpha_path = (fs::path(dir) / "alpha.csv").string();
   if (fs::exists(alpha_path)) {

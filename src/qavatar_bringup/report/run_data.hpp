@@ -26,7 +26,8 @@ struct RunData {
   std::string robot;
   std::string method;  // qavatar.method; "sac" when absent (a `qavatar train` run)
   int64_t seed = 0;
-  std::map<std::string, Series> columns;  // every numeric progress.csv column by name
+  std::map<std::string, Series> columns;          // every numeric progress.csv column by name
+  std::string curve_column = "eval/mean_reward";  // the column the report scores
   // alpha.csv's columns, a row per α estimate (QAvatar-family runs of builds that write it).
   std::map<std::string, Series> alpha_estimates;
   std::optional<int> task_version;  // task.yaml's (runs of builds that write it)
@@ -35,8 +36,9 @@ struct RunData {
   Series snapshots;
   int snapshot_episodes = 0;
 
-  // The evaluation curve (eval/mean_reward), or an empty Series.
-  const Series& eval() const;
+  // The curve the report scores (curve_column: the evaluations unless --curve), or an empty
+  // Series.
+  const Series& curve() const;
   // A column, or nullptr when the run has no value in it.
   const Series* column(const std::string& name) const;
   // QAvatar-family: the run logged an adaptive weight (train/alpha).
@@ -46,7 +48,8 @@ struct RunData {
 // Reads <dir>/config.yaml and <dir>/progress.csv, and alpha.csv, task.yaml and
 // snapshot_evals.jsonl when present. ConfigError naming the file when one is malformed, when
 // config.yaml or progress.csv is missing, or when config.yaml lacks task or seed.
-RunData load_run(const std::string& dir);
+// `curve_column` is the progress.csv column the report scores; ConfigError when it has no value.
+RunData load_run(const std::string& dir, const std::string& curve_column = "eval/mean_reward");
 
 // Parses progress.csv text: the header names the columns, the first is the step; empty cells
 // are missing values. Steps increase strictly, or may repeat with `repeated_steps` (alpha.csv:

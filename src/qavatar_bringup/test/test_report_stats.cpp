@@ -383,3 +383,30 @@ TEST(ReportStats, AMethodOnTwoTaskVersionsIsComparedAboveEachVersionsMotionlessS
             std::string::npos);
   std::filesystem::remove_all(scratch_root());
 }
+
+TEST(ReportStats, AnotherColumnCanBeTheScoredCurve) {
+  // The evaluations never reach 90; the training episodes' returns do from the first row.
+  const std::string dir = run_dir("rollout", "sac", {});
+  std::ofstream(std::filesystem::path(dir) / "progress.csv")
+      << "time/total_timesteps,eval/mean_reward,rollout/ep_rew_mean\n"
+         "2000,5,100\n4000,6,110\n6000,7,120\n";
+  const std::vector<qr::RunData> by_eval = {qr::load_run(dir)};
+  const std::vector<qr::RunData> by_rollout = {qr::load_run(dir, "rollout/ep_rew_mean")};
+  qr::AnalysisOptions options;
+  const qr::Analysis e = qr::analyse(by_eval, {}, options);
+  options.curve = "rollout/ep_rew_mean";
+  const qr::Analysis r = qr::analyse(by_rollout, {}, options);
+  ASSERT_TRUE(e.groups[0].runs[0].paper_time.has_value());
+  EXPECT_FALSE(e.groups[0].runs[0].paper_time->reached);
+  ASSERT_TRUE(r.groups[0].runs[0].paper_time.has_value());
+  EXPECT_TRUE(r.groups[0].runs[0].paper_time->reached);
+  EXPECT_EQ(r.groups[0].runs[0].paper_time->step, 2000);
+  EXPECT_DOUBLE_EQ(r.groups[0].runs[0].final_return, 110.0);
+  EXPECT_NE(qr::render_html(r, {}).find("Learning curves: door / ur5e (rollout/ep_rew_mean"),
+            std::string::npos);
+  EXPECT_NE(config_error([&] {
+              qr::load_run(dir, "train/nope");
+            }).find("progress.csv' has no train/nope values"),
+            std::string::npos);
+  std::filesystem::remove_all(scratch_root());
+}

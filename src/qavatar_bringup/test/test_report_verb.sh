@@ -41,6 +41,12 @@ check "two task versions compared" 0 "5.8</td><td>1</td><td>22000 (1/1 reached)"
     --resamples 200 --out '$tmp/v' >/dev/null && cat '$tmp/v/report.html'"
 check "snapshots: the 100k snapshot over 20 episodes" 0 "100000,snapshot_final,95.8357,last snapshot over 20 episodes" \
   grep "^run,door v3,ur5e,sac,door_sac_s0,0," "$tmp/v/report.csv"
+# Scored on the training episodes' returns instead: Door SAC seed 1 reaches 90 at the end.
+check "--curve: another column scored" 0 "100000,reached" \
+  sh -c "'$report' '$r/experiment_ur5e_v3/door_sac_s1' --curve rollout/ep_rew_mean --resamples 200 \
+    --out '$tmp/c2' >/dev/null && grep '^run,door v3,ur5e,sac,door_sac_s1,1,,steps_to_paper_threshold,' '$tmp/c2/report.csv'"
+check "--curve: a column the runs lack" 2 "has no train/nope values" \
+  "$report" "$r/experiment_ur5e_v3/door_sac_s1" --curve train/nope --out "$tmp/c3"
 check "no runs" 2 "no run directories" "$report" --out "$tmp/d"
 check "no --out" 2 "--out DIR is required" "$report" "$r/scratch_door_ur5e_s0"
 check "not a run directory" 2 "config.yaml' not found" "$report" "$tmp" --out "$tmp/d"

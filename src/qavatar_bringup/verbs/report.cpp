@@ -22,7 +22,7 @@ namespace {
 
 constexpr const char* kUsage =
     R"(usage: qavatar report RUN_DIR... --out DIR [--baselines FILE] [--split-by KEY]...
-                      [--resamples N] [--seed S] [--relative-fraction F]
+                      [--resamples N] [--seed S] [--relative-fraction F] [--curve COLUMN]
        qavatar report --scaling FILE --out DIR
 
 Groups the runs by (task, robot, method) from each run's config.yaml (qavatar.method; a
@@ -45,6 +45,9 @@ Groups the runs by (task, robot, method) from each run's config.yaml (qavatar.me
   --resamples N          bootstrap resamples (default 5000)
   --seed S               seed of the bootstrap generators (default 0)
   --relative-fraction F  relative threshold = motionless + F (best final - motionless) (0.1)
+  --curve COLUMN         the progress.csv column scored: curves, time to threshold and final
+                         returns (default eval/mean_reward, the deterministic evaluations;
+                         rollout/ep_rew_mean: the training episodes' returns)
   --scaling FILE         instead of runs: `qavatar bench scaling` output, drawn as
                          DIR/scaling.html and DIR/scaling.svg (rates, update-to-data ratio and
                          CPU shares against the number of sims)
@@ -74,6 +77,7 @@ Options parse_options(int argc, char** argv) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--scaling", o.scaling);
+  app.add_option("--curve", x.curve);
   app.add_option("--split-by", x.split_by)
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
@@ -125,7 +129,7 @@ int main(int argc, char** argv) {
     }
     if (o.runs.empty()) throw qm::ConfigError("no run directories given (see --help)");
     std::vector<qr::RunData> runs;
-    for (const auto& dir : o.runs) runs.push_back(qr::load_run(dir));
+    for (const auto& dir : o.runs) runs.push_back(qr::load_run(dir, o.analysis.curve));
     qr::Baselines baselines;
     std::map<qr::Baselines::key_type, std::string> source;  // which file gave each key
     for (const std::string& file : o.baselines) {
