@@ -36,6 +36,9 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return cells;
 }
 
+// The largest step either file may give: a count of transitions a double holds exactly.
+constexpr double kMaxStep = 9.0e15;
+
 bool parse_double(const std::string& s, double& out) {
   if (s.empty()) return false;
   char* end = nullptr;
@@ -77,7 +80,7 @@ std::map<std::string, Series> parse_progress_csv(const std::string& text, const 
                             line + "'");
     }
     // A step is a count of transitions: whole, not negative, within what a double holds exactly.
-    if (step < 0 || step > 9.0e15 || step != std::floor(step)) {
+    if (step < 0 || step > kMaxStep || step != std::floor(step)) {
       throw qm::ConfigError("'" + source + "' line " + std::to_string(line_no) + ": step '" +
                             cells[0] + "' is not a whole number of steps");
     }
@@ -117,8 +120,15 @@ void parse_snapshot_evals(const std::string& text, const std::string& source, Ru
                             "expected a JSON object with integer \"steps\" and \"episodes\" "
                             "and a number \"mean_return\" (scripts/evaluate-snapshots' lines)");
     }
-    const auto step = j["steps"].get<int64_t>();
-    const auto n = j["episodes"].get<int64_t>();
+    // Unsigned as parsed, and range-checked before they become int64 (a step past 2^63 would
+    // otherwise turn negative).
+    const auto raw_step = j["steps"].get<uint64_t>();
+    const auto n =
+        static_cast<int64_t>(std::min<uint64_t>(j["episodes"].get<uint64_t>(), INT32_MAX));
+    if (static_cast<double>(raw_step) > kMaxStep) {
+      throw qm::ConfigError(where + "step " + std::to_string(raw_step) + " is out of range");
+    }
+    const auto step = static_cast<int64_t>(raw_step);
     if (!out.steps.empty() && step <= out.steps.back()) {
       throw qm::ConfigError(where + "step " + std::to_string(step) + " does not follow step " +
                             std::to_string(out.steps.back()));
@@ -133,7 +143,7 @@ void parse_snapshot_evals(const std::string& text, const std::string& source, Ru
     out.values.push_back(j["mean_return"].get<double>());
   }
   run.snapshots = std::move(out);
-  run.snapshot_episodes = static_cast<int>(std::min<int64_t>(episodes, INT32_MAX));
+  run.snapshot_episodes = static_cast<int>(episodes);
 }
 
 RunData load_run(const std::string& dir, const std::string& curve_column) {
