@@ -71,7 +71,7 @@ if(BUILD_TESTING)
     add_test(NAME test_driver_contract.${case} COMMAND test_driver_contract
              --gtest_filter=DriverContract.${case}
              --gtest_output=xml:${results}/test_driver_contract.${case}.gtest.xml)
-    set_tests_properties(test_driver_contract.${case} PROPERTIES TIMEOUT 60 RESOURCE_LOCK timing)
+    set_tests_properties(test_driver_contract.${case} PROPERTIES TIMEOUT 60 RESOURCE_LOCK arm_rate)
   endforeach()
   set_tests_properties(test_hostile_runtime PROPERTIES TIMEOUT 120)
 
@@ -83,9 +83,12 @@ if(BUILD_TESTING)
   find_program(QAVATAR_POLICY_NODE policy_node HINTS ${core_hints} NO_DEFAULT_PATH REQUIRED)
   find_program(QAVATAR_LEARNER_NODE learner_node HINTS ${core_hints} NO_DEFAULT_PATH REQUIRED)
   # The graph's tests (graph/) and the forging and faulty participants against a running graph
-  # (hostile/, on the graph harness). Tests whose processes are timing- or load-sensitive
-  # (driver checks, the graph, the launcher, hostile peers) share one RESOURCE_LOCK: under
-  # `ctest -j2` never two of them at once.
+  # (hostile/, on the graph harness). RESOURCE_LOCKs bound the load the load-sensitive tests
+  # see under `ctest -j`: the five programs that run a training graph (0.3-0.6 of a core each,
+  # measured: CPU time over wall) hold `graph_a` or `graph_b`, so at most two of them run at
+  # once (the two groups balanced by length); the driver checks, which time a driver's rate and
+  # hold but use under 0.1 of a core (0.2-0.9 s of CPU in 11-13 s), hold `arm_rate`: one at a
+  # time, beside them.
   foreach(t graph/test_graph hostile/test_hostile_learner)
     get_filename_component(name ${t} NAME)
     add_executable(${name} ${t}.cpp)
@@ -95,13 +98,13 @@ if(BUILD_TESTING)
                                QAVATAR_POLICY_NODE="${QAVATAR_POLICY_NODE}"
                                QAVATAR_LEARNER_NODE="${QAVATAR_LEARNER_NODE}")
     add_test(NAME ${name} COMMAND ${name} --gtest_output=xml:${results}/${name}.gtest.xml)
-    set_tests_properties(${name} PROPERTIES TIMEOUT 600 RESOURCE_LOCK timing)
   endforeach()
+  set_tests_properties(test_graph PROPERTIES TIMEOUT 600 RESOURCE_LOCK graph_a)
   target_link_libraries(test_hostile_learner PRIVATE hostile_client)  # readers that never take
   # Four graph runs, one of which may wait out the DDS watchdog (30 s) and a respawn; under ASan
   # each runs several times slower.
-  set_tests_properties(test_hostile_learner PROPERTIES TIMEOUT 900)
-  set_tests_properties(test_hostile_sim_node PROPERTIES TIMEOUT 600 RESOURCE_LOCK timing)
+  set_tests_properties(test_hostile_learner PROPERTIES TIMEOUT 900 RESOURCE_LOCK graph_a)
+  set_tests_properties(test_hostile_sim_node PROPERTIES TIMEOUT 600 RESOURCE_LOCK graph_b)
 
   # sim_node's ros2_control arm face (docs/real_arm.md): driver-check, the loop with
   # policy_node commanding through it, and a ROS 2-style writer without our type hash.
@@ -120,7 +123,7 @@ if(BUILD_TESTING)
     add_test(NAME test_ros2_control.${case} COMMAND test_ros2_control
              --gtest_filter=Ros2Control.${case}
              --gtest_output=xml:${results}/test_ros2_control.${case}.gtest.xml)
-    set_tests_properties(test_ros2_control.${case} PROPERTIES TIMEOUT 90 RESOURCE_LOCK timing)
+    set_tests_properties(test_ros2_control.${case} PROPERTIES TIMEOUT 90 RESOURCE_LOCK arm_rate)
   endforeach()
 
   # DDS-Security (docs/security.md): keystores made with `qavatar security`, the graph secured.
@@ -134,8 +137,9 @@ if(BUILD_TESTING)
     QAVATAR_SHIPPED_POLICY="${CMAKE_CURRENT_SOURCE_DIR}/../config/security/policy_ur5e.xml")
   add_test(NAME test_security_graph COMMAND test_security_graph
            --gtest_output=xml:${results}/test_security_graph.gtest.xml)
-  # A graph run among them, and a capture of loopback: never beside another timing test.
-  set_tests_properties(test_security_graph PROPERTIES TIMEOUT 600 RESOURCE_LOCK timing)
+  # A graph run among them, and a capture of loopback that looks for its own observations'
+  # floats: beside at most one other graph test (another domain), never a driver check.
+  set_tests_properties(test_security_graph PROPERTIES TIMEOUT 600 RESOURCE_LOCK "graph_b;arm_rate")
 
   # The graph across hosts (network namespaces, a Fast DDS discovery server; root needed).
   add_executable(test_multihost multihost/test_multihost.cpp)
@@ -146,7 +150,7 @@ if(BUILD_TESTING)
     QAVATAR_POLICY_NODE="${QAVATAR_POLICY_NODE}" QAVATAR_LEARNER_NODE="${QAVATAR_LEARNER_NODE}")
   add_test(NAME test_multihost COMMAND test_multihost
            --gtest_output=xml:${results}/test_multihost.gtest.xml)
-  set_tests_properties(test_multihost PROPERTIES TIMEOUT 600 RESOURCE_LOCK timing)
+  set_tests_properties(test_multihost PROPERTIES TIMEOUT 600 RESOURCE_LOCK graph_b)
 
   # `qavatar launch` (qavatar_bringup) on real processes, through the installed command line: a
   # test-only node (never installed; the test puts it in a throw-away prefix) and sim_node.
@@ -164,5 +168,12 @@ if(BUILD_TESTING)
   target_compile_definitions(test_launcher PRIVATE QAVATAR_CLI="${QAVATAR_CLI}"
                              LAUNCH_TEST_NODE="$<TARGET_FILE:launch_test_node>")
   add_test(NAME test_launcher COMMAND test_launcher --gtest_output=xml:${results}/test_launcher.gtest.xml)
-  set_tests_properties(test_launcher PROPERTIES TIMEOUT 180 RESOURCE_LOCK timing)
+  set_tests_properties(test_launcher PROPERTIES TIMEOUT 180 RESOURCE_LOCK arm_rate)
+  # Longest first, on a fresh build too (ctest orders by COST until it has timings of its own):
+  # seconds measured on the idle 2-core machine under `scripts/test`.
+  set_tests_properties(test_graph PROPERTIES COST 100)
+  set_tests_properties(test_hostile_learner PROPERTIES COST 90)
+  set_tests_properties(test_multihost PROPERTIES COST 80)
+  set_tests_properties(test_hostile_sim_node PROPERTIES COST 80)
+  set_tests_properties(test_security_graph PROPERTIES COST 40)
 endif()

@@ -205,10 +205,26 @@ if(BUILD_TESTING)
   # WithAGoodAndAnAdversarialSourceTheGoodAlphaDominates, a check that must pass, into the
   # expected failure, where its result is never seen.
   set(qavatar_expected_failure QAvatarTest.AnAdversarialSourceKeepsAlphaSmallAndReturnsNearSac)
-  add_test(NAME test_qavatar COMMAND test_qavatar --gtest_filter=-${qavatar_expected_failure}
+  # Its longest case (two 2000-step transfers) apart, so that ctest -j2 runs it beside the rest.
+  set(qavatar_long_case QAvatarTest.WithAGoodAndAnAdversarialSourceTheGoodAlphaDominates)
+  add_test(NAME test_qavatar COMMAND test_qavatar
+           --gtest_filter=-${qavatar_expected_failure}:${qavatar_long_case}
            --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_qavatar.gtest.xml)
-  set_tests_properties(test_qavatar PROPERTIES TIMEOUT 900)
+  add_test(NAME test_qavatar_good_and_adversarial COMMAND test_qavatar
+           --gtest_filter=${qavatar_long_case}
+           --gtest_output=xml:${CMAKE_BINARY_DIR}/test_results/${PROJECT_NAME}/test_qavatar_good_and_adversarial.gtest.xml)
+  set_tests_properties(test_qavatar test_qavatar_good_and_adversarial PROPERTIES TIMEOUT 900)
   add_test(NAME test_qavatar_adversarial_source COMMAND test_qavatar
            --gtest_filter=${qavatar_expected_failure})
   set_tests_properties(test_qavatar_adversarial_source PROPERTIES TIMEOUT 900 WILL_FAIL TRUE)
+  # Longest first, on a fresh build too (ctest orders by COST until it has its own timings).
+  set_tests_properties(test_qavatar_adversarial_source PROPERTIES COST 80)
+  set_tests_properties(test_qavatar PROPERTIES COST 60)
+  set_tests_properties(test_qavatar_good_and_adversarial PROPERTIES COST 40)
+  # Every test runs as `train --threads 1` does. Left to their defaults, LibTorch's and
+  # OpenBLAS's pools take a thread per core each and busy-wait against each other
+  # (docs/benchmarks.md, "threads"): test_qavatar used 1.7 cores for the same 50 s of wall as
+  # on one, which slows whatever runs beside it. The threading tests set their own counts.
+  get_property(core_tests DIRECTORY PROPERTY TESTS)
+  set_tests_properties(${core_tests} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OPENBLAS_NUM_THREADS=1")
 endif()

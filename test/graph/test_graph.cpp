@@ -215,14 +215,18 @@ TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
   g.add_sim("ur5e_a", 0);
   g.add_sim("ur5e_b", 1);
   // Both sims and both policy nodes up before the learner: on a loaded machine a policy node
-  // that starts late leaves its sim without actions for the whole 2000-step run.
+  // that starts late leaves its sim without actions for the whole run. Even so, the first
+  // weights can reach one policy node a second after the other under load (seen with ctest
+  // -j beside training tests) while its sim waits for them: 6000 steps (about 6 s idle), so
+  // that such a start does not decide the shares.
+  constexpr uint64_t kRun = 6000;
   for (auto& sim : g.sims)
     ASSERT_EQ(sim->read_until_containing("sim_node ready"), "sim_node ready");
   for (auto& policy : g.policies)
     ASSERT_EQ(policy->read_until_containing("policy_node ready"), "policy_node ready");
   auto learner = std::make_unique<Child>(
       QAVATAR_LEARNER_NODE,
-      std::vector<std::string>{"--params-file", learner_params(dir, 2000, 0), "-p",
+      std::vector<std::string>{"--params-file", learner_params(dir, kRun, 0), "-p",
                                "out:=" + dir + "/run", "-p",
                                "learner.namespaces:=[ur5e_a, ur5e_b]"},
       g.domain, /*merge_stderr=*/true);
@@ -234,12 +238,12 @@ TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
   EXPECT_EQ(log.find("starting without a sim"), std::string::npos) << log;
   const Stats l = parse_stats(line);
   const std::vector<Stats> s = g.stop_all();
-  EXPECT_EQ(l.at("inserted"), 2000u);
+  EXPECT_EQ(l.at("inserted"), kRun);
   ASSERT_TRUE(l.count("inserted_env0") && l.count("inserted_env1")) << line;
-  EXPECT_EQ(l.at("inserted_env0") + l.at("inserted_env1"), 2000u);
+  EXPECT_EQ(l.at("inserted_env0") + l.at("inserted_env1"), kRun);
   // Both fed the buffer, in about equal shares (each is throttled by its own credit).
-  EXPECT_GT(l.at("inserted_env0"), 600u);
-  EXPECT_GT(l.at("inserted_env1"), 600u);
+  EXPECT_GT(l.at("inserted_env0"), kRun * 3 / 10);
+  EXPECT_GT(l.at("inserted_env1"), kRun * 3 / 10);
   EXPECT_EQ(l.at("gaps"), 0u);
   // The ratio: one gradient step per transition after learning_starts, within 5 %.
   EXPECT_NEAR(static_cast<double>(l.at("update_ratio_ppm")) / 1e6, 1.0, 0.05);
