@@ -227,6 +227,25 @@ TEST_F(HostileSimNode, SecondPublisherOnTheNamespaceIsCountedAndExclusiveRefuses
   EXPECT_GE(third_stats.at("other_publishers"), 1u);
 }
 
+// Discovery is not bounded in time on a loaded host (under the suite beside two training runs
+// an exclusive node once found nobody within its 2 s start window and ran): an exclusive node
+// that finds another publisher once running stops with exit 1 and says why.
+TEST_F(HostileSimNode, AnExclusiveNodeStopsWhenAnotherPublisherComesLater) {
+  const int domain = qm::testing::private_domain(13);
+  auto exclusive = start_sim(domain, {"mode:=realtime", "exclusive:=true"}, /*merge_stderr=*/true);
+  std::string log;
+  ASSERT_EQ(exclusive->read_until("sim_node ready", &log), "sim_node ready") << log;
+  auto later = start_sim(domain, {"mode:=realtime"});
+  ASSERT_EQ(later->read_until("sim_node ready"), "sim_node ready");
+  const int rc = exclusive->wait(60s);
+  if (rc == -1) exclusive->signal(SIGKILL);  // still running a minute after the other came
+  EXPECT_EQ(rc, 1);
+  log += exclusive->read_all();
+  EXPECT_NE(log.find("exclusive: another participant publishes under /ur5e"), std::string::npos)
+      << log;
+  stop(*later);  // the other one goes on (exit 0 on SIGINT)
+}
+
 TEST_F(HostileSimNode, FloodOfGarbageDoesNotStopTheArmFace) {
   ASSERT_NO_FATAL_FAILURE(start_realtime(6));
   auto writer = action_writer(kActionHash);

@@ -17,4 +17,4 @@ sim_node:
     qos_profiles_file: ""        # Fast DDS XML profiles (empty: the built-in QoS presets)
     transition_queue_mib: 64.0   # memory bound of unacknowledged transitions (about 115 000 for
                                  # Door/UR5e); when full the task pauses, robot_state goes on
-    exclusive: false             # true: refuse to start when another node publishes here
+    exclusive: false             # true: refuse to start (or stop) when another node publishes here

@@ -90,9 +90,12 @@ class SimNode {
     std::cout << "sim_node ready" << std::endl;
     sender_->start([this] { return !c_.learner_protocol || learner_->bound(); },
                    [this] {  // once a second: who else publishes on our topics
-                     other_publishers_seen_ =
-                         std::max(other_publishers_seen_.load(),
-                                  qs::other_publishers(qs::writer_stats(*arm_, *task_)));
+                     const size_t others = qs::other_publishers(qs::writer_stats(*arm_, *task_));
+                     other_publishers_seen_ = std::max(other_publishers_seen_.load(), others);
+                     // Discovery can take longer than the start's window on a loaded host:
+                     // an exclusive node that finds another publisher later stops too.
+                     if (c_.exclusive && others > 0 && !shared_namespace_.exchange(true))
+                       shutdown_.request();
                    });
     if (!c_.evaluation_role()) start_episode();
     if (c_.lockstep) {
@@ -106,6 +109,11 @@ class SimNode {
                              learner_.get(), session_);
     log().info("stopped after ", n_.steps, " steps, ", n_.episodes, " episodes",
                shutdown_.signal_number() ? " (signal)" : "");
+    if (shared_namespace_) {
+      log().error("exclusive: another participant publishes under ", c_.prefix(),
+                  "; stopped (exit 1)");
+      return qm::kExitFailure;
+    }
     return qm::kExitSuccess;
   }
 
@@ -371,6 +379,7 @@ class SimNode {
   std::unique_ptr<qs::LearnerLink> learner_;  // learner protocol or evaluation role, else null
   std::unique_ptr<qs::ArmFace> arm_;          // robot_state (and joint_states), commands in
   std::atomic<size_t> other_publishers_seen_{0};
+  std::atomic<bool> shared_namespace_{false};  // exclusive, and another publisher was seen
 
   // control loop only
   uint64_t produced_ = 0;  // transitions produced without the learner protocol (the last seq)

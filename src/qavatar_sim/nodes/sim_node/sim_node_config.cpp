@@ -51,7 +51,8 @@ const qm::ConfigTable<SimNodeConfig>& sim_node_table() {
                  "memory bound of the transitions not yet acknowledged by the readers (MiB); "
                  "when full, the task pauses until they drain")
           .flag("exclusive", &C::exclusive,
-                "refuse to start when another node already publishes under this namespace")
+                "refuse to start when another node already publishes under this namespace, "
+                "and stop (exit 1) when one is found later")
           .flag("learner_protocol", &C::learner_protocol,
                 "with a learner_node (docs/node_graph.md): transitions are released only once "
                 "the learner's checkpoint holds them, re-sent to a restarted learner, and in "
