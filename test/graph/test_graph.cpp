@@ -217,8 +217,8 @@ TEST(Graph, TwoSimsFeedOneLearnerAtTheUpdateToDataRatio) {
   // Both sims and both policy nodes up before the learner: on a loaded machine a policy node
   // that starts late leaves its sim without actions for the whole run. Even so, the first
   // weights can reach one policy node a second after the other under load (seen with ctest
-  // -j beside training tests) while its sim waits for them: 6000 steps (about 6 s idle), so
-  // that such a start does not decide the shares.
+  // -j beside training tests) while its sim waits for them: 6000 steps (three times the old
+  // 2000), so that such a start does not decide the shares.
   constexpr uint64_t kRun = 6000;
   for (auto& sim : g.sims)
     ASSERT_EQ(sim->read_until_containing("sim_node ready"), "sim_node ready");
