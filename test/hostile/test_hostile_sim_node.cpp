@@ -288,7 +288,7 @@ TEST_F(HostileSimNode, ReaderThatNeverTakesDoesNotFreezeTheControlLoop) {
 }
 
 // At its bound the queue pauses the episode, robot_state goes on; when the stalled reader
-// goes away and a real one comes, everything queued arrives: no step of the episode is missing.
+// goes away and a real one comes, everything queued arrives: no queued step is missing.
 TEST_F(HostileSimNode, FullQueuePausesTheEpisodeAndDrainsToTheNextReaderWithoutLoss) {
   const int domain = qm::testing::private_domain(10);
   auto hostile = std::make_unique<qst::HostileParticipant>(domain);
@@ -344,8 +344,11 @@ TEST_F(HostileSimNode, FullQueuePausesTheEpisodeAndDrainsToTheNextReaderWithoutL
       << "received " << received << " of " << delivered;
   std::lock_guard<std::mutex> lock(mutex);
   ASSERT_FALSE(steps.empty());
-  EXPECT_EQ(*steps.begin(), 0u);
-  EXPECT_EQ(steps.size(), *steps.rbegin() + 1) << "a transition is missing";
+  // The stalled reader stores (and so acknowledges) its first max_samples; a batch it took
+  // whole was delivered to it and released. On a loaded host the first batches are small
+  // enough for that (step 0 alone, once): only they may be missing, and nothing after them.
+  EXPECT_LE(*steps.begin(), static_cast<uint32_t>(qst::EndpointOptions{}.max_samples));
+  EXPECT_EQ(steps.size(), *steps.rbegin() - *steps.begin() + 1) << "a transition is missing";
 }
 
 // Realtime with no transition reader at all: transitions wait in the queue; at its bound the

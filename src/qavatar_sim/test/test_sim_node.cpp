@@ -187,6 +187,7 @@ TEST(SimNode, RealtimeHoldsOnSilenceAndRejectsBadActions) {
   const auto s = parse_stats(stats);
   ASSERT_FALSE(s.empty()) << stats;
   EXPECT_GT(s.at("watchdog_holds"), 0u) << stats;
+  EXPECT_EQ(s.at("startup_holds"), s.at("watchdog_holds")) << "no valid action ever came";
   EXPECT_GE(s.at("rejected_actions"), 5u) << stats;
   EXPECT_GT(s.at("steps"), 10u) << stats;
 }
@@ -206,7 +207,7 @@ TEST(SimNode, RealtimeFollowsAStreamOfValidActions) {
   a.env_id(1);
   a.episode(0);
   a.values(std::vector<float>(7, 0.05f));
-  for (int i = 0; i < 60; ++i) {  // 1.5 s at 40 Hz, faster than the 20 Hz control rate
+  for (int i = 0; i < 100; ++i) {  // 2.5 s at 40 Hz, faster than the 20 Hz control rate
     a.step(i);
     act_pub->publish(a);
     std::this_thread::sleep_for(25ms);
@@ -216,10 +217,17 @@ TEST(SimNode, RealtimeFollowsAStreamOfValidActions) {
   EXPECT_EQ(sim.wait(20s), 0);
   ASSERT_FALSE(s.empty());
   EXPECT_EQ(s.at("rejected_actions"), 0u);
-  EXPECT_GE(s.at("steps"), 20u);
-  // Only the steps before the first action arrived may hold.
-  EXPECT_LT(s.at("watchdog_holds"), s.at("steps") / 3)
-      << "holds " << s.at("watchdog_holds") << " of " << s.at("steps");
+  // Until the first action arrives every step holds (how long that takes is discovery's and the
+  // host's load: 57 steps on a loaded CI machine); from then on the stream keeps it in force.
+  ASSERT_LE(s.at("startup_holds"), s.at("watchdog_holds"));
+  ASSERT_LE(s.at("watchdog_holds"), s.at("steps"));
+  const uint64_t followed = s.at("steps") - s.at("startup_holds");
+  const uint64_t later_holds = s.at("watchdog_holds") - s.at("startup_holds");
+  EXPECT_GE(followed, 20u) << "steps after the first action";
+  // A stalled test process (over 100 ms between two sends, on a loaded host) may let a step
+  // hold now and then; a node that did not follow the stream would hold nearly every step.
+  EXPECT_LE(later_holds, followed / 4)
+      << "holds after the first action " << later_holds << " of " << followed;
 }
 
 TEST(SimNode, BadParametersExitTwo) {

@@ -301,11 +301,13 @@ class SimNode {
     }
     if (!d.command) {
       ++n_.watchdog_holds;
+      if (!commanded_) ++n_.startup_holds;  // told apart: a late start is not a slow policy
       log().warn_throttled(watchdog_throttle_, "watchdog: no valid action for ",
                            dc::kWatchdogPeriods, " control periods, holding (", n_.watchdog_holds,
                            " holds)");
       return env_->hold();
     }
+    commanded_ = true;
     last_policy_version_ = d.command->policy_version;
     return env_->step(d.command->values);
   }
@@ -387,6 +389,7 @@ class SimNode {
   std::vector<double> obs_;        // [obs_dim] the observation last published
   Clock::time_point observed_at_;  // when it was
   double episode_return_ = 0.0;
+  bool commanded_ = false;  // a valid action has been applied
   qs::SimNodeCounters n_;
   qm::Throttle wait_throttle_{2.0}, stale_throttle_{2.0}, watchdog_throttle_{2.0},
       reject_throttle_{2.0}, obs_throttle_{2.0}, wrong_env_throttle_{2.0};

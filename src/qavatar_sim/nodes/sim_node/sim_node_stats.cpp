@@ -48,9 +48,10 @@ void print_sim_node_stats(std::ostream& out, const SimNodeCounters& n, const Arm
   const LearnerLink::Stats f = learner ? learner->stats() : LearnerLink::Stats{};
   const TransitionOutbox& q = sender.queue();
   out << "sim_node stats steps=" << n.steps << " episodes=" << n.episodes
-      << " watchdog_holds=" << n.watchdog_holds << " rejected_actions=" << arm.rejected()
-      << " stale_actions=" << n.stale_actions << " wrong_env_actions=" << n.wrong_env_actions
-      << " decode_failures=" << a.decode_failures << " type_mismatches=" << a.type_mismatches
+      << " watchdog_holds=" << n.watchdog_holds << " startup_holds=" << n.startup_holds
+      << " rejected_actions=" << arm.rejected() << " stale_actions=" << n.stale_actions
+      << " wrong_env_actions=" << n.wrong_env_actions << " decode_failures=" << a.decode_failures
+      << " type_mismatches=" << a.type_mismatches
       << " incompatible_qos_requested=" << a.incompatible_qos
       << " commands_received=" << cmd.received << " command_decode_failures=" << cmd.decode_failures
       << " command_type_mismatches=" << cmd.type_mismatches

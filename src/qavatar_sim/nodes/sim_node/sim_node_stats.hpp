@@ -19,6 +19,7 @@ struct SimNodeCounters {
   uint64_t steps = 0;
   uint64_t episodes = 0;
   uint64_t watchdog_holds = 0;     // realtime: steps held because no valid action came in time
+  uint64_t startup_holds = 0;      // those of them before the first valid action of the run
   uint64_t stale_actions = 0;      // ids that do not match the pending observation
   uint64_t wrong_env_actions = 0;  // env_id of another environment
   uint64_t overruns = 0;           // realtime: a step that took longer than the period
