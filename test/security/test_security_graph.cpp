@@ -160,14 +160,16 @@ TEST(SecuredGraph, TrainsWhileAnOutsiderNeitherHearsNorMovesIt) {
   ASSERT_EQ(learner.wait(120s), 0) << line;
   Stats l = parse_stats(line);
   std::vector<Stats> s;
+  std::string all_stats = line;  // every node's closing line, for a run that fell short
   for (Child* c : {train_sim.get(), eval_sim.get(), train_policy.get(), eval_policy.get()})
     c->signal(SIGINT);
   for (Child* c : {train_sim.get(), eval_sim.get(), train_policy.get(), eval_policy.get()}) {
     const std::string stats = c->read_until_containing(" stats ");
     EXPECT_EQ(c->wait(30s), 0) << stats;
     s.push_back(parse_stats(stats));
+    all_stats += "\n" + stats;
   }
-  EXPECT_EQ(l.at("steps"), 2000u);
+  EXPECT_EQ(l.at("steps"), 2000u) << all_stats;
   EXPECT_EQ(l.at("inserted"), 2000u);
   EXPECT_EQ(l.at("evaluations"), 2u);
   for (const char* f : {"progress.csv", "checkpoints/latest", "best/eval.yaml"})
