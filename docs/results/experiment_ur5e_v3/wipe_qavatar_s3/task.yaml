@@ -1,0 +1,3 @@
+task: wipe
+robot: ur5e
+task_version: 3
