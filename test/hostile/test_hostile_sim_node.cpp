@@ -334,11 +334,12 @@ TEST_F(HostileSimNode, FullQueuePausesTheEpisodeAndDrainsToTheNextReaderWithoutL
   EXPECT_GT(stats.at("queue_full_pauses"), 0u);
   EXPECT_LE(stats.at("queue_peak_bytes"), stats.at("queue_capacity_bytes"));
   // Acknowledged means in our reader's history; its listener may still be handing them over.
+  // Steps below the first one received went to the stalled reader (below).
   const size_t delivered = stats.at("steps") - stats.at("transitions_unsent");
   EXPECT_TRUE(eventually(
       [&] {
         std::lock_guard<std::mutex> lock(mutex);
-        return steps.size() >= delivered;
+        return !steps.empty() && *steps.begin() + steps.size() >= delivered;
       },
       10s))
       << "received " << received << " of " << delivered;
