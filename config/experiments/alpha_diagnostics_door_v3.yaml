@@ -1,5 +1,5 @@
 # The paper's α diagnostics on task version 3, Door/UR5e (issue 21): QAvatar with the weak
-# source (the 20 000-step Panda model, sources/door_panda_weak) and with the identity mapping
+# source (the Door run's 100 000-step Panda model, sources/door_panda_weak) and with the identity mapping
 # (a negative-transfer case), `cpu` profile, 100 000 steps, seed 0, the grid's evaluation and
 # snapshots. The good-source run they are read against is the grid's door_qavatar_s0
 # (config/experiments/ur5e_v3.yaml: the same configs, seed and source).
