@@ -1,0 +1,51 @@
+# resolved parameters of this run (source after '#')
+transfer:
+  ros__parameters:
+    enclave: ""  # default
+    env.arm_controller: "robosuite"  # default
+    env.contact_model: "robosuite"  # default
+    env.door_model: "robosuite"  # default
+    env.gripper_model: "robosuite"  # default
+    env.horizon: 1000  # config/transfer_door_ur5e_cpu.yaml
+    env.horizon_is_terminal: true  # config/transfer_door_ur5e_cpu.yaml
+    env.initial_noise: 0.02  # default
+    env.models_dir: ""  # default
+    env.reward_scale: 1  # default
+    env.reward_shaping: true  # config/transfer_door_ur5e_cpu.yaml
+    out: "runs/experiment_alpha_door_v3/door_qavatar_weak_s0"  # -p
+    qavatar.alpha_chunk: 4096  # default
+    qavatar.alpha_interval: 1000  # config/transfer_door_ur5e_cpu.yaml
+    qavatar.alpha_samples: 20000  # config/transfer_door_ur5e_cpu.yaml
+    qavatar.fixed_alpha: 0.5  # default
+    qavatar.flow_profile: "cpu"  # config/transfer_door_ur5e_cpu.yaml
+    qavatar.mapping_batch_size: 256  # config/transfer_door_ur5e_cpu.yaml
+    qavatar.mapping_learning_rate: 0.0001  # config/transfer_door_ur5e_cpu.yaml
+    qavatar.mapping_weight_decay: 0.01  # config/transfer_door_ur5e_cpu.yaml
+    qavatar.method: "qavatar"  # -p
+    resume: false  # default
+    robot: "ur5e"  # config/transfer_door_ur5e_cpu.yaml
+    sac.batch_size: 256  # config/sac.yaml
+    sac.buffer_size: 1000000  # config/sac.yaml
+    sac.ent_coef_init: 1  # config/sac.yaml
+    sac.gradient_steps: 1  # default
+    sac.hidden_sizes: [256, 256]  # config/sac.yaml
+    sac.learn_ent_coef: true  # default
+    sac.learning_rate: 0.00029999999999999997  # config/sac.yaml
+    sac.learning_starts: 100  # config/sac.yaml
+    sac.tanh_log_prob: "sb3"  # default
+    sac.tau: 0.0050000000000000001  # config/sac.yaml
+    sac.train_freq: 1  # default
+    sac.truncation_is_terminal: false  # default
+    seed: 0  # -p
+    source: "src/qavatar_bringup/sources/door_panda_weak"  # -p
+    task: "door"  # config/transfer_door_ur5e_cpu.yaml
+    threads: 1  # default
+    train.checkpoint_interval: 20000  # config/transfer_door_ur5e_cpu.yaml
+    train.checkpoint_replay_buffer: true  # config/transfer_door_ur5e_cpu.yaml
+    train.concurrent_evaluation: true  # default
+    train.eval_episodes: 5  # config/transfer_door_ur5e_cpu.yaml
+    train.eval_interval: 2000  # config/transfer_door_ur5e_cpu.yaml
+    train.keep_checkpoints: 2  # default
+    train.log_interval: 2000  # config/transfer_door_ur5e_cpu.yaml
+    train.snapshot_interval: 10000  # config/experiments/snapshots_every_10k.yaml
+    train.total_steps: 100000  # -p

@@ -1,0 +1,3 @@
+task: door
+robot: ur5e
+task_version: 3
